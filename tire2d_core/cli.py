@@ -1,0 +1,220 @@
+"""Command-line interface: ``tire2d solve``, ``tire2d curve``, ``tire2d serve``.
+
+Values in ``--params FILE.json`` and ``--set NAME=VALUE`` are SI, under the names of
+:class:`tire2d_core.TireParams`. Bad input exits with code 2 and a one-line message.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from .errors import ConvergenceError
+from .params import PRESETS, TireParams, parameter_specs, preset
+
+__all__ = ["main", "build_parser", "params_from_args"]
+
+
+class UsageError(Exception):
+    """Bad command-line input: printed as one line, exit code 2."""
+
+
+def _add_param_options(p: argparse.ArgumentParser) -> None:
+    names = ", ".join(s.name for s in parameter_specs())
+    p.add_argument("--preset", default="thesis-2bar", choices=sorted(PRESETS),
+                   help="base parameter set (default: thesis-2bar)")
+    p.add_argument("--params", metavar="FILE.json",
+                   help="JSON object of SI values overriding the preset")
+    p.add_argument("--set", dest="overrides", action="append", default=[],
+                   metavar="NAME=VALUE", help=f"override one SI value; names: {names}")
+
+
+def _add_model_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--linear", action="store_true",
+                   help="report the linear solution at P (no P* correction, section 2.6)")
+    p.add_argument("--three-region", action="store_true",
+                   help="use the thesis's three-region sidewall law instead of the true "
+                        "bilinear law (model notes §5)")
+    p.add_argument("--m", type=int, default=None, metavar="M",
+                   help="use the thesis's finite series with M+1 pressure terms "
+                        "(default: the converged solution)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``tire2d`` command."""
+    parser = argparse.ArgumentParser(
+        prog="tire2d",
+        description="Analytical 2-D tire model (Lewis thesis): solve, sweep, or serve the "
+                    "dashboard.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    ps = sub.add_parser("solve", help="solve one loaded tire for a contact half-angle")
+    _add_param_options(ps)
+    _add_model_options(ps)
+    ps.add_argument("--theta-L-deg", type=float, required=True, metavar="X",
+                    help="contact half-angle θ_L [deg], 0 < X ≤ 30")
+    ps.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+
+    pc = sub.add_parser("curve", help="load vs deflection and counter-deflection over θ_L")
+    _add_param_options(pc)
+    _add_model_options(pc)
+    pc.add_argument("--theta-L-deg", type=float, nargs="+", default=None, metavar="X",
+                    help="contact half-angles [deg] (default: 40 angles, 0.5°–20°)")
+    fmt = pc.add_mutually_exclusive_group()
+    fmt.add_argument("--csv", action="store_true", help="print CSV (SI units)")
+    fmt.add_argument("--json", action="store_true", help="print JSON (SI units)")
+
+    pv = sub.add_parser("serve", help="start the dashboard (http://localhost:5006)")
+    pv.add_argument("--port", type=int, default=5006)
+    pv.add_argument("--address", default=None,
+                    help="address to listen on (default: all interfaces)")
+    pv.add_argument("--allow-websocket-origin", action="append", default=None,
+                    metavar="HOST[:PORT]",
+                    help="allowed websocket origin; repeatable (default: localhost:PORT, or "
+                         "the TIRE2D_ALLOW_WEBSOCKET_ORIGIN environment variable, "
+                         "comma-separated)")
+    pv.add_argument("--show", action="store_true", help="open a browser")
+    return parser
+
+
+def _parse_value(name: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"--set {name}={text}: value must be a number (SI units)") from None
+    return value
+
+
+def params_from_args(args: argparse.Namespace) -> TireParams:
+    """Preset, then ``--params`` file, then ``--set`` overrides; validated."""
+    base = preset(args.preset)
+    values: dict[str, float] = {}
+    known = {s.name for s in parameter_specs()}
+    if args.params:
+        path = Path(args.params)
+        try:
+            data = json.loads(path.read_text())
+        except OSError as e:
+            raise UsageError(f"--params {path}: cannot read ({e.strerror})") from None
+        except json.JSONDecodeError as e:
+            raise UsageError(f"--params {path}: not valid JSON ({e.msg} at line {e.lineno})") \
+                from None
+        if not isinstance(data, dict):
+            raise UsageError(f"--params {path}: expected a JSON object of SI values by name")
+        for k, v in data.items():
+            if k not in known:
+                raise UsageError(f"--params {path}: unknown parameter {k!r}; known: "
+                                 f"{', '.join(sorted(known))}")
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise UsageError(f"--params {path}: {k} must be a number (SI units), got {v!r}")
+            values[k] = float(v)
+    for item in args.overrides:
+        if "=" not in item:
+            raise UsageError(f"--set {item}: expected NAME=VALUE")
+        name, text = item.split("=", 1)
+        name = name.strip()
+        if name not in known:
+            raise UsageError(f"--set {item}: unknown parameter {name!r}; known: "
+                             f"{', '.join(sorted(known))}")
+        values[name] = _parse_value(name, text.strip())
+    try:
+        return base.replace(**values)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+
+
+def _model_kwargs(args: argparse.Namespace) -> dict[str, object]:
+    return {
+        "corrected": not args.linear,
+        "sidewall_law": "three-region" if args.three_region else "bilinear",
+        "m": args.m,
+    }
+
+
+def _json_default(x: object) -> object:
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    raise TypeError(type(x).__name__)
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    from .solver import solve
+
+    params = params_from_args(args)
+    sol = solve(params, args.theta_L_deg, n_theta=73, **_model_kwargs(args))
+    out = sol.scalars()
+    if args.json:
+        out["params"] = params.to_dict()
+        print(json.dumps(out, default=_json_default, allow_nan=False))
+    else:
+        rows = [
+            ("θ_L", f"{sol.theta_L_deg:.4f}", "deg"),
+            ("θ_S", f"{sol.theta_s_deg:.4f}", "deg"),
+            ("deflection D", f"{sol.deflection * 1e3:.4f}", "mm"),
+            ("load F", f"{sol.load * 1e-3:.5f}", "kN"),
+            ("structural load F_s", f"{sol.load_structural * 1e-3:.5f}", "kN"),
+            ("P*", f"{sol.p_star * 1e-5:.5f}", "bar"),
+            ("counter-deflection", f"{sol.counter_deflection * 1e3:.5f}", "mm"),
+            ("contact length", f"{sol.contact_length * 1e3:.3f}", "mm"),
+            ("mean contact pressure", f"{sol.mean_pressure * 1e-5:.4f}", "bar"),
+            ("peak contact pressure", f"{sol.peak_pressure * 1e-5:.4f}", "bar"),
+            ("N(θ_L)", f"{sol.N_edge * 1e-3:.4f}", "kN"),
+            ("regions", ", ".join(sol.region_kinds), ""),
+        ]
+        width = max(len(r[0]) for r in rows)
+        for name, value, unit in rows:
+            print(f"{name:<{width}}  {value} {unit}".rstrip())
+    return 0
+
+
+def _cmd_curve(args: argparse.Namespace) -> int:
+    from .solver import load_curve
+
+    params = params_from_args(args)
+    curve = load_curve(params, args.theta_L_deg, **_model_kwargs(args))
+    columns = {
+        "theta_L_deg": curve.theta_L_deg,
+        "deflection_m": curve.deflection,
+        "load_N": curve.load,
+        "load_structural_N": curve.load_structural,
+        "counter_deflection_m": curve.counter_deflection,
+        "p_star_Pa": curve.p_star,
+        "theta_s_deg": curve.theta_s * 180.0 / math.pi,
+        "contact_length_m": curve.contact_length,
+    }
+    if args.json:
+        print(json.dumps({k: [float(x) for x in v] for k, v in columns.items()},
+                         default=_json_default))
+        return 0
+    writer = csv.writer(sys.stdout, lineterminator="\n")
+    writer.writerow(columns)
+    for i in range(len(curve.theta_L)):
+        writer.writerow([f"{columns[k][i]:.10g}" for k in columns])
+    return 0
+
+
+def _cmd_serve(args: argparse.Namespace) -> int:
+    from app.server import serve  # the core imports the app only here
+
+    return serve(port=args.port, address=args.address,
+                 allow_websocket_origin=args.allow_websocket_origin, show=args.show)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``tire2d`` console script; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    handlers = {"solve": _cmd_solve, "curve": _cmd_curve, "serve": _cmd_serve}
+    try:
+        return handlers[args.command](args)
+    except (UsageError, ValueError) as e:
+        print(f"tire2d {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    except ConvergenceError as e:
+        print(f"tire2d {args.command}: error: {e}", file=sys.stderr)
+        return 2

@@ -1,0 +1,70 @@
+"""Chebyshev collocation tools on an interval [a, b] (points of the second kind)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.fft import dct
+
+__all__ = ["points", "diff_matrix", "cc_weights", "interp_matrix", "coefficients"]
+
+
+def points(n: int, a: float, b: float) -> np.ndarray:
+    """n+1 Chebyshev points of the second kind on [a, b], increasing from a to b."""
+    x = -np.cos(np.pi * np.arange(n + 1) / n)
+    return a + (b - a) * (x + 1.0) / 2.0
+
+
+def diff_matrix(n: int, a: float, b: float) -> np.ndarray:
+    """Differentiation matrix on :func:`points` (Trefethen, *Spectral Methods in MATLAB*)."""
+    x = -np.cos(np.pi * np.arange(n + 1) / n)
+    c = np.ones(n + 1)
+    c[0] = c[-1] = 2.0
+    c *= (-1.0) ** np.arange(n + 1)
+    dx = x[:, None] - x[None, :]
+    d = np.outer(c, 1.0 / c) / (dx + np.eye(n + 1))
+    d -= np.diag(d.sum(axis=1))
+    return d * (2.0 / (b - a))
+
+
+def cc_weights(n: int, a: float, b: float) -> np.ndarray:
+    """Clenshaw–Curtis quadrature weights on :func:`points`."""
+    theta = np.pi * np.arange(n + 1) / n
+    w = np.zeros(n + 1)
+    v = np.ones(n - 1)
+    if n % 2 == 0:
+        w[0] = w[n] = 1.0 / (n * n - 1)
+        for k in range(1, n // 2):
+            v -= 2.0 * np.cos(2 * k * theta[1:-1]) / (4 * k * k - 1)
+        v -= np.cos(n * theta[1:-1]) / (n * n - 1)
+    else:
+        w[0] = w[n] = 1.0 / (n * n)
+        for k in range(1, (n - 1) // 2 + 1):
+            v -= 2.0 * np.cos(2 * k * theta[1:-1]) / (4 * k * k - 1)
+    w[1:-1] = 2.0 * v / n
+    return w * (b - a) / 2.0
+
+
+def interp_matrix(n: int, a: float, b: float, t: np.ndarray) -> np.ndarray:
+    """Matrix mapping values on :func:`points` to values at ``t`` (barycentric formula)."""
+    xk = points(n, a, b)
+    wk = (-1.0) ** np.arange(n + 1)
+    wk[0] *= 0.5
+    wk[-1] *= 0.5
+    t = np.asarray(t, dtype=float)
+    diff = t[:, None] - xk[None, :]
+    exact = diff == 0.0
+    diff[exact] = 1.0
+    m = wk[None, :] / diff
+    m /= m.sum(axis=1, keepdims=True)
+    rows = exact.any(axis=1)
+    m[rows] = exact[rows].astype(float)
+    return m
+
+
+def coefficients(values: np.ndarray) -> np.ndarray:
+    """Chebyshev coefficients of the interpolant through values on :func:`points` (axis 0)."""
+    n = values.shape[0] - 1
+    c = dct(values[::-1], type=1, axis=0) / n
+    c[0] /= 2.0
+    c[-1] /= 2.0
+    return c

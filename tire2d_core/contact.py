@@ -1,0 +1,245 @@
+"""The contact region 0 ≤ θ ≤ θ_L: the exact (m → ∞) solution.
+
+The thesis expands the ground pressure in a cosine series and matches a Taylor series of
+the contact condition (2.5.6) at θ = 0; its m → ∞ limit is the solution whose belt is
+exactly flat on the patch and whose six states are all continuous at θ_L (model notes §4).
+Here that limit is computed directly. On the patch the vertical displacement is prescribed,
+
+    v = u sinθ − w cosθ = g(θ) = D − ρ(1 − cosθ),      ρ = R + u_r0            (2.5.6)
+
+so write the belt displacement with the free horizontal component h = w sinθ + u cosθ,
+and the belt forces in Cartesian components X = N cosθ + V sinθ, Y = N sinθ − V cosθ.
+Differentiating (2.5.6) once gives an algebraic equation for Y (no pressure), the horizontal
+force balance X′ = R K_θ u cosθ + R K_r w sinθ contains no pressure, and the vertical one,
+Y′ = R K_θ u sinθ − R K_r w cosθ − R b p, gives the pressure.  What is left is a regular
+4-state ODE in z = (h, φ, M, X), well conditioned, solved by Chebyshev collocation.  No
+pressure coefficients appear, so nothing is ill-conditioned.
+
+Symmetry at θ = 0 gives h = φ = 0 (u = V = 0 follow); M(0), X(0) = N(0) and D stay free: the
+solutions form a 3-parameter family, represented by an orthonormal basis of the null space
+of the collocation equations and a particular solution for ρ = 1 (dimensionless, ρ in units
+of the ring radius).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import chebyshev as cheb
+from .errors import ConvergenceError
+from .ring import RingCoefficients
+
+__all__ = ["ContactFamily", "exact_contact_family", "contact_states"]
+
+#: Relative size of the last Chebyshev coefficients accepted as converged.
+CHEB_TOL = 1e-13
+CHEB_DEGREES = (16, 24, 40, 64, 112, 200)
+
+
+@dataclass(frozen=True, eq=False)
+class ContactFamily:
+    """Solutions on the contact region satisfying symmetry and the contact condition.
+
+    Every solution is ``x = x_p + basis @ c`` (c ∈ R³), with ``x_p`` the solution for ρ = 1.
+    ``edge`` maps x to the dimensionless state at θ_L.
+
+    Attributes
+    ----------
+    theta_L : float
+        Contact half-angle [rad].
+    edge_particular : ndarray (6,)
+        Dimensionless state at θ_L of the particular solution.
+    edge_basis : ndarray (6, 3)
+        Dimensionless states at θ_L of the homogeneous basis.
+    deflection_particular : float
+        D/R of the particular solution.
+    deflection_basis : ndarray (3,)
+        D/R of the basis solutions.
+    load_particular : float
+        ∫₀^θ_L p̂ dθ of the particular solution.
+    load_basis : ndarray (3,)
+        ∫₀^θ_L p̂ dθ of the basis solutions.
+    """
+
+    theta_L: float
+    edge_particular: np.ndarray
+    edge_basis: np.ndarray
+    deflection_particular: float
+    deflection_basis: np.ndarray
+    load_particular: float
+    load_basis: np.ndarray
+    _coef: RingCoefficients
+    _n: int
+    _x_p: np.ndarray
+    _null: np.ndarray
+
+    def combine(self, c: np.ndarray) -> np.ndarray:
+        """Unknown vector (z at nodes, D̂) of the solution with coordinates c."""
+        return self._x_p + self._null @ c
+
+    def states(self, theta: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Dimensionless states (6, n) and pressure p̂ (n,) at θ ∈ [0, θ_L]."""
+        x = self.combine(c)
+        n = self._n
+        z = x[:-1].reshape(4, n + 1)
+        interp = cheb.interp_matrix(n, 0.0, self.theta_L, np.asarray(theta, dtype=float))
+        zt = z @ interp.T
+        return contact_states(self._coef, np.asarray(theta, dtype=float), zt, x[-1], 1.0)
+
+    def residual_tail(self) -> float:
+        """Relative size of the last Chebyshev coefficients (resolution check)."""
+        return _tail(self._n, np.column_stack([self._x_p, self._null]))
+
+
+def contact_states(coef: RingCoefficients, theta: np.ndarray, z: np.ndarray, D: float,
+                   rho: float) -> tuple[np.ndarray, np.ndarray]:
+    """All six dimensionless states and p̂ from z = (h, φ, M, X) on the contact region.
+
+    ``D`` is the dimensionless deflection, ``rho`` the dimensionless curvature radius of
+    the prescribed flat (ρ/R). Linear in (z, D, rho) jointly.
+    """
+    h, phi, M, X = z
+    s, c = np.sin(theta), np.cos(theta)
+    a, sh, e = coef.a, coef.s, coef.e
+    kt, kr = coef.k_theta, coef.k_rC
+    g = D - rho * (1.0 - c)                       # (2.5.6)
+    gp = -rho * s
+    gpp = -rho * c
+    w = -g * c + h * s
+    u = g * s + h * c
+    den = a * s * s + sh * c * c
+    num = gp - phi * c - (a - sh) * s * c * X
+    Y = num / den
+    N = X * c + Y * s
+    V = X * s - Y * c
+    dphi = e * M
+    dX = kt * u * c + kr * w * s
+    dnum = gpp - dphi * c + phi * s - (a - sh) * (dX * s * c + X * (c * c - s * s))
+    dden = 2.0 * (a - sh) * s * c
+    dY = (dnum - Y * dden) / den
+    p = kt * u * s - kr * w * c - dY
+    return np.array([w, u, phi, N, V, M]), p
+
+
+def _rows(coef: RingCoefficients, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray,
+                                                              np.ndarray]:
+    """z′ = B z + G_g g + G_gp g′ at each θ: returns B (k,4,4), G_g (k,4), G_gp (k,4)."""
+    s, c = np.sin(theta), np.cos(theta)
+    a, sh, e = coef.a, coef.s, coef.e
+    kt, kr = coef.k_theta, coef.k_rC
+    den = a * s * s + sh * c * c
+    y_phi = -c / den
+    y_x = -(a - sh) * s * c / den
+    y_g = 1.0 / den
+    k = theta.size
+    B = np.zeros((k, 4, 4))
+    Gg = np.zeros((k, 4))
+    Ggp = np.zeros((k, 4))
+    # h′ = −R φ sinθ + R V sinθ/GA + R N cosθ/EA, with N, V from X and Y
+    B[:, 0, 1] = -s + y_phi * s * c * (a - sh)
+    B[:, 0, 3] = sh * s * s + a * c * c + y_x * s * c * (a - sh)
+    Ggp[:, 0] = y_g * s * c * (a - sh)
+    # φ′ = R M/EI
+    B[:, 1, 2] = e
+    # M′ = R V
+    B[:, 2, 1] = -y_phi * c
+    B[:, 2, 3] = s - y_x * c
+    Ggp[:, 2] = -y_g * c
+    # X′ = R K_θ u cosθ + R K_r w sinθ
+    B[:, 3, 0] = kt * c * c + kr * s * s
+    Gg[:, 3] = s * c * (kt - kr)
+    return B, Gg, Ggp
+
+
+def _tail(n: int, x: np.ndarray) -> float:
+    """Relative size of the last two Chebyshev coefficients of each z component.
+
+    Each component is measured against its largest value over all columns of ``x``.
+    """
+    z = x[:-1].reshape(4, n + 1, -1)
+    worst = 0.0
+    for comp in z:
+        scale = float(np.max(np.abs(comp)))
+        if scale == 0.0:
+            continue
+        a = cheb.coefficients(comp)
+        worst = max(worst, float(np.max(np.abs(a[-2:]))) / scale)
+    return worst
+
+
+def _family(coef: RingCoefficients, theta_L: float, n: int) -> ContactFamily:
+    theta = cheb.points(n, 0.0, theta_L)
+    d = cheb.diff_matrix(n, 0.0, theta_L)
+    B, Gg, Ggp = _rows(coef, theta)
+    m = n + 1
+    ncol = 4 * m + 1
+    rows = np.zeros((4 * n + 2, ncol))
+    rhs = np.zeros(4 * n + 2)
+    nodes = np.arange(1, m)                      # collocate at θ_1..θ_n
+    s, c = np.sin(theta), np.cos(theta)
+    for i in range(4):
+        r = np.arange(i * n, (i + 1) * n)
+        rows[i * n:(i + 1) * n, i * m:(i + 1) * m] += d[1:, :]
+        for k in range(4):
+            rows[r, k * m + nodes] -= B[1:, i, k]
+        # g = D − (1 − cosθ), g′ = −sinθ  (ρ = 1)
+        rows[r, -1] -= Gg[1:, i]
+        rhs[r] = -Gg[1:, i] * (1.0 - c[1:]) - Ggp[1:, i] * s[1:]
+    rows[4 * n, 0] = 1.0                         # h(0) = 0   (u(0) = 0)
+    rows[4 * n + 1, m] = 1.0                     # φ(0) = 0
+    q, r = np.linalg.qr(rows.T, mode="complete")
+    k = rows.shape[0]
+    diag = np.abs(np.diag(r[:k, :k]))
+    if diag.min() <= 1e-14 * diag.max():
+        raise ConvergenceError("contact region: collocation equations are singular")
+    y = np.linalg.solve(r[:k, :k].T, rhs)
+    x_p = q[:, :k] @ y
+    null = q[:, k:]
+    edge = np.zeros((6, 4))
+    cols = np.column_stack([x_p, null])
+    zL = cols[:-1].reshape(4, m, 4)[:, -1, :]     # z at θ_L for each column
+    tl = np.full(4, theta_L)
+    rho = np.array([1.0, 0.0, 0.0, 0.0])
+    st, _ = contact_states(coef, tl, zL, cols[-1], rho)
+    edge[:, :] = st
+    w_cc = cheb.cc_weights(n, 0.0, theta_L)
+    zall = cols[:-1].reshape(4, m, 4)
+    loads = np.empty(4)
+    for j in range(4):
+        _, p = contact_states(coef, theta, zall[:, :, j], cols[-1, j], rho[j])
+        loads[j] = w_cc @ p
+    return ContactFamily(
+        theta_L=theta_L,
+        edge_particular=edge[:, 0].copy(),
+        edge_basis=edge[:, 1:].copy(),
+        deflection_particular=float(x_p[-1]),
+        deflection_basis=null[-1].copy(),
+        load_particular=float(loads[0]),
+        load_basis=loads[1:].copy(),
+        _coef=coef,
+        _n=n,
+        _x_p=x_p,
+        _null=null,
+    )
+
+
+def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamily:
+    """The exact contact-region family for half-angle θ_L [rad], resolved adaptively.
+
+    Raises
+    ------
+    ConvergenceError
+        If the Chebyshev series has not converged at the largest degree tried.
+    """
+    tail = np.inf
+    for n in CHEB_DEGREES:
+        fam = _family(coef, theta_L, n)
+        tail = fam.residual_tail()
+        if tail < CHEB_TOL:
+            return fam
+    raise ConvergenceError(
+        f"contact region not resolved: Chebyshev tail {tail:.1e} at degree "
+        f"{CHEB_DEGREES[-1]} (stiffness too large for θ_L = {np.degrees(theta_L):.3g}°)"
+    )

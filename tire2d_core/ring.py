@@ -1,0 +1,169 @@
+"""The belt as a curved Timoshenko ring on the sidewall foundation: first-order form.
+
+State about the inflated radius (model notes §2), made dimensionless for conditioning::
+
+    y = (w/R, u/R, φ, N_s/F0, V/F0, M/(F0 R)),   w = u_r − u_r0, u = u_θ
+
+with R the ring radius of the loaded problem and F0 = GA.  The governing equations
+(thesis (2.2.19)/(2.3.2) written as six first-order equations, notes §2) are
+
+    w′ = u − Rφ + R V/GA          N_s′ = −V + R K_θ u − R b p sinθ
+    u′ = R N_s/EA − w             V′  = N_s + R K_r w + R b p cosθ
+    φ′ = R M/EI                   M′  = R V
+
+i.e. y′ = A y + p̂ f(θ) with p̂ = p R b / F0 and f = (0, 0, 0, −sinθ, cosθ, 0).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+__all__ = [
+    "inflation_displacement",
+    "RingCoefficients",
+    "system_matrix",
+    "Propagator",
+    "STATE_NAMES",
+]
+
+STATE_NAMES = ("w", "u", "phi", "N", "V", "M")
+
+
+def inflation_displacement(R: float, P: float, b: float, F_p: float, EA: float) -> float:
+    """Radial expansion of the ring under inflation, eq. (2.4.3): u_r0 = R²(P b − F_p)/EA.
+
+    Parameters
+    ----------
+    R : float
+        Ring radius [m].
+    P : float
+        Inflation pressure [Pa].
+    b : float
+        Belt width [m].
+    F_p : float
+        Sidewall pre-tension [N/m].
+    EA : float
+        Belt extensional stiffness [N].
+
+    Returns
+    -------
+    float
+        u_r0 [m].
+    """
+    return R * R * (P * b - F_p) / EA
+
+
+@dataclass(frozen=True)
+class RingCoefficients:
+    """Dimensionless coefficients of the ring equations for one ring radius.
+
+    Attributes
+    ----------
+    R : float
+        Ring radius (length scale) [m].
+    F0 : float
+        Force scale (= GA) [N].
+    a : float
+        F0/EA, extensional compliance [-].
+    s : float
+        F0/GA, shear compliance [-].
+    e : float
+        F0 R²/EI, bending compliance [-].
+    k_theta : float
+        R² K_θ/F0 [-].
+    k_rT, k_rC : float
+        R² K_r^T/F0 and R² K_r^C/F0 [-].
+    """
+
+    R: float
+    F0: float
+    a: float
+    s: float
+    e: float
+    k_theta: float
+    k_rT: float
+    k_rC: float
+
+    @classmethod
+    def from_params(cls, EA: float, EI: float, GA: float, K_theta: float, K_rT: float,
+                    K_rC: float, R: float) -> RingCoefficients:
+        """Coefficients for stiffnesses in SI and ring radius R [m]."""
+        F0 = GA
+        return cls(R=R, F0=F0, a=F0 / EA, s=F0 / GA, e=F0 * R * R / EI,
+                   k_theta=R * R * K_theta / F0, k_rT=R * R * K_rT / F0,
+                   k_rC=R * R * K_rC / F0)
+
+    def k_r(self, kind: str) -> float:
+        """Dimensionless radial stiffness of a region kind (contact uses K_r^C)."""
+        return self.k_rT if kind == "tension" else self.k_rC
+
+    def state_scale(self) -> np.ndarray:
+        """Factors turning the dimensionless state into SI (w, u [m], φ, N, V [N], M [N·m])."""
+        R, F0 = self.R, self.F0
+        return np.array([R, R, 1.0, F0, F0, F0 * R])
+
+    def pressure_scale(self, b: float) -> float:
+        """Factor turning p̂ into the ground pressure p [Pa]: p = p̂ F0/(R b)."""
+        return self.F0 / (self.R * b)
+
+
+def system_matrix(c: RingCoefficients, k_r: float) -> np.ndarray:
+    """The 6×6 matrix A of y′ = A y (+ forcing) for dimensionless radial stiffness k_r."""
+    return np.array([
+        [0.0, 1.0, -1.0, 0.0, c.s, 0.0],
+        [-1.0, 0.0, 0.0, c.a, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, c.e],
+        [0.0, c.k_theta, 0.0, 0.0, -1.0, 0.0],
+        [k_r, 0.0, 0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+    ])
+
+
+class Propagator:
+    """Exact solution operator exp(A τ) of a constant-coefficient region.
+
+    Uses the eigen-decomposition when it is well conditioned (fast, vectorized over τ) and
+    the matrix exponential (scaling and squaring) otherwise, e.g. for K_θ = 0 where A is
+    defective.  ``growth`` is the largest |Re λ|: multiple shooting keeps every step
+    ``τ ≤ STEP_GROWTH / growth`` so no step amplifies by more than about e^STEP_GROWTH.
+    """
+
+    #: Largest exponent per shooting step (exp(3) ≈ 20).
+    STEP_GROWTH = 3.0
+    #: Eigenvector condition number above which exp(A τ) is computed by expm.
+    MAX_EIG_COND = 1e5
+
+    def __init__(self, A: np.ndarray) -> None:
+        self.A = A
+        lam, vec = np.linalg.eig(A)
+        self.growth = float(np.max(np.abs(lam.real)))
+        cond = np.linalg.cond(vec)
+        self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
+        if self.modal:
+            self.lam = lam
+            self.vec = vec
+            self.vec_inv = np.linalg.inv(vec)
+
+    def matrix(self, tau: float) -> np.ndarray:
+        """exp(A τ) for one τ."""
+        if self.modal:
+            return ((self.vec * np.exp(self.lam * tau)) @ self.vec_inv).real
+        return scipy.linalg.expm(self.A * tau)
+
+    def apply(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
+        """exp(A τ_j) y0 for an array of τ; returns shape (6, len(τ))."""
+        tau = np.asarray(tau, dtype=float)
+        if self.modal:
+            coef = self.vec_inv @ y0
+            return (self.vec @ (np.exp(np.outer(self.lam, tau)) * coef[:, None])).real
+        if tau.size == 0:
+            return np.zeros((6, 0))
+        mats = scipy.linalg.expm(self.A[None, :, :] * tau[:, None, None])
+        return (mats @ y0).T
+
+    def pieces(self, length: float) -> int:
+        """Number of equal shooting steps for an interval of this length."""
+        return max(1, int(np.ceil(length * self.growth / self.STEP_GROWTH)))

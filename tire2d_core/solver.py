@@ -1,0 +1,464 @@
+"""Loaded tire: regions, bifurcation angle, P* correction, results (thesis 2.4–2.6).
+
+Public entry points are :func:`solve` (one contact half-angle) and :func:`load_curve`
+(a sweep).  Both are cached: :class:`TireParams` is hashable and results are immutable.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .contact import ContactFamily, exact_contact_family
+from .errors import ConvergenceError
+from .params import TireParams, validate_theta_L_deg
+from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
+from .ring import Propagator, RingCoefficients, inflation_displacement, system_matrix
+from .support import SupportSolution, solve_support
+
+__all__ = ["solve", "load_curve", "DEFAULT_CURVE_DEG", "M_CHOICES", "SIDEWALL_LAWS"]
+
+#: Default sweep of :func:`load_curve`: 40 angles from 0.5° to 20°.
+DEFAULT_CURVE_DEG: tuple[float, ...] = tuple(np.linspace(0.5, 20.0, 40).tolist())
+#: Sidewall laws: the true bilinear law (default) and the thesis's three regions.
+SIDEWALL_LAWS = ("bilinear", "three-region")
+#: Finite-series term counts offered (m + 1 cosine terms); None is the converged solution.
+M_CHOICES: tuple[int, ...] = tuple(range(0, 13))
+
+_SCAN_STEP = math.radians(0.5)
+_SWITCH_TOL = 1e-12
+_MAX_ITER = 60
+
+
+@dataclass(frozen=True, eq=False)
+class _Model:
+    """Everything about one parameter set that does not depend on θ_L."""
+
+    params: TireParams
+    R_i: float
+    coef: RingCoefficients
+    props: dict[str, Propagator]
+
+
+@lru_cache(maxsize=256)
+def _model(params: TireParams) -> _Model:
+    if params.K_rT == 0.0 and params.K_rC == 0.0 and params.K_theta == 0.0:
+        raise ValueError(
+            "K_rT, K_rC and K_theta are all 0: the belt has no sidewall support; make at "
+            "least one of them positive")
+    # Notes §6: the loaded problem is solved on the inflated ring R_i = R + u_r0(R, P).
+    R_i = params.R + inflation_displacement(params.R, params.P, params.b, params.F_p,
+                                            params.EA)
+    coef = RingCoefficients.from_params(params.EA, params.EI, params.GA, params.K_theta,
+                                        params.K_rT, params.K_rC, R_i)
+    props = {kind: Propagator(system_matrix(coef, coef.k_r(kind)))
+             for kind in ("compression", "tension")}
+    return _Model(params=params, R_i=R_i, coef=coef, props=props)
+
+
+def _family(model: _Model, theta_L: float, m: int | None) -> ContactFamily:
+    if m is None:
+        return exact_contact_family(model.coef, theta_L)
+    from .series import series_contact_family
+
+    return series_contact_family(model.coef, theta_L, m)
+
+
+# ---------------------------------------------------------------- sidewall regions
+
+
+def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tuple[float,
+                                                                                  float]:
+    y = sup.Y[node]
+    return float(y[0]), float(y[1] - y[2] + coef.s * y[4])   # w, w′ = u − φ + V R/GA
+
+
+def _scan_roots(sup: SupportSolution, model: _Model, lo: float, hi: float) -> list[float]:
+    """Sign changes of w on (lo, hi), refined by bisection on the exact solution."""
+    if hi - lo <= 1e-9:
+        return []
+    n = max(2, int(math.ceil((hi - lo) / _SCAN_STEP)) + 1)
+    t = np.linspace(lo, hi, n)
+    w = sup.evaluate(t, model.props)[0]
+    roots = []
+    sign = np.sign(w)
+    for i in range(n - 1):
+        if sign[i] == 0.0 and 0 < i:
+            roots.append(float(t[i]))
+        elif sign[i] * sign[i + 1] < 0.0:
+            a, b, fa = t[i], t[i + 1], w[i]
+            for _ in range(60):
+                mid = 0.5 * (a + b)
+                fm = sup.evaluate(np.array([mid]), model.props)[0, 0]
+                if fm == 0.0:
+                    a = b = mid
+                    break
+                if np.sign(fm) == np.sign(fa):
+                    a, fa = mid, fm
+                else:
+                    b = mid
+                if b - a < 1e-13:
+                    break
+            roots.append(float(0.5 * (a + b)))
+    # drop roots at the ends of the scanned interval (the boundaries themselves)
+    return [r for r in roots if lo + 1e-10 < r < hi - 1e-10]
+
+
+def _first_kind(family: ContactFamily, sup: SupportSolution) -> str:
+    w, wp = float(sup.Y[0, 0]), 0.0
+    if w == 0.0:
+        y = sup.Y[0]
+        wp = y[1] - y[2]
+    return "compression" if (w < 0.0 or (w == 0.0 and wp < 0.0)) else "tension"
+
+
+def _newton_switches(model: _Model, family: ContactFamily, switches: list[float],
+                     first_kind: str) -> tuple[SupportSolution, list[float]]:
+    """Move each switch to the root of w of the solution it defines.
+
+    The sensitivity of the solution to a switch angle is proportional to w there, so at
+    the fixed point ∂w(s_i)/∂s_j = 0 for i ≠ j and ∂w(s_i)/∂s_i = w′(s_i): the diagonal
+    Newton step is the exact Newton step there and converges quadratically.
+    """
+    theta_L = family.theta_L
+    s = list(switches)
+    for _ in range(_MAX_ITER):
+        sup = solve_support(family, model.props, s, first_kind)
+        if not s:
+            return sup, s
+        new = []
+        biggest = 0.0
+        for i, node in enumerate(sup.boundary_nodes[1:-1]):
+            w, wp = _w_and_slope(sup, model.coef, node)
+            lo = theta_L if i == 0 else s[i - 1]
+            hi = np.pi if i == len(s) - 1 else s[i + 1]
+            step = -w / wp if wp != 0.0 else 0.0
+            cand = s[i] + step
+            if not lo < cand < hi:              # keep the order: halve towards the limit
+                cand = 0.5 * (s[i] + (lo if step < 0 else hi))
+            biggest = max(biggest, abs(cand - s[i]))
+            new.append(cand)
+        s = new
+        if biggest < _SWITCH_TOL:
+            sup = solve_support(family, model.props, s, first_kind)
+            return sup, s
+    raise ConvergenceError(
+        f"sidewall regions did not converge at θ_L = {math.degrees(theta_L):.4g}° "
+        f"(switch angles {[round(math.degrees(x), 4) for x in s]} deg)")
+
+
+def _regions(model: _Model, family: ContactFamily, law: str,
+             guess: list[float] | None) -> tuple[SupportSolution, list[float]]:
+    """Self-consistent sidewall regions for the given law."""
+    theta_L = family.theta_L
+    p = model.params
+    if guess is None:
+        start_kind = "tension" if p.K_rT >= p.K_rC else "compression"
+        sup0 = solve_support(family, model.props, [], start_kind)
+        roots = _scan_roots(sup0, model, theta_L, np.pi)
+        guess = roots[:1] if law == "three-region" else roots
+        first = _first_kind(family, sup0)
+    else:
+        first = "compression"
+    if law == "three-region":
+        return _three_region(model, family, guess)
+    for _ in range(_MAX_ITER):
+        sup, s = _newton_switches(model, family, guess, first)
+        if _first_kind(family, sup) != first:
+            first = _first_kind(family, sup)
+            guess = s
+            continue
+        roots = _scan_roots(sup, model, theta_L, np.pi)
+        if len(roots) == len(s) and np.allclose(roots, s, atol=1e-8):
+            return sup, s
+        guess = roots
+    raise ConvergenceError(
+        f"sidewall regions (bilinear law) did not settle at θ_L = "
+        f"{math.degrees(theta_L):.4g}°")
+
+
+def _three_region(model: _Model, family: ContactFamily,
+                  guess: list[float]) -> tuple[SupportSolution, list[float]]:
+    """Thesis's law: compression on (θ_L, θ_S), tension on (θ_S, π), θ_S = first root."""
+    theta_L = family.theta_L
+    s = guess[:1] if guess else [0.5 * (theta_L + np.pi)]
+    for _ in range(_MAX_ITER):
+        sup, s = _newton_switches(model, family, s, "compression")
+        earlier = _scan_roots(sup, model, theta_L, s[0])
+        if not earlier:
+            return sup, s
+        s = earlier[:1]
+    raise ConvergenceError(
+        f"bifurcation angle did not converge at θ_L = {math.degrees(theta_L):.4g}°")
+
+
+# ---------------------------------------------------------------- outputs
+
+
+@dataclass(frozen=True)
+class _Scalars:
+    theta_L: float
+    deflection: float
+    delta: float
+    load: float
+    load_structural: float
+    p_star: float
+    counter: float
+    contact_length: float
+    N_edge: float
+    u_r0: float
+    sigma: float
+    p_struct: float
+
+
+def _scalars(model: _Model, family: ContactFamily, sup: SupportSolution,
+             corrected: bool) -> _Scalars:
+    p = model.params
+    coef = model.coef
+    R_i, b, EA, F_p = model.R_i, p.b, p.EA, p.F_p
+    c = sup.c
+    D_unit = (family.deflection_particular + family.deflection_basis @ c) * R_i
+    load_unit = 2.0 * coef.F0 * (family.load_particular + family.load_basis @ c)
+    edge = sup.Y[0]
+    n1 = edge[3] * coef.F0                           # N_s(θ_L) of the unit solution [N]
+    # Notes §6: the unit solution is for ρ = R_i; the structural solution at pressure P_s
+    # is σ times it with σ = (R_i + u_r0(R_i, P_s))/R_i; N(θ_L) is affine in P_s.
+    q_star = -n1 / (R_i + R_i * n1 / EA)             # P* b − F_p from N(θ_L) = 0
+    p_star = (F_p + q_star) / b
+    p_struct = p_star if corrected else p.P
+    u_r0 = inflation_displacement(R_i, p_struct, b, F_p, EA)
+    sigma = (R_i + u_r0) / R_i
+    D = sigma * D_unit
+    F_s = sigma * load_unit
+    w_L, u_L = sigma * edge[0] * R_i, sigma * edge[1] * R_i
+    theta_L = family.theta_L
+    half = (R_i + w_L + u_r0) * math.sin(theta_L) + u_L * math.cos(theta_L)
+    area = 2.0 * b * half
+    load = F_s + (p.P - p_struct) * area             # (3.5.6)
+    N_edge = sigma * n1 + R_i * (p.P * b - F_p)      # corrected: N + R b (P − P*)
+    counter = sigma * sup.Y[-1, 0] * R_i
+    return _Scalars(theta_L=theta_L, deflection=D, delta=D - u_r0, load=load,
+                    load_structural=F_s, p_star=p_star, counter=counter,
+                    contact_length=2.0 * half, N_edge=N_edge, u_r0=u_r0, sigma=sigma,
+                    p_struct=p_struct)
+
+
+def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> np.ndarray:
+    half = np.linspace(0.0, np.pi, max(3, (n_theta + 1) // 2))
+    patch = np.linspace(0.0, theta_L, 41)
+    t = np.unique(np.concatenate([half, patch, boundaries]))
+    return np.concatenate([-t[:0:-1], t])
+
+
+def _fields(model: _Model, family: ContactFamily, sup: SupportSolution, sc: _Scalars,
+            n_theta: int) -> tuple[Fields, float]:
+    p = model.params
+    coef = model.coef
+    R_i = model.R_i
+    theta = _grid(sc.theta_L, sup.boundaries, n_theta)
+    t = np.abs(theta)
+    in_contact = t <= sc.theta_L
+    y = np.empty((6, t.size))
+    pr = np.zeros(t.size)
+    yc, pc = family.states(t[in_contact], sup.c)
+    y[:, in_contact] = yc
+    pr[in_contact] = pc
+    y[:, ~in_contact] = sup.evaluate(t[~in_contact], model.props)
+    # derivatives from the equations themselves (for the curvature (3.5.3))
+    k_r = np.where(in_contact, coef.k_rC, 0.0)
+    region = np.full(t.size, REGION_CODES["contact"])
+    for k, kind in enumerate(sup.kinds):
+        sel = (~in_contact) & (t >= sup.boundaries[k]) & (t <= sup.boundaries[k + 1])
+        k_r = np.where(sel, coef.k_r(kind), k_r)
+        region = np.where(sel, REGION_CODES[kind], region)
+    sign = np.where(theta < 0.0, -1.0, 1.0)           # u, φ, V are odd in θ
+    w, u, phi, N, V, M = y
+    s, c = np.sin(t), np.cos(t)
+    dw = u - phi + coef.s * V
+    du = coef.a * N - w
+    dN = -V + coef.k_theta * u - pr * s
+    dV = N + k_r * w + pr * c
+    ddw = du - coef.e * M + coef.s * dV
+    ddu = coef.a * dN - dw
+    scale = coef.state_scale() * sc.sigma
+    u_r = w * scale[0] + sc.u_r0
+    u_th = u * scale[1] * sign
+    rad = R_i + u_r
+    x = rad * np.sin(theta) + u_th * np.cos(theta)
+    yy = -rad * np.cos(theta) + u_th * np.sin(theta)
+    # curvature of (x(θ), y(θ)) in the reference frame: derivatives with θ ≥ 0 then mirrored
+    r1, r2 = dw * scale[0], ddw * scale[0]
+    v1, v2 = du * scale[1], ddu * scale[1]
+    X1 = r1 * s + rad * c + v1 * c - u * scale[1] * s
+    Y1 = -r1 * c + rad * s + v1 * s + u * scale[1] * c
+    X2 = r2 * s + 2 * r1 * c - rad * s + v2 * c - 2 * v1 * s - u * scale[1] * c
+    Y2 = -r2 * c + 2 * r1 * s + rad * c + v2 * s + 2 * v1 * c - u * scale[1] * s
+    kappa = (X1 * Y2 - Y1 * X2) / (X1 * X1 + Y1 * Y1) ** 1.5
+    pressure = np.where(in_contact, pr * coef.pressure_scale(p.b) * sc.sigma
+                        + (p.P - sc.p_struct), 0.0)
+    N_tot = N * scale[3] + R_i * (p.P * p.b - p.F_p)
+    arrays = dict(theta=theta, u_r=u_r, u_theta=u_th, phi=phi * sign, N=N_tot,
+                  V=V * scale[4] * sign, M=M * scale[5], pressure=pressure, x=x, y=yy,
+                  curvature=kappa, region=region)
+    for a in arrays.values():
+        a.flags.writeable = False
+    dense = np.linspace(0.0, sc.theta_L, 201)
+    _, pd = family.states(dense, sup.c)
+    peak = float(np.max(pd)) * coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct)
+    return Fields(**arrays), peak
+
+
+# ---------------------------------------------------------------- public API
+
+
+def _check_options(m: int | None, sidewall_law: str) -> None:
+    if sidewall_law not in SIDEWALL_LAWS:
+        raise ValueError(f"sidewall_law = {sidewall_law!r}; choose one of {SIDEWALL_LAWS}")
+    if m is not None and (isinstance(m, bool) or not isinstance(m, (int, np.integer))
+                          or m not in M_CHOICES):
+        raise ValueError(f"m = {m!r} is out of range; allowed: None (converged) or an integer "
+                         f"{M_CHOICES[0]}…{M_CHOICES[-1]}")
+
+
+def _validate_params(params: TireParams) -> None:
+    if not isinstance(params, TireParams):
+        raise ValueError(f"params must be a TireParams, got {type(params).__name__}")
+
+
+def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None,
+          corrected: bool = True, sidewall_law: str = "bilinear",
+          n_theta: int = 361) -> Solution:
+    """Solve the loaded tire for a prescribed contact half-angle.
+
+    Parameters
+    ----------
+    params : TireParams
+        Model inputs [SI].
+    theta_L_deg : float
+        Contact half-angle θ_L [deg], 0 < θ_L ≤ 30.
+    m : int or None
+        None (default): the converged m → ∞ solution. An integer: the thesis's finite
+        series with m + 1 cosine pressure terms matched by Taylor series at θ = 0
+        (2.5.7)–(2.5.8); see :data:`M_CHOICES`.
+    corrected : bool
+        Apply the P* correction of section 2.6 (default True).
+    sidewall_law : str
+        ``"bilinear"`` (default; true bilinear law, notes §5) or ``"three-region"``.
+    n_theta : int
+        Number of points of the uniform θ grid over [−π, π] for the fields (the contact
+        patch and region boundaries are added).
+
+    Returns
+    -------
+    Solution
+
+    Raises
+    ------
+    ValueError
+        Invalid input (the message names the parameter and the allowed range).
+    ConvergenceError
+        The solve did not converge (the message says where).
+    """
+    _validate_params(params)
+    theta_L = validate_theta_L_deg(theta_L_deg)
+    _check_options(m, sidewall_law)
+    if not isinstance(n_theta, (int, np.integer)) or not 3 <= n_theta <= 100_001:
+        raise ValueError(f"n_theta = {n_theta!r} is out of range; allowed 3…100001")
+    return _solve_cached(params, theta_L, None if m is None else int(m), bool(corrected),
+                         sidewall_law, int(n_theta))
+
+
+@lru_cache(maxsize=512)
+def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: bool,
+                  law: str, n_theta: int) -> Solution:
+    model = _model(params)
+    family = _family(model, theta_L, m)
+    sup, switches = _regions(model, family, law, None)
+    sc = _scalars(model, family, sup, corrected)
+    fields, peak = _fields(model, family, sup, sc, n_theta)
+    regions = [Region("contact", 0.0, theta_L)]
+    regions += [Region(k, float(sup.boundaries[i]), float(sup.boundaries[i + 1]))
+                for i, k in enumerate(sup.kinds)]
+    theta_s = switches[0] if switches and sup.kinds[0] == "compression" else (
+        theta_L if sup.kinds[0] == "tension" else float("nan"))
+    mean = sc.load_structural / (2.0 * model.R_i * params.b * theta_L) + (
+        params.P - sc.p_struct)
+    sol = Solution(
+        params=params, theta_L=theta_L, corrected=corrected, sidewall_law=law, m=m,
+        deflection=sc.deflection, delta=sc.delta, load=sc.load,
+        load_structural=sc.load_structural, p_star=sc.p_star, theta_s=float(theta_s),
+        switch_angles=tuple(float(x) for x in switches),
+        counter_deflection=sc.counter, contact_length=sc.contact_length,
+        contact_area=sc.contact_length * params.b, mean_pressure=mean, peak_pressure=peak,
+        N_edge=sc.N_edge, u_r0=sc.u_r0, R_i=model.R_i, regions=tuple(regions),
+        fields=fields,
+    )
+    _check_finite(sol)
+    return sol
+
+
+def _check_finite(sol: Solution) -> None:
+    values = [sol.deflection, sol.load, sol.load_structural, sol.p_star,
+              sol.counter_deflection, sol.contact_length]
+    if not all(math.isfinite(v) for v in values):
+        raise ConvergenceError(
+            f"the solve produced non-finite results at θ_L = {sol.theta_L_deg:.4g}°")
+
+
+def load_curve(params: TireParams, theta_L_deg: Sequence[float] | None = None, *,
+               m: int | None = None, corrected: bool = True,
+               sidewall_law: str = "bilinear") -> LoadCurve:
+    """Load vs deflection and counter-deflection over a sweep of θ_L.
+
+    Parameters
+    ----------
+    params : TireParams
+        Model inputs [SI].
+    theta_L_deg : sequence of float or None
+        Contact half-angles [deg] (each in (0, 30]); None: 40 angles from 0.5° to 20°.
+    m, corrected, sidewall_law
+        As in :func:`solve`.
+
+    Returns
+    -------
+    LoadCurve
+    """
+    _validate_params(params)
+    angles = DEFAULT_CURVE_DEG if theta_L_deg is None else tuple(float(a) for a in theta_L_deg)
+    if not angles:
+        raise ValueError("theta_L_deg is empty; give at least one angle in (0, 30] deg")
+    theta = tuple(validate_theta_L_deg(a) for a in angles)
+    _check_options(m, sidewall_law)
+    return _curve_cached(params, theta, None if m is None else int(m), bool(corrected),
+                         sidewall_law)
+
+
+@lru_cache(maxsize=128)
+def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
+                  corrected: bool, law: str) -> LoadCurve:
+    model = _model(params)
+    out = np.empty((7, len(theta)))
+    guess: list[float] | None = None
+    for i in np.argsort(theta):
+        family = _family(model, theta[i], m)
+        sup, switches = _regions(model, family, law, guess)
+        guess = switches if switches and sup.kinds[0] == "compression" else None
+        sc = _scalars(model, family, sup, corrected)
+        ts = switches[0] if switches and sup.kinds[0] == "compression" else (
+            theta[i] if sup.kinds[0] == "tension" else math.nan)
+        out[:, i] = (sc.deflection, sc.load, sc.load_structural, sc.counter, sc.p_star, ts,
+                     sc.contact_length)
+        if not np.all(np.isfinite(out[[0, 1, 2, 3, 4, 6], i])):
+            raise ConvergenceError(
+                f"the solve produced non-finite results at θ_L = {math.degrees(theta[i]):.4g}°")
+    arrays = [np.asarray(theta), *out]
+    for a in arrays:
+        a.flags.writeable = False
+    return LoadCurve(params=params, theta_L=arrays[0], deflection=arrays[1], load=arrays[2],
+                     load_structural=arrays[3], counter_deflection=arrays[4],
+                     p_star=arrays[5], theta_s=arrays[6], contact_length=arrays[7],
+                     corrected=corrected)

@@ -4,21 +4,43 @@ The public API::
 
     from tire2d_core import TireParams, preset, solve, load_curve
 
+    sol = solve(preset("thesis-2bar"), theta_L_deg=10.0)
+    sol.deflection, sol.load          # [m], [N]
+    curve = load_curve(preset("thesis-2bar"))
+
 All quantities are SI inside the core. See ``README.md`` and ``docs/`` for the model.
 """
 
-from .params import PRESETS, THETA_L_SPEC, ParamSpec, TireParams, parameter_specs, preset
-from .results import Fields, LoadCurve, Region, Solution
+from .errors import ConvergenceError
+from .params import (
+    PRESET_TITLES,
+    PRESETS,
+    THETA_L_SPEC,
+    ParamSpec,
+    TireParams,
+    parameter_specs,
+    preset,
+)
+from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
+from .solver import DEFAULT_CURVE_DEG, M_CHOICES, SIDEWALL_LAWS, load_curve, solve
 
 __all__ = [
-    "PRESETS",
-    "THETA_L_SPEC",
-    "ParamSpec",
-    "TireParams",
-    "parameter_specs",
-    "preset",
+    "ConvergenceError",
+    "DEFAULT_CURVE_DEG",
     "Fields",
     "LoadCurve",
+    "M_CHOICES",
+    "PRESETS",
+    "PRESET_TITLES",
+    "ParamSpec",
+    "REGION_CODES",
     "Region",
+    "SIDEWALL_LAWS",
     "Solution",
+    "THETA_L_SPEC",
+    "TireParams",
+    "load_curve",
+    "parameter_specs",
+    "preset",
+    "solve",
 ]

@@ -78,34 +78,22 @@ def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tup
 
 
 def _scan_roots(sup: SupportSolution, model: _Model, lo: float, hi: float) -> list[float]:
-    """Sign changes of w on (lo, hi), refined by bisection on the exact solution."""
+    """Approximate sign changes of w on (lo, hi): scan every 0.5° of the exact solution,
+    then linear interpolation (the switch iteration refines them to round-off)."""
     if hi - lo <= 1e-9:
         return []
     n = max(2, int(math.ceil((hi - lo) / _SCAN_STEP)) + 1)
     t = np.linspace(lo, hi, n)
     w = sup.evaluate(t, model.props)[0]
+    # the ends are region boundaries where w = 0 up to round-off: ignore their sign
+    tol = 1e-12 * max(float(np.max(np.abs(w))), 1e-300)
+    w[np.abs(w) <= tol] = 0.0
+    nz = np.flatnonzero(w)
     roots = []
-    sign = np.sign(w)
-    for i in range(n - 1):
-        if sign[i] == 0.0 and 0 < i:
-            roots.append(float(t[i]))
-        elif sign[i] * sign[i + 1] < 0.0:
-            a, b, fa = t[i], t[i + 1], w[i]
-            for _ in range(60):
-                mid = 0.5 * (a + b)
-                fm = sup.evaluate(np.array([mid]), model.props)[0, 0]
-                if fm == 0.0:
-                    a = b = mid
-                    break
-                if np.sign(fm) == np.sign(fa):
-                    a, fa = mid, fm
-                else:
-                    b = mid
-                if b - a < 1e-13:
-                    break
-            roots.append(float(0.5 * (a + b)))
-    # drop roots at the ends of the scanned interval (the boundaries themselves)
-    return [r for r in roots if lo + 1e-10 < r < hi - 1e-10]
+    for i, j in zip(nz[:-1], nz[1:]):
+        if w[i] * w[j] < 0.0:
+            roots.append(float(t[i] - w[i] * (t[j] - t[i]) / (w[j] - w[i])))
+    return roots
 
 
 def _first_kind(family: ContactFamily, sup: SupportSolution) -> str:
@@ -173,7 +161,7 @@ def _regions(model: _Model, family: ContactFamily, law: str,
             guess = s
             continue
         roots = _scan_roots(sup, model, theta_L, np.pi)
-        if len(roots) == len(s) and np.allclose(roots, s, atol=1e-8):
+        if len(roots) == len(s) and np.allclose(roots, s, rtol=0.0, atol=2 * _SCAN_STEP):
             return sup, s
         guess = roots
     raise ConvergenceError(
@@ -188,7 +176,7 @@ def _three_region(model: _Model, family: ContactFamily,
     s = guess[:1] if guess else [0.5 * (theta_L + np.pi)]
     for _ in range(_MAX_ITER):
         sup, s = _newton_switches(model, family, s, "compression")
-        earlier = _scan_roots(sup, model, theta_L, s[0])
+        earlier = _scan_roots(sup, model, theta_L, s[0] - _SCAN_STEP)
         if not earlier:
             return sup, s
         s = earlier[:1]

@@ -1,0 +1,131 @@
+"""Input controls generated from the core's parameter metadata (never retyped here).
+
+One :class:`ParamControl` per :class:`tire2d_core.ParamSpec`: a slider (logarithmic when
+``spec.log``) plus a number box for typing an exact value, both in the spec's display unit.
+The slider reports only on release (``value_throttled``), so dragging never queues solves.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import panel as pn
+
+from tire2d_core.params import ParamSpec
+
+__all__ = ["ParamControl", "round_sig", "fmt_display"]
+
+
+def round_sig(x: float, digits: int = 3) -> float:
+    """Round to ``digits`` significant digits (slider positions are not worth more)."""
+    if x == 0 or not math.isfinite(x):
+        return x
+    return round(x, digits - 1 - int(math.floor(math.log10(abs(x)))))
+
+
+def fmt_display(x: float) -> str:
+    """Compact text of a display value (no float noise)."""
+    return f"{x:.6g}"
+
+
+class ParamControl:
+    """Slider + exact-value box for one parameter; values exchanged in SI.
+
+    ``on_change(name, si_value)`` is called after a user change (slider release or a
+    committed number); :meth:`set_si` updates both widgets without calling it.
+    """
+
+    def __init__(self, spec: ParamSpec, si_value: float,
+                 on_change: Callable[[str, float], None], *, minimum_display: float | None = None,
+                 maximum_display: float | None = None, width: int = 300):
+        self.spec = spec
+        self._on_change = on_change
+        self._silent = False
+        lo = spec.to_display(spec.minimum) if minimum_display is None else minimum_display
+        hi = spec.to_display(spec.maximum) if maximum_display is None else maximum_display
+        self.lo_display, self.hi_display = lo, hi
+        self.log = spec.log
+        scale_note = " · log scale" if self.log else ""
+        self.label = pn.pane.HTML(
+            f"<span style='font-size:12.5px'>{spec.label}</span>"
+            f"<span style='font-size:11px;color:#777'>{scale_note}</span>",
+            margin=(4, 5, 0, 5), width=width - 105, css_classes=[f"label-{spec.name}"])
+        common = dict(name="", show_value=False, width=width - 105, margin=(2, 8),
+                      css_classes=[f"slider-{spec.name}"])
+        if self.log:
+            floor = lo if lo > 0 else spec.to_display(spec.log_floor)
+            self._log_lo, self._log_hi = math.log10(floor), math.log10(hi)
+            self.slider = pn.widgets.FloatSlider(
+                start=self._log_lo, end=self._log_hi, step=0.01,
+                value=self._to_slider(spec.to_display(si_value)), **common)
+        else:
+            span = hi - lo
+            step = 10 ** math.floor(math.log10(span / 200)) if span > 0 else 1.0
+            self.slider = pn.widgets.FloatSlider(
+                start=lo, end=hi, step=step, value=min(max(spec.to_display(si_value), lo), hi),
+                **common)
+        tip = f"{spec.label} ({spec.symbol}): {spec.description}"
+        tip += (f" Allowed: {lo:g} to {hi:g} {spec.display_unit}." if spec.display_unit else "")
+        if self.log:
+            tip += " The slider is logarithmic; type an exact value (0 too, where allowed) here."
+        self.input = pn.widgets.FloatInput(
+            name=f"{spec.symbol} [{spec.display_unit}]" if spec.display_unit else spec.symbol,
+            value=spec.to_display(si_value), width=95, margin=(0, 5, 4, 0), description=tip,
+            css_classes=[f"input-{spec.name}"], format="0[.][000000]")
+        self.slider.param.watch(self._slider_released, "value_throttled")
+        self.input.param.watch(self._input_committed, "value")
+        self.panel = pn.Row(pn.Column(self.label, self.slider, margin=0), self.input, margin=0,
+                            width=width, css_classes=[f"control-{spec.name}"])
+
+    # --- conversions -------------------------------------------------------------------------
+    def _to_slider(self, display: float) -> float:
+        if not self.log:
+            return min(max(display, self.lo_display), self.hi_display)
+        if display <= 0:
+            return self._log_lo
+        return min(max(math.log10(display), self._log_lo), self._log_hi)
+
+    def _from_slider(self, pos: float) -> float:
+        return round_sig(10 ** pos if self.log else pos, 3 if self.log else 6)
+
+    # --- events ------------------------------------------------------------------------------
+    def _slider_released(self, event) -> None:
+        if self._silent or event.new is None:
+            return
+        display = self._from_slider(event.new)
+        self._silent = True
+        try:
+            self.input.value = display
+        finally:
+            self._silent = False
+        self._on_change(self.spec.name, round_sig(self.spec.from_display(display), 12))
+
+    def _input_committed(self, event) -> None:
+        if self._silent:
+            return
+        display = event.new
+        if display is None:
+            return
+        self._silent = True
+        try:
+            if math.isfinite(display):
+                self.slider.value = self._to_slider(display)
+        finally:
+            self._silent = False
+        self._on_change(self.spec.name, round_sig(self.spec.from_display(display), 12))
+
+    def set_si(self, si_value: float) -> None:
+        """Show a value (from a preset, reset or the URL) without reporting a change."""
+        display = self.spec.to_display(si_value)
+        self._silent = True
+        try:
+            self.input.value = round_sig(display, 10) if display else display
+            self.slider.value = self._to_slider(display)
+        finally:
+            self._silent = False
+
+    @property
+    def si_value(self) -> float:
+        v = self.input.value
+        return self.spec.from_display(v) if v is not None else float("nan")

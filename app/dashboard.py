@@ -1,0 +1,630 @@
+"""The tire2d dashboard: a thin Panel view over ``tire2d_core``.
+
+All physics lives in the core; this module turns widget values (engineering units) into a
+:class:`tire2d_core.TireParams` (SI), asks the core for a solution and a load curve, and
+pushes the results into Bokeh sources inside one ``pn.io.hold()`` (one message per update).
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import io
+import json
+import logging
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import panel as pn
+
+from tire2d_core.errors import ConvergenceError
+from tire2d_core.params import (
+    PRESET_TITLES,
+    PRESETS,
+    THETA_L_SPEC,
+    TireParams,
+    parameter_specs,
+)
+from tire2d_core.results import REGION_CODES
+
+from .controls import ParamControl, round_sig
+from .plots import MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
+from .teaching import teaching_markdown
+
+__all__ = ["Dashboard", "THETA_L_MIN_DEG", "THETA_L_MAX_DEG", "DEFAULTS"]
+
+log = logging.getLogger("tire2d.app")
+
+THETA_L_MIN_DEG = 0.5
+THETA_L_MAX_DEG = THETA_L_SPEC.to_display(THETA_L_SPEC.maximum)
+MAGNIFICATIONS = (1, 2, 5, 10, 20, 50)
+SIDEWALL_LAWS = {"true bilinear law (default)": "bilinear",
+                 "thesis three-region law": "three-region"}
+DEFAULT_PRESET = "thesis-2bar"
+DEFAULTS: dict[str, Any] = {"theta_L_deg": 10.0, "m": None, "corrected": True,
+                            "sidewall_law": "bilinear", "mag": 1, "preset": DEFAULT_PRESET}
+SIDEBAR_WIDTH = 330
+
+
+def _solver():
+    """The core's solver module (imported lazily so the app module imports without it)."""
+    from tire2d_core import solver
+
+    return solver
+
+
+def m_choices() -> tuple[int, ...]:
+    return tuple(_solver().M_CHOICES)
+
+
+@functools.lru_cache(maxsize=256)
+def cached_solve(params: TireParams, theta_L_deg: float, m: int | None, corrected: bool,
+                 sidewall_law: str):
+    return _solver().solve(params, theta_L_deg, m=m, corrected=corrected,
+                           sidewall_law=sidewall_law, n_theta=361)
+
+
+@functools.lru_cache(maxsize=256)
+def cached_curve(params: TireParams, m: int | None, corrected: bool, sidewall_law: str):
+    return _solver().load_curve(params, None, m=m, corrected=corrected,
+                                sidewall_law=sidewall_law)
+
+
+@dataclass(frozen=True)
+class Design:
+    """Everything that defines what is computed (the magnification is display only)."""
+
+    params: TireParams
+    theta_L_deg: float
+    m: int | None
+    corrected: bool
+    sidewall_law: str
+
+    def model_text(self) -> str:
+        series = "converged" if self.m is None else f"m = {self.m}"
+        corr = "P* correction on" if self.corrected else "linear (no P* correction)"
+        return f"{series}, {corr}, {self.sidewall_law} sidewall law"
+
+
+def _fmt(x: float, digits: int = 4) -> str:
+    """Number text with ``digits`` significant digits, no exponent for everyday sizes."""
+    if x is None or not math.isfinite(x):
+        return "—"
+    if x == 0:
+        return "0"
+    mag = math.floor(math.log10(abs(x)))
+    if -4 <= mag < 7:
+        decimals = max(digits - 1 - mag, 0)
+        return f"{x:,.{decimals}f}".replace(",", " ")
+    return f"{x:.{digits - 1}e}"
+
+
+def _json_safe(x: Any) -> Any:
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _json_safe(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_json_safe(v) for v in x]
+    if isinstance(x, np.generic):
+        return _json_safe(x.item())
+    return x
+
+
+def diff_text(pin: Design, current: Design) -> str:
+    """What differs between a pinned design and the current one, in display units."""
+    parts = []
+    for spec in parameter_specs():
+        a, b = getattr(pin.params, spec.name), getattr(current.params, spec.name)
+        if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300):
+            parts.append(f"{spec.symbol} = {_fmt(spec.to_display(a), 3)} "
+                         f"(now {_fmt(spec.to_display(b), 3)}) {spec.display_unit}")
+    if pin.m != current.m:
+        parts.append(f"m = {'conv.' if pin.m is None else pin.m}")
+    if pin.corrected != current.corrected:
+        parts.append("P* corr. " + ("on" if pin.corrected else "off"))
+    if pin.sidewall_law != current.sidewall_law:
+        parts.append(pin.sidewall_law)
+    if not parts:
+        return "same as current"
+    if len(parts) > 3:
+        parts = parts[:3] + [f"+{len(parts) - 3} more"]
+    return ", ".join(parts)
+
+
+class Dashboard(pn.viewable.Viewer):
+    """The whole page. ``Dashboard(query={...})`` or, in a server session, the URL's query."""
+
+    def __init__(self, query: dict[str, str] | None = None, **params: Any) -> None:
+        super().__init__(**params)
+        self._specs = parameter_specs()
+        self._values: dict[str, float] = PRESETS[DEFAULT_PRESET].to_dict()
+        self._theta_L_deg = DEFAULTS["theta_L_deg"]
+        self._m: int | None = None
+        self._corrected = True
+        self._law = "bilinear"
+        self._mag = 1
+        self._pins: list[Design] = []
+        self._last: tuple[Design, Any, Any] | None = None
+        self._suspend = False
+        self.update_count = 0
+        self.last_update_ms = float("nan")
+
+        self.plots = Plots()
+        self._build_widgets()
+        notices = self._apply_query(self._session_query() if query is None else query)
+        self._refresh(notices=notices)
+
+    # ------------------------------------------------------------------------------ widgets
+    def _build_widgets(self) -> None:
+        w = SIDEBAR_WIDTH - 20
+        self.preset_select = pn.widgets.Select(
+            name="Preset (thesis parameter sets)",
+            options={title: key for key, title in PRESET_TITLES.items()},
+            value=DEFAULT_PRESET, width=w, css_classes=["preset-select"],
+            description="Load one of the thesis's parameter sets (Tables 3.1 and 3.2).")
+        self.preset_select.param.watch(self._on_preset, "value")
+        self.reset_button = pn.widgets.Button(
+            name="Reset to preset", button_type="default", width=w // 2 - 5,
+            css_classes=["reset-button"],
+            description="Back to the selected preset, θ_L = 10°, converged series.")
+        self.reset_button.on_click(self._on_reset)
+        self.controls = {
+            spec.name: ParamControl(spec, self._values[spec.name], self._on_param, width=w)
+            for spec in self._specs}
+        self.theta_control = ParamControl(
+            THETA_L_SPEC, math.radians(self._theta_L_deg), self._on_theta,
+            minimum_display=THETA_L_MIN_DEG, width=w)
+        self.mag_select = pn.widgets.Select(
+            name="Display magnification of the displacements",
+            options={("×1 (true scale)" if k == 1 else f"×{k}"): k for k in MAGNIFICATIONS},
+            value=1, width=w, css_classes=["mag-select"],
+            description="Multiplies the belt displacements in the deformed-shape plot only.")
+        self.mag_select.param.watch(self._on_model, "value")
+        m_opts = {"converged (exact, m → ∞)": "converged"}
+        m_opts.update({f"m = {k} ({k + 1} pressure terms)": str(k) for k in m_choices()})
+        self.m_select = pn.widgets.Select(
+            name="Contact-pressure series terms m", options=m_opts, value="converged",
+            width=w, css_classes=["m-select"],
+            description="The thesis writes the contact pressure as a cosine series with m + 1 "
+                        "terms; 'converged' is its exact limit.")
+        self.m_select.param.watch(self._on_model, "value")
+        self.corrected_box = pn.widgets.Checkbox(
+            name="P* correction (thesis §2.6)", value=True, css_classes=["corrected-box"])
+        self.corrected_box.param.watch(self._on_model, "value")
+        self.law_select = pn.widgets.Select(
+            name="Sidewall law", options=SIDEWALL_LAWS, value="bilinear", width=w,
+            css_classes=["law-select"],
+            description="Bilinear: K_r^C or K_r^T wherever the belt is inside or outside its "
+                        "inflated radius. Three-region: the thesis's single switch at θ_S.")
+        self.law_select.param.watch(self._on_model, "value")
+
+        self.status = pn.pane.Alert("", alert_type="info", visible=False, width=1060,
+                                    css_classes=["status"], margin=(5, 10))
+        self.card = pn.pane.HTML("", width=460, css_classes=["results-card"], margin=(5, 10))
+
+        self.pin_button = pn.widgets.Button(
+            name="Pin this design", button_type="primary", width=w // 2 - 5,
+            css_classes=["pin-button"],
+            description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).")
+        self.pin_button.on_click(self._on_pin)
+        self.pins_column = pn.Column(margin=0, css_classes=["pins"])
+        self.download_fields = pn.widgets.FileDownload(
+            callback=self._fields_csv, filename="tire2d_fields.csv", label="Fields CSV",
+            button_type="default", width=150, css_classes=["download-fields"], embed=False)
+        self.download_curve = pn.widgets.FileDownload(
+            callback=self._curve_csv, filename="tire2d_load_curve.csv", label="Load curve CSV",
+            button_type="default", width=150, css_classes=["download-curve"], embed=False)
+        self.download_json = pn.widgets.FileDownload(
+            callback=self._design_json, filename="tire2d_design.json",
+            label="Parameters + results JSON", button_type="default", width=200,
+            css_classes=["download-json"], embed=False)
+
+    # ------------------------------------------------------------------------------ layout
+    def __panel__(self):
+        if getattr(self, "_layout", None) is not None:
+            return self._layout
+        w = SIDEBAR_WIDTH - 20
+        head = lambda text: pn.pane.HTML(  # noqa: E731
+            f"<div style='font-weight:600;font-size:13px;margin-top:6px;color:#333'>{text}</div>",
+            margin=(2, 5), width=w)
+        stiff = [self.controls[n].panel for n in
+                 ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p")]
+        rest = [self.controls[n].panel for n in ("P", "R", "b")]
+        sidebar = pn.Column(
+            self.preset_select, pn.Row(self.reset_button, self.pin_button, margin=0),
+            head("Contact half-angle (the prescribed input)"), self.theta_control.panel,
+            head("Belt and sidewall stiffnesses"), *stiff,
+            head("Pressure and size"), *rest,
+            head("Model and display"), self.m_select, self.corrected_box, self.law_select,
+            self.mag_select,
+            width=SIDEBAR_WIDTH, styles={"background": "#f6f7f9", "border-radius": "6px"},
+            margin=(5, 5), css_classes=["sidebar"])
+        header = pn.pane.HTML(
+            "<div style='font-size:22px;font-weight:700'>tire2d — analytical 2-D tire model"
+            "</div><div style='color:#444;font-size:13px'>A tire pressed on flat ground: the "
+            "belt as a stretchable, bendable, shearable ring on sidewall springs, solved "
+            "exactly (after T. R. Lewis's thesis). Change any input; everything redraws.</div>",
+            width=1060, margin=(5, 10))
+        figs = self.plots.figures()
+        bokeh = lambda fig: pn.pane.Bokeh(fig, margin=(5, 10))  # noqa: E731
+        pins_box = pn.Column(
+            pn.pane.HTML("<b>Pinned designs</b> (dashed on the load curves)", margin=(0, 5)),
+            self.pins_column, margin=(5, 10), width=460)
+        downloads = pn.Column(
+            pn.pane.HTML("<b>Downloads</b> (SI units)", margin=(0, 5)),
+            pn.Row(self.download_fields, self.download_curve, margin=0),
+            self.download_json, margin=(5, 10), width=460)
+        teaching = pn.Card(
+            pn.pane.Markdown(teaching_markdown(), width=1040, css_classes=["teaching"]),
+            title="About the model: inputs, regions, P* — read me first", collapsed=True,
+            width=1060, margin=(5, 10), css_classes=["teaching-card"])
+        main = pn.Column(
+            header, self.status,
+            pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
+            pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
+            pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
+            teaching, margin=0)
+        self._layout = pn.Row(sidebar, main, margin=0)
+        return self._layout
+
+    # ------------------------------------------------------------------------------ URL
+    @staticmethod
+    def _session_query() -> dict[str, str]:
+        args = pn.state.session_args or {}
+        out = {}
+        for k, v in args.items():
+            if v:
+                raw = v[-1]
+                out[k] = raw.decode("utf-8", "replace") if isinstance(raw, bytes) else str(raw)
+        return out
+
+    def _apply_query(self, query: dict[str, str]) -> list[str]:
+        """Set the design from URL values; return the problems found (reported in the page)."""
+        notices: list[str] = []
+        if not query:
+            return notices
+        specs = {s.name: s for s in self._specs}
+        values = dict(self._values)
+        preset_key = query.get("preset")
+        if preset_key is not None:
+            if preset_key in PRESETS:
+                values = PRESETS[preset_key].to_dict()
+                self._set_silently(self.preset_select, preset_key)
+            else:
+                notices.append(f"preset={preset_key!r} is not a preset "
+                               f"({', '.join(PRESETS)}); using {DEFAULT_PRESET}")
+        base = PRESETS[self.preset_select.value].to_dict()
+        known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset"}
+        for key, text in query.items():
+            if key not in known:
+                notices.append(f"unknown URL parameter {key!r} ignored")
+                continue
+            if key in specs:
+                spec = specs[key]
+                try:
+                    v = float(text)
+                except ValueError:
+                    v = float("nan")
+                if not math.isfinite(v) or not spec.minimum <= v <= spec.maximum:
+                    notices.append(f"{key}={text!r} is not a number in {spec.range_text()}; "
+                                   f"using the default {base[key]:g} {spec.unit}")
+                    v = base[key]
+                values[key] = v
+        try:
+            TireParams(**values)
+        except ValueError as e:
+            notices.append(f"{e}; using the preset's values instead")
+            values = base
+        self._values = values
+        if "theta_L_deg" in query:
+            try:
+                t = float(query["theta_L_deg"])
+            except ValueError:
+                t = float("nan")
+            if math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG:
+                self._theta_L_deg = t
+            else:
+                notices.append(f"theta_L_deg={query['theta_L_deg']!r} is not in "
+                               f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg; using "
+                               f"{DEFAULTS['theta_L_deg']:g}")
+        if "m" in query:
+            text = query["m"]
+            if text in ("converged", "none", "None", ""):
+                self._m = None
+            elif text.isdigit() and int(text) in m_choices():
+                self._m = int(text)
+            else:
+                notices.append(f"m={text!r} is not 'converged' or one of {m_choices()}; "
+                               "using converged")
+        if "corrected" in query:
+            text = query["corrected"].lower()
+            if text in ("1", "true", "yes", "on"):
+                self._corrected = True
+            elif text in ("0", "false", "no", "off"):
+                self._corrected = False
+            else:
+                notices.append(f"corrected={query['corrected']!r} is not true/false; using true")
+        if "law" in query:
+            if query["law"] in SIDEWALL_LAWS.values():
+                self._law = query["law"]
+            else:
+                notices.append(f"law={query['law']!r} is not one of "
+                               f"{', '.join(SIDEWALL_LAWS.values())}; using bilinear")
+        if "mag" in query:
+            try:
+                mag = int(float(query["mag"]))
+            except ValueError:
+                mag = -1
+            if mag in MAGNIFICATIONS:
+                self._mag = mag
+            else:
+                notices.append(f"mag={query['mag']!r} is not one of {MAGNIFICATIONS}; using 1")
+        self._sync_widgets()
+        return ["URL: " + n for n in notices]
+
+    def query(self) -> dict[str, str]:
+        """The URL query of the current design (SI values, as in the JSON download)."""
+        q = {"preset": self.preset_select.value}
+        q.update({k: f"{v:.12g}" for k, v in self._values.items()})
+        q["theta_L_deg"] = f"{self._theta_L_deg:.12g}"
+        q["m"] = "converged" if self._m is None else str(self._m)
+        q["corrected"] = "true" if self._corrected else "false"
+        q["law"] = self._law
+        q["mag"] = str(self._mag)
+        return q
+
+    def _push_url(self) -> None:
+        loc = pn.state.location
+        if loc is None:
+            return
+        try:
+            loc.update_query(**self.query())
+        except Exception:  # the URL is a convenience; never break an update over it
+            log.debug("could not update the URL", exc_info=True)
+
+    # ------------------------------------------------------------------------------ events
+    def _set_silently(self, widget, value) -> None:
+        self._suspend = True
+        try:
+            widget.value = value
+        finally:
+            self._suspend = False
+
+    def _sync_widgets(self) -> None:
+        """Show the internal design in every widget without triggering updates."""
+        self._suspend = True
+        try:
+            for name, ctl in self.controls.items():
+                ctl.set_si(self._values[name])
+            self.theta_control.set_si(math.radians(self._theta_L_deg))
+            self.m_select.value = "converged" if self._m is None else str(self._m)
+            self.corrected_box.value = self._corrected
+            self.law_select.value = self._law
+            self.mag_select.value = self._mag
+        finally:
+            self._suspend = False
+
+    def _on_param(self, name: str, si_value: float) -> None:
+        self._values[name] = si_value
+        self._refresh()
+
+    def _on_theta(self, name: str, si_value: float) -> None:
+        self._theta_L_deg = round_sig(math.degrees(si_value), 10)
+        self._refresh()
+
+    def _on_model(self, event=None) -> None:
+        if self._suspend:
+            return
+        self._m = None if self.m_select.value == "converged" else int(self.m_select.value)
+        self._corrected = bool(self.corrected_box.value)
+        self._law = self.law_select.value
+        self._mag = int(self.mag_select.value)
+        self._refresh()
+
+    def _on_preset(self, event) -> None:
+        if self._suspend:
+            return
+        self._values = PRESETS[event.new].to_dict()
+        self._sync_widgets()
+        self._refresh()
+
+    def _on_reset(self, event=None) -> None:
+        self._values = PRESETS[self.preset_select.value].to_dict()
+        self._theta_L_deg = DEFAULTS["theta_L_deg"]
+        self._m, self._corrected, self._law = None, True, "bilinear"
+        self._mag = DEFAULTS["mag"]
+        self._sync_widgets()
+        self._refresh()
+
+    def _on_pin(self, event=None) -> None:
+        if self._last is None:
+            return
+        design = self._last[0]
+        if len(self._pins) >= MAX_PINS:
+            self._show("warning", f"At most {MAX_PINS} pinned designs; remove one first.")
+            return
+        if design in self._pins:
+            self._show("warning", "This design is already pinned.")
+            return
+        self._pins.append(design)
+        self._refresh()
+
+    def _remove_pin(self, index: int) -> None:
+        if 0 <= index < len(self._pins):
+            del self._pins[index]
+        self._refresh()
+
+    # ------------------------------------------------------------------------------ update
+    def current_design(self) -> Design:
+        """The design the widgets describe; raises ValueError naming a bad input."""
+        params = TireParams(**self._values)
+        t = self._theta_L_deg
+        if not (math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG):
+            raise ValueError(f"θ_L = {t:g}° is out of range; allowed range "
+                             f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg")
+        return Design(params, float(t), self._m, self._corrected, self._law)
+
+    def _show(self, kind: str, text: str) -> None:
+        self.status.alert_type = kind
+        self.status.object = text
+        self.status.visible = bool(text)
+
+    def _refresh(self, notices: list[str] | None = None) -> None:
+        """Solve the current design and redraw everything in one message."""
+        if self._suspend:
+            return
+        t0 = time.perf_counter()
+        try:
+            design = self.current_design()
+            sol = cached_solve(design.params, design.theta_L_deg, design.m, design.corrected,
+                               design.sidewall_law)
+            curve = cached_curve(design.params, design.m, design.corrected,
+                                 design.sidewall_law)
+            pin_curves = [(cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
+                           f"pin {k + 1}: {diff_text(p, design)}")
+                          for k, p in enumerate(self._pins)]
+        except (ValueError, ConvergenceError) as e:
+            kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
+            self._error(f"{kind}: {e}", notices)
+            return
+        except Exception as e:  # never a traceback in the page
+            log.exception("unexpected error while solving")
+            self._error(f"Unexpected error while solving ({type(e).__name__}: {e})", notices)
+            return
+        with pn.io.hold():
+            self.plots.update_solution(sol, self._mag)
+            self.plots.update_curves(curve, sol, pin_curves)
+            self.card.object = self._card_html(design, sol)
+            self._update_pins_list(design)
+            if notices:
+                self._show("warning", "<br>".join(notices))
+            else:
+                self._show("info", "")
+            self._push_url()
+        self._last = (design, sol, curve)
+        self.update_count += 1
+        self.last_update_ms = (time.perf_counter() - t0) * 1e3
+
+    def _error(self, text: str, notices: list[str] | None) -> None:
+        msg = text
+        if self._last is not None:
+            msg += " — the plots and numbers still show the last valid design."
+        if notices:
+            msg = "<br>".join([*notices, msg])
+        with pn.io.hold():
+            self._show("danger", msg)
+            if self._last is not None:
+                self.card.object = self._card_html(self._last[0], self._last[1], stale=True)
+
+    def _update_pins_list(self, current: Design) -> None:
+        rows = []
+        for k, p in enumerate(self._pins):
+            color = PIN_COLORS[k]
+            btn = pn.widgets.Button(name="✕", width=34, height=30, margin=(0, 4),
+                                    css_classes=[f"unpin-{k + 1}"],
+                                    description=f"Remove pin {k + 1}")
+            btn.on_click(lambda event, k=k: self._remove_pin(k))
+            label = pn.pane.HTML(
+                f"<span style='color:{color};font-weight:700'>— — pin {k + 1}</span>: "
+                f"{diff_text(p, current)}", width=400, margin=(4, 4),
+                css_classes=[f"pin-label-{k + 1}"])
+            rows.append(pn.Row(btn, label, margin=0))
+        if not rows:
+            rows = [pn.pane.HTML("<i style='color:#666'>None yet: “Pin this design”, then change "
+                                 "an input to compare.</i>", margin=(0, 5))]
+        self.pins_column.objects = rows
+
+    # ------------------------------------------------------------------------------ card
+    def _card_html(self, design: Design, sol, stale: bool = False) -> str:
+        p = design.params
+        kinds = [k for k in sol.region_kinds]
+        region_text = ", ".join(
+            f"<span style='color:{REGION_STYLE[k][0]}'>{k}</span>" for k in kinds)
+        n_switch = len(sol.switch_angles)
+        rows = [
+            ("deflection", "Deflection D", _fmt(sol.deflection * 1e3), "mm"),
+            ("load", "Vertical load F", _fmt(sol.load * 1e-3), "kN"),
+            ("load_structural", "Structural load F_s", _fmt(sol.load_structural * 1e-3), "kN"),
+            ("p_star", "P* (N(θ_L) = 0)", _fmt(sol.p_star * 1e-5), "bar"),
+            ("theta_s", "Bifurcation angle θ_S", _fmt(sol.theta_s_deg), "deg"),
+            ("contact_length", "Contact length", _fmt(sol.contact_length * 1e3), "mm"),
+            ("counter_deflection", "Counter-deflection (top)",
+             _fmt(sol.counter_deflection * 1e3), "mm"),
+            ("mean_pressure", "Mean contact pressure", _fmt(sol.mean_pressure * 1e-5), "bar"),
+            ("peak_pressure", "Peak contact pressure", _fmt(sol.peak_pressure * 1e-5), "bar"),
+            ("N_edge", "Belt force at the edge N(θ_L)", _fmt(sol.N_edge * 1e-3), "kN"),
+        ]
+        body = "".join(
+            f"<tr><td>{label}</td><td class='v' data-q='{key}'>{value}</td><td>{unit}</td></tr>"
+            for key, label, value, unit in rows)
+        body += (f"<tr><td>Sidewall regions</td><td class='v' data-q='regions' colspan=2>"
+                 f"{region_text}{f' ({n_switch} switch angles)' if n_switch > 1 else ''}"
+                 f"</td></tr>")
+        stale_note = ("<div data-q='stale' style='color:#a00;font-weight:600'>Last valid design "
+                      "(the current inputs have an error)</div>" if stale else "")
+        return (
+            "<style>table.res{border-collapse:collapse;font-size:13px;width:100%}"
+            "table.res td{padding:2px 6px;border-bottom:1px solid #eee}"
+            "table.res td.v{text-align:right;font-family:monospace;font-size:13px}</style>"
+            f"<div style='font-weight:700;font-size:15px'>Results at θ_L = "
+            f"<span data-q='theta_L'>{design.theta_L_deg:.2f}</span>°, "
+            f"P = {_fmt(p.P * 1e-5, 3)} bar</div>"
+            f"<div style='color:#555;font-size:12px'>{design.model_text()}</div>{stale_note}"
+            f"<table class='res'>{body}</table>")
+
+    # ------------------------------------------------------------------------------ downloads
+    def _fields_csv(self) -> io.StringIO:
+        if self._last is None:
+            return io.StringIO("")
+        _design, sol, _curve = self._last
+        f = sol.fields
+        names = {v: k for k, v in REGION_CODES.items()}
+        cols = {"theta_rad": f.theta, "theta_deg": np.degrees(f.theta), "u_r_m": f.u_r,
+                "u_theta_m": f.u_theta, "phi_rad": f.phi, "N_N": f.N, "V_N": f.V, "M_Nm": f.M,
+                "pressure_Pa": f.pressure, "x_m": f.x, "y_m": f.y,
+                "curvature_1_per_m": f.curvature}
+        out = io.StringIO()
+        w = csv.writer(out, lineterminator="\n")
+        w.writerow([*cols, "region"])
+        for i in range(len(f.theta)):
+            w.writerow([f"{cols[c][i]:.10g}" for c in cols] + [names.get(int(f.region[i]), "?")])
+        out.seek(0)
+        return out
+
+    def _curve_csv(self) -> io.StringIO:
+        if self._last is None:
+            return io.StringIO("")
+        c = self._last[2]
+        cols = {"theta_L_deg": c.theta_L_deg, "deflection_m": c.deflection, "load_N": c.load,
+                "load_structural_N": c.load_structural,
+                "counter_deflection_m": c.counter_deflection, "p_star_Pa": c.p_star,
+                "theta_s_deg": np.degrees(c.theta_s), "contact_length_m": c.contact_length}
+        out = io.StringIO()
+        w = csv.writer(out, lineterminator="\n")
+        w.writerow(cols)
+        for i in range(len(c.theta_L)):
+            w.writerow([f"{cols[k][i]:.10g}" for k in cols])
+        out.seek(0)
+        return out
+
+    def design_dict(self) -> dict[str, Any]:
+        if self._last is None:
+            return {}
+        design, sol, _ = self._last
+        return _json_safe({
+            "tire2d": "dashboard design",
+            "units": "SI",
+            "params": design.params.to_dict(),
+            "theta_L_deg": design.theta_L_deg,
+            "m": design.m,
+            "corrected": design.corrected,
+            "sidewall_law": design.sidewall_law,
+            "results": sol.scalars(),
+        })
+
+    def _design_json(self) -> io.StringIO:
+        return io.StringIO(json.dumps(self.design_dict(), indent=2, allow_nan=False))

@@ -1,0 +1,53 @@
+"""``tire2d serve``: start the dashboard with Panel's server (liveness at /liveness)."""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Sequence
+
+__all__ = ["serve", "websocket_origins", "ORIGIN_ENV"]
+
+#: comma-separated websocket origins used when none are given on the command line
+ORIGIN_ENV = "TIRE2D_ALLOW_WEBSOCKET_ORIGIN"
+TITLE = "tire2d — 2-D tire model"
+
+
+def websocket_origins(port: int, allow_websocket_origin: Sequence[str] | None = None) -> list[str]:
+    """Origins allowed to open the websocket: the arguments, else $TIRE2D_ALLOW_WEBSOCKET_ORIGIN
+    (comma-separated), else localhost:PORT and 127.0.0.1:PORT."""
+    if allow_websocket_origin:
+        origins = [o.strip() for item in allow_websocket_origin for o in item.split(",")]
+    else:
+        env = os.environ.get(ORIGIN_ENV, "")
+        origins = [o.strip() for o in env.split(",")]
+    origins = [o for o in origins if o]
+    return origins or [f"localhost:{port}", f"127.0.0.1:{port}"]
+
+
+def _session():
+    from .dashboard import Dashboard
+
+    return Dashboard()
+
+
+def serve(port: int = 5006, address: str | None = None,
+          allow_websocket_origin: Sequence[str] | None = None, show: bool = False) -> int:
+    """Serve the dashboard at http://ADDRESS:PORT/ until interrupted; returns the exit code."""
+    import panel as pn
+
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
+    logging.getLogger("tornado.access").setLevel(logging.WARNING)
+    origins = websocket_origins(port, allow_websocket_origin)
+    pn.extension(notifications=False)
+    print(f"tire2d dashboard: http://{address or 'localhost'}:{port}/  "
+          f"(liveness: /liveness; websocket origins: {', '.join(origins)})", flush=True)
+    try:
+        pn.serve({"/": _session}, port=port, address=address, websocket_origin=origins,
+                 show=show, title=TITLE, liveness=True, verbose=False, threaded=False)
+    except KeyboardInterrupt:
+        pass
+    except OSError as e:
+        print(f"tire2d serve: error: {e}", flush=True)
+        return 1
+    return 0

@@ -352,9 +352,53 @@ class _Problem:
         self.H = [[mpmath.fsum(self.G_L[i][jj] * self.Nz[j][jj] for jj in range(ncol))
                    for j in range(3)] for i in range(6)]
 
-    # -- condensed 6×6 solve for a given θ_S ---------------------------------------------
-    def _condensed(self, PhiC: mpmath.matrix, PhiT: mpmath.matrix) -> tuple[list, list]:
-        """Unknowns (z, y_π(w, N, M)); returns (z, ypi3)."""
+    # -- outer regions ----------------------------------------------------------------------
+    def outer_matrices(self, bounds: Sequence[mpf]) -> list[mpmath.matrix]:
+        """System matrix of each outer region between θ_L, bounds..., π.  Region 0 (next to
+        the contact) is in compression (K_r^C); the law alternates at each boundary."""
+        return [self.A_C if i % 2 == 0 else self.A_T for i in range(len(bounds) + 1)]
+
+    def condensed(self, bounds: Sequence[mpf]) -> dict[str, Any]:
+        """Condensed solve for given region boundaries: unknowns z = (w0, N0, M0) and
+        y(π) = (w, N, M); 6 equations from carrying y(θ_L) = g_p + H z to π.
+
+        Returns z, y(π) (full 6-vector) and w at every boundary."""
+        edges = [self.theta_L, *bounds, +mp.pi]
+        mats = self.outer_matrices(bounds)
+        Phis = [mp.expm(Ai * (edges[i + 1] - edges[i])) for i, Ai in enumerate(mats)]
+        Ptot = mp.eye(6)
+        partial = []
+        for Ph in Phis:
+            Ptot = Ph * Ptot
+            partial.append(Ptot)
+        rows, rhs = [], []
+        PCg = _matvec(Ptot, self.g_p)
+        for i in range(6):
+            row = [mpmath.fsum(Ptot[i, k] * self.H[k][j] for k in range(6)) for j in range(3)]
+            row += [mpf(-1) if k == i else mpf(0) for k in _SYM_IDX]
+            rows.append(row)
+            rhs.append(-PCg[i])
+        x = _solve_equilibrated(rows, rhs)
+        z = x[:3]
+        yL = [self.g_p[i] + mpmath.fsum(self.H[i][j] * z[j] for j in range(3))
+              for i in range(6)]
+        w_b = [mpmath.fsum(partial[i][0, k] * yL[k] for k in range(6))
+               for i in range(len(bounds))]
+        ypi = [mpf(0)] * 6
+        for jj, k in enumerate(_SYM_IDX):
+            ypi[k] = x[3 + jj]
+        return {"z": z, "y_pi": ypi, "w_bounds": w_b}
+
+    def bifurcation_residual(self, theta_S: mpf) -> mpf:
+        """w(θ_S) of the three-region solution with the region boundary at θ_S."""
+        PhiC = mp.expm(self.A_C * (theta_S - self.theta_L))
+        PhiT = mp.expm(self.A_T * (theta_S - mp.pi))
+        z, ypi = self._condensed2(PhiC, PhiT)
+        return mpmath.fsum(PhiT[0, k] * ypi[i] for i, k in enumerate(_SYM_IDX))
+
+    def _condensed2(self, PhiC: mpmath.matrix, PhiT: mpmath.matrix) -> tuple[list, list]:
+        """Three-region condensed solve, continuity at θ_S written between the compression
+        solution (carried from θ_L) and the tension solution (carried from π)."""
         rows, rhs = [], []
         PCg = _matvec(PhiC, self.g_p)
         for i in range(6):
@@ -365,15 +409,9 @@ class _Problem:
         x = _solve_equilibrated(rows, rhs)
         return x[:3], x[3:]
 
-    def bifurcation_residual(self, theta_S: mpf) -> mpf:
-        """w(θ_S) of the solution with the region boundary at θ_S (condensed form)."""
-        PhiC = mp.expm(self.A_C * (theta_S - self.theta_L))
-        PhiT = mp.expm(self.A_T * (theta_S - mp.pi))
-        z, ypi = self._condensed(PhiC, PhiT)
-        return mpmath.fsum(PhiT[0, k] * ypi[i] for i, k in enumerate(_SYM_IDX))
-
     def scan(self, n_grid: int) -> list[tuple[mpf, mpf]]:
-        """(θ_S, w(θ_S)) on a uniform grid of (θ_L, π) using Φ(jh) = Φ(h)^j."""
+        """(θ_S, w(θ_S)) of the three-region problem on a uniform grid of (θ_L, π),
+        using Φ(jh) = Φ(h)^j."""
         h = (mp.pi - self.theta_L) / n_grid
         EC = mp.expm(self.A_C * h)
         ET = mp.expm(self.A_T * (-h))
@@ -385,41 +423,59 @@ class _Problem:
         out = []
         for j in range(1, n_grid):
             th = self.theta_L + j * h
-            z, ypi = self._condensed(PhiC[j], PhiT[n_grid - j])
+            z, ypi = self._condensed2(PhiC[j], PhiT[n_grid - j])
             PT = PhiT[n_grid - j]
             out.append((th, mpmath.fsum(PT[0, k] * ypi[i] for i, k in enumerate(_SYM_IDX))))
         return out
 
-    # -- the full (14 + m) system -----------------------------------------------------------
-    def full_solve(self, theta_S: mpf) -> dict[str, Any]:
+    # -- the full system ------------------------------------------------------------------
+    def full_solve(self, bounds: Sequence[mpf]) -> dict[str, Any]:
+        """The thesis's square system for given region boundaries.
+
+        Unknowns: y(π) = (w, N_s, M) (3 symmetric constants of the last region, which is
+        written about π), the 6 states at the start of every other outer region, the 3
+        symmetric contact constants (w0, N0, M0), D and q_0..q_m.  Equations: continuity
+        of the 6 states at θ_L and at every boundary, and the m + 2 Taylor-matching
+        equations.  With one boundary (θ_S) this is exactly the thesis's 14 + m system."""
         m = self.m
-        ncol = self.series.ncol
-        nunk = 14 + m
-        PhiC = mp.expm(self.A_C * (theta_S - self.theta_L))
-        PhiT = mp.expm(self.A_T * (theta_S - mp.pi))
-        # unknown layout
-        iT, iC, iG, iD, iq = 0, 3, 9, 12, 13
+        k = len(bounds)
+        nunk = 3 + 6 * k + 3 + 1 + (m + 1)
+        edges = [self.theta_L, *bounds, +mp.pi]
+        mats = self.outer_matrices(bounds)
+        iT = 0
+        iCs = [3 + 6 * i for i in range(k)]
+        iG = 3 + 6 * k
+        iD = iG + 3
+        iq = iD + 1
         rows: list[list[mpf]] = []
         rhs: list[mpf] = []
-        # continuity at θ_S: Φ_C c_C − Φ_T E y_π = 0
+        # continuity at θ_L: c_0 − G_L x_series = 0
         for i in range(6):
             r = [mpf(0)] * nunk
-            for jj, k in enumerate(_SYM_IDX):
-                r[iT + jj] = -PhiT[i, k]
-            for k in range(6):
-                r[iC + k] = PhiC[i, k]
-            rows.append(r)
-            rhs.append(mpf(0))
-        # continuity at θ_L: c_C − G_L x_series = 0
-        for i in range(6):
-            r = [mpf(0)] * nunk
-            r[iC + i] = mpf(1)
+            r[iCs[0] + i] = mpf(1)
             for j in range(3):
                 r[iG + j] = -self.G_L[i][j]
             for n in range(m + 1):
                 r[iq + n] = -self.G_L[i][3 + n]
             rows.append(r)
             rhs.append(mpf(0))
+        # continuity at each boundary
+        for b in range(k):
+            Phi = mp.expm(mats[b] * (edges[b + 1] - edges[b]))
+            last = b == k - 1
+            if last:
+                PhiT = mp.expm(mats[b + 1] * (edges[b + 1] - mp.pi))
+            for i in range(6):
+                r = [mpf(0)] * nunk
+                for kk in range(6):
+                    r[iCs[b] + kk] = Phi[i, kk]
+                if last:
+                    for jj, kk in enumerate(_SYM_IDX):
+                        r[iT + jj] = -PhiT[i, kk]
+                else:
+                    r[iCs[b + 1] + i] = mpf(-1)
+                rows.append(r)
+                rhs.append(mpf(0))
         # Taylor matching
         for i, (tr, th) in enumerate(zip(self.T_rows, self.T_rhs, strict=True)):
             r = [mpf(0)] * nunk
@@ -430,8 +486,8 @@ class _Problem:
                 r[iq + n] = tr[3 + n]
             rows.append(r)
             rhs.append(th)
+        assert len(rows) == nunk
         x = _solve_equilibrated(rows, rhs)
-        # residual of the assembled system (relative to row norms)
         res = mpf(0)
         for r, h in zip(rows, rhs, strict=True):
             lhs = mpmath.fsum(r[j] * x[j] for j in range(nunk))
@@ -439,14 +495,20 @@ class _Problem:
             if nr > 0:
                 res = max(res, abs(lhs - h) / nr)
         ypi = [mpf(0)] * 6
-        for jj, k in enumerate(_SYM_IDX):
-            ypi[k] = x[iT + jj]
-        yC = x[iC:iC + 6]
-        xs = x[iG:iG + 3] + x[iq:iq + m + 1]
-        assert len(xs) == ncol
+        for jj, kk in enumerate(_SYM_IDX):
+            ypi[kk] = x[iT + jj]
+        # outer regions as (start, end, A, anchor θ, anchor state)
+        outer = []
+        for i in range(k + 1):
+            if i < k:
+                outer.append((edges[i], edges[i + 1], mats[i], edges[i],
+                              list(x[iCs[i]:iCs[i] + 6])))
+            else:
+                outer.append((edges[i], edges[i + 1], mats[i], +mp.pi, ypi))
         return {
-            "x": x, "y_pi": ypi, "y_C_L": yC, "x_series": xs, "D": x[iD],
-            "q": x[iq:iq + m + 1], "system_residual": res, "PhiT_S": PhiT, "PhiC_S": PhiC,
+            "n_unknowns": nunk, "y_pi": ypi, "outer": outer,
+            "x_series": x[iG:iG + 3] + x[iq:iq + m + 1], "D": x[iD],
+            "q": x[iq:iq + m + 1], "system_residual": res,
         }
 
 
@@ -482,8 +544,103 @@ def _illinois(f: Callable[[mpf], mpf], a: mpf, fa: mpf, b: mpf, fb: mpf, xtol: m
     raise RuntimeError("θ_S root finding did not converge")
 
 
+def _three_region_theta_S(prob: _Problem, dps: int,
+                          bracket_deg: tuple[float, float] | None,
+                          n_scan: int) -> tuple[mpf, int]:
+    theta_L = prob.theta_L
+    xtol = mpf(10) ** (-(dps + 2))
+    bracket = None
+    if bracket_deg is not None:
+        a = mpf(repr(float(bracket_deg[0]))) * mp.pi / 180
+        b = mpf(repr(float(bracket_deg[1]))) * mp.pi / 180
+        a = max(a, theta_L + mpf(10) ** (-dps // 2))
+        b = min(b, mp.pi - mpf(10) ** (-dps // 2))
+        fa, fb = prob.bifurcation_residual(a), prob.bifurcation_residual(b)
+        if (fa > 0) != (fb > 0) or fa == 0 or fb == 0:
+            bracket = (a, fa, b, fb)
+    if bracket is None:
+        prev = None
+        for th, g in prob.scan(n_scan):
+            if g == 0:
+                bracket = (th, g, th, g)
+                break
+            if prev is not None and (prev[1] > 0) != (g > 0):
+                bracket = (prev[0], prev[1], th, g)
+                break
+            prev = (th, g)
+        if bracket is None:
+            raise RuntimeError("no sign change of w(θ_S) found on (θ_L, π)")
+    return _illinois(prob.bifurcation_residual, *bracket, xtol=xtol)
+
+
+def _sign_changes(prob: _Problem, full: dict[str, Any], step: mpf) -> list[mpf]:
+    """Estimated interior zeros of w in every outer region (linear interpolation on a grid
+    of about ``step``), excluding the region boundaries themselves."""
+    found = []
+    for a, b, A, anchor, y0 in full["outer"]:
+        n = max(8, int(mp.ceil((b - a) / step)))
+        h = (b - a) / n
+        E = mp.expm(A * h)
+        y = _matvec(mp.expm(A * (a + h - anchor)), y0)
+        pts = []
+        for j in range(1, n):
+            pts.append((a + j * h, y[0]))
+            y = _matvec(E, y)
+        for (t0, w0), (t1, w1) in zip(pts[:-1], pts[1:], strict=True):
+            if w0 == 0:
+                found.append(t0)
+            elif (w0 > 0) != (w1 > 0) and w1 != 0:
+                found.append(t0 - w0 * (t1 - t0) / (w1 - w0))
+    return found
+
+
+def _bilinear_bounds(prob: _Problem, theta_S: mpf, dps: int, max_rounds: int = 10
+                     ) -> tuple[list[mpf], int]:
+    """Boundaries of the true bilinear law: all sign changes of w on (θ_L, π).
+
+    Starts from the three-region θ_S; Newton (finite-difference Jacobian) on
+    w(θ_i) = 0 for all boundaries; then re-scans w for further sign changes."""
+    bounds = [theta_S]
+    step = mp.pi / 720  # 0.25°
+    work = mp.dps
+    hfd = mpf(10) ** (-(work // 3))
+    xtol = mpf(10) ** (-(dps + 2))
+    iters = 0
+    for _ in range(max_rounds):
+        for _it in range(60):
+            iters += 1
+            f0 = prob.condensed(bounds)["w_bounds"]
+            k = len(bounds)
+            J = []
+            for j in range(k):
+                bp = list(bounds)
+                bm = list(bounds)
+                bp[j] += hfd
+                bm[j] -= hfd
+                fp = prob.condensed(bp)["w_bounds"]
+                fm = prob.condensed(bm)["w_bounds"]
+                J.append([(fp[i] - fm[i]) / (2 * hfd) for i in range(k)])
+            Jm = [[J[j][i] for j in range(k)] for i in range(k)]
+            dx = _solve_equilibrated(Jm, [-v for v in f0])
+            new = [bounds[i] + dx[i] for i in range(k)]
+            edges = [prob.theta_L, *new, +mp.pi]
+            if any(edges[i + 1] <= edges[i] for i in range(k + 1)):
+                raise RuntimeError("bilinear law: region boundaries crossed during Newton")
+            bounds = new
+            if max(abs(d) for d in dx) < xtol:
+                break
+        else:
+            raise RuntimeError("bilinear law: Newton on the region boundaries did not converge")
+        full = prob.full_solve(bounds)
+        extra = _sign_changes(prob, full, step)
+        if not extra:
+            return bounds, iters
+        bounds = sorted([*bounds, *extra])
+    raise RuntimeError("bilinear law: region pattern did not settle")
+
+
 def solve_taylor_mp(params: Any, theta_L_deg: float, m: int, *, P_struct: Any = None,
-                    dps: int = 50, guard: int | None = None,
+                    dps: int = 50, guard: int | None = None, law: str = "three-region",
                     theta_S_bracket_deg: tuple[float, float] | None = None,
                     n_scan: int = 64) -> dict[str, Any]:
     """The thesis's finite-series structural solution at high precision.
@@ -504,27 +661,35 @@ def solve_taylor_mp(params: Any, theta_L_deg: float, m: int, *, P_struct: Any = 
         Target number of significant digits.
     guard : int, optional
         Extra digits carried (default ``20 + 3 (m + 1)``, for the ill-conditioning).
+    law : "three-region" (default) or "bilinear"
+        ``three-region``: the thesis's law, K_r^C on (θ_L, θ_S), K_r^T on (θ_S, π).
+        ``bilinear``: the true bilinear law of notes §5: K_r^C wherever w < 0, K_r^T
+        wherever w > 0, with as many region boundaries as w has sign changes.
     theta_S_bracket_deg : (float, float), optional
         A bracket of θ_S [deg]; skips the scan when it brackets a sign change of w(θ_S).
     n_scan : int
-        Number of grid intervals of the sign scan on (θ_L, π).
+        Number of grid intervals of the θ_S sign scan on (θ_L, π).
 
     Returns
     -------
-    dict with (mpf values, SI units unless noted): ``theta_S_deg``, ``theta_S`` [rad],
-    ``theta_L`` [rad], ``D`` (deflection from the inflated tire), ``delta`` (= D − u_r0),
-    ``q`` (list q_0..q_m [Pa]), ``pressure(θ)`` [Pa] (θ in rad, 0 outside contact),
-    ``F_s`` = 2 R_i b ∫₀^θ_L p dθ, ``N_s_L`` = N_s(θ_L), ``N_total_L`` = N_s(θ_L) +
-    R_i (P_s b − F_p), ``counter`` = w(π), ``states(θ)`` → [w, u, φ, N_s, V, M] at any θ
-    [rad], ``region(θ)`` → "contact"/"compression"/"tension", ``Kr_at(θ)``,
-    ``constants`` (R_i, u_r0, P_s, s = R_i + u_r0, ...), diagnostics ``n_terms``,
-    ``series_tail``, ``system_residual``, ``condensed_w_S`` (w(θ_S) from the condensed
-    root-finding form), ``work_dps``, and ``regions`` (list of (start, end, law)).
+    dict with (mpf values, SI units unless noted): ``theta_S_deg``, ``theta_S`` [rad]
+    (the first boundary), ``bounds_deg`` (all boundaries), ``theta_L`` [rad], ``D``
+    (deflection from the inflated tire), ``delta`` (= D − u_r0), ``q`` (q_0..q_m [Pa]),
+    ``pressure(θ)`` [Pa] (θ in rad, 0 outside contact), ``F_s`` = 2 R_i b ∫₀^θ_L p dθ,
+    ``N_s_L`` = N_s(θ_L), ``N_total_L`` = N_s(θ_L) + R_i (P_s b − F_p), ``counter`` = w(π),
+    ``states(θ)`` → [w, u, φ, N_s, V, M] at any θ [rad], ``states_in(i, θ)`` (the
+    solution formula of region i, 0 = contact, evaluated at any θ ≥ 0: for continuity
+    checks), ``regions`` (list of (start, end, name, K_r)), ``region_index(θ)``,
+    ``Kr_at(θ)``, ``constants`` (R_i, u_r0, P_s, s = R_i + u_r0, inputs), and
+    diagnostics ``n_terms``, ``series_tail``, ``system_residual``, ``n_unknowns``,
+    ``w_bounds`` (w at every boundary), ``work_dps``.
     """
     pv = _param_values(params)
     m = int(m)
     if m < 0:
         raise ValueError("m must be >= 0")
+    if law not in ("three-region", "bilinear"):
+        raise ValueError("law must be 'three-region' or 'bilinear'")
     if guard is None:
         guard = 20 + 3 * (m + 1)
     with mp.workdps(dps + guard):
@@ -533,35 +698,19 @@ def solve_taylor_mp(params: Any, theta_L_deg: float, m: int, *, P_struct: Any = 
             raise ValueError("theta_L_deg must be in (0, 180)")
         P_s = _mp(pv["P"]) if P_struct is None else _mp(P_struct)
         prob = _Problem(pv, theta_L, m, P_s)
-        xtol = mpf(10) ** (-(dps + 2))
-        bracket = None
-        if theta_S_bracket_deg is not None:
-            a = mpf(repr(float(theta_S_bracket_deg[0]))) * mp.pi / 180
-            b = mpf(repr(float(theta_S_bracket_deg[1]))) * mp.pi / 180
-            a = max(a, theta_L + mpf(10) ** (-dps // 2))
-            b = min(b, mp.pi - mpf(10) ** (-dps // 2))
-            fa, fb = prob.bifurcation_residual(a), prob.bifurcation_residual(b)
-            if (fa > 0) != (fb > 0) or fa == 0 or fb == 0:
-                bracket = (a, fa, b, fb)
-        if bracket is None:
-            grid = prob.scan(n_scan)
-            prev = None
-            for th, g in grid:
-                if g == 0:
-                    bracket = (th, g, th, g)
-                    break
-                if prev is not None and (prev[1] > 0) != (g > 0):
-                    bracket = (prev[0], prev[1], th, g)
-                    break
-                prev = (th, g)
-            if bracket is None:
-                raise RuntimeError("no sign change of w(θ_S) found on (θ_L, π)")
-        theta_S, n_it = _illinois(prob.bifurcation_residual, *bracket, xtol=xtol)
-        full = prob.full_solve(theta_S)
-        return _package(prob, theta_S, full, n_it, dps, guard)
+        theta_S, n_it = _three_region_theta_S(prob, dps, theta_S_bracket_deg, n_scan)
+        bounds = [theta_S]
+        if law == "bilinear":
+            bounds, n_it2 = _bilinear_bounds(prob, theta_S, dps)
+            n_it += n_it2
+        full = prob.full_solve(bounds)
+        out = _package(prob, bounds, full, dps, guard)
+        out["law"] = law
+        out["root_iterations"] = n_it
+        return out
 
 
-def _package(prob: _Problem, theta_S: mpf, full: dict[str, Any], n_it: int, dps: int,
+def _package(prob: _Problem, bounds: list[mpf], full: dict[str, Any], dps: int,
              guard: int) -> dict[str, Any]:
     c = prob.c
     m = prob.m
@@ -571,14 +720,19 @@ def _package(prob: _Problem, theta_S: mpf, full: dict[str, Any], n_it: int, dps:
     ser = prob.series
     sol_coef = ser.combine(full["x_series"])
     y_pi = list(full["y_pi"])
-    y_CL = list(full["y_C_L"])
-    A_C, A_T = prob.A_C, prob.A_T
+    outer = full["outer"]
+    regions = [(mpf(0), theta_L, "contact", c["K_rC"])]
+    for i, (a, b, _A, _anc, _y) in enumerate(outer):
+        if i % 2 == 0:
+            regions.append((a, b, "compression", c["K_rC"]))
+        else:
+            regions.append((a, b, "tension", c["K_rT"]))
 
     def _p_raw(theta: mpf) -> mpf:
         return mpmath.fsum(qn * mp.cos(n * theta) for n, qn in enumerate(q))
 
     def _reduce(theta: Any) -> tuple[mpf, int]:
-        th = mpf(theta) if not isinstance(theta, str) else mpf(theta)
+        th = mpf(theta)
         th = th - 2 * mp.pi * mp.floor((th + mp.pi) / (2 * mp.pi))  # to [-π, π)
         sign = 1
         if th < 0:
@@ -593,81 +747,83 @@ def _package(prob: _Problem, theta_S: mpf, full: dict[str, Any], n_it: int, dps:
                 return mpf(0)
             return +_p_raw(th)
 
-    def region(theta: Any) -> str:
+    def region_index(theta: Any) -> int:
+        """Index into ``regions`` of the region containing θ (boundaries go to the left)."""
         with mp.workdps(work):
             th, _ = _reduce(theta)
-            if th <= theta_L:
-                return "contact"
-            if th <= theta_S:
-                return "compression"
-            return "tension"
+            for i, (_a, b, _n, _k) in enumerate(regions):
+                if th <= b:
+                    return i
+            return len(regions) - 1
 
     def Kr_at(theta: Any) -> mpf:
-        return c["K_rC"] if region(theta) in ("contact", "compression") else c["K_rT"]
+        return regions[region_index(theta)][3]
+
+    def states_in(i: int, theta: Any) -> list[mpf]:
+        """The solution formula of region i evaluated at θ (no reduction, no symmetry)."""
+        with mp.workdps(work):
+            th = mpf(theta)
+            if i == 0:
+                y = [mpf(0)] * 6
+                for k in range(len(sol_coef) - 1, -1, -1):
+                    ck = sol_coef[k]
+                    for j in range(6):
+                        y[j] = y[j] * th + ck[j]
+                return y
+            _a, _b, A, anchor, y0 = outer[i - 1]
+            return _matvec(mp.expm(A * (th - anchor)), y0)
 
     def states(theta: Any) -> list[mpf]:
         """[w, u, φ, N_s, V, M] at θ [rad] (any real θ; symmetry about 0 and π)."""
         with mp.workdps(work):
             th, sign = _reduce(theta)
-            if th <= theta_L:
-                y = [mpf(0)] * 6
-                for k in range(len(sol_coef) - 1, -1, -1):
-                    ck = sol_coef[k]
-                    for i in range(6):
-                        y[i] = y[i] * th + ck[i]
-            elif th <= theta_S:
-                y = _matvec(mp.expm(A_C * (th - theta_L)), y_CL)
-            else:
-                y = _matvec(mp.expm(A_T * (th - mp.pi)), y_pi)
+            y = states_in(region_index(th), th)
             if sign < 0:
                 y = [y[0], -y[1], -y[2], y[3], -y[4], y[5]]
             return y
 
-    # loads
-    F_s = 2 * c["R_i"] * c["b"] * (q[0] * theta_L + mpmath.fsum(
-        q[n] * mp.sin(n * theta_L) / n for n in range(1, m + 1)))
-    y_L = states(theta_L)
-    N_s_L = y_L[3]
-    X = c["P_s"] * c["b"] - c["F_p"]
-    N_total_L = N_s_L + c["R_i"] * X
-    # w(θ_S) from both sides, and continuity diagnostics
-    y_S_T = _matvec(full["PhiT_S"], y_pi)
-    cond_w = prob.bifurcation_residual(theta_S)
-    out = {
-        "method": "thesis finite series (Taylor matching), mpmath",
-        "law": "three-region",
-        "m": m,
-        "dps": dps,
-        "work_dps": work,
-        "theta_L": theta_L,
-        "theta_L_deg": theta_L * 180 / mp.pi,
-        "theta_S": theta_S,
-        "theta_S_deg": theta_S * 180 / mp.pi,
-        "D": full["D"],
-        "delta": full["D"] - c["u_r0"],
-        "q": q,
-        "pressure": pressure,
-        "F_s": F_s,
-        "N_s_L": N_s_L,
-        "N_total_L": N_total_L,
-        "counter": y_pi[0],
-        "w_S": y_S_T[0],
-        "condensed_w_S": cond_w,
-        "states": states,
-        "region": region,
-        "Kr_at": Kr_at,
-        "state_names": STATE_NAMES,
-        "y_theta_L": y_L,
-        "y_pi": y_pi,
-        "regions": [(mpf(0), theta_L, "contact"), (theta_L, theta_S, "compression (K_rC)"),
-                    (theta_S, +mp.pi, "tension (K_rT)")],
-        "constants": dict(c),
-        "n_terms": ser.n_terms,
-        "series_tail": ser.tail,
-        "system_residual": full["system_residual"],
-        "root_iterations": n_it,
-    }
-    return out
+    with mp.workdps(work):
+        F_s = 2 * c["R_i"] * c["b"] * (q[0] * theta_L + mpmath.fsum(
+            q[n] * mp.sin(n * theta_L) / n for n in range(1, m + 1)))
+        y_L = states_in(0, theta_L)
+        N_s_L = y_L[3]
+        X = c["P_s"] * c["b"] - c["F_p"]
+        N_total_L = N_s_L + c["R_i"] * X
+        w_bounds = [states_in(i + 2, b)[0] for i, b in enumerate(bounds)]
+        theta_S = bounds[0]
+        return {
+            "method": "thesis finite series (Taylor matching), mpmath",
+            "m": m,
+            "dps": dps,
+            "work_dps": work,
+            "theta_L": theta_L,
+            "theta_L_deg": theta_L * 180 / mp.pi,
+            "theta_S": theta_S,
+            "theta_S_deg": theta_S * 180 / mp.pi,
+            "bounds_deg": [b * 180 / mp.pi for b in bounds],
+            "D": full["D"],
+            "delta": full["D"] - c["u_r0"],
+            "q": q,
+            "pressure": pressure,
+            "F_s": F_s,
+            "N_s_L": N_s_L,
+            "N_total_L": N_total_L,
+            "counter": y_pi[0],
+            "w_bounds": w_bounds,
+            "states": states,
+            "states_in": states_in,
+            "region_index": region_index,
+            "Kr_at": Kr_at,
+            "state_names": STATE_NAMES,
+            "y_theta_L": y_L,
+            "y_pi": y_pi,
+            "regions": regions,
+            "constants": dict(c),
+            "n_terms": ser.n_terms,
+            "series_tail": ser.tail,
+            "system_residual": full["system_residual"],
+            "n_unknowns": full["n_unknowns"],
+        }
 
 
 # ---------------------------------------------------------------------------------------
@@ -675,7 +831,7 @@ def _package(prob: _Problem, theta_S: mpf, full: dict[str, Any], n_it: int, dps:
 # ---------------------------------------------------------------------------------------
 
 def p_star_mp(params: Any, theta_L_deg: float, m: int, *, dps: int = 50,
-              guard: int | None = None) -> dict[str, Any]:
+              guard: int | None = None, law: str = "three-region") -> dict[str, Any]:
     """The corrected (P*) solution.
 
     With R_i fixed the structural solution scales with ``s = R_i + u_r0(P_s)`` (the only
@@ -695,7 +851,7 @@ def p_star_mp(params: Any, theta_L_deg: float, m: int, *, dps: int = 50,
     pv = _param_values(params)
     if guard is None:
         guard = 20 + 3 * (int(m) + 1)
-    lin = solve_taylor_mp(pv, theta_L_deg, m, dps=dps, guard=guard)
+    lin = solve_taylor_mp(pv, theta_L_deg, m, dps=dps, guard=guard, law=law)
     with mp.workdps(dps + guard):
         c = lin["constants"]
         nu = lin["N_s_L"] / c["s"]
@@ -704,7 +860,7 @@ def p_star_mp(params: Any, theta_L_deg: float, m: int, *, dps: int = 50,
         th_S_deg = float(lin["theta_S_deg"])
         eps = 1e-6
         star = solve_taylor_mp(pv, theta_L_deg, m, P_struct=mpmath.nstr(P_star, dps + guard),
-                               dps=dps, guard=guard,
+                               dps=dps, guard=guard, law=law,
                                theta_S_bracket_deg=(th_S_deg - eps, th_S_deg + eps))
         cs = star["constants"]
         theta_L = star["theta_L"]
@@ -718,7 +874,7 @@ def p_star_mp(params: Any, theta_L_deg: float, m: int, *, dps: int = 50,
 
         def pressure(theta: Any) -> mpf:
             with mp.workdps(work):
-                if star["region"](theta) != "contact":
+                if star["region_index"](theta) != 0:
                     return mpf(0)
                 return star["pressure"](theta) + dP
 

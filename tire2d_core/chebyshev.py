@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.fft import dct
 
@@ -16,6 +18,11 @@ def points(n: int, a: float, b: float) -> np.ndarray:
 
 def diff_matrix(n: int, a: float, b: float) -> np.ndarray:
     """Differentiation matrix on :func:`points` (Trefethen, *Spectral Methods in MATLAB*)."""
+    return _diff_unit(n) * (2.0 / (b - a))
+
+
+@lru_cache(maxsize=32)
+def _diff_unit(n: int) -> np.ndarray:
     x = -np.cos(np.pi * np.arange(n + 1) / n)
     c = np.ones(n + 1)
     c[0] = c[-1] = 2.0
@@ -23,11 +30,17 @@ def diff_matrix(n: int, a: float, b: float) -> np.ndarray:
     dx = x[:, None] - x[None, :]
     d = np.outer(c, 1.0 / c) / (dx + np.eye(n + 1))
     d -= np.diag(d.sum(axis=1))
-    return d * (2.0 / (b - a))
+    d.flags.writeable = False
+    return d
 
 
 def cc_weights(n: int, a: float, b: float) -> np.ndarray:
     """Clenshaw–Curtis quadrature weights on :func:`points`."""
+    return _cc_unit(n) * (b - a) / 2.0
+
+
+@lru_cache(maxsize=32)
+def _cc_unit(n: int) -> np.ndarray:
     theta = np.pi * np.arange(n + 1) / n
     w = np.zeros(n + 1)
     v = np.ones(n - 1)
@@ -41,7 +54,8 @@ def cc_weights(n: int, a: float, b: float) -> np.ndarray:
         for k in range(1, (n - 1) // 2 + 1):
             v -= 2.0 * np.cos(2 * k * theta[1:-1]) / (4 * k * k - 1)
     w[1:-1] = 2.0 * v / n
-    return w * (b - a) / 2.0
+    w.flags.writeable = False
+    return w
 
 
 def interp_matrix(n: int, a: float, b: float, t: np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ of the ring radius).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -35,7 +36,7 @@ __all__ = ["ContactFamily", "exact_contact_family", "contact_states"]
 
 #: Relative size of the last Chebyshev coefficients accepted as converged.
 CHEB_TOL = 1e-13
-CHEB_DEGREES = (16, 24, 40, 64, 112, 200)
+CHEB_DEGREES = (14, 20, 32, 56, 100, 180)
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,62 +155,74 @@ def _rows(coef: RingCoefficients, theta: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def _tail(n: int, x: np.ndarray) -> float:
-    """Relative size of the last two Chebyshev coefficients of each z component.
-
-    Each component is measured against its largest value over all columns of ``x``.
-    """
+    """Size of the last two Chebyshev coefficients of the z components, relative to each
+    component's largest value, with round-off (1e-14 of the largest component) forgiven."""
     z = x[:-1].reshape(4, n + 1, -1)
-    worst = 0.0
-    for comp in z:
-        scale = float(np.max(np.abs(comp)))
-        if scale == 0.0:
-            continue
-        a = cheb.coefficients(comp)
-        worst = max(worst, float(np.max(np.abs(a[-2:]))) / scale)
-    return worst
+    scale = np.abs(z).max(axis=(1, 2))
+    a = cheb.coefficients(z.transpose(1, 0, 2).reshape(n + 1, -1)).reshape(n + 1, 4, -1)
+    tail = np.abs(a[-2:]).max(axis=(0, 2))
+    tail = np.maximum(tail - 1e-14 * scale.max(), 0.0)
+    ok = scale > 0.0
+    return float(np.max(tail[ok] / scale[ok])) if ok.any() else 0.0
 
 
-def _family(coef: RingCoefficients, theta_L: float, n: int) -> ContactFamily:
+@lru_cache(maxsize=16)
+def _layout(n: int) -> tuple[np.ndarray, ...]:
+    """Index arrays of the collocation matrix for degree n."""
+    m = n + 1
+    base = np.arange(4)[:, None] * m + np.arange(m)[None, :]                # (4, m)
+    ii, kk = np.broadcast_arrays(base[:, None, :], base[None, :, :])         # (4, 4, m)
+    keep = (np.arange(4)[:, None] * m + np.arange(1, m)[None, :]).ravel()   # θ_1..θ_n
+    free = np.array([2 * m, 3 * m, 4 * m])                                 # M(0), X(0), D
+    rest = np.setdiff1d(np.arange(4 * m + 1), free)
+    return ii, kk, keep, free, rest
+
+
+def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> ContactFamily:
     theta = cheb.points(n, 0.0, theta_L)
     d = cheb.diff_matrix(n, 0.0, theta_L)
     B, Gg, Ggp = _rows(coef, theta)
     m = n + 1
-    ncol = 4 * m + 1
-    rows = np.zeros((4 * n + 2, ncol))
-    rhs = np.zeros(4 * n + 2)
-    nodes = np.arange(1, m)                      # collocate at θ_1..θ_n
     s, c = np.sin(theta), np.cos(theta)
-    for i in range(4):
-        r = np.arange(i * n, (i + 1) * n)
-        rows[i * n:(i + 1) * n, i * m:(i + 1) * m] += d[1:, :]
-        for k in range(4):
-            rows[r, k * m + nodes] -= B[1:, i, k]
-        # g = D − (1 − cosθ), g′ = −sinθ  (ρ = 1)
-        rows[r, -1] -= Gg[1:, i]
-        rhs[r] = -Gg[1:, i] * (1.0 - c[1:]) - Ggp[1:, i] * s[1:]
+    # z′ − B z − G_g D = −G_g (1 − cosθ) − G_gp sinθ at every node  (g = D − (1 − cosθ))
+    ii, kk, keep, free, rest = _layout(n)
+    op = np.kron(np.eye(4), d)
+    op[ii, kk] -= B.transpose(1, 2, 0)
+    k = 4 * n + 2
+    rows = np.zeros((k, 4 * m + 1))
+    rows[:4 * n, :4 * m] = op[keep]
+    rows[:4 * n, -1] = -Gg.T.ravel()[keep]
+    rhs = np.zeros(k)
+    rhs[:4 * n] = (-Gg * (1.0 - c)[:, None] - Ggp * s[:, None]).T.ravel()[keep]
     rows[4 * n, 0] = 1.0                         # h(0) = 0   (u(0) = 0)
     rows[4 * n + 1, m] = 1.0                     # φ(0) = 0
-    q, r = np.linalg.qr(rows.T, mode="complete")
-    k = rows.shape[0]
-    diag = np.abs(np.diag(r[:k, :k]))
-    if diag.min() <= 1e-14 * diag.max():
-        raise ConvergenceError("contact region: collocation equations are singular")
-    y = np.linalg.solve(r[:k, :k].T, rhs)
-    x_p = q[:, :k] @ y
-    null = q[:, k:]
-    edge = np.zeros((6, 4))
+    if stiff:
+        # null space from a complete QR: robust when the modes grow strongly over the patch
+        q, r = np.linalg.qr(rows.T, mode="complete")
+        diag = np.abs(np.diag(r[:k, :k]))
+        if diag.min() <= 1e-14 * diag.max():
+            raise ConvergenceError("contact region: collocation equations are singular")
+        x_p = q[:, :k] @ np.linalg.solve(r[:k, :k].T, rhs)
+        null = q[:, k:]
+    else:
+        # initial-value form: M(0), X(0) and D free (cheaper; the patch is not stiff)
+        try:
+            sol = np.linalg.solve(rows[:, rest], np.column_stack([rhs, -rows[:, free]]))
+        except np.linalg.LinAlgError:
+            raise ConvergenceError("contact region: collocation equations are singular") \
+                from None
+        x_p = np.zeros(4 * m + 1)
+        x_p[rest] = sol[:, 0]
+        basis = np.zeros((4 * m + 1, 3))
+        basis[rest] = sol[:, 1:]
+        basis[free, [0, 1, 2]] = 1.0
+        null, _ = np.linalg.qr(basis)
     cols = np.column_stack([x_p, null])
-    zL = cols[:-1].reshape(4, m, 4)[:, -1, :]     # z at θ_L for each column
-    tl = np.full(4, theta_L)
+    zall = cols[:-1].reshape(4, m, 4)              # (component, node, column)
     rho = np.array([1.0, 0.0, 0.0, 0.0])
-    st, _ = contact_states(coef, tl, zL, cols[-1], rho)
-    edge[:, :] = st
-    w_cc = cheb.cc_weights(n, 0.0, theta_L)
-    zall = cols[:-1].reshape(4, m, 4)
-    loads = np.empty(4)
-    for j in range(4):
-        _, p = contact_states(coef, theta, zall[:, :, j], cols[-1, j], rho[j])
-        loads[j] = w_cc @ p
+    edge, _ = contact_states(coef, np.full(4, theta_L), zall[:, -1, :], cols[-1], rho)
+    _, p = contact_states(coef, theta[:, None], zall, cols[-1][None, :], rho[None, :])
+    loads = cheb.cc_weights(n, 0.0, theta_L) @ p
     return ContactFamily(
         theta_L=theta_L,
         edge_particular=edge[:, 0].copy(),
@@ -225,8 +238,13 @@ def _family(coef: RingCoefficients, theta_L: float, n: int) -> ContactFamily:
     )
 
 
-def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamily:
+def exact_contact_family(coef: RingCoefficients, theta_L: float, growth: float
+                         ) -> ContactFamily:
     """The exact contact-region family for half-angle θ_L [rad], resolved adaptively.
+
+    ``growth`` is the largest |Re λ| of the ring equations with K_r^C: when growth·θ_L is
+    large the null space is taken from a complete QR factorization (robust), otherwise
+    from the initial-value form (faster).
 
     Raises
     ------
@@ -234,8 +252,9 @@ def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamil
         If the Chebyshev series has not converged at the largest degree tried.
     """
     tail = np.inf
+    stiff = growth * theta_L > 2.0
     for n in CHEB_DEGREES:
-        fam = _family(coef, theta_L, n)
+        fam = _family(coef, theta_L, n, stiff)
         tail = fam.residual_tail()
         if tail < CHEB_TOL:
             return fam

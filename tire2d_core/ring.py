@@ -128,11 +128,11 @@ class Propagator:
     Uses the eigen-decomposition when it is well conditioned (fast, vectorized over τ) and
     the matrix exponential (scaling and squaring) otherwise, e.g. for K_θ = 0 where A is
     defective.  ``growth`` is the largest |Re λ|: multiple shooting keeps every step
-    ``τ ≤ STEP_GROWTH / growth`` so no step amplifies by more than about e^STEP_GROWTH.
+    ``τ ≤ STEP_GROWTH / growth`` so no step amplifies by more than e^STEP_GROWTH.
     """
 
-    #: Largest exponent per shooting step (exp(3) ≈ 20).
-    STEP_GROWTH = 3.0
+    #: Largest exponent per shooting step (exp(5) ≈ 150).
+    STEP_GROWTH = 5.0
     #: Eigenvector condition number above which exp(A τ) is computed by expm.
     MAX_EIG_COND = 1e5
 

@@ -30,7 +30,9 @@ SIDEWALL_LAWS = ("bilinear", "three-region")
 M_CHOICES: tuple[int, ...] = tuple(range(0, 13))
 
 _SCAN_STEP = math.radians(0.5)
-_SWITCH_TOL = 1e-12
+#: Newton step [rad] below which a switch angle is accepted. The solution depends on a
+#: switch only through ∫ w over the step, so its error is O(step²) ≈ 1e-16 relative.
+_SWITCH_TOL = 1e-8
 _MAX_ITER = 60
 
 
@@ -62,7 +64,7 @@ def _model(params: TireParams) -> _Model:
 
 def _family(model: _Model, theta_L: float, m: int | None) -> ContactFamily:
     if m is None:
-        return exact_contact_family(model.coef, theta_L)
+        return exact_contact_family(model.coef, theta_L, model.props["compression"].growth)
     from .series import series_contact_family
 
     return series_contact_family(model.coef, theta_L, m)
@@ -89,11 +91,10 @@ def _scan_roots(sup: SupportSolution, model: _Model, lo: float, hi: float) -> li
     tol = 1e-12 * max(float(np.max(np.abs(w))), 1e-300)
     w[np.abs(w) <= tol] = 0.0
     nz = np.flatnonzero(w)
-    roots = []
-    for i, j in zip(nz[:-1], nz[1:]):
-        if w[i] * w[j] < 0.0:
-            roots.append(float(t[i] - w[i] * (t[j] - t[i]) / (w[j] - w[i])))
-    return roots
+    i, j = nz[:-1], nz[1:]
+    change = w[i] * w[j] < 0.0
+    i, j = i[change], j[change]
+    return (t[i] - w[i] * (t[j] - t[i]) / (w[j] - w[i])).tolist()
 
 
 def _first_kind(family: ContactFamily, sup: SupportSolution) -> str:
@@ -132,7 +133,6 @@ def _newton_switches(model: _Model, family: ContactFamily, switches: list[float]
             new.append(cand)
         s = new
         if biggest < _SWITCH_TOL:
-            sup = solve_support(family, model.props, s, first_kind)
             return sup, s
     raise ConvergenceError(
         f"sidewall regions did not converge at θ_L = {math.degrees(theta_L):.4g}° "
@@ -431,10 +431,23 @@ def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
     model = _model(params)
     out = np.empty((7, len(theta)))
     guess: list[float] | None = None
+    previous: tuple[float, list[float]] | None = None
     for i in np.argsort(theta):
         family = _family(model, theta[i], m)
         sup, switches = _regions(model, family, law, guess)
-        guess = switches if switches and sup.kinds[0] == "compression" else None
+        if switches and sup.kinds[0] == "compression":
+            guess = list(switches)
+            if previous is not None and len(previous[1]) == len(switches):
+                # linear extrapolation of the switch angles to the next θ_L
+                nxt = [k for k in np.argsort(theta) if theta[k] > theta[i]][:1]
+                if nxt:
+                    f = (theta[nxt[0]] - theta[i]) / (theta[i] - previous[0])
+                    cand = [x + f * (x - x0) for x, x0 in zip(switches, previous[1])]
+                    if all(a < b for a, b in zip([theta[nxt[0]], *cand], [*cand, np.pi])):
+                        guess = cand
+            previous = (theta[i], list(switches))
+        else:
+            guess, previous = None, None
         sc = _scalars(model, family, sup, corrected)
         ts = switches[0] if switches and sup.kinds[0] == "compression" else (
             theta[i] if sup.kinds[0] == "tension" else math.nan)

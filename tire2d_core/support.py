@@ -7,7 +7,7 @@ the states at nodes θ_L = t_0 < … < t_K = π (region boundaries, plus equal s
 region is stiff), with y(t_{k+1}) = exp(A τ_k) y(t_k).  Continuity of all six states at θ_L
 and θ_S (2.5.5) is built in (the nodes are shared); symmetry at π gives u = φ = V = 0.
 At θ_L the state must belong to the contact family (3 free coordinates). No step grows by
-more than e³, so the linear system is well conditioned whatever the stiffness.
+more than e⁵, so the linear system is well conditioned whatever the stiffness.
 """
 
 from __future__ import annotations

@@ -22,7 +22,7 @@ from .params import (
     preset,
 )
 from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
-from .solver import DEFAULT_CURVE_DEG, M_CHOICES, SIDEWALL_LAWS, load_curve, solve
+from .solver import DEFAULT_CURVE_DEG, M_CHOICES, SIDEWALL_LAWS, fields_at, load_curve, solve
 
 __all__ = [
     "ConvergenceError",
@@ -39,6 +39,7 @@ __all__ = [
     "Solution",
     "THETA_L_SPEC",
     "TireParams",
+    "fields_at",
     "load_curve",
     "parameter_specs",
     "preset",

@@ -20,7 +20,8 @@ from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
 from .ring import Propagator, RingCoefficients, inflation_displacement, system_matrix
 from .support import SupportSolution, solve_support
 
-__all__ = ["solve", "load_curve", "DEFAULT_CURVE_DEG", "M_CHOICES", "SIDEWALL_LAWS"]
+__all__ = ["solve", "load_curve", "fields_at", "DEFAULT_CURVE_DEG", "M_CHOICES",
+           "SIDEWALL_LAWS"]
 
 #: Default sweep of :func:`load_curve`: 40 angles from 0.5° to 20°.
 DEFAULT_CURVE_DEG: tuple[float, ...] = tuple(np.linspace(0.5, 20.0, 40).tolist())
@@ -243,11 +244,11 @@ def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> np.ndarray:
 
 
 def _fields(model: _Model, family: ContactFamily, sup: SupportSolution, sc: _Scalars,
-            n_theta: int) -> tuple[Fields, float]:
+            theta: np.ndarray) -> Fields:
     p = model.params
     coef = model.coef
     R_i = model.R_i
-    theta = _grid(sc.theta_L, sup.boundaries, n_theta)
+    theta = np.asarray(theta, dtype=float)
     t = np.abs(theta)
     in_contact = t <= sc.theta_L
     y = np.empty((6, t.size))
@@ -294,10 +295,15 @@ def _fields(model: _Model, family: ContactFamily, sup: SupportSolution, sc: _Sca
                   curvature=kappa, region=region)
     for a in arrays.values():
         a.flags.writeable = False
+    return Fields(**arrays)
+
+
+def _peak_pressure(model: _Model, family: ContactFamily, sup: SupportSolution,
+                   sc: _Scalars) -> float:
     dense = np.linspace(0.0, sc.theta_L, 201)
     _, pd = family.states(dense, sup.c)
-    peak = float(np.max(pd)) * coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct)
-    return Fields(**arrays), peak
+    scale = model.coef.pressure_scale(model.params.b) * sc.sigma
+    return float(np.max(pd)) * scale + (model.params.P - sc.p_struct)
 
 
 # ---------------------------------------------------------------- public API
@@ -361,13 +367,39 @@ def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None
 
 
 @lru_cache(maxsize=512)
-def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: bool,
-                  law: str, n_theta: int) -> Solution:
+def _internal(params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str
+              ) -> tuple[_Model, ContactFamily, SupportSolution, list[float], _Scalars]:
     model = _model(params)
     family = _family(model, theta_L, m)
     sup, switches = _regions(model, family, law, None)
     sc = _scalars(model, family, sup, corrected)
-    fields, peak = _fields(model, family, sup, sc, n_theta)
+    return model, family, sup, switches, sc
+
+
+def fields_at(solution: Solution, theta: np.ndarray | Sequence[float]) -> Fields:
+    """The fields of a solution at any angles θ ∈ [−π, π] [rad] (exact, not interpolated).
+
+    Parameters
+    ----------
+    solution : Solution
+        A result of :func:`solve`.
+    theta : array_like
+        Angles from the centre of contact [rad].
+    """
+    theta = np.asarray(theta, dtype=float).ravel()
+    if not np.all(np.isfinite(theta)) or np.any(np.abs(theta) > np.pi):
+        raise ValueError("theta must be finite angles in [−π, π] rad")
+    model, family, sup, _, sc = _internal(solution.params, solution.theta_L, solution.m,
+                                          solution.corrected, solution.sidewall_law)
+    return _fields(model, family, sup, sc, theta)
+
+
+@lru_cache(maxsize=512)
+def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: bool,
+                  law: str, n_theta: int) -> Solution:
+    model, family, sup, switches, sc = _internal(params, theta_L, m, corrected, law)
+    fields = _fields(model, family, sup, sc, _grid(theta_L, sup.boundaries, n_theta))
+    peak = _peak_pressure(model, family, sup, sc)
     regions = [Region("contact", 0.0, theta_L)]
     regions += [Region(k, float(sup.boundaries[i]), float(sup.boundaries[i + 1]))
                 for i, k in enumerate(sup.kinds)]
@@ -442,8 +474,9 @@ def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
                 nxt = [k for k in np.argsort(theta) if theta[k] > theta[i]][:1]
                 if nxt:
                     f = (theta[nxt[0]] - theta[i]) / (theta[i] - previous[0])
-                    cand = [x + f * (x - x0) for x, x0 in zip(switches, previous[1])]
-                    if all(a < b for a, b in zip([theta[nxt[0]], *cand], [*cand, np.pi])):
+                    cand = [x + f * (x - x0) for x, x0 in zip(switches, previous[1], strict=True)]
+                    order = [theta[nxt[0]], *cand, np.pi]
+                    if all(a < b for a, b in zip(order[:-1], order[1:], strict=True)):
                         guess = cand
             previous = (theta[i], list(switches))
         else:

@@ -119,7 +119,7 @@ def solve_support(family: ContactFamily, props: dict[str, Propagator],
         G[r:r + 6, 3 + 6 * k:9 + 6 * k] = -phi
         G[r:r + 6, 9 + 6 * k:15 + 6 * k] = eye
     last = 3 + 6 * K
-    for r, comp in zip(range(size - 3, size), (1, 2, 4)):   # u = φ = V = 0 at θ = π
+    for r, comp in zip(range(size - 3, size), (1, 2, 4), strict=True):   # u = φ = V = 0, θ = π
         G[r, last + comp] = 1.0
     try:
         x = np.linalg.solve(G, h)

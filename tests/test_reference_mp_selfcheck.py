@@ -248,6 +248,7 @@ def test_states_continuous_and_symmetric(name):
             assert sol["states"](th_L + (th_S - th_L) * mpmath.mpf(f))[0] < 0
             assert sol["states"](th_S + (mp.pi - th_S) * mpmath.mpf(f))[0] > 0
         assert sol["counter"] > 0
+        assert sol["extra_sign_changes_deg"] == []
         # symmetry: u = φ = V = 0 at 0 and π; evenness of w about 0
         for t in (mpmath.mpf(0), +mp.pi):
             y = sol["states"](t)
@@ -331,6 +332,9 @@ def test_thesis_0bar_true_bilinear_law():
     """Notes §5: for the P = 0 set w changes sign again near 135° and 152°; following the
     true bilinear law moves the counter-deflection 0.00907 → 0.00929 mm and D, F by ~1e-7."""
     tri = _corrected("thesis-0bar", 10.0, 12)
+    # the three-region solution itself reports the two extra zeros of w
+    extra = [float(t) for t in tri["star"]["extra_sign_changes_deg"]]
+    assert len(extra) == 2 and abs(extra[0] - 135) < 3 and abs(extra[1] - 152) < 3
     bil = ref.p_star_mp(PARAMS["thesis-0bar"], 10.0, 12, law="bilinear")
     bounds = [float(b) for b in bil["star"]["bounds_deg"]]
     assert len(bounds) == 3
@@ -347,3 +351,11 @@ def test_thesis_0bar_true_bilinear_law():
     for i, (a, b, label, _Kr) in enumerate(st["regions"][1:], start=1):
         w_mid = st["states_in"](i, (a + b) / 2)[0]
         assert (w_mid < 0) if label == "compression" else (w_mid > 0)
+
+
+def test_theta_S_just_above_theta_L_is_found():
+    """thesis-0bar at θ_L = 30°: the first root of w(θ_S) lies within the first scan cell
+    (θ_S ≈ 31.18°; a later root of the three-region residual exists near 103°)."""
+    sol = _linear("thesis-0bar", 30.0, 10)
+    assert 31.0 < float(sol["theta_S_deg"]) < 31.4
+    assert sol["extra_sign_changes_deg"] == []

@@ -421,7 +421,10 @@ class _Problem:
             PhiC.append(PhiC[-1] * EC)
             PhiT.append(PhiT[-1] * ET)
         out = []
-        for j in range(1, n_grid):
+        # j = 0 and j = n_grid are the limits of a compression (tension) region of zero
+        # width; they are legitimate end points of the scan, so that a root just above θ_L
+        # (or just below π) is bracketed too.
+        for j in range(0, n_grid + 1):
             th = self.theta_L + j * h
             z, ypi = self._condensed2(PhiC[j], PhiT[n_grid - j])
             PT = PhiT[n_grid - j]
@@ -622,9 +625,13 @@ def _bilinear_bounds(prob: _Problem, theta_S: mpf, dps: int, max_rounds: int = 1
                 J.append([(fp[i] - fm[i]) / (2 * hfd) for i in range(k)])
             Jm = [[J[j][i] for j in range(k)] for i in range(k)]
             dx = _solve_equilibrated(Jm, [-v for v in f0])
-            new = [bounds[i] + dx[i] for i in range(k)]
-            edges = [prob.theta_L, *new, +mp.pi]
-            if any(edges[i + 1] <= edges[i] for i in range(k + 1)):
+            for _halving in range(40):  # damp the step so that the boundaries stay ordered
+                new = [bounds[i] + dx[i] for i in range(k)]
+                edges = [prob.theta_L, *new, +mp.pi]
+                if all(edges[i + 1] > edges[i] for i in range(k + 1)):
+                    break
+                dx = [d / 2 for d in dx]
+            else:
                 raise RuntimeError("bilinear law: region boundaries crossed during Newton")
             bounds = new
             if max(abs(d) for d in dx) < xtol:
@@ -682,7 +689,9 @@ def solve_taylor_mp(params: Any, theta_L_deg: float, m: int, *, P_struct: Any = 
     checks), ``regions`` (list of (start, end, name, K_r)), ``region_index(θ)``,
     ``Kr_at(θ)``, ``constants`` (R_i, u_r0, P_s, s = R_i + u_r0, inputs), and
     diagnostics ``n_terms``, ``series_tail``, ``system_residual``, ``n_unknowns``,
-    ``w_bounds`` (w at every boundary), ``work_dps``.
+    ``w_bounds`` (w at every boundary), ``extra_sign_changes_deg`` (zeros of w outside the
+    contact that are not region boundaries, from a 0.25° scan: empty when the law is
+    self-consistent), ``work_dps``.
     """
     pv = _param_values(params)
     m = int(m)
@@ -706,6 +715,10 @@ def solve_taylor_mp(params: Any, theta_L_deg: float, m: int, *, P_struct: Any = 
         full = prob.full_solve(bounds)
         out = _package(prob, bounds, full, dps, guard)
         out["law"] = law
+        # zeros of w outside the contact other than the region boundaries (the three-region
+        # law ignores them; e.g. thesis-0bar near 135° and 152°, notes §5)
+        out["extra_sign_changes_deg"] = [t * 180 / mp.pi for t in
+                                         _sign_changes(prob, full, mp.pi / 720)]
         out["root_iterations"] = n_it
         return out
 

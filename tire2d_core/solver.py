@@ -290,7 +290,7 @@ def _fields(model: _Model, family: ContactFamily, sup: SupportSolution, sc: _Sca
     pressure = np.where(in_contact, pr * coef.pressure_scale(p.b) * sc.sigma
                         + (p.P - sc.p_struct), 0.0)
     N_tot = N * scale[3] + R_i * (p.P * p.b - p.F_p)
-    arrays = dict(theta=theta, u_r=u_r, u_theta=u_th, phi=phi * sign, N=N_tot,
+    arrays = dict(theta=theta, u_r=u_r, u_theta=u_th, phi=phi * scale[2] * sign, N=N_tot,
                   V=V * scale[4] * sign, M=M * scale[5], pressure=pressure, x=x, y=yy,
                   curvature=kappa, region=region)
     for a in arrays.values():

@@ -150,7 +150,7 @@ def _rel_err_D(name: str, theta_L: float, m: int, m_ref: int) -> float:
 
 def test_D_convergence_10deg():
     # notes §4: 6e-2 (m = 0), 2e-8 (m = 4), 4e-12 (m = 6), relative to m → ∞ (m = 12 here,
-    # whose own error is ~1e-20)
+    # whose own error is ~6e-23)
     assert f"{_rel_err_D('thesis-2bar', 10.0, 0, 12):.0e}" == "6e-02"
     assert f"{_rel_err_D('thesis-2bar', 10.0, 4, 12):.0e}" == "2e-08"
     assert f"{_rel_err_D('thesis-2bar', 10.0, 6, 12):.0e}" == "4e-12"

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from scipy.optimize import brentq
 
 from .contact import ContactFamily, exact_contact_family
 from .errors import ConvergenceError
@@ -98,43 +99,68 @@ def _scan_roots(sup: SupportSolution, model: _Model, lo: float, hi: float) -> li
     return (t[i] - w[i] * (t[j] - t[i]) / (w[j] - w[i])).tolist()
 
 
-def _first_kind(family: ContactFamily, sup: SupportSolution) -> str:
-    w, wp = float(sup.Y[0, 0]), 0.0
-    if w == 0.0:
-        y = sup.Y[0]
-        wp = y[1] - y[2]
-    return "compression" if (w < 0.0 or (w == 0.0 and wp < 0.0)) else "tension"
+def _flip(kind: str) -> str:
+    return "tension" if kind == "compression" else "compression"
+
+
+def _drop_region(s: list[float], kind: str, i: int) -> tuple[list[float], str]:
+    """Remove region i (between boundaries i and i+1 of θ_L, s…, π)."""
+    if i == 0:                                      # first region vanishes at θ_L
+        return s[1:], _flip(kind)
+    if i == len(s):                                 # last region vanishes at π
+        return s[:-1], kind
+    return s[:i - 1] + s[i + 1:], kind              # a region between two switches
 
 
 def _newton_switches(model: _Model, family: ContactFamily, switches: list[float],
-                     first_kind: str) -> tuple[SupportSolution, list[float]]:
+                     first_kind: str, max_iter: int = _MAX_ITER
+                     ) -> tuple[SupportSolution, list[float], str]:
     """Move each switch to the root of w of the solution it defines.
 
     The sensitivity of the solution to a switch angle is proportional to w there, so at
     the fixed point ∂w(s_i)/∂s_j = 0 for i ≠ j and ∂w(s_i)/∂s_i = w′(s_i): the diagonal
-    Newton step is the exact Newton step there and converges quadratically.
+    Newton step is the exact Newton step there and converges quadratically.  Steps are
+    damped to keep the switches ordered; two switches that meet (a region that vanishes)
+    are removed, and so is a first switch that reaches θ_L (the first region's kind flips).
     """
     theta_L = family.theta_L
     s = list(switches)
-    for _ in range(_MAX_ITER):
-        sup = solve_support(family, model.props, s, first_kind)
+    kind = first_kind
+    prev = None
+    for _ in range(max_iter):
+        gaps = np.diff(np.concatenate([[theta_L], s, [np.pi]]))
+        if s and gaps.min() < 1e-10:                # a region of zero width: drop it
+            i = int(np.argmin(gaps))
+            s, kind = _drop_region(s, kind, i)
+            continue
+        sup = solve_support(family, model.props, s, kind)
         if not s:
-            return sup, s
-        new = []
-        biggest = 0.0
-        for i, node in enumerate(sup.boundary_nodes[1:-1]):
-            w, wp = _w_and_slope(sup, model.coef, node)
-            lo = theta_L if i == 0 else s[i - 1]
-            hi = np.pi if i == len(s) - 1 else s[i + 1]
-            step = -w / wp if wp != 0.0 else 0.0
-            cand = s[i] + step
-            if not lo < cand < hi:              # keep the order: halve towards the limit
-                cand = 0.5 * (s[i] + (lo if step < 0 else hi))
-            biggest = max(biggest, abs(cand - s[i]))
-            new.append(cand)
-        s = new
-        if biggest < _SWITCH_TOL:
-            return sup, s
+            return sup, s, kind
+        sig = np.concatenate([sup.Y[0], sup.Y[-1]])
+        if prev is not None and np.max(np.abs(sig - prev)) <= 1e-14 * np.max(np.abs(sig)):
+            # the solution no longer moves: what is left is a tangential sign change
+            return sup, s, kind
+        prev = sig
+        slope = np.array([_w_and_slope(sup, model.coef, node)
+                          for node in sup.boundary_nodes[1:-1]])
+        w, wp = slope[:, 0], slope[:, 1]
+        step = np.where(wp != 0.0, -w / np.where(wp != 0.0, wp, 1.0), 0.0)
+        old = np.asarray(s)
+        alpha = 1.0
+        while alpha > 1e-6:
+            cand = old + alpha * step
+            bounds = np.concatenate([[theta_L], cand, [np.pi]])
+            if np.all(np.diff(bounds) > 0.0):
+                break
+            alpha *= 0.5
+        else:
+            gaps = np.diff(np.concatenate([[theta_L], old, [np.pi]]))
+            s, kind = _drop_region(s, kind, int(np.argmin(gaps)))
+            prev = None
+            continue
+        if alpha == 1.0 and np.max(np.abs(step)) < _SWITCH_TOL:
+            return sup, cand.tolist(), kind
+        s = cand.tolist()
     raise ConvergenceError(
         f"sidewall regions did not converge at θ_L = {math.degrees(theta_L):.4g}° "
         f"(switch angles {[round(math.degrees(x), 4) for x in s]} deg)")
@@ -142,47 +168,96 @@ def _newton_switches(model: _Model, family: ContactFamily, switches: list[float]
 
 def _regions(model: _Model, family: ContactFamily, law: str,
              guess: list[float] | None) -> tuple[SupportSolution, list[float]]:
-    """Self-consistent sidewall regions for the given law."""
+    """Self-consistent sidewall regions for the given law.
+
+    Three-region law (thesis): compression on (θ_L, θ_S), tension on (θ_S, π), θ_S the
+    first root of u_r = u_r0.  Bilinear law (notes §5): start from the three-region
+    solution, add every further sign change of u_r − u_r0 as a region boundary and iterate
+    until the regions and the signs agree.
+    """
     theta_L = family.theta_L
-    p = model.params
-    if guess is None:
-        start_kind = "tension" if p.K_rT >= p.K_rC else "compression"
-        sup0 = solve_support(family, model.props, [], start_kind)
-        roots = _scan_roots(sup0, model, theta_L, np.pi)
-        guess = roots[:1] if law == "three-region" else roots
-        first = _first_kind(family, sup0)
-    else:
-        first = "compression"
+    sup, s = _three_region(model, family, guess[:1] if guess else None)
     if law == "three-region":
-        return _three_region(model, family, guess)
+        return sup, s
+    kind = "compression"
+    cand = s + _scan_roots(sup, model, s[0] + _SCAN_STEP, np.pi) if s else \
+        _scan_roots(sup, model, theta_L, np.pi)
+    if guess and len(guess) > 1 and s:
+        cand = [s[0], *guess[1:]]
+    prev = None
     for _ in range(_MAX_ITER):
-        sup, s = _newton_switches(model, family, guess, first)
-        if _first_kind(family, sup) != first:
-            first = _first_kind(family, sup)
-            guess = s
-            continue
+        sup, s, kind = _newton_switches(model, family, cand, kind)
         roots = _scan_roots(sup, model, theta_L, np.pi)
-        if len(roots) == len(s) and np.allclose(roots, s, rtol=0.0, atol=2 * _SCAN_STEP):
+        w0 = float(sup.Y[0, 0])
+        kind_ok = (w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13
+        if kind_ok and len(roots) == len(s) and np.allclose(roots, s, rtol=0.0,
+                                                             atol=2 * _SCAN_STEP):
             return sup, s
-        guess = roots
+        sig = np.concatenate([sup.Y[0], sup.Y[-1]])
+        if prev is not None and np.max(np.abs(sig - prev)) <= 1e-13 * np.max(np.abs(sig)):
+            return sup, s          # a tangential dip of u_r − u_r0 that changes nothing
+        prev = sig
+        if not kind_ok:
+            kind = _flip(kind)
+        cand = roots
     raise ConvergenceError(
         f"sidewall regions (bilinear law) did not settle at θ_L = "
         f"{math.degrees(theta_L):.4g}°")
 
 
 def _three_region(model: _Model, family: ContactFamily,
-                  guess: list[float]) -> tuple[SupportSolution, list[float]]:
-    """Thesis's law: compression on (θ_L, θ_S), tension on (θ_S, π), θ_S = first root."""
+                  guess: list[float] | None) -> tuple[SupportSolution, list[float]]:
+    """Thesis's law: compression on (θ_L, θ_S), tension on (θ_S, π), θ_S = first root.
+
+    Fast path: Newton from a guess (the first root of a one-law solution, or the previous
+    angle of a sweep).  If that does not give a consistent θ_S, θ_S is bracketed on a grid
+    of F(s) = w(s) of the solution switching at s, and found by Brent's method.
+    """
     theta_L = family.theta_L
-    s = guess[:1] if guess else [0.5 * (theta_L + np.pi)]
-    for _ in range(_MAX_ITER):
-        sup, s = _newton_switches(model, family, s, "compression")
-        earlier = _scan_roots(sup, model, theta_L, s[0] - _SCAN_STEP)
-        if not earlier:
+    p = model.params
+    if not guess:
+        start = "tension" if p.K_rT >= p.K_rC else "compression"
+        sup0 = solve_support(family, model.props, [], start)
+        roots = _scan_roots(sup0, model, theta_L, np.pi)
+        guess = roots[:1] if roots else [theta_L + 0.5 * _SCAN_STEP]
+    try:
+        sup, s, kind = _newton_switches(model, family, guess[:1], "compression",
+                                        max_iter=12)
+        if kind == "compression" and len(s) == 1 and not _scan_roots(
+                sup, model, theta_L, s[0] - _SCAN_STEP):
             return sup, s
-        s = earlier[:1]
+    except ConvergenceError:
+        pass
+    return _three_region_bracketed(model, family)
+
+
+def _three_region_bracketed(model: _Model, family: ContactFamily
+                            ) -> tuple[SupportSolution, list[float]]:
+    theta_L = family.theta_L
+
+    def F(x: float) -> float:
+        sup = solve_support(family, model.props, [x], "compression")
+        return float(sup.Y[sup.boundary_nodes[1], 0])
+
+    grid = theta_L + (np.pi - theta_L) * np.linspace(0.0, 1.0, 33)[1:-1] ** 2
+    values = [F(x) for x in grid]
+    lo, flo = theta_L + 1e-9, F(theta_L + 1e-9)
+    if flo > 0.0:
+        tension = solve_support(family, model.props, [], "tension")
+        if not _scan_roots(tension, model, theta_L, np.pi):
+            return tension, []              # no compression region: θ_S = θ_L
+    for x, fx in zip(grid, values, strict=True):
+        if flo < 0.0 < fx:
+            root = brentq(F, lo, x, xtol=1e-14, rtol=4 * np.finfo(float).eps)
+            sup = solve_support(family, model.props, [root], "compression")
+            return sup, [root]
+        lo, flo = x, fx
+    compression = solve_support(family, model.props, [], "compression")
+    if not _scan_roots(compression, model, theta_L, np.pi):
+        return compression, []              # compression everywhere: no θ_S
     raise ConvergenceError(
-        f"bifurcation angle did not converge at θ_L = {math.degrees(theta_L):.4g}°")
+        f"bifurcation angle not found at θ_L = {math.degrees(theta_L):.4g}°: "
+        "u_r − u_r0 has no consistent first sign change")
 
 
 # ---------------------------------------------------------------- outputs

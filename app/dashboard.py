@@ -150,6 +150,8 @@ class Dashboard(pn.viewable.Viewer):
         self._pins: list[Design] = []
         self._last: tuple[Design, Any, Any] | None = None
         self._suspend = False
+        self._dirty = False
+        self._scheduled = False
         self.update_count = 0
         self.last_update_ms = float("nan")
 
@@ -410,11 +412,11 @@ class Dashboard(pn.viewable.Viewer):
 
     def _on_param(self, name: str, si_value: float) -> None:
         self._values[name] = si_value
-        self._refresh()
+        self._request_refresh()
 
     def _on_theta(self, name: str, si_value: float) -> None:
         self._theta_L_deg = round_sig(math.degrees(si_value), 10)
-        self._refresh()
+        self._request_refresh()
 
     def _on_model(self, event=None) -> None:
         if self._suspend:
@@ -423,14 +425,14 @@ class Dashboard(pn.viewable.Viewer):
         self._corrected = bool(self.corrected_box.value)
         self._law = self.law_select.value
         self._mag = int(self.mag_select.value)
-        self._refresh()
+        self._request_refresh()
 
     def _on_preset(self, event) -> None:
         if self._suspend:
             return
         self._values = PRESETS[event.new].to_dict()
         self._sync_widgets()
-        self._refresh()
+        self._request_refresh()
 
     def _on_reset(self, event=None) -> None:
         self._values = PRESETS[self.preset_select.value].to_dict()
@@ -438,7 +440,7 @@ class Dashboard(pn.viewable.Viewer):
         self._m, self._corrected, self._law = None, True, "bilinear"
         self._mag = DEFAULTS["mag"]
         self._sync_widgets()
-        self._refresh()
+        self._request_refresh()
 
     def _on_pin(self, event=None) -> None:
         if self._last is None:
@@ -451,12 +453,12 @@ class Dashboard(pn.viewable.Viewer):
             self._show("warning", "This design is already pinned.")
             return
         self._pins.append(design)
-        self._refresh()
+        self._request_refresh()
 
     def _remove_pin(self, index: int) -> None:
         if 0 <= index < len(self._pins):
             del self._pins[index]
-        self._refresh()
+        self._request_refresh()
 
     # ------------------------------------------------------------------------------ update
     def current_design(self) -> Design:
@@ -472,6 +474,27 @@ class Dashboard(pn.viewable.Viewer):
         self.status.alert_type = kind
         self.status.object = text
         self.status.visible = bool(text)
+
+    def _request_refresh(self) -> None:
+        """Redraw soon. In a server session the work runs on the next tick of the event loop,
+        so widget events that arrive meanwhile (fast key presses, several programmatic
+        changes) collapse into one solve and one message: the latest state wins."""
+        if self._suspend:
+            return
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            self._refresh()
+            return
+        self._dirty = True
+        if not self._scheduled:
+            self._scheduled = True
+            pn.state.execute(self._run_scheduled, schedule=True)
+
+    def _run_scheduled(self) -> None:
+        self._scheduled = False
+        if self._dirty:
+            self._dirty = False
+            self._refresh()
 
     def _refresh(self, notices: list[str] | None = None) -> None:
         """Solve the current design and redraw everything in one message."""
@@ -498,7 +521,7 @@ class Dashboard(pn.viewable.Viewer):
         with pn.io.hold():
             self.plots.update_solution(sol, self._mag)
             self.plots.update_curves(curve, sol, pin_curves)
-            self.card.object = self._card_html(design, sol)
+            self.card.object = self._card_html(design, sol, update=self.update_count + 1)
             self._update_pins_list(design)
             if notices:
                 self._show("warning", "<br>".join(notices))
@@ -518,7 +541,8 @@ class Dashboard(pn.viewable.Viewer):
         with pn.io.hold():
             self._show("danger", msg)
             if self._last is not None:
-                self.card.object = self._card_html(self._last[0], self._last[1], stale=True)
+                self.card.object = self._card_html(self._last[0], self._last[1], stale=True,
+                                                  update=self.update_count)
 
     def _update_pins_list(self, current: Design) -> None:
         rows = []
@@ -539,7 +563,7 @@ class Dashboard(pn.viewable.Viewer):
         self.pins_column.objects = rows
 
     # ------------------------------------------------------------------------------ card
-    def _card_html(self, design: Design, sol, stale: bool = False) -> str:
+    def _card_html(self, design: Design, sol, stale: bool = False, update: int = 0) -> str:
         p = design.params
         kinds = [k for k in sol.region_kinds]
         region_text = ", ".join(
@@ -574,7 +598,8 @@ class Dashboard(pn.viewable.Viewer):
             f"<span data-q='theta_L'>{design.theta_L_deg:.2f}</span>°, "
             f"P = {_fmt(p.P * 1e-5, 3)} bar</div>"
             f"<div style='color:#555;font-size:12px'>{design.model_text()}</div>{stale_note}"
-            f"<table class='res'>{body}</table>")
+            f"<table class='res'>{body}</table>"
+            f"<span data-q='update' style='display:none'>{update}</span>")
 
     # ------------------------------------------------------------------------------ downloads
     def _fields_csv(self) -> io.StringIO:

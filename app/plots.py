@@ -166,6 +166,7 @@ class Plots:
                 item = next(it for it in f.legend[0].items if pr in it.renderers)
                 item.visible = False
                 self.pin_items[j].append(item)
+            legend.name = f"legend_curve_{xcol}"  # after legend_label has found it
             figs.append(f)
         self.fig_curve_D, self.fig_curve_c = figs
 

@@ -510,6 +510,7 @@ class Dashboard(pn.viewable.Viewer):
             pin_curves = [(cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
                            f"pin {k + 1}: {diff_text(p, design)}")
                           for k, p in enumerate(self._pins)]
+            compute_ms = (time.perf_counter() - t0) * 1e3
         except (ValueError, ConvergenceError) as e:
             kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
             self._error(f"{kind}: {e}", notices)
@@ -521,7 +522,8 @@ class Dashboard(pn.viewable.Viewer):
         with pn.io.hold():
             self.plots.update_solution(sol, self._mag)
             self.plots.update_curves(curve, sol, pin_curves)
-            self.card.object = self._card_html(design, sol, update=self.update_count + 1)
+            self.card.object = self._card_html(design, sol, update=self.update_count + 1,
+                                               compute_ms=compute_ms)
             self._update_pins_list(design)
             if notices:
                 self._show("warning", "<br>".join(notices))
@@ -545,17 +547,25 @@ class Dashboard(pn.viewable.Viewer):
                                                   update=self.update_count)
 
     def _update_pins_list(self, current: Design) -> None:
-        rows = []
-        for k, p in enumerate(self._pins):
-            color = PIN_COLORS[k]
+        """Rows of the pinned designs. Rebuilt only when the pins change (new models re-lay
+        out the page); otherwise only their labels' text is updated."""
+        labels = [f"<span style='color:{PIN_COLORS[k]};font-weight:700'>— — pin {k + 1}</span>"
+                  f": {diff_text(p, current)}" for k, p in enumerate(self._pins)]
+        if tuple(self._pins) == getattr(self, "_pins_shown", None):
+            for pane, text in zip(self._pin_labels, labels, strict=True):
+                if pane.object != text:
+                    pane.object = text
+            return
+        self._pins_shown = tuple(self._pins)
+        rows, self._pin_labels = [], []
+        for k, text in enumerate(labels):
             btn = pn.widgets.Button(name="✕", width=34, height=30, margin=(0, 4),
                                     css_classes=[f"unpin-{k + 1}"],
                                     description=f"Remove pin {k + 1}")
             btn.on_click(lambda event, k=k: self._remove_pin(k))
-            label = pn.pane.HTML(
-                f"<span style='color:{color};font-weight:700'>— — pin {k + 1}</span>: "
-                f"{diff_text(p, current)}", width=400, margin=(4, 4),
-                css_classes=[f"pin-label-{k + 1}"])
+            label = pn.pane.HTML(text, width=400, margin=(4, 4),
+                                 css_classes=[f"pin-label-{k + 1}"])
+            self._pin_labels.append(label)
             rows.append(pn.Row(btn, label, margin=0))
         if not rows:
             rows = [pn.pane.HTML("<i style='color:#666'>None yet: “Pin this design”, then change "
@@ -563,7 +573,8 @@ class Dashboard(pn.viewable.Viewer):
         self.pins_column.objects = rows
 
     # ------------------------------------------------------------------------------ card
-    def _card_html(self, design: Design, sol, stale: bool = False, update: int = 0) -> str:
+    def _card_html(self, design: Design, sol, stale: bool = False, update: int = 0,
+                   compute_ms: float = float("nan")) -> str:
         p = design.params
         kinds = [k for k in sol.region_kinds]
         region_text = ", ".join(
@@ -599,7 +610,8 @@ class Dashboard(pn.viewable.Viewer):
             f"P = {_fmt(p.P * 1e-5, 3)} bar</div>"
             f"<div style='color:#555;font-size:12px'>{design.model_text()}</div>{stale_note}"
             f"<table class='res'>{body}</table>"
-            f"<span data-q='update' style='display:none'>{update}</span>")
+            f"<span data-q='update' style='display:none'>{update}</span>"
+            f"<span data-q='compute_ms' style='display:none'>{compute_ms:.1f}</span>")
 
     # ------------------------------------------------------------------------------ downloads
     def _fields_csv(self) -> io.StringIO:

@@ -75,6 +75,7 @@ class ContactFamily:
     _n: int
     _x_p: np.ndarray
     _null: np.ndarray
+    _p_nodes: np.ndarray
 
     def combine(self, c: np.ndarray) -> np.ndarray:
         """Unknown vector (z at nodes, D̂) of the solution with coordinates c."""
@@ -90,8 +91,10 @@ class ContactFamily:
         return contact_states(self._coef, np.asarray(theta, dtype=float), zt, x[-1], 1.0)
 
     def residual_tail(self) -> float:
-        """Relative size of the last Chebyshev coefficients (resolution check)."""
-        return _tail(self._n, np.column_stack([self._x_p, self._null]))
+        """Relative size of the last Chebyshev coefficients of the states and of the
+        pressure (resolution check)."""
+        return max(_tail(self._n, np.column_stack([self._x_p, self._null])),
+                   _pressure_tail(self._p_nodes))
 
 
 def contact_states(coef: RingCoefficients, theta: np.ndarray, z: np.ndarray, D: float,
@@ -152,6 +155,16 @@ def _rows(coef: RingCoefficients, theta: np.ndarray) -> tuple[np.ndarray, np.nda
     B[:, 3, 0] = kt * c * c + kr * s * s
     Gg[:, 3] = s * c * (kt - kr)
     return B, Gg, Ggp
+
+
+def _pressure_tail(p: np.ndarray) -> float:
+    """Last Chebyshev coefficients of the pressure of each column, relative to the
+    largest pressure of all columns."""
+    scale = float(np.abs(p).max())
+    if scale == 0.0:
+        return 0.0
+    a = cheb.coefficients(p)
+    return float(np.abs(a[-2:]).max()) / scale
 
 
 def _tail(n: int, x: np.ndarray) -> float:
@@ -235,16 +248,16 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
         _n=n,
         _x_p=x_p,
         _null=null,
+        _p_nodes=p,
     )
 
 
-def exact_contact_family(coef: RingCoefficients, theta_L: float, growth: float
-                         ) -> ContactFamily:
+def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamily:
     """The exact contact-region family for half-angle θ_L [rad], resolved adaptively.
 
-    ``growth`` is the largest |Re λ| of the ring equations with K_r^C: when growth·θ_L is
-    large the null space is taken from a complete QR factorization (robust), otherwise
-    from the initial-value form (faster).
+    When the reduced equations grow strongly over the patch (largest |Re λ| of B(θ) times
+    θ_L above 2) the null space is taken from a complete QR factorization (robust),
+    otherwise from the initial-value form (faster).
 
     Raises
     ------
@@ -252,6 +265,8 @@ def exact_contact_family(coef: RingCoefficients, theta_L: float, growth: float
         If the Chebyshev series has not converged at the largest degree tried.
     """
     tail = np.inf
+    B, _, _ = _rows(coef, np.array([0.0, theta_L]))
+    growth = max(float(np.max(np.abs(np.linalg.eigvals(b).real))) for b in B)
     stiff = growth * theta_L > 2.0
     for n in CHEB_DEGREES:
         fam = _family(coef, theta_L, n, stiff)

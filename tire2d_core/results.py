@@ -139,6 +139,9 @@ class Solution:
         The regions of the half tire 0 ≤ θ ≤ π, in order.
     fields : Fields
         Fields on the θ grid requested from :func:`tire2d_core.solve`.
+    warnings : tuple of str
+        Where the result leaves the model's assumptions (e.g. a negative contact pressure
+        at the patch edge, a negative corrected load); empty when none.
     """
 
     params: TireParams
@@ -163,6 +166,7 @@ class Solution:
     R_i: float
     regions: tuple[Region, ...]
     fields: Fields = field(repr=False)
+    warnings: tuple[str, ...] = ()
 
     @property
     def ground_y(self) -> float:
@@ -211,6 +215,7 @@ class Solution:
             "sidewall_law": self.sidewall_law,
             "m": self.m,
             "regions": ",".join(self.region_kinds),
+            "warnings": list(self.warnings),
         }
 
 

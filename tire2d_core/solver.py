@@ -6,6 +6,7 @@ Public entry points are :func:`solve` (one contact half-angle) and :func:`load_c
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -66,7 +67,7 @@ def _model(params: TireParams) -> _Model:
 
 def _family(model: _Model, theta_L: float, m: int | None) -> ContactFamily:
     if m is None:
-        return exact_contact_family(model.coef, theta_L, model.props["compression"].growth)
+        return exact_contact_family(model.coef, theta_L)
     from .series import series_contact_family
 
     return series_contact_family(model.coef, theta_L, m)
@@ -112,6 +113,26 @@ def _drop_region(s: list[float], kind: str, i: int) -> tuple[list[float], str]:
     return s[:i - 1] + s[i + 1:], kind              # a region between two switches
 
 
+def _coupled_step(model: _Model, family: ContactFamily, s: list[float], kind: str,
+                  w: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+    """Newton step for the switch vector with the full Jacobian ∂w(s_i)/∂s_j."""
+    h = 1e-7
+    J = np.empty((len(s), len(s)))
+    for j in range(len(s)):
+        t = list(s)
+        t[j] += h
+        try:
+            sup = solve_support(family, model.props, t, kind)
+        except ConvergenceError:
+            return fallback
+        J[:, j] = (sup.Y[sup.boundary_nodes[1:-1], 0] - w) / h
+    try:
+        step = np.linalg.solve(J, -w)
+    except np.linalg.LinAlgError:
+        return fallback
+    return step if np.all(np.isfinite(step)) else fallback
+
+
 def _newton_switches(model: _Model, family: ContactFamily, switches: list[float],
                      first_kind: str, max_iter: int = _MAX_ITER
                      ) -> tuple[SupportSolution, list[float], str]:
@@ -127,9 +148,9 @@ def _newton_switches(model: _Model, family: ContactFamily, switches: list[float]
     s = list(switches)
     kind = first_kind
     prev = None
-    for _ in range(max_iter):
+    for it in range(max_iter):
         gaps = np.diff(np.concatenate([[theta_L], s, [np.pi]]))
-        if s and gaps.min() < 1e-10:                # a region of zero width: drop it
+        if s and gaps.min() < 1e-7:                 # a vanishing region (< 6e-6 deg): drop it
             i = int(np.argmin(gaps))
             s, kind = _drop_region(s, kind, i)
             continue
@@ -145,6 +166,9 @@ def _newton_switches(model: _Model, family: ContactFamily, switches: list[float]
                           for node in sup.boundary_nodes[1:-1]])
         w, wp = slope[:, 0], slope[:, 1]
         step = np.where(wp != 0.0, -w / np.where(wp != 0.0, wp, 1.0), 0.0)
+        if len(s) > 1 and it >= 4:
+            # coupled switches far from the fixed point: full Newton, Jacobian by differences
+            step = _coupled_step(model, family, s, kind, w, step)
         old = np.asarray(s)
         alpha = 1.0
         while alpha > 1e-6:
@@ -179,19 +203,33 @@ def _regions(model: _Model, family: ContactFamily, law: str,
     sup, s = _three_region(model, family, guess[:1] if guess else None)
     if law == "three-region":
         return sup, s
-    kind = "compression"
+    kind = sup.kinds[0]
     cand = s + _scan_roots(sup, model, s[0] + _SCAN_STEP, np.pi) if s else \
         _scan_roots(sup, model, theta_L, np.pi)
     if guess and len(guess) > 1 and s:
         cand = [s[0], *guess[1:]]
+    try:
+        return _bilinear_newton(model, family, cand, kind)
+    except ConvergenceError:
+        return _bilinear_fixed_point(model, family, sup)
+
+
+def _consistent(model: _Model, sup: SupportSolution, s: list[float], kind: str
+                ) -> tuple[bool, list[float], bool]:
+    roots = _scan_roots(sup, model, sup.boundaries[0], np.pi)
+    w0 = float(sup.Y[0, 0])
+    kind_ok = (w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13
+    same = len(roots) == len(s) and np.allclose(roots, s, rtol=0.0, atol=2 * _SCAN_STEP)
+    return kind_ok and same, roots, kind_ok
+
+
+def _bilinear_newton(model: _Model, family: ContactFamily, cand: list[float], kind: str
+                     ) -> tuple[SupportSolution, list[float]]:
     prev = None
     for _ in range(_MAX_ITER):
         sup, s, kind = _newton_switches(model, family, cand, kind)
-        roots = _scan_roots(sup, model, theta_L, np.pi)
-        w0 = float(sup.Y[0, 0])
-        kind_ok = (w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13
-        if kind_ok and len(roots) == len(s) and np.allclose(roots, s, rtol=0.0,
-                                                             atol=2 * _SCAN_STEP):
+        ok, roots, kind_ok = _consistent(model, sup, s, kind)
+        if ok:
             return sup, s
         sig = np.concatenate([sup.Y[0], sup.Y[-1]])
         if prev is not None and np.max(np.abs(sig - prev)) <= 1e-13 * np.max(np.abs(sig)):
@@ -202,7 +240,27 @@ def _regions(model: _Model, family: ContactFamily, law: str,
         cand = roots
     raise ConvergenceError(
         f"sidewall regions (bilinear law) did not settle at θ_L = "
-        f"{math.degrees(theta_L):.4g}°")
+        f"{math.degrees(family.theta_L):.4g}°")
+
+
+def _bilinear_fixed_point(model: _Model, family: ContactFamily, sup: SupportSolution
+                          ) -> tuple[SupportSolution, list[float]]:
+    """Fallback: switches ← roots of the current solution, until nothing changes (robust
+    when a shallow dip of u_r − u_r0 opens or closes between two switches)."""
+    theta_L = family.theta_L
+    prev = None
+    for _ in range(4 * _MAX_ITER):
+        kind = "compression" if float(sup.Y[0, 0]) <= 0.0 else "tension"
+        roots = _refine_roots(model, sup, _scan_roots(sup, model, theta_L, np.pi))
+        sup = solve_support(family, model.props, roots, kind)
+        ok, _, _ = _consistent(model, sup, roots, kind)
+        sig = np.concatenate([sup.Y[0], sup.Y[-1]])
+        if ok or (prev is not None and
+                  np.max(np.abs(sig - prev)) <= 1e-14 * np.max(np.abs(sig))):
+            return sup, roots
+        prev = sig
+    raise ConvergenceError(
+        f"sidewall regions (bilinear law) did not settle at θ_L = {math.degrees(theta_L):.4g}°")
 
 
 def _three_region(model: _Model, family: ContactFamily,
@@ -240,13 +298,13 @@ def _three_region_bracketed(model: _Model, family: ContactFamily
         return float(sup.Y[sup.boundary_nodes[1], 0])
 
     grid = theta_L + (np.pi - theta_L) * np.linspace(0.0, 1.0, 33)[1:-1] ** 2
-    values = [F(x) for x in grid]
     lo, flo = theta_L + 1e-9, F(theta_L + 1e-9)
     if flo > 0.0:
         tension = solve_support(family, model.props, [], "tension")
         if not _scan_roots(tension, model, theta_L, np.pi):
             return tension, []              # no compression region: θ_S = θ_L
-    for x, fx in zip(grid, values, strict=True):
+    for x in grid:
+        fx = F(x)
         if flo < 0.0 < fx:
             root = brentq(F, lo, x, xtol=1e-14, rtol=4 * np.finfo(float).eps)
             sup = solve_support(family, model.props, [root], "compression")
@@ -373,12 +431,28 @@ def _fields(model: _Model, family: ContactFamily, sup: SupportSolution, sc: _Sca
     return Fields(**arrays)
 
 
-def _peak_pressure(model: _Model, family: ContactFamily, sup: SupportSolution,
-                   sc: _Scalars) -> float:
+def _pressure_range(model: _Model, family: ContactFamily, sup: SupportSolution,
+                    sc: _Scalars) -> tuple[float, float]:
+    """Smallest and largest contact pressure on the patch [Pa] (corrected if sc is)."""
     dense = np.linspace(0.0, sc.theta_L, 201)
     _, pd = family.states(dense, sup.c)
     scale = model.coef.pressure_scale(model.params.b) * sc.sigma
-    return float(np.max(pd)) * scale + (model.params.P - sc.p_struct)
+    shift = model.params.P - sc.p_struct
+    return float(np.min(pd)) * scale + shift, float(np.max(pd)) * scale + shift
+
+
+def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
+    out = []
+    if p_min < 0.0:
+        out.append(
+            f"the contact pressure is negative on part of the patch (down to "
+            f"{p_min * 1e-5:.3g} bar): the belt would lift off there, so the prescribed "
+            f"θ_L = {sol.theta_L_deg:.3g}° is too large for these stiffnesses")
+    if sol.load <= 0.0:
+        out.append(
+            f"the corrected load is not positive (F = {sol.load:.4g} N): the P* correction "
+            "of thesis section 2.6 is outside its range here; compare the linear solution")
+    return tuple(out)
 
 
 # ---------------------------------------------------------------- public API
@@ -441,12 +515,38 @@ def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None
                          sidewall_law, int(n_theta))
 
 
+def _refine_roots(model: _Model, sup: SupportSolution, s: list[float]) -> list[float]:
+    """Newton on w(θ) of the final solution, so that each reported switch is a root of the
+    reported solution (it already is to O(step²) in the solution; this polishes θ_S)."""
+    out = []
+    for i, x in enumerate(s):
+        lo = sup.boundaries[0] if i == 0 else s[i - 1]
+        hi = np.pi if i == len(s) - 1 else s[i + 1]
+        t = x
+        for _ in range(6):
+            y = sup.evaluate(np.array([t]), model.props)[:, 0]
+            w, wp = y[0], y[1] - y[2] + model.coef.s * y[4]
+            if wp == 0.0:
+                break
+            nxt = t - w / wp
+            if not lo < nxt < hi or abs(nxt - x) > 1e-3:
+                t = x
+                break
+            done = abs(nxt - t) < 1e-15
+            t = nxt
+            if done:
+                break
+        out.append(float(t))
+    return out
+
+
 @lru_cache(maxsize=512)
 def _internal(params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str
               ) -> tuple[_Model, ContactFamily, SupportSolution, list[float], _Scalars]:
     model = _model(params)
     family = _family(model, theta_L, m)
     sup, switches = _regions(model, family, law, None)
+    switches = _refine_roots(model, sup, switches)
     sc = _scalars(model, family, sup, corrected)
     return model, family, sup, switches, sc
 
@@ -474,7 +574,7 @@ def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: 
                   law: str, n_theta: int) -> Solution:
     model, family, sup, switches, sc = _internal(params, theta_L, m, corrected, law)
     fields = _fields(model, family, sup, sc, _grid(theta_L, sup.boundaries, n_theta))
-    peak = _peak_pressure(model, family, sup, sc)
+    p_min, peak = _pressure_range(model, family, sup, sc)
     regions = [Region("contact", 0.0, theta_L)]
     regions += [Region(k, float(sup.boundaries[i]), float(sup.boundaries[i + 1]))
                 for i, k in enumerate(sup.kinds)]
@@ -493,7 +593,7 @@ def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: 
         fields=fields,
     )
     _check_finite(sol)
-    return sol
+    return dataclasses.replace(sol, warnings=_warnings(sol, p_min))
 
 
 def _check_finite(sol: Solution) -> None:

@@ -218,3 +218,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ConvergenceError as e:
         print(f"tire2d {args.command}: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:            # e.g. `tire2d curve --csv | head`
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1

@@ -36,7 +36,7 @@ __all__ = ["ContactFamily", "exact_contact_family", "contact_states"]
 
 #: Relative size of the last Chebyshev coefficients accepted as converged.
 CHEB_TOL = 1e-13
-CHEB_DEGREES = (14, 20, 32, 56, 100, 180)
+CHEB_DEGREES = (14, 20, 32, 56, 100, 180, 320)
 
 
 @dataclass(frozen=True, eq=False)
@@ -271,7 +271,8 @@ def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamil
     for n in CHEB_DEGREES:
         fam = _family(coef, theta_L, n, stiff)
         tail = fam.residual_tail()
-        if tail < CHEB_TOL:
+        # at high degree, round-off in the derived pressure sets a floor near n²·1e-17
+        if tail < max(CHEB_TOL, n * n * 1e-17):
             return fam
     raise ConvergenceError(
         f"contact region not resolved: Chebyshev tail {tail:.1e} at degree "

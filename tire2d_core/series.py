@@ -139,6 +139,10 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
     for i in range(K - 1):
         Y[i + 1] = theta_L * (A @ Y[i] + forcing[i]) / (i + 1)
         size = np.abs(Y[i + 1]).max()
+        if not np.isfinite(size) or size > 1e250:
+            raise ConvergenceError(
+                f"finite series (m = {m}): the contact region's power series overflows for "
+                "these stiff inputs; use the converged solution (m = None)")
         biggest = max(biggest, size)
         if i > 8 and size < 1e-18 * biggest and np.abs(Y[i]).max() < 1e-18 * biggest:
             used = i + 2

@@ -547,6 +547,8 @@ def _internal(params: TireParams, theta_L: float, m: int | None, corrected: bool
     family = _family(model, theta_L, m)
     sup, switches = _regions(model, family, law, None)
     switches = _refine_roots(model, sup, switches)
+    # report the polished switches as the region boundaries (they moved by O(1e-9) rad)
+    sup = dataclasses.replace(sup, boundaries=np.array([theta_L, *switches, np.pi]))
     sc = _scalars(model, family, sup, corrected)
     return model, family, sup, switches, sc
 

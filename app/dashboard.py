@@ -525,8 +525,10 @@ class Dashboard(pn.viewable.Viewer):
             self.card.object = self._card_html(design, sol, update=self.update_count + 1,
                                                compute_ms=compute_ms)
             self._update_pins_list(design)
-            if notices:
-                self._show("warning", "<br>".join(notices))
+            cautions = [f"Outside the model's assumptions: {w}"
+                        for w in getattr(sol, "warnings", ())]
+            if notices or cautions:
+                self._show("warning", "<br>".join([*(notices or []), *cautions]))
             else:
                 self._show("info", "")
             self._push_url()

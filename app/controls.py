@@ -51,7 +51,7 @@ class ParamControl:
             f"<span style='font-size:12.5px'>{spec.label}</span>"
             f"<span style='font-size:11px;color:#777'>{scale_note}</span>",
             margin=(4, 5, 0, 5), width=width - 105, css_classes=[f"label-{spec.name}"])
-        common = dict(name="", show_value=False, width=width - 105, margin=(2, 8),
+        common = dict(label="", show_value=False, width=width - 105, margin=(2, 8),
                       css_classes=[f"slider-{spec.name}"])
         if self.log:
             floor = lo if lo > 0 else spec.to_display(spec.log_floor)
@@ -70,7 +70,7 @@ class ParamControl:
         if self.log:
             tip += " The slider is logarithmic; type an exact value (0 too, where allowed) here."
         self.input = pn.widgets.FloatInput(
-            name=f"{spec.symbol} [{spec.display_unit}]" if spec.display_unit else spec.symbol,
+            label=f"{spec.symbol} [{spec.display_unit}]" if spec.display_unit else spec.symbol,
             value=spec.to_display(si_value), width=95, margin=(0, 5, 4, 0), description=tip,
             css_classes=[f"input-{spec.name}"], format="0[.][000000]")
         self.slider.param.watch(self._slider_released, "value_throttled")

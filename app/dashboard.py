@@ -164,13 +164,13 @@ class Dashboard(pn.viewable.Viewer):
     def _build_widgets(self) -> None:
         w = SIDEBAR_WIDTH - 20
         self.preset_select = pn.widgets.Select(
-            name="Preset (thesis parameter sets)",
+            label="Preset (thesis parameter sets)",
             options={title: key for key, title in PRESET_TITLES.items()},
             value=DEFAULT_PRESET, width=w, css_classes=["preset-select"],
             description="Load one of the thesis's parameter sets (Tables 3.1 and 3.2).")
         self.preset_select.param.watch(self._on_preset, "value")
         self.reset_button = pn.widgets.Button(
-            name="Reset to preset", button_type="default", width=w // 2 - 5,
+            label="Reset to preset", color="default", width=w // 2 - 5,
             css_classes=["reset-button"],
             description="Back to the selected preset, θ_L = 10°, converged series.")
         self.reset_button.on_click(self._on_reset)
@@ -181,7 +181,7 @@ class Dashboard(pn.viewable.Viewer):
             THETA_L_SPEC, math.radians(self._theta_L_deg), self._on_theta,
             minimum_display=THETA_L_MIN_DEG, width=w)
         self.mag_select = pn.widgets.Select(
-            name="Display magnification of the displacements",
+            label="Display magnification of the displacements",
             options={("×1 (true scale)" if k == 1 else f"×{k}"): k for k in MAGNIFICATIONS},
             value=1, width=w, css_classes=["mag-select"],
             description="Multiplies the belt displacements in the deformed-shape plot only.")
@@ -189,16 +189,16 @@ class Dashboard(pn.viewable.Viewer):
         m_opts = {"converged (exact, m → ∞)": "converged"}
         m_opts.update({f"m = {k} ({k + 1} pressure terms)": str(k) for k in m_choices()})
         self.m_select = pn.widgets.Select(
-            name="Contact-pressure series terms m", options=m_opts, value="converged",
+            label="Contact-pressure series terms m", options=m_opts, value="converged",
             width=w, css_classes=["m-select"],
             description="The thesis writes the contact pressure as a cosine series with m + 1 "
                         "terms; 'converged' is its exact limit.")
         self.m_select.param.watch(self._on_model, "value")
         self.corrected_box = pn.widgets.Checkbox(
-            name="P* correction (thesis §2.6)", value=True, css_classes=["corrected-box"])
+            label="P* correction (thesis §2.6)", value=True, css_classes=["corrected-box"])
         self.corrected_box.param.watch(self._on_model, "value")
         self.law_select = pn.widgets.Select(
-            name="Sidewall law", options=SIDEWALL_LAWS, value="bilinear", width=w,
+            label="Sidewall law", options=SIDEWALL_LAWS, value="bilinear", width=w,
             css_classes=["law-select"],
             description="Bilinear: K_r^C or K_r^T wherever the belt is inside or outside its "
                         "inflated radius. Three-region: the thesis's single switch at θ_S.")
@@ -209,20 +209,20 @@ class Dashboard(pn.viewable.Viewer):
         self.card = pn.pane.HTML("", width=460, css_classes=["results-card"], margin=(5, 10))
 
         self.pin_button = pn.widgets.Button(
-            name="Pin this design", button_type="primary", width=w // 2 - 5,
+            label="Pin this design", color="primary", width=w // 2 - 5,
             css_classes=["pin-button"],
             description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).")
         self.pin_button.on_click(self._on_pin)
         self.pins_column = pn.Column(margin=0, css_classes=["pins"])
         self.download_fields = pn.widgets.FileDownload(
             callback=self._fields_csv, filename="tire2d_fields.csv", label="Fields CSV",
-            button_type="default", width=150, css_classes=["download-fields"], embed=False)
+            color="default", width=150, css_classes=["download-fields"], embed=False)
         self.download_curve = pn.widgets.FileDownload(
             callback=self._curve_csv, filename="tire2d_load_curve.csv", label="Load curve CSV",
-            button_type="default", width=150, css_classes=["download-curve"], embed=False)
+            color="default", width=150, css_classes=["download-curve"], embed=False)
         self.download_json = pn.widgets.FileDownload(
             callback=self._design_json, filename="tire2d_design.json",
-            label="Parameters + results JSON", button_type="default", width=200,
+            label="Parameters + results JSON", color="default", width=200,
             css_classes=["download-json"], embed=False)
 
     # ------------------------------------------------------------------------------ layout
@@ -561,7 +561,7 @@ class Dashboard(pn.viewable.Viewer):
         self._pins_shown = tuple(self._pins)
         rows, self._pin_labels = [], []
         for k, text in enumerate(labels):
-            btn = pn.widgets.Button(name="✕", width=34, height=30, margin=(0, 4),
+            btn = pn.widgets.Button(label="✕", width=34, height=30, margin=(0, 4),
                                     css_classes=[f"unpin-{k + 1}"],
                                     description=f"Remove pin {k + 1}")
             btn.on_click(lambda event, k=k: self._remove_pin(k))

@@ -1,0 +1,105 @@
+"""The dashboard object without a browser or server (fast): URL state, errors, downloads,
+pins.  Not marked ``browser``."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+
+import pytest
+
+from app.dashboard import Dashboard, Design, diff_text
+from app.server import websocket_origins
+from tire2d_core import preset
+from tire2d_core.params import parameter_specs
+from tire2d_core.solver import solve
+
+
+@pytest.fixture(scope="module")
+def dash():
+    return Dashboard(query={})
+
+
+def test_controls_come_from_metadata(dash):
+    for spec in parameter_specs():
+        ctl = dash.controls[spec.name]
+        assert ctl.input.label.startswith(spec.symbol)
+        assert spec.display_unit in ctl.input.label
+        assert ctl.log == spec.log
+        assert spec.label in ctl.label.object
+        assert ctl.si_value == pytest.approx(getattr(preset("thesis-2bar"), spec.name))
+
+
+def test_query_round_trip():
+    d = Dashboard(query={"EA": "2e7", "P": "150000", "theta_L_deg": "12.5", "m": "converged",
+                         "corrected": "false", "law": "three-region", "mag": "5"})
+    assert d.status.visible is False
+    q = d.query()
+    d2 = Dashboard(query=q)
+    assert d2.current_design() == d.current_design()
+    assert d2.current_design() == Design(preset("thesis-2bar").replace(EA=2e7, P=1.5e5), 12.5,
+                                         None, False, "three-region")
+
+
+def test_bad_query_reported_and_defaults_used():
+    d = Dashboard(query={"EA": "nan", "K_rT": "-1", "theta_L_deg": "0.1", "bogus": "3",
+                         "F_p": "1e5"})
+    text = d.status.object
+    assert d.status.visible and d.status.alert_type == "warning"
+    for part in ("EA='nan'", "K_rT='-1'", "theta_L_deg='0.1'", "'bogus'", "F_p"):
+        assert part in text
+    assert d.current_design().params == preset("thesis-2bar")
+
+
+def test_invalid_input_keeps_last_good(dash):
+    good = dash._last
+    dash._on_param("F_p", 1e6)
+    assert dash.status.alert_type == "danger"
+    assert "F_p" in dash.status.object and "Traceback" not in dash.status.object
+    assert dash._last is good
+    assert "Last valid design" in dash.card.object
+    dash._on_param("F_p", 0.0)
+    dash._on_theta("theta_L", math.radians(0.2))
+    assert "θ_L" in dash.status.object and dash.status.alert_type == "danger"
+    dash._on_theta("theta_L", math.radians(10.0))
+    assert dash.status.visible is False
+    assert "Last valid design" not in dash.card.object
+
+
+def test_downloads_match_the_core(dash):
+    sol = solve(preset("thesis-2bar"), 10.0)
+    fields = list(csv.DictReader(dash._fields_csv()))
+    assert len(fields) == len(sol.fields.theta)
+    assert float(fields[0]["u_r_m"]) == pytest.approx(sol.fields.u_r[0], rel=1e-9)
+    curve = list(csv.DictReader(dash._curve_csv()))
+    assert len(curve) == 40
+    data = json.load(io.StringIO(dash._design_json().getvalue()))
+    assert data["params"] == preset("thesis-2bar").to_dict()
+    assert data["results"]["load_N"] == pytest.approx(sol.load, rel=1e-12)
+
+
+def test_pins_and_diff_text():
+    d = Dashboard(query={})
+    d._on_pin()
+    d._on_param("GA", 1600.0)
+    d._on_pin()
+    d._on_param("P", 1e5)
+    assert len(d._pins) == 2
+    labels = [item.label.value for item in d.plots.pin_items[0] if item.visible]
+    assert labels[0].startswith("pin 1: ") and "GA = 0.800 (now 1.60) kN" in labels[0]
+    assert "P = 2.00 (now 1.00) bar" in labels[1]
+    a = Design(preset("thesis-2bar"), 10.0, None, True, "bilinear")
+    assert diff_text(a, a) == "same as current"
+    d._remove_pin(0)
+    assert len(d._pins) == 1
+    assert sum(item.visible for item in d.plots.pin_items[1]) == 1
+
+
+def test_websocket_origins(monkeypatch):
+    monkeypatch.delenv("TIRE2D_ALLOW_WEBSOCKET_ORIGIN", raising=False)
+    assert websocket_origins(5006) == ["localhost:5006", "127.0.0.1:5006"]
+    monkeypatch.setenv("TIRE2D_ALLOW_WEBSOCKET_ORIGIN", "a.example:80, b.example")
+    assert websocket_origins(5006) == ["a.example:80", "b.example"]
+    assert websocket_origins(5006, ["c:1"]) == ["c:1"]

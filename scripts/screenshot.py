@@ -37,6 +37,8 @@ def shoot(url: str, out: Path, width: int, height: int, full_page: bool, demo: b
                     n = page.locator("[class*=pin-label-]").count()
                     page.locator(".pin-button button").click()
                     page.locator(f".pin-label-{n + 1}").wait_for()
+        page.mouse.move(2, 2)  # no hover tooltip, no focused box in the picture
+        page.mouse.click(2, 2)
         page.wait_for_timeout(1500)  # let Bokeh finish laying out the canvases
         out.parent.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(out), full_page=full_page)

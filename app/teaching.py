@@ -16,14 +16,15 @@ This is the two-dimensional tire model of T. R. Lewis, *Development of a two-dim
 of a pneumatic tire* (M.S. thesis, Clemson University). It looks at one slice through the
 middle of the tire, in the plane of the wheel, and describes the tire as two parts:
 
-* the **belt** — the stiff band under the tread — treated as a thin curved beam that can
-  stretch (EA), bend (EI) and shear (GA) (a *Timoshenko* beam: one whose cross-sections may
-  tilt relative to its centre line);
+* the **belt** — the stiff band under the tread — treated as a curved beam (the theory of
+  Gasmi et al., 2011) that can stretch (EA), bend (EI) and shear (GA): a *Timoshenko* beam,
+  one whose cross-sections may tilt relative to its centre line;
 * the **sidewalls**, treated as a bed of springs that ties the belt to the rigid wheel rim,
   radially (K_r) and around the circumference (K_θ).
 
 The air pressure P pushes the belt outward; the tire is then pressed onto flat, rigid,
-frictionless ground. All forces are per tire, acting over the belt width b. The equations are
+frictionless ground. Pressures act over the belt width b; forces and loads are for the whole
+tire. The equations are
 linear in each region and are solved exactly (no meshing), which is why every change redraws
 in milliseconds. You choose the **contact half-angle θ_L** (half the angle the flat patch
 subtends at the wheel centre); the deflection and the load follow from it.
@@ -31,6 +32,9 @@ subtends at the wheel centre); the deflection and the load follow from it.
 
 _REGIONS = """
 ### The regions around the tire
+
+u_r is the belt's radial displacement (outward positive) and u_r0 its value in the inflated,
+unloaded tire; θ is the angle around the wheel from the centre of the contact patch.
 
 * **Contact patch** (|θ| ≤ θ_L): the belt lies flat on the ground, which pushes back with the
   contact pressure shown in the pressure plot.
@@ -63,6 +67,10 @@ pressure, to N, and to the load as (P − P\\*) × contact area. The load become
 
 The **number of pressure terms m** selects the thesis's finite series for the contact pressure
 (m + 1 terms); "converged" is the exact limit. Stepping m up shows the series converge.
+
+The thesis validated this two-step procedure against a geometrically nonlinear finite-element
+model of a non-pneumatic tire, and compared load–deflection curves with measurements on a
+pneumatic tire from 0 to 4 bar.
 """
 
 _UNITS = """

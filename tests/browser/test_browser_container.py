@@ -10,11 +10,12 @@ import shlex
 import shutil
 import socket
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
-from app.browser_support import start_server, stop_server, wait_for_dashboard
+from app.browser_support import free_port, start_server, stop_server, wait_for_dashboard
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(180)]
 
@@ -92,6 +93,31 @@ def test_dockerfile_cmd_serves_the_dashboard(browser):
             page.goto(f"http://127.0.0.1:{port}/")
             wait_for_dashboard(page)
             page.locator(".results-card [data-q=load]").wait_for()
+            assert errors == []
+        finally:
+            ctx.close()
+    finally:
+        stop_server(proc)
+
+
+def test_panel_serve_script(browser):
+    """``panel serve app/main.py`` works as well as ``tire2d serve``."""
+    port = free_port()
+    cmd = [sys.executable, "-m", "panel", "serve", "app/main.py", "--port", str(port),
+           "--address", "127.0.0.1", "--liveness", "--allow-websocket-origin",
+           f"127.0.0.1:{port}"]
+    proc = start_server(cmd, port)
+    try:
+        ctx = browser.new_context(viewport={"width": 1420, "height": 1000})
+        try:
+            page = ctx.new_page()
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.goto(f"http://127.0.0.1:{port}/main?theta_L_deg=5")
+            wait_for_dashboard(page)
+            page.locator(".results-card [data-q=theta_L]").filter(has_text="5.00").wait_for()
+            assert page.title().startswith("tire2d")
             assert errors == []
         finally:
             ctx.close()

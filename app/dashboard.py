@@ -31,7 +31,7 @@ from tire2d_core.params import (
 from tire2d_core.results import REGION_CODES
 
 from .controls import ParamControl, round_sig
-from .plots import MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
+from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
 from .teaching import teaching_markdown
 
 __all__ = ["Dashboard", "THETA_L_MIN_DEG", "THETA_L_MAX_DEG", "DEFAULTS"]
@@ -40,7 +40,6 @@ log = logging.getLogger("tire2d.app")
 
 THETA_L_MIN_DEG = 0.5
 THETA_L_MAX_DEG = THETA_L_SPEC.to_display(THETA_L_SPEC.maximum)
-MAGNIFICATIONS = (1, 2, 5, 10, 20, 50)
 SIDEWALL_LAWS = {"true bilinear law (default)": "bilinear",
                  "thesis three-region law": "three-region"}
 DEFAULT_PRESET = "thesis-2bar"
@@ -593,13 +592,13 @@ class Dashboard(pn.viewable.Viewer):
              _fmt(sol.counter_deflection * 1e3), "mm"),
             ("mean_pressure", "Mean contact pressure", _fmt(sol.mean_pressure * 1e-5), "bar"),
             ("peak_pressure", "Peak contact pressure", _fmt(sol.peak_pressure * 1e-5), "bar"),
-            ("N_edge", "Belt force at the edge N(θ_L)", _fmt(sol.N_edge * 1e-3), "kN"),
+            ("N_edge", "Edge belt force N(θ_L)", _fmt(sol.N_edge * 1e-3), "kN"),
         ]
         body = "".join(
             f"<tr><td>{label}</td><td class='v' data-q='{key}'>{value}</td><td>{unit}</td></tr>"
             for key, label, value, unit in rows)
         body += (f"<tr><td>Sidewall regions</td><td class='v' data-q='regions' colspan=2>"
-                 f"{region_text}{f' ({n_switch} switch angles)' if n_switch > 1 else ''}"
+                 f"{region_text}{f' ({n_switch} switches)' if n_switch > 1 else ''}"
                  f"</td></tr>")
         stale_note = ("<div data-q='stale' style='color:#a00;font-weight:600'>Last valid design "
                       "(the current inputs have an error)</div>" if stale else "")

@@ -15,7 +15,7 @@ from bokeh.plotting import figure
 
 from tire2d_core.results import REGION_CODES
 
-__all__ = ["REGION_STYLE", "PIN_COLORS", "MAX_PINS", "Plots"]
+__all__ = ["REGION_STYLE", "PIN_COLORS", "MAX_PINS", "MAGNIFICATIONS", "Plots"]
 
 #: colour and legend label of each region kind (same colours in every plot)
 REGION_STYLE = {
@@ -23,6 +23,8 @@ REGION_STYLE = {
     "compression": ("#1f77b4", "compression support (u_r < u_r0, K_r^C)"),
     "tension": ("#2ca02c", "tension support (u_r > u_r0, K_r^T)"),
 }
+#: display magnifications offered for the deformed shape
+MAGNIFICATIONS = (1, 2, 5, 10, 20, 50, 100)
 PIN_COLORS = ("#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf")
 MAX_PINS = len(PIN_COLORS)
 TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
@@ -177,6 +179,13 @@ class Plots:
         R_i = sol.R_i
         th = fl.theta
         xr, yr = R_i * np.sin(th), -R_i * np.cos(th)
+        # a magnification that would push the belt past the wheel centre is reduced to the
+        # largest one that keeps every displacement below a quarter of the radius
+        requested = mag
+        biggest = float(np.max(np.hypot(fl.x - xr, fl.y - yr)))
+        if biggest > 0 and mag * biggest > 0.25 * R_i:
+            allowed = [m for m in MAGNIFICATIONS if m * biggest <= 0.25 * R_i]
+            mag = max(allowed) if allowed else 1
         x = (xr + mag * (fl.x - xr)) * 1e3
         y = (yr + mag * (fl.y - yr)) * 1e3
         data = {"x": x}
@@ -209,8 +218,10 @@ class Plots:
             la.append("left")
         self.marks.data = {"x0": x0, "y0": y0, "x1": x1, "y1": y1}
         self.mark_labels.data = {"x": lx, "y": ly, "text": lt, "align": la}
-        mag_text = "true scale (×1)" if mag == 1 else f"displacements magnified ×{mag:g}"
-        self.fig_shape.title.text = f"Deformed belt at θ_L = {sol.theta_L_deg:.2f}° — {mag_text}"
+        mag_text = "true scale (×1)" if mag == 1 else f"displacements ×{mag:g}"
+        if mag != requested:
+            mag_text += f" (×{requested:g} too large)"
+        self.fig_shape.title.text = f"Deformed belt, θ_L = {sol.theta_L_deg:.2f}°, {mag_text}"
 
         # contact pressure along the patch (true scale)
         c = np.abs(th) <= sol.theta_L + 1e-12

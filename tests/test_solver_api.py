@@ -116,8 +116,9 @@ def test_invalid_params_object():
 
 def test_no_support_is_a_clear_error():
     p = preset("non-pneumatic").replace(K_rT=0.0)
-    with pytest.raises(ValueError, match="no sidewall support"):
+    with pytest.raises(ValueError, match="no sidewall support.*K_rT or K_theta"):
         solve(p, 10.0)
+    assert solve(preset("thesis-2bar").replace(K_rT=0.0), 10.0).load > 0   # K_θ supports
 
 
 def test_every_offered_m_solves():

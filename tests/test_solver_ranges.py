@@ -81,7 +81,7 @@ def _extremes():
 @pytest.mark.parametrize("case,name,value", _extremes())
 def test_each_parameter_at_either_end_of_its_range(case, name, value):
     params = preset(case).replace(**{name: value})
-    if params.K_rT == params.K_rC == params.K_theta == 0.0:
+    if params.K_rT == params.K_theta == 0.0:
         with pytest.raises(ValueError, match="no sidewall support"):
             solve(params, 10.0)
         return
@@ -109,7 +109,7 @@ def tire_params(draw):
     values = {n: draw(_value(n)) for n in ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC",
                                             "P", "R", "b")}
     values["F_p"] = draw(st.floats(0.0, 1.0)) * values["P"] * values["b"]
-    if values["K_rT"] == values["K_rC"] == values["K_theta"] == 0.0:
+    if values["K_rT"] == values["K_theta"] == 0.0:      # rejected with a clear message
         values["K_rT"] = 1e5
     return TireParams(**values)
 

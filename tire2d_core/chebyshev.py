@@ -75,10 +75,11 @@ def interp_matrix(n: int, a: float, b: float, t: np.ndarray) -> np.ndarray:
     return m
 
 
-def coefficients(values: np.ndarray) -> np.ndarray:
-    """Chebyshev coefficients of the interpolant through values on :func:`points` (axis 0)."""
-    n = values.shape[0] - 1
-    c = dct(values[::-1], type=1, axis=0) / n
+def coefficients(values: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Chebyshev coefficients of the interpolant through values on :func:`points`."""
+    v = np.moveaxis(values, axis, 0)
+    n = v.shape[0] - 1
+    c = dct(v[::-1], type=1, axis=0) / n
     c[0] /= 2.0
     c[-1] /= 2.0
-    return c
+    return np.moveaxis(c, 0, axis)

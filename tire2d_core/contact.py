@@ -23,6 +23,7 @@ of the ring radius).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -32,7 +33,7 @@ from . import chebyshev as cheb
 from .errors import ConvergenceError
 from .ring import RingCoefficients
 
-__all__ = ["ContactFamily", "exact_contact_family", "contact_states"]
+__all__ = ["ContactFamily", "exact_contact_family", "exact_contact_families", "contact_states"]
 
 #: Relative size of the last Chebyshev coefficients accepted as converged.
 CHEB_TOL = 1e-13
@@ -137,23 +138,22 @@ def _rows(coef: RingCoefficients, theta: np.ndarray) -> tuple[np.ndarray, np.nda
     y_phi = -c / den
     y_x = -(a - sh) * s * c / den
     y_g = 1.0 / den
-    k = theta.size
-    B = np.zeros((k, 4, 4))
-    Gg = np.zeros((k, 4))
-    Ggp = np.zeros((k, 4))
+    B = np.zeros((*theta.shape, 4, 4))
+    Gg = np.zeros((*theta.shape, 4))
+    Ggp = np.zeros((*theta.shape, 4))
     # h′ = −R φ sinθ + R V sinθ/GA + R N cosθ/EA, with N, V from X and Y
-    B[:, 0, 1] = -s + y_phi * s * c * (a - sh)
-    B[:, 0, 3] = sh * s * s + a * c * c + y_x * s * c * (a - sh)
-    Ggp[:, 0] = y_g * s * c * (a - sh)
+    B[..., 0, 1] = -s + y_phi * s * c * (a - sh)
+    B[..., 0, 3] = sh * s * s + a * c * c + y_x * s * c * (a - sh)
+    Ggp[..., 0] = y_g * s * c * (a - sh)
     # φ′ = R M/EI
-    B[:, 1, 2] = e
+    B[..., 1, 2] = e
     # M′ = R V
-    B[:, 2, 1] = -y_phi * c
-    B[:, 2, 3] = s - y_x * c
-    Ggp[:, 2] = -y_g * c
+    B[..., 2, 1] = -y_phi * c
+    B[..., 2, 3] = s - y_x * c
+    Ggp[..., 2] = -y_g * c
     # X′ = R K_θ u cosθ + R K_r w sinθ
-    B[:, 3, 0] = kt * c * c + kr * s * s
-    Gg[:, 3] = s * c * (kt - kr)
+    B[..., 3, 0] = kt * c * c + kr * s * s
+    Gg[..., 3] = s * c * (kt - kr)
     return B, Gg, Ggp
 
 
@@ -252,6 +252,87 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
     )
 
 
+@lru_cache(maxsize=16)
+def _kron_unit(n: int) -> np.ndarray:
+    k = np.kron(np.eye(4), cheb.diff_matrix(n, -1.0, 1.0))
+    k.flags.writeable = False
+    return k
+
+
+def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]
+                           ) -> list[ContactFamily]:
+    """:func:`exact_contact_family` for many half-angles at once (vectorized over θ_L
+    where the patch is not stiff; same results)."""
+    th = np.asarray(thetas, dtype=float)
+    if th.size == 0 or _growth(coef) * th.max() > 2.0:
+        return [exact_contact_family(coef, t) for t in th]
+    n = CHEB_DEGREES[0]
+    m = n + 1
+    x = (1.0 - np.cos(np.pi * np.arange(m) / n)) / 2.0        # points on [0, 1]
+    theta = th[:, None] * x[None, :]                           # (A, m)
+    B, Gg, Ggp = _rows(coef, theta)
+    s, c = np.sin(theta), np.cos(theta)
+    ii, kk, keep, free, rest = _layout(n)
+    A = th.size
+    op = _kron_unit(n)[None, :, :] * (2.0 / th)[:, None, None]
+    op[:, ii, kk] -= B.transpose(0, 2, 3, 1)
+    k = 4 * n + 2
+    rows = np.zeros((A, k, 4 * m + 1))
+    rows[:, :4 * n, :4 * m] = op[:, keep]
+    rows[:, :4 * n, -1] = -Gg.transpose(0, 2, 1).reshape(A, -1)[:, keep]
+    rhs = np.zeros((A, k))
+    rhs[:, :4 * n] = (-Gg * (1.0 - c)[..., None] - Ggp * s[..., None]).transpose(
+        0, 2, 1).reshape(A, -1)[:, keep]
+    rows[:, 4 * n, 0] = 1.0
+    rows[:, 4 * n + 1, m] = 1.0
+    sol = np.linalg.solve(rows[:, :, rest], np.concatenate(
+        [rhs[:, :, None], -rows[:, :, free]], axis=2))
+    x_p = np.zeros((A, 4 * m + 1))
+    x_p[:, rest] = sol[:, :, 0]
+    basis = np.zeros((A, 4 * m + 1, 3))
+    basis[:, rest] = sol[:, :, 1:]
+    basis[:, free, [0, 1, 2]] = 1.0
+    null, _ = np.linalg.qr(basis)
+    cols = np.concatenate([x_p[:, :, None], null], axis=2)      # (A, 4m+1, 4)
+    z = cols[:, :-1].reshape(A, 4, m, 4).transpose(1, 0, 2, 3)  # (4, A, m, 4)
+    rho = np.array([1.0, 0.0, 0.0, 0.0])
+    edge, _ = contact_states(coef, th[:, None], z[:, :, -1, :], cols[:, -1], rho)
+    _, p = contact_states(coef, theta[:, :, None], z, cols[:, None, -1], rho)
+    w_cc = cheb.cc_weights(n, 0.0, 1.0)
+    loads = np.einsum("j,ajc->ac", w_cc, p) * th[:, None]
+    # resolution check per angle, as in ContactFamily.residual_tail
+    zc = np.abs(cheb.coefficients(z, axis=2)[:, :, -2:, :]).max(axis=(2, 3))   # (4, A)
+    zs = np.abs(z).max(axis=(2, 3))
+    ztail = np.where(zs > 0, np.maximum(zc - 1e-14 * zs.max(axis=0), 0.0)
+                     / np.where(zs > 0, zs, 1.0), 0.0).max(axis=0)
+    ps = np.abs(p).max(axis=(1, 2))
+    ptail = np.abs(cheb.coefficients(p, axis=1)[:, -2:, :]).max(axis=(1, 2)) / np.where(
+        ps > 0, ps, 1.0)
+    out = []
+    for i in range(A):
+        if max(ztail[i], ptail[i]) >= CHEB_TOL or not np.all(np.isfinite(cols[i])):
+            out.append(exact_contact_family(coef, float(th[i])))
+            continue
+        out.append(ContactFamily(
+            theta_L=float(th[i]),
+            edge_particular=edge[:, i, 0].copy(),
+            edge_basis=edge[:, i, 1:].copy(),
+            deflection_particular=float(x_p[i, -1]),
+            deflection_basis=null[i, -1].copy(),
+            load_particular=float(loads[i, 0]),
+            load_basis=loads[i, 1:].copy(),
+            _coef=coef, _n=n, _x_p=x_p[i], _null=null[i], _p_nodes=p[i],
+        ))
+    return out
+
+
+@lru_cache(maxsize=256)
+def _growth(coef: RingCoefficients) -> float:
+    """Largest |Re λ| of the reduced equations' matrix B(θ) over 0 ≤ θ ≤ 30°."""
+    B, _, _ = _rows(coef, np.radians([0.0, 10.0, 20.0, 30.0]))
+    return max(float(np.max(np.abs(np.linalg.eigvals(b).real))) for b in B)
+
+
 def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamily:
     """The exact contact-region family for half-angle θ_L [rad], resolved adaptively.
 
@@ -265,9 +346,7 @@ def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamil
         If the Chebyshev series has not converged at the largest degree tried.
     """
     tail = np.inf
-    B, _, _ = _rows(coef, np.array([0.0, theta_L]))
-    growth = max(float(np.max(np.abs(np.linalg.eigvals(b).real))) for b in B)
-    stiff = growth * theta_L > 2.0
+    stiff = _growth(coef) * theta_L > 2.0
     for n in CHEB_DEGREES:
         fam = _family(coef, theta_L, n, stiff)
         tail = fam.residual_tail()

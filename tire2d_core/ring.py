@@ -140,12 +140,16 @@ class Propagator:
         self.A = A
         lam, vec = np.linalg.eig(A)
         self.growth = float(np.max(np.abs(lam.real)))
-        cond = np.linalg.cond(vec)
+        try:
+            inv = np.linalg.inv(vec)
+            cond = np.linalg.norm(vec, 1) * np.linalg.norm(inv, 1)
+        except np.linalg.LinAlgError:
+            cond = np.inf
         self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
         if self.modal:
             self.lam = lam
             self.vec = vec
-            self.vec_inv = np.linalg.inv(vec)
+            self.vec_inv = inv
 
     def matrix(self, tau: float) -> np.ndarray:
         """exp(A τ) for one τ."""
@@ -163,6 +167,13 @@ class Propagator:
             return np.zeros((6, 0))
         mats = scipy.linalg.expm(self.A[None, :, :] * tau[:, None, None])
         return (mats @ y0).T
+
+    def apply_w(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
+        """First component (w) of exp(A τ_j) y0 for an array of τ."""
+        if self.modal:
+            coef = (self.vec_inv @ y0) * self.vec[0]
+            return (np.exp(np.outer(tau, self.lam)) @ coef).real
+        return self.apply(tau, y0)[0]
 
     def pieces(self, length: float) -> int:
         """Number of equal shooting steps for an interval of this length."""

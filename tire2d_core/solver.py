@@ -15,7 +15,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from .contact import ContactFamily, exact_contact_family
+from .contact import ContactFamily, exact_contact_families, exact_contact_family
 from .errors import ConvergenceError
 from .params import TireParams, validate_theta_L_deg
 from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
@@ -35,7 +35,7 @@ M_CHOICES: tuple[int, ...] = tuple(range(0, 13))
 _SCAN_STEP = math.radians(0.5)
 #: Newton step [rad] below which a switch angle is accepted. The solution depends on a
 #: switch only through ∫ w over the step, so its error is O(step²) ≈ 1e-16 relative.
-_SWITCH_TOL = 1e-8
+_SWITCH_TOL = 1e-7
 _MAX_ITER = 60
 
 
@@ -51,10 +51,10 @@ class _Model:
 
 @lru_cache(maxsize=256)
 def _model(params: TireParams) -> _Model:
-    if params.K_rT == 0.0 and params.K_rC == 0.0 and params.K_theta == 0.0:
+    if params.K_rT == 0.0 and params.K_theta == 0.0:
         raise ValueError(
-            "K_rT, K_rC and K_theta are all 0: the belt has no sidewall support; make at "
-            "least one of them positive")
+            "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
+            "outward (tension side); make K_rT or K_theta positive")
     # Notes §6: the loaded problem is solved on the inflated ring R_i = R + u_r0(R, P).
     R_i = params.R + inflation_displacement(params.R, params.P, params.b, params.F_p,
                                             params.EA)
@@ -83,13 +83,14 @@ def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tup
 
 
 def _scan_roots(sup: SupportSolution, model: _Model, lo: float, hi: float) -> list[float]:
-    """Approximate sign changes of w on (lo, hi): scan every 0.5° of the exact solution,
+    """Approximate sign changes of w on (lo, hi): scan every 0.5° of the exact solution
+    (a sign change narrower than that is not resolved),
     then linear interpolation (the switch iteration refines them to round-off)."""
     if hi - lo <= 1e-9:
         return []
     n = max(2, int(math.ceil((hi - lo) / _SCAN_STEP)) + 1)
     t = np.linspace(lo, hi, n)
-    w = sup.evaluate(t, model.props)[0]
+    w = sup.evaluate_w(t, model.props)
     # the ends are region boundaries where w = 0 up to round-off: ignore their sign
     tol = 1e-12 * max(float(np.max(np.abs(w))), 1e-300)
     w[np.abs(w) <= tol] = 0.0
@@ -159,8 +160,10 @@ def _newton_switches(model: _Model, family: ContactFamily, switches: list[float]
             return sup, s, kind
         sig = np.concatenate([sup.Y[0], sup.Y[-1]])
         if prev is not None and np.max(np.abs(sig - prev)) <= 1e-14 * np.max(np.abs(sig)):
-            # the solution no longer moves: what is left is a tangential sign change
-            return sup, s, kind
+            # the solution no longer moves: fine if what is left is a negligible dip
+            if _violation(sup, model) < _VIOLATION_TOL:
+                return sup, s, kind
+            break
         prev = sig
         slope = np.array([_w_and_slope(sup, model.coef, node)
                           for node in sup.boundary_nodes[1:-1]])
@@ -187,7 +190,8 @@ def _newton_switches(model: _Model, family: ContactFamily, switches: list[float]
         s = cand.tolist()
     raise ConvergenceError(
         f"sidewall regions did not converge at θ_L = {math.degrees(theta_L):.4g}° "
-        f"(switch angles {[round(math.degrees(x), 4) for x in s]} deg)")
+        f"(switch angles {[round(math.degrees(x), 4) for x in s]} deg): the bilinear "
+        "sidewall law has no consistent set of regions found for these inputs")
 
 
 def _regions(model: _Model, family: ContactFamily, law: str,
@@ -200,18 +204,42 @@ def _regions(model: _Model, family: ContactFamily, law: str,
     until the regions and the signs agree.
     """
     theta_L = family.theta_L
-    sup, s = _three_region(model, family, guess[:1] if guess else None)
+    sup, s, further = _three_region(model, family, guess[:1] if guess else None)
     if law == "three-region":
         return sup, s
     kind = sup.kinds[0]
-    cand = s + _scan_roots(sup, model, s[0] + _SCAN_STEP, np.pi) if s else \
-        _scan_roots(sup, model, theta_L, np.pi)
+    w0 = float(sup.Y[0, 0])
+    if not further and ((w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13):
+        return sup, s                  # the three-region solution is self-consistent
+    cand = s + further
     if guess and len(guess) > 1 and s:
         cand = [s[0], *guess[1:]]
     try:
         return _bilinear_newton(model, family, cand, kind)
     except ConvergenceError:
         return _bilinear_fixed_point(model, family, sup)
+
+
+def _violation(sup: SupportSolution, model: _Model) -> float:
+    """Largest |w| where its sign contradicts the region's law, relative to max |w|
+    (scanned every 0.5°): 0 for a self-consistent solution."""
+    lo = sup.boundaries[0]
+    n = max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1)
+    t = np.linspace(lo, np.pi, n)
+    w = sup.evaluate_w(t, model.props)
+    scale = float(np.abs(w).max())
+    if scale == 0.0:
+        return 0.0
+    region = np.clip(np.searchsorted(sup.boundaries, t, side="right") - 1, 0,
+                     len(sup.kinds) - 1)
+    tension = np.array([k == "tension" for k in sup.kinds])[region]
+    bad = np.where(tension, -w, w)
+    return float(max(bad.max(), 0.0)) / scale
+
+
+#: A solution whose sign violations of u_r − u_r0 stay below this (relative) is accepted:
+#: a dip that shallow changes nothing measurable and may open and close as switches move.
+_VIOLATION_TOL = 1e-9
 
 
 def _consistent(model: _Model, sup: SupportSolution, s: list[float], kind: str
@@ -225,16 +253,13 @@ def _consistent(model: _Model, sup: SupportSolution, s: list[float], kind: str
 
 def _bilinear_newton(model: _Model, family: ContactFamily, cand: list[float], kind: str
                      ) -> tuple[SupportSolution, list[float]]:
-    prev = None
     for _ in range(_MAX_ITER):
         sup, s, kind = _newton_switches(model, family, cand, kind)
         ok, roots, kind_ok = _consistent(model, sup, s, kind)
         if ok:
             return sup, s
-        sig = np.concatenate([sup.Y[0], sup.Y[-1]])
-        if prev is not None and np.max(np.abs(sig - prev)) <= 1e-13 * np.max(np.abs(sig)):
-            return sup, s          # a tangential dip of u_r − u_r0 that changes nothing
-        prev = sig
+        if _violation(sup, model) < _VIOLATION_TOL:
+            return sup, s          # only a negligible (tangential) dip is unresolved
         if not kind_ok:
             kind = _flip(kind)
         cand = roots
@@ -248,24 +273,26 @@ def _bilinear_fixed_point(model: _Model, family: ContactFamily, sup: SupportSolu
     """Fallback: switches ← roots of the current solution, until nothing changes (robust
     when a shallow dip of u_r − u_r0 opens or closes between two switches)."""
     theta_L = family.theta_L
-    prev = None
+    roots = _refine_roots(model, sup, _scan_roots(sup, model, theta_L, np.pi))
     for _ in range(4 * _MAX_ITER):
         kind = "compression" if float(sup.Y[0, 0]) <= 0.0 else "tension"
-        roots = _refine_roots(model, sup, _scan_roots(sup, model, theta_L, np.pi))
         sup = solve_support(family, model.props, roots, kind)
-        ok, _, _ = _consistent(model, sup, roots, kind)
-        sig = np.concatenate([sup.Y[0], sup.Y[-1]])
-        if ok or (prev is not None and
-                  np.max(np.abs(sig - prev)) <= 1e-14 * np.max(np.abs(sig))):
+        new = _refine_roots(model, sup, _scan_roots(sup, model, theta_L, np.pi))
+        settled = len(new) == len(roots) and (
+            not roots or np.max(np.abs(np.subtract(new, roots))) < 1e-9)
+        if settled or _violation(sup, model) < _VIOLATION_TOL:
             return sup, roots
-        prev = sig
+        roots = new
     raise ConvergenceError(
         f"sidewall regions (bilinear law) did not settle at θ_L = {math.degrees(theta_L):.4g}°")
 
 
-def _three_region(model: _Model, family: ContactFamily,
-                  guess: list[float] | None) -> tuple[SupportSolution, list[float]]:
+def _three_region(model: _Model, family: ContactFamily, guess: list[float] | None
+                  ) -> tuple[SupportSolution, list[float], list[float]]:
     """Thesis's law: compression on (θ_L, θ_S), tension on (θ_S, π), θ_S = first root.
+
+    Returns the solution, [θ_S] (empty if there is no compression region or no sign
+    change) and the further sign changes of u_r − u_r0 beyond θ_S (for the bilinear law).
 
     Fast path: Newton from a guess (the first root of a one-law solution, or the previous
     angle of a sweep).  If that does not give a consistent θ_S, θ_S is bracketed on a grid
@@ -281,12 +308,15 @@ def _three_region(model: _Model, family: ContactFamily,
     try:
         sup, s, kind = _newton_switches(model, family, guess[:1], "compression",
                                         max_iter=12)
-        if kind == "compression" and len(s) == 1 and not _scan_roots(
-                sup, model, theta_L, s[0] - _SCAN_STEP):
-            return sup, s
+        if kind == "compression" and len(s) == 1:
+            roots = _scan_roots(sup, model, theta_L, np.pi)
+            if not roots or abs(roots[0] - s[0]) < 2 * _SCAN_STEP:
+                return sup, s, roots[1:]
     except ConvergenceError:
         pass
-    return _three_region_bracketed(model, family)
+    sup, s = _three_region_bracketed(model, family)
+    lo = s[0] + _SCAN_STEP if s else theta_L
+    return sup, s, _scan_roots(sup, model, lo, np.pi)
 
 
 def _three_region_bracketed(model: _Model, family: ContactFamily
@@ -515,6 +545,21 @@ def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None
                          sidewall_law, int(n_theta))
 
 
+def _check_regions(model: _Model, sup: SupportSolution, switches: list[float],
+                   law: str) -> None:
+    """Refuse a solution whose switches are not roots of u_r − u_r0, or (bilinear law)
+    whose regions disagree with its sign."""
+    w_nodes = np.abs(sup.Y[:, 0]).max()
+    bad = [x for x in switches
+           if abs(sup.evaluate_w(np.array([x]), model.props)[0]) > 1e-8 * w_nodes]
+    if bad or (law == "bilinear" and _violation(sup, model) > 1e-7):
+        raise ConvergenceError(
+            f"sidewall regions are not consistent at θ_L = "
+            f"{math.degrees(sup.boundaries[0]):.4g}° (u_r − u_r0 changes sign where the "
+            "sidewall law does not): no self-consistent set of regions was found for "
+            "these inputs")
+
+
 def _refine_roots(model: _Model, sup: SupportSolution, s: list[float]) -> list[float]:
     """Newton on w(θ) of the final solution, so that each reported switch is a root of the
     reported solution (it already is to O(step²) in the solution; this polishes θ_S)."""
@@ -549,6 +594,7 @@ def _internal(params: TireParams, theta_L: float, m: int | None, corrected: bool
     switches = _refine_roots(model, sup, switches)
     # report the polished switches as the region boundaries (they moved by O(1e-9) rad)
     sup = dataclasses.replace(sup, boundaries=np.array([theta_L, *switches, np.pi]))
+    _check_regions(model, sup, switches, law)
     sc = _scalars(model, family, sup, corrected)
     return model, family, sup, switches, sc
 
@@ -641,8 +687,9 @@ def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
     out = np.empty((7, len(theta)))
     guess: list[float] | None = None
     previous: tuple[float, list[float]] | None = None
+    families = exact_contact_families(model.coef, theta) if m is None else None
     for i in np.argsort(theta):
-        family = _family(model, theta[i], m)
+        family = families[i] if families is not None else _family(model, theta[i], m)
         sup, switches = _regions(model, family, law, guess)
         if switches and sup.kinds[0] == "compression":
             guess = list(switches)

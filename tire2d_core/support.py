@@ -53,6 +53,15 @@ class SupportSolution:
     c: np.ndarray
     boundary_nodes: np.ndarray
 
+    def evaluate_w(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
+        """Dimensionless w at increasing θ ∈ [θ_L, π] (for sign scans)."""
+        theta = np.asarray(theta, dtype=float)
+        cut = np.searchsorted(theta, self.nodes[1:-1], side="right")
+        parts = np.split(theta, cut)
+        out = [props[self.node_kind[k]].apply_w(t - self.nodes[k], self.Y[k])
+               for k, t in enumerate(parts) if t.size]
+        return np.concatenate(out) if out else np.zeros(0)
+
     def evaluate(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
         """Dimensionless states (6, n) at θ ∈ [θ_L, π] (exact, from the left node)."""
         theta = np.asarray(theta, dtype=float)

@@ -42,6 +42,7 @@ class ParamControl:
         self.spec = spec
         self._on_change = on_change
         self._silent = False
+        self._pending: tuple | None = None
         lo = spec.to_display(spec.minimum) if minimum_display is None else minimum_display
         hi = spec.to_display(spec.maximum) if maximum_display is None else maximum_display
         self.lo_display, self.hi_display = lo, hi
@@ -94,11 +95,7 @@ class ParamControl:
         if self._silent or event.new is None:
             return
         display = self._from_slider(event.new)
-        self._silent = True
-        try:
-            self.input.value = display
-        finally:
-            self._silent = False
+        self._pending = (self.input, display)  # shown with the next redraw, same message
         self._on_change(self.spec.name, round_sig(self.spec.from_display(display), 12))
 
     def _input_committed(self, event) -> None:
@@ -107,17 +104,27 @@ class ParamControl:
         display = event.new
         if display is None:
             return
+        if math.isfinite(display):
+            self._pending = (self.slider, self._to_slider(display))
+        self._on_change(self.spec.name, round_sig(self.spec.from_display(display), 12))
+
+    def flush(self) -> None:
+        """Move the sibling widget to the last user change (call inside ``pn.io.hold()``, so
+        it goes out in the same message as the redraw)."""
+        pending, self._pending = self._pending, None
+        if pending is None:
+            return
+        widget, value = pending
         self._silent = True
         try:
-            if math.isfinite(display):
-                self.slider.value = self._to_slider(display)
+            widget.value = value
         finally:
             self._silent = False
-        self._on_change(self.spec.name, round_sig(self.spec.from_display(display), 12))
 
     def set_si(self, si_value: float) -> None:
         """Show a value (from a preset, reset or the URL) without reporting a change."""
         display = self.spec.to_display(si_value)
+        self._pending = None
         self._silent = True
         try:
             self.input.value = round_sig(display, 10) if display else display

@@ -519,6 +519,7 @@ class Dashboard(pn.viewable.Viewer):
             self._error(f"Unexpected error while solving ({type(e).__name__}: {e})", notices)
             return
         with pn.io.hold():
+            self._flush_controls()
             self.plots.update_solution(sol, self._mag)
             self.plots.update_curves(curve, sol, pin_curves)
             self.card.object = self._card_html(design, sol, update=self.update_count + 1,
@@ -535,6 +536,10 @@ class Dashboard(pn.viewable.Viewer):
         self.update_count += 1
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
 
+    def _flush_controls(self) -> None:
+        for ctl in (*self.controls.values(), self.theta_control):
+            ctl.flush()
+
     def _error(self, text: str, notices: list[str] | None) -> None:
         msg = text
         if self._last is not None:
@@ -542,6 +547,7 @@ class Dashboard(pn.viewable.Viewer):
         if notices:
             msg = "<br>".join([*notices, msg])
         with pn.io.hold():
+            self._flush_controls()
             self._show("danger", msg)
             if self._last is not None:
                 self.card.object = self._card_html(self._last[0], self._last[1], stale=True,

@@ -18,12 +18,6 @@ from app.browser_support import (
     wait_for_dashboard,
 )
 
-playwright_sync = pytest.importorskip("playwright.sync_api")
-
-if not os.path.exists(CHROMIUM):
-    pytest.skip(f"browser tests need Chromium at {CHROMIUM} (apt-get install chromium)",
-                allow_module_level=True)
-
 
 @pytest.fixture(scope="session")
 def server(tmp_path_factory):
@@ -42,6 +36,9 @@ def server(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def browser():
+    playwright_sync = pytest.importorskip("playwright.sync_api")
+    if not os.path.exists(CHROMIUM):
+        pytest.skip(f"browser tests need Chromium at {CHROMIUM} (apt-get install chromium)")
     with playwright_sync.sync_playwright() as pw:
         b = launch_chromium(pw)
         try:

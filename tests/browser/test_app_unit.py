@@ -13,6 +13,7 @@ import pytest
 from app.dashboard import Dashboard, Design, diff_text
 from app.server import websocket_origins
 from tire2d_core import preset
+from tire2d_core.errors import ConvergenceError
 from tire2d_core.params import parameter_specs
 from tire2d_core.solver import solve
 
@@ -66,6 +67,30 @@ def test_invalid_input_keeps_last_good(dash):
     dash._on_theta("theta_L", math.radians(10.0))
     assert dash.status.visible is False
     assert "Last valid design" not in dash.card.object
+
+
+def test_convergence_error_is_shown_not_raised(monkeypatch):
+    import app.dashboard as dashboard_module
+
+    d = Dashboard(query={})
+    good = d._last
+
+    def failing(*args, **kw):
+        raise ConvergenceError("root of u_r = u_r0 not found beyond θ_L (test)")
+
+    monkeypatch.setattr(dashboard_module, "cached_solve", failing)
+    d._on_param("GA", 1234.0)
+    assert d.status.alert_type == "danger"
+    assert "did not converge" in d.status.object and "root of u_r" in d.status.object
+    assert d._last is good
+
+    def broken(*args, **kw):
+        raise ZeroDivisionError("float division by zero")
+
+    monkeypatch.setattr(dashboard_module, "cached_solve", broken)
+    d._on_param("GA", 1235.0)
+    assert d.status.alert_type == "danger" and "Unexpected error" in d.status.object
+    assert "Traceback" not in d.status.object and d._last is good
 
 
 def test_downloads_match_the_core(dash):

@@ -256,3 +256,26 @@ def test_liveness_endpoint(server):
         assert r.status == 200
         body = json.loads(r.read())
     assert all(body.values())
+
+
+def test_one_message_per_update(app):
+    """A change's redraw (plots, card, sibling widget, URL) arrives as one PATCH-DOC."""
+    headers: list[str] = []
+
+    def on_ws(ws):
+        ws.on("framereceived", lambda p: headers.append(p) if isinstance(p, str)
+              and '"msgtype"' in p and "PATCH-DOC" in p else None)
+
+    app.page.on("websocket", on_ws)
+    app.open()
+    n0 = int(app.page.locator(".results-card [data-q=update]").text_content())
+    # settle: wait until the page has been idle (no patch) for a moment after loading
+    app.page.wait_for_timeout(500)
+    headers.clear()
+    app.type_value("GA", "1.3")
+    app.page.locator(".results-card [data-q=update]").filter(has_text=str(n0 + 1)).wait_for(
+        state="attached")
+    app.page.wait_for_timeout(500)  # anything trailing would arrive by now
+    assert len(headers) == 1, headers
+    # the slider followed the typed value in that same message
+    assert app.widget_value("slider-GA") == pytest.approx(math.log10(1.3), abs=1e-9)

@@ -7,7 +7,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.fft import dct
 
-__all__ = ["points", "diff_matrix", "cc_weights", "interp_matrix", "coefficients"]
+__all__ = ["points", "diff_matrix", "cc_weights", "interp_matrix", "coefficients",
+           "last_coefficients"]
 
 
 def points(n: int, a: float, b: float) -> np.ndarray:
@@ -73,6 +74,19 @@ def interp_matrix(n: int, a: float, b: float, t: np.ndarray) -> np.ndarray:
     rows = exact.any(axis=1)
     m[rows] = exact[rows].astype(float)
     return m
+
+
+@lru_cache(maxsize=32)
+def _last_rows(n: int) -> np.ndarray:
+    eye = np.eye(n + 1)
+    rows = coefficients(eye)[-2:]
+    rows.flags.writeable = False
+    return rows
+
+
+def last_coefficients(values: np.ndarray) -> np.ndarray:
+    """The last two Chebyshev coefficients (axis 0 of values), by a cached matrix."""
+    return np.tensordot(_last_rows(values.shape[0] - 1), values, axes=(1, 0))
 
 
 def coefficients(values: np.ndarray, axis: int = 0) -> np.ndarray:

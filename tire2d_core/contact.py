@@ -163,8 +163,7 @@ def _pressure_tail(p: np.ndarray) -> float:
     scale = float(np.abs(p).max())
     if scale == 0.0:
         return 0.0
-    a = cheb.coefficients(p)
-    return float(np.abs(a[-2:]).max()) / scale
+    return float(np.abs(cheb.last_coefficients(p)).max()) / scale
 
 
 def _tail(n: int, x: np.ndarray) -> float:
@@ -172,8 +171,8 @@ def _tail(n: int, x: np.ndarray) -> float:
     component's largest value, with round-off (1e-14 of the largest component) forgiven."""
     z = x[:-1].reshape(4, n + 1, -1)
     scale = np.abs(z).max(axis=(1, 2))
-    a = cheb.coefficients(z.transpose(1, 0, 2).reshape(n + 1, -1)).reshape(n + 1, 4, -1)
-    tail = np.abs(a[-2:]).max(axis=(0, 2))
+    a = cheb.last_coefficients(z.transpose(1, 0, 2).reshape(n + 1, -1)).reshape(2, 4, -1)
+    tail = np.abs(a).max(axis=(0, 2))
     tail = np.maximum(tail - 1e-14 * scale.max(), 0.0)
     ok = scale > 0.0
     return float(np.max(tail[ok] / scale[ok])) if ok.any() else 0.0

@@ -195,29 +195,29 @@ def _newton_switches(model: _Model, family: ContactFamily, switches: list[float]
 
 
 def _regions(model: _Model, family: ContactFamily, law: str,
-             guess: list[float] | None) -> tuple[SupportSolution, list[float]]:
+             guess: list[float] | None) -> tuple[SupportSolution, list[float], bool]:
     """Self-consistent sidewall regions for the given law.
 
     Three-region law (thesis): compression on (θ_L, θ_S), tension on (θ_S, π), θ_S the
     first root of u_r = u_r0.  Bilinear law (notes §5): start from the three-region
     solution, add every further sign change of u_r − u_r0 as a region boundary and iterate
-    until the regions and the signs agree.
+    until the regions and the signs agree.  The flag says whether the returned regions were
+    already verified against a full sign scan of the returned solution.
     """
-    theta_L = family.theta_L
     sup, s, further = _three_region(model, family, guess[:1] if guess else None)
     if law == "three-region":
-        return sup, s
+        return sup, s, True
     kind = sup.kinds[0]
     w0 = float(sup.Y[0, 0])
     if not further and ((w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13):
-        return sup, s                  # the three-region solution is self-consistent
+        return sup, s, True            # the three-region solution is self-consistent
     cand = s + further
     if guess and len(guess) > 1 and s:
         cand = [s[0], *guess[1:]]
     try:
-        return _bilinear_newton(model, family, cand, kind)
+        return (*_bilinear_newton(model, family, cand, kind), False)
     except ConvergenceError:
-        return _bilinear_fixed_point(model, family, sup)
+        return (*_bilinear_fixed_point(model, family, sup), False)
 
 
 def _violation(sup: SupportSolution, model: _Model) -> float:
@@ -464,7 +464,7 @@ def _fields(model: _Model, family: ContactFamily, sup: SupportSolution, sc: _Sca
 def _pressure_range(model: _Model, family: ContactFamily, sup: SupportSolution,
                     sc: _Scalars) -> tuple[float, float]:
     """Smallest and largest contact pressure on the patch [Pa] (corrected if sc is)."""
-    dense = np.linspace(0.0, sc.theta_L, 201)
+    dense = np.linspace(0.0, sc.theta_L, 81)
     _, pd = family.states(dense, sup.c)
     scale = model.coef.pressure_scale(model.params.b) * sc.sigma
     shift = model.params.P - sc.p_struct
@@ -590,11 +590,11 @@ def _internal(params: TireParams, theta_L: float, m: int | None, corrected: bool
               ) -> tuple[_Model, ContactFamily, SupportSolution, list[float], _Scalars]:
     model = _model(params)
     family = _family(model, theta_L, m)
-    sup, switches = _regions(model, family, law, None)
+    sup, switches, verified = _regions(model, family, law, None)
     switches = _refine_roots(model, sup, switches)
     # report the polished switches as the region boundaries (they moved by O(1e-9) rad)
     sup = dataclasses.replace(sup, boundaries=np.array([theta_L, *switches, np.pi]))
-    _check_regions(model, sup, switches, law)
+    _check_regions(model, sup, switches, law if not verified else "three-region")
     sc = _scalars(model, family, sup, corrected)
     return model, family, sup, switches, sc
 
@@ -690,7 +690,9 @@ def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
     families = exact_contact_families(model.coef, theta) if m is None else None
     for i in np.argsort(theta):
         family = families[i] if families is not None else _family(model, theta[i], m)
-        sup, switches = _regions(model, family, law, guess)
+        sup, switches, verified = _regions(model, family, law, guess)
+        if not verified:
+            _check_regions(model, sup, _refine_roots(model, sup, switches), law)
         if switches and sup.kinds[0] == "compression":
             guess = list(switches)
             if previous is not None and len(previous[1]) == len(switches):

@@ -30,13 +30,16 @@ def _clear() -> None:
 
 
 def _median_ms(fn, repeat: int) -> tuple[float, float]:
-    times = []
+    """Median wall time and median CPU time of this process [ms] (CPU time is what one core
+    spends on it, less sensitive to other load on a shared machine)."""
+    wall, cpu = [], []
     for _ in range(repeat):
         _clear()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times) * 1e3, min(times) * 1e3
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(wall) * 1e3, statistics.median(cpu) * 1e3
 
 
 def main() -> None:
@@ -71,12 +74,14 @@ def main() -> None:
         solve(p, 10.0)
         t.append(time.perf_counter() - t0)
     rows.append(("solve thesis-2bar θ_L=10° (cached)", statistics.median(t) * 1e3,
-                 min(t) * 1e3, None))
+                 statistics.median(t) * 1e3, None))
     width = max(len(r[0]) for r in rows)
-    print(f"{'case':<{width}}  median [ms]  min [ms]  target [ms]")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"load average while measuring: {load:.2f} (2 cores)")
+    print(f"{'case':<{width}}  wall median [ms]  CPU median [ms]  target [ms]")
     for name, m, b, target in rows:
         tgt = f"{target:g}" if target else "-"
-        print(f"{name:<{width}}  {m:11.3f}  {b:8.3f}  {tgt:>11}")
+        print(f"{name:<{width}}  {m:16.3f}  {b:15.3f}  {tgt:>11}")
     print(f"ratio curve/solve (medians, same run): {med_c / med:.1f}")
 
 

@@ -82,13 +82,14 @@ def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tup
     return float(y[0]), float(y[1] - y[2] + coef.s * y[4])   # w, w′ = u − φ + V R/GA
 
 
-def _scan_roots(sup: SupportSolution, model: _Model, lo: float, hi: float) -> list[float]:
+def _scan_roots(sup: SupportSolution, model: _Model, lo: float, hi: float,
+                step: float = _SCAN_STEP) -> list[float]:
     """Approximate sign changes of w on (lo, hi): scan every 0.5° of the exact solution
     (a sign change narrower than that is not resolved),
     then linear interpolation (the switch iteration refines them to round-off)."""
     if hi - lo <= 1e-9:
         return []
-    n = max(2, int(math.ceil((hi - lo) / _SCAN_STEP)) + 1)
+    n = max(2, int(math.ceil((hi - lo) / step)) + 1)
     t = np.linspace(lo, hi, n)
     w = sup.evaluate_w(t, model.props)
     # the ends are region boundaries where w = 0 up to round-off: ignore their sign
@@ -303,7 +304,7 @@ def _three_region(model: _Model, family: ContactFamily, guess: list[float] | Non
     if not guess:
         start = "tension" if p.K_rT >= p.K_rC else "compression"
         sup0 = solve_support(family, model.props, [], start)
-        roots = _scan_roots(sup0, model, theta_L, np.pi)
+        roots = _scan_roots(sup0, model, theta_L, np.pi, 4 * _SCAN_STEP)   # a first guess
         guess = roots[:1] if roots else [theta_L + 0.5 * _SCAN_STEP]
     try:
         sup, s, kind = _newton_switches(model, family, guess[:1], "compression",

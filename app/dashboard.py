@@ -158,6 +158,9 @@ class Dashboard(pn.viewable.Viewer):
         self._build_widgets()
         notices = self._apply_query(self._session_query() if query is None else query)
         self._refresh(notices=notices)
+        doc = pn.state.curdoc
+        if doc is not None and doc.session_context is not None:
+            pn.state.onload(self._local_stylesheets)
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -271,6 +274,30 @@ class Dashboard(pn.viewable.Viewer):
             teaching, margin=0)
         self._layout = pn.Row(sidebar, main, margin=0)
         return self._layout
+
+    @staticmethod
+    def _local_stylesheets() -> None:
+        """Safety net: Panel occasionally renders a page whose component stylesheets point to
+        its CDN (seen under many concurrent session starts); the server has them locally, so
+        point them there (an offline browser would otherwise show the page unstyled)."""
+        from bokeh.models import ImportedStyleSheet
+        from panel.io.resources import CDN_DIST, LOCAL_DIST
+
+        doc = pn.state.curdoc
+        if doc is None:
+            return
+        dist = doc._template_variables.get("dist_url", LOCAL_DIST)
+        if dist.startswith(("http:", "https:")):
+            dist = LOCAL_DIST
+        bad = {s for root in doc.roots for s in root.select({"type": ImportedStyleSheet})
+               if str(s.url).startswith(CDN_DIST)}
+        if not bad:
+            return
+        log.warning("session page referenced %d stylesheets on the CDN; served locally now",
+                    len(bad))
+        with pn.io.hold():
+            for sheet in bad:
+                sheet.url = str(sheet.url).replace(CDN_DIST, dist)
 
     # ------------------------------------------------------------------------------ URL
     @staticmethod

@@ -53,6 +53,7 @@ async def _session(browser, url: str, seconds: float, seed: int) -> dict:
     page.set_default_timeout(60_000)
     errors: list[str] = []
     page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
+    page.on("requestfailed", lambda r: errors.append(f"request failed: {r.url} ({r.failure})"))
     page.on("console", lambda m: errors.append(f"console: {m.text}") if m.type == "error"
             else None)
     presses = 0
@@ -86,11 +87,15 @@ async def _session(browser, url: str, seconds: float, seed: int) -> dict:
         status = await page.locator(".status").evaluate_all(
             "els => els.filter(e => e.checkVisibility())"
             ".map(e => (e.shadowRoot || e).textContent)")
-        errors += [f"status: {s}" for s in status if s.strip()]
-        return {"presses": presses, "updates": updates, "errors": errors}
+        # a failure of the app is an error; a model message (invalid combination, no
+        # convergence, outside the model's assumptions) is the app working, reported apart
+        notes = [s.strip() for s in status if s.strip()]
+        errors += [f"status: {s}" for s in notes if "Unexpected" in s or "Traceback" in s]
+        return {"presses": presses, "updates": updates, "errors": errors,
+                "messages": [s for s in notes if "Unexpected" not in s]}
     except Exception as e:
         errors.append(f"{stage}: {type(e).__name__}: {e}")
-        return {"presses": presses, "updates": 0, "errors": errors}
+        return {"presses": presses, "updates": 0, "errors": errors, "messages": []}
     finally:
         await ctx.close()
 
@@ -131,6 +136,10 @@ def report(r: dict, sessions: int, seconds: float) -> None:
         print(f"  server memory (RSS): before {r['rss_before_kib'] / 1024:.1f} MiB, after "
               f"{r['rss_after_kib'] / 1024:.1f} MiB "
               f"({(r['rss_after_kib'] - r['rss_before_kib']) / 1024:+.1f} MiB)")
+    messages = [m for x in r["results"] for m in x["messages"]]
+    if messages:
+        print(f"  model messages shown at the end (not errors): {len(messages)}, e.g. "
+              f"{messages[0][:160]}")
     print(f"  errors: {len(r['errors'])}")
     for e in r["errors"][:20]:
         print(f"    {e}")

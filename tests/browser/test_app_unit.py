@@ -128,3 +128,24 @@ def test_websocket_origins(monkeypatch):
     monkeypatch.setenv("TIRE2D_ALLOW_WEBSOCKET_ORIGIN", "a.example:80, b.example")
     assert websocket_origins(5006) == ["a.example:80", "b.example"]
     assert websocket_origins(5006, ["c:1"]) == ["c:1"]
+
+
+def test_cdn_stylesheets_are_pointed_to_the_server():
+    from bokeh.document import Document
+    from bokeh.models import ImportedStyleSheet
+    from panel.io.resources import CDN_DIST, LOCAL_DIST
+    from panel.io.state import set_curdoc
+
+    d = Dashboard(query={})
+    doc = Document()
+    root = d.__panel__().get_root(doc)
+    doc.add_root(root)
+    doc._template_variables["dist_url"] = LOCAL_DIST
+    sheets = list(root.select({"type": ImportedStyleSheet}))
+    assert sheets
+    sheets[0].url = CDN_DIST + "css/loading.css"
+    with set_curdoc(doc):
+        Dashboard._local_stylesheets()
+    after = root.select({"type": ImportedStyleSheet})
+    assert not any(str(s.url).startswith(CDN_DIST) for s in after)
+    assert sheets[0].url == LOCAL_DIST + "css/loading.css"

@@ -20,12 +20,13 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 from tire2d_core import load_curve, preset, solve  # noqa: E402
+from tire2d_core import ring as _ring  # noqa: E402
 from tire2d_core import solver as _solver  # noqa: E402
 
 
 def _clear() -> None:
     for f in (_solver._solve_cached, _solver._internal, _solver._curve_cached,
-              _solver._model):
+              _ring.loaded_ring):
         f.cache_clear()
 
 

@@ -17,9 +17,12 @@ i.e. y′ = A y + p̂ f(θ) with p̂ = p R b / F0 and f = (0, 0, 0, −sinθ, co
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg
+
+from .params import TireParams
 
 __all__ = [
     "inflation_displacement",
@@ -27,6 +30,8 @@ __all__ = [
     "system_matrix",
     "Propagator",
     "STATE_NAMES",
+    "LoadedRing",
+    "loaded_ring",
 ]
 
 STATE_NAMES = ("w", "u", "phi", "N", "V", "M")
@@ -178,3 +183,42 @@ class Propagator:
     def pieces(self, length: float) -> int:
         """Number of equal shooting steps for an interval of this length."""
         return max(1, int(np.ceil(length * self.growth / self.STEP_GROWTH)))
+
+
+@dataclass(frozen=True, eq=False)
+class LoadedRing:
+    """The ring equations of one parameter set, on the inflated ring (independent of θ_L).
+
+    Attributes
+    ----------
+    params : TireParams
+        The inputs.
+    R_i : float
+        Radius of the inflated ring the loaded problem is solved on [m].
+    coef : RingCoefficients
+        Dimensionless coefficients for R_i.
+    props : dict
+        :class:`Propagator` of the "compression" and "tension" regions.
+    """
+
+    params: TireParams
+    R_i: float
+    coef: RingCoefficients
+    props: dict[str, Propagator]
+
+
+@lru_cache(maxsize=256)
+def loaded_ring(params: TireParams) -> LoadedRing:
+    """The :class:`LoadedRing` of a parameter set (cached)."""
+    if params.K_rT == 0.0 and params.K_theta == 0.0:
+        raise ValueError(
+            "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
+            "outward (tension side); make K_rT or K_theta positive")
+    # Notes §6: the loaded problem is solved on the inflated ring R_i = R + u_r0(R, P).
+    R_i = params.R + inflation_displacement(params.R, params.P, params.b, params.F_p,
+                                            params.EA)
+    coef = RingCoefficients.from_params(params.EA, params.EI, params.GA, params.K_theta,
+                                        params.K_rT, params.K_rC, R_i)
+    props = {kind: Propagator(system_matrix(coef, coef.k_r(kind)))
+             for kind in ("compression", "tension")}
+    return LoadedRing(params=params, R_i=R_i, coef=coef, props=props)

@@ -1,6 +1,6 @@
 """Load test: N concurrent browser sessions, each moving sliders for S seconds.
 
-    python benchmarks/load_test.py [--sessions 10] [--seconds 30] [--url URL --pid PID]
+    python benchmarks/load_test.py [--sessions 10] [--seconds 30] [--rounds 1] [--url URL --pid PID]
 
 Starts ``tire2d serve`` on a free port unless --url is given (then --pid, the server's process
 id, is needed for its memory). One headless Chromium, one browser context per session. Each
@@ -150,6 +150,8 @@ def main() -> int:
     ap.add_argument("--sessions", type=int, default=10)
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--url", help="a running dashboard (default: start one)")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="repeat the run against the same server (memory should level off)")
     ap.add_argument("--idle", type=float, default=40.0,
                     help="seconds to wait after the run before measuring memory again")
     ap.add_argument("--pid", type=int, help="process id of the server at --url (for memory)")
@@ -161,12 +163,18 @@ def main() -> int:
         ctx = running_server(log_path=log)
     with ctx as (url, proc):
         pid = proc.pid if proc is not None else args.pid
-        r = run(url, pid, args.sessions, args.seconds)
-        report(r, args.sessions, args.seconds)
-        if pid and args.idle > 0:  # closed sessions are discarded after ~15-30 s
-            time.sleep(args.idle)
-            print(f"  server memory (RSS) {args.idle:g} s after the sessions closed: "
-                  f"{rss_kib(pid) / 1024:.1f} MiB")
+        errors: list[str] = []
+        for k in range(args.rounds):
+            if args.rounds > 1:
+                print(f"round {k + 1} of {args.rounds}")
+            r = run(url, pid, args.sessions, args.seconds)
+            report(r, args.sessions, args.seconds)
+            errors += r["errors"]
+            if pid and args.idle > 0:  # closed sessions are discarded after ~15-30 s
+                time.sleep(args.idle)
+                print(f"  server memory (RSS) {args.idle:g} s after the sessions closed: "
+                      f"{rss_kib(pid) / 1024:.1f} MiB")
+        r["errors"] = errors
     text = log.read_text(errors="replace") if log.exists() else ""
     # Bokeh logs an AssertionError when a browser's last range patch arrives after its
     # websocket closed (test teardown); only tracebacks through tire2d's code count

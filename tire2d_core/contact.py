@@ -192,13 +192,12 @@ def _layout(n: int) -> tuple[np.ndarray, ...]:
 
 def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> ContactFamily:
     theta = cheb.points(n, 0.0, theta_L)
-    d = cheb.diff_matrix(n, 0.0, theta_L)
     B, Gg, Ggp = _rows(coef, theta)
     m = n + 1
     s, c = np.sin(theta), np.cos(theta)
     # z′ − B z − G_g D = −G_g (1 − cosθ) − G_gp sinθ at every node  (g = D − (1 − cosθ))
     ii, kk, keep, free, rest = _layout(n)
-    op = np.kron(np.eye(4), d)
+    op = _kron_unit(n) * (2.0 / theta_L)
     op[ii, kk] -= B.transpose(1, 2, 0)
     k = 4 * n + 2
     rows = np.zeros((k, 4 * m + 1))

@@ -138,7 +138,9 @@ class Solution:
     regions : tuple of Region
         The regions of the half tire 0 ≤ θ ≤ π, in order.
     fields : Fields
-        Fields on the θ grid requested from :func:`tire2d_core.solve`.
+        Fields on the grid of :func:`tire2d_core.solve`: ``n_theta`` uniform points over
+        [−π, π] plus 41 points across each half of the patch and the region boundaries
+        (so ``len(fields.theta) > n_theta``).
     warnings : tuple of str
         Where the result leaves the model's assumptions (e.g. a negative contact pressure
         at the patch edge, a negative corrected load); empty when none.

@@ -106,7 +106,8 @@ def _fields(model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: 
     coef = model.coef
     R_i = model.R_i
     theta = np.asarray(theta, dtype=float)
-    t = np.abs(theta)
+    # the fields are even or odd in θ: compute them once for each |θ|
+    t, back = np.unique(np.abs(theta), return_inverse=True)
     in_contact = t <= sc.theta_L
     y = np.empty((6, t.size))
     pr = np.zeros(t.size)
@@ -121,7 +122,6 @@ def _fields(model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: 
         sel = (~in_contact) & (t >= sup.boundaries[k]) & (t <= sup.boundaries[k + 1])
         k_r = np.where(sel, coef.k_r(kind), k_r)
         region = np.where(sel, REGION_CODES[kind], region)
-    sign = np.where(theta < 0.0, -1.0, 1.0)           # u, φ, V are odd in θ
     w, u, phi, N, V, M = y
     s, c = np.sin(t), np.cos(t)
     dw = u - phi + coef.s * V
@@ -132,11 +132,11 @@ def _fields(model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: 
     ddu = coef.a * dN - dw
     scale = coef.state_scale() * sc.sigma
     u_r = w * scale[0] + sc.u_r0
-    u_th = u * scale[1] * sign
+    u_th = u * scale[1]
     rad = R_i + u_r
-    x = rad * np.sin(theta) + u_th * np.cos(theta)
-    yy = -rad * np.cos(theta) + u_th * np.sin(theta)
-    # curvature of (x(θ), y(θ)) in the reference frame: derivatives with θ ≥ 0 then mirrored
+    x = rad * s + u_th * c
+    yy = -rad * c + u_th * s
+    # curvature of (x(θ), y(θ)), eq. (3.5.3), for θ ≥ 0 (even in θ)
     r1, r2 = dw * scale[0], ddw * scale[0]
     v1, v2 = du * scale[1], ddu * scale[1]
     X1 = r1 * s + rad * c + v1 * c - u * scale[1] * s
@@ -147,22 +147,22 @@ def _fields(model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: 
     pressure = np.where(in_contact, pr * coef.pressure_scale(p.b) * sc.sigma
                         + (p.P - sc.p_struct), 0.0)
     N_tot = N * scale[3] + R_i * (p.P * p.b - p.F_p)
-    arrays = dict(theta=theta, u_r=u_r, u_theta=u_th, phi=phi * scale[2] * sign, N=N_tot,
-                  V=V * scale[4] * sign, M=M * scale[5], pressure=pressure, x=x, y=yy,
-                  curvature=kappa, region=region)
+    sign = np.where(theta < 0.0, -1.0, 1.0)           # u_θ, φ, V and x are odd in θ
+    arrays = dict(theta=theta, u_r=u_r[back], u_theta=u_th[back] * sign,
+                  phi=(phi * scale[2])[back] * sign, N=N_tot[back],
+                  V=(V * scale[4])[back] * sign, M=(M * scale[5])[back],
+                  pressure=pressure[back], x=x[back] * sign, y=yy[back],
+                  curvature=kappa[back], region=region[back])
     for a in arrays.values():
         a.flags.writeable = False
     return Fields(**arrays)
 
 
-def _pressure_range(model: LoadedRing, family: ContactFamily, sup: SupportSolution,
-                    sc: _Scalars) -> tuple[float, float]:
-    """Smallest and largest contact pressure on the patch [Pa] (corrected if sc is)."""
-    dense = np.linspace(0.0, sc.theta_L, 81)
-    _, pd = family.states(dense, sup.c)
-    scale = model.coef.pressure_scale(model.params.b) * sc.sigma
-    shift = model.params.P - sc.p_struct
-    return float(np.min(pd)) * scale + shift, float(np.max(pd)) * scale + shift
+def _pressure_range(fields: Fields, theta_L: float) -> tuple[float, float]:
+    """Smallest and largest contact pressure on the patch [Pa], from the fields (which hold
+    41 points across each half of the patch)."""
+    p = fields.pressure[np.abs(fields.theta) <= theta_L]
+    return float(np.min(p)), float(np.max(p))
 
 
 def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
@@ -276,7 +276,7 @@ def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: 
                   law: str, n_theta: int) -> Solution:
     model, family, sup, switches, sc = _internal(params, theta_L, m, corrected, law)
     fields = _fields(model, family, sup, sc, _grid(theta_L, sup.boundaries, n_theta))
-    p_min, peak = _pressure_range(model, family, sup, sc)
+    p_min, peak = _pressure_range(fields, theta_L)
     regions = [Region("contact", 0.0, theta_L)]
     regions += [Region(k, float(sup.boundaries[i]), float(sup.boundaries[i + 1]))
                 for i, k in enumerate(sup.kinds)]

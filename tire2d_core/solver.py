@@ -334,33 +334,45 @@ def load_curve(params: TireParams, theta_L_deg: Sequence[float] | None = None, *
                          sidewall_law)
 
 
+def _extrapolate(history: list[tuple[float, list[float]]], target: float) -> list[float] | None:
+    """Switch angles at θ_L = target by Lagrange extrapolation of the last two or three
+    angles (a warm start for the sweep's Newton iteration); None if it breaks their order."""
+    xs = [h[0] for h in history]
+    ys = np.array([h[1] for h in history])
+    weights = []
+    for j, xj in enumerate(xs):
+        wj = 1.0
+        for k, xk in enumerate(xs):
+            if k != j:
+                wj *= (target - xk) / (xj - xk)
+        weights.append(wj)
+    cand = (np.array(weights) @ ys).tolist()
+    bounds = [target, *cand, np.pi]
+    return cand if all(a < b for a, b in zip(bounds[:-1], bounds[1:], strict=True)) else None
+
+
 @lru_cache(maxsize=128)
 def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
                   corrected: bool, law: str) -> LoadCurve:
     model = loaded_ring(params)
     out = np.empty((7, len(theta)))
     guess: list[float] | None = None
-    previous: tuple[float, list[float]] | None = None
+    history: list[tuple[float, list[float]]] = []     # (θ_L, switches) of the last angles
+    order = list(np.argsort(theta))
     families = exact_contact_families(model.coef, theta) if m is None else None
-    for i in np.argsort(theta):
+    for pos, i in enumerate(order):
         family = families[i] if families is not None else _family(model, theta[i], m)
         sup, switches, verified = sidewall_regions(model, family, law, guess)
         if not verified:
             check_regions(model, sup, refine_roots(model, sup, switches), law)
         if switches and sup.kinds[0] == "compression":
+            history = [h for h in history[-2:] if len(h[1]) == len(switches)]
+            history.append((theta[i], list(switches)))
             guess = list(switches)
-            if previous is not None and len(previous[1]) == len(switches):
-                # linear extrapolation of the switch angles to the next θ_L
-                nxt = [k for k in np.argsort(theta) if theta[k] > theta[i]][:1]
-                if nxt:
-                    f = (theta[nxt[0]] - theta[i]) / (theta[i] - previous[0])
-                    cand = [x + f * (x - x0) for x, x0 in zip(switches, previous[1], strict=True)]
-                    order = [theta[nxt[0]], *cand, np.pi]
-                    if all(a < b for a, b in zip(order[:-1], order[1:], strict=True)):
-                        guess = cand
-            previous = (theta[i], list(switches))
+            if pos + 1 < len(order) and len(history) > 1:
+                guess = _extrapolate(history, theta[order[pos + 1]]) or guess
         else:
-            guess, previous = None, None
+            guess, history = None, []
         sc = _scalars(model, family, sup, corrected)
         ts = switches[0] if switches and sup.kinds[0] == "compression" else (
             theta[i] if sup.kinds[0] == "tension" else math.nan)

@@ -170,8 +170,42 @@ class Propagator:
             return (self.vec @ (np.exp(np.outer(self.lam, tau)) * coef[:, None])).real
         if tau.size == 0:
             return np.zeros((6, 0))
-        mats = scipy.linalg.expm(self.A[None, :, :] * tau[:, None, None])
-        return (mats @ y0).T
+        return self._march(tau, y0)
+
+    def _march(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
+        """exp(A τ_j) y0 without eigenvectors: step from one sorted τ to the next with
+        exp(A Δτ), reusing the exponential of equal steps (grids are mostly uniform).
+        Every τ here lies within one shooting step (growth ≤ e⁵), so marching is stable."""
+        order = np.argsort(tau)
+        ts = tau[order]
+        out = np.empty((6, tau.size))
+        gaps = np.diff(ts)
+        if ts.size > 8 and gaps[0] > 0.0 and np.all(np.abs(gaps - gaps[0]) <= 1e-9 * gaps[0]):
+            # a uniform grid (sign scans): powers of exp(A h) by doubling, vectorized
+            y1 = scipy.linalg.expm(self.A * ts[0]) @ y0
+            powers = np.empty((ts.size, 6, 6))
+            powers[0] = np.eye(6)
+            powers[1] = scipy.linalg.expm(self.A * gaps[0])
+            k = 2
+            while k < ts.size:
+                m = min(k, ts.size - k)
+                powers[k:k + m] = (powers[k - 1] @ powers[1]) @ powers[:m]
+                k += m
+            out[:, order] = (powers @ y1).T
+            return out
+        steps: dict[float, np.ndarray] = {}
+        y, t_prev = y0, 0.0
+        for j, t in enumerate(ts):
+            d = t - t_prev
+            if d != 0.0:
+                key = round(d, 15)
+                mat = steps.get(key)
+                if mat is None:
+                    mat = steps[key] = scipy.linalg.expm(self.A * d)
+                y = mat @ y
+                t_prev = t
+            out[:, order[j]] = y
+        return out
 
     def apply_w(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
         """First component (w) of exp(A τ_j) y0 for an array of τ."""

@@ -52,8 +52,11 @@ def main() -> None:
     except (AttributeError, OSError):
         pass
     p = preset("thesis-2bar")
-    solve(p, 10.0)                       # import-time warm-up (numpy/scipy code paths)
-    load_curve(p)
+    t_end = time.perf_counter() + 1.0    # warm-up: code paths, caches, CPU clock
+    while time.perf_counter() < t_end:
+        _clear()
+        solve(p, 10.0)
+        load_curve(p)
     rows = []
     med, best = _median_ms(lambda: solve(p, 10.0), args.repeat)
     rows.append(("solve thesis-2bar θ_L=10° (uncached)", med, best, 2.0))

@@ -220,7 +220,8 @@ class Plots:
         self.mark_labels.data = {"x": lx, "y": ly, "text": lt, "align": la}
         mag_text = "true scale (×1)" if mag == 1 else f"displacements ×{mag:g}"
         if mag != requested:
-            mag_text += f" (×{requested:g} too large)"
+            mag_text += (f" (×{requested:g} requested: reduced so the displacements stay below "
+                         "R/4)")
         self.fig_shape.title.text = f"Deformed belt, θ_L = {sol.theta_L_deg:.2f}°, {mag_text}"
 
         # contact pressure along the patch (true scale)

@@ -234,19 +234,22 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
     edge, _ = contact_states(coef, np.full(4, theta_L), zall[:, -1, :], cols[-1], rho)
     _, p = contact_states(coef, theta[:, None], zall, cols[-1][None, :], rho[None, :])
     loads = cheb.cc_weights(n, 0.0, theta_L) @ p
+    return _make_family(coef, theta_L, n, x_p, null, edge, loads, p)
+
+
+def _make_family(coef: RingCoefficients, theta_L: float, n: int, x_p: np.ndarray,
+                 null: np.ndarray, edge: np.ndarray, loads: np.ndarray, p: np.ndarray
+                 ) -> ContactFamily:
+    """A ContactFamily from its particular solution (column 0) and null-space basis."""
     return ContactFamily(
-        theta_L=theta_L,
+        theta_L=float(theta_L),
         edge_particular=edge[:, 0].copy(),
         edge_basis=edge[:, 1:].copy(),
         deflection_particular=float(x_p[-1]),
         deflection_basis=null[-1].copy(),
         load_particular=float(loads[0]),
         load_basis=loads[1:].copy(),
-        _coef=coef,
-        _n=n,
-        _x_p=x_p,
-        _null=null,
-        _p_nodes=p,
+        _coef=coef, _n=n, _x_p=x_p, _null=null, _p_nodes=p,
     )
 
 
@@ -311,16 +314,7 @@ def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]
         if max(ztail[i], ptail[i]) >= CHEB_TOL or not np.all(np.isfinite(cols[i])):
             out.append(exact_contact_family(coef, float(th[i])))
             continue
-        out.append(ContactFamily(
-            theta_L=float(th[i]),
-            edge_particular=edge[:, i, 0].copy(),
-            edge_basis=edge[:, i, 1:].copy(),
-            deflection_particular=float(x_p[i, -1]),
-            deflection_basis=null[i, -1].copy(),
-            load_particular=float(loads[i, 0]),
-            load_basis=loads[i, 1:].copy(),
-            _coef=coef, _n=n, _x_p=x_p[i], _null=null[i], _p_nodes=p[i],
-        ))
+        out.append(_make_family(coef, th[i], n, x_p[i], null[i], edge[:, i], loads[i], p[i]))
     return out
 
 

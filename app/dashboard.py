@@ -266,14 +266,20 @@ class Dashboard(pn.viewable.Viewer):
             pn.pane.Markdown(teaching_markdown(), width=1040, css_classes=["teaching"]),
             title="About the model: inputs, regions, P* — read me first", collapsed=True,
             width=1060, margin=(5, 10), css_classes=["teaching-card"])
-        main = pn.Column(
-            header, self.status,
+        design_tab = pn.Column(
+            self.status,
             pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
             pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
             pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
             teaching, margin=0)
-        self._layout = pn.Row(sidebar, main, margin=0)
+        self.tabs = pn.Tabs(("Design", design_tab), *self._study_tabs(), dynamic=False,
+                            margin=0, css_classes=["main-tabs"])
+        self._layout = pn.Row(sidebar, pn.Column(header, self.tabs, margin=0), margin=0)
         return self._layout
+
+    def _study_tabs(self) -> list[tuple[str, Any]]:
+        """The tabs after "Design": studies that start from the design in the sidebar."""
+        return []
 
     @staticmethod
     def _local_stylesheets() -> None:
@@ -484,6 +490,12 @@ class Dashboard(pn.viewable.Viewer):
     def _remove_pin(self, index: int) -> None:
         if 0 <= index < len(self._pins):
             del self._pins[index]
+        self._request_refresh()
+
+    def apply_params(self, params: TireParams) -> None:
+        """Put a whole parameter set into the sidebar (e.g. fitted values) and redraw."""
+        self._values = params.to_dict()
+        self._sync_widgets()
         self._request_refresh()
 
     # ------------------------------------------------------------------------------ update

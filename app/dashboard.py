@@ -14,6 +14,7 @@ import json
 import logging
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -147,6 +148,7 @@ class Dashboard(pn.viewable.Viewer):
         self._law = "bilinear"
         self._mag = 1
         self._pins: list[Design] = []
+        self._design_listeners: list[Callable[[Design], None]] = []
         self._last: tuple[Design, Any, Any] | None = None
         self._suspend = False
         self._dirty = False
@@ -272,14 +274,32 @@ class Dashboard(pn.viewable.Viewer):
             pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
             pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
             teaching, margin=0)
-        self.tabs = pn.Tabs(("Design", design_tab), *self._study_tabs(), dynamic=False,
+        self._studies = self._study_tabs()
+        self.tabs = pn.Tabs(("Design", design_tab), *self._studies, dynamic=False,
                             margin=0, css_classes=["main-tabs"])
+        self.tabs.param.watch(self._on_tab, "active")
         self._layout = pn.Row(sidebar, pn.Column(header, self.tabs, margin=0), margin=0)
         return self._layout
 
     def _study_tabs(self) -> list[tuple[str, Any]]:
         """The tabs after "Design": studies that start from the design in the sidebar."""
-        return []
+        from .sensitivity_tab import SensitivityTab
+
+        return [("Sensitivity", SensitivityTab(self))]
+
+    def tab_index(self, title: str) -> int:
+        """Position of the tab called ``title`` in :attr:`tabs`."""
+        return ["Design", *(t for t, _ in self._studies)].index(title)
+
+    def _on_tab(self, event) -> None:
+        if event.new > 0:
+            on_shown = getattr(self._studies[event.new - 1][1], "on_shown", None)
+            if on_shown is not None:
+                on_shown()
+
+    def add_design_listener(self, callback: Callable[[Design], None]) -> None:
+        """Call ``callback(design)`` after every successful redraw of the sidebar's design."""
+        self._design_listeners.append(callback)
 
     @staticmethod
     def _local_stylesheets() -> None:
@@ -573,6 +593,8 @@ class Dashboard(pn.viewable.Viewer):
             self._push_url()
         self._last = (design, sol, curve)
         self.update_count += 1
+        for callback in self._design_listeners:
+            callback(design)
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
 
     def _flush_controls(self) -> None:

@@ -78,11 +78,15 @@ class Sensitivity:
         1 % more load at the same deflection.
     load_at_counter_deflection : float
         ∂ln F/∂ln p at the counter-deflection the base design has at D [-].
+    base_value : float
+        The input's value in the base design [SI unit of the input]; where it is 0 both
+        sensitivities are 0 and the input was not varied.
     """
 
     name: str
     load_at_deflection: float
     load_at_counter_deflection: float
+    base_value: float
 
 
 def _spec(name: str):
@@ -119,11 +123,12 @@ def parameter_sweep(params: TireParams, name: str,
     spec = _spec(name)
     base = getattr(params, name)
     if base == 0.0:
-        raise ValueError(f"{name} is 0 in this design: its levels ×{list(factors)} are all 0; "
+        raise ValueError(f"{name} is 0 in this design, so every level (a multiple of it) is 0; "
                          f"give {name} a positive value first (range {spec.range_text()})")
     f = np.asarray(factors, dtype=float)
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0.0):
-        raise ValueError(f"factors must be positive numbers, got {list(factors)}")
+        raise ValueError("factors must be positive numbers, got "
+                         f"[{', '.join(f'{float(k):g}' for k in factors)}]")
     curves = []
     for k in f:
         try:
@@ -213,5 +218,6 @@ def normalized_sensitivities(params: TireParams, deflection_m: float,
             params, name, rel_step,
             lambda p: solve_at_counter_deflection(p, counter, **options).load)
         out.append(Sensitivity(name=name, load_at_deflection=s_d,
-                               load_at_counter_deflection=s_c))
+                               load_at_counter_deflection=s_c,
+                               base_value=float(getattr(params, name))))
     return tuple(out)

@@ -1,0 +1,223 @@
+"""The "Sensitivity" tab: thesis Chapter 4 for the design in the sidebar.
+
+One input varied over levels (the curve families of Figs. 4.1–4.13) and a tornado chart of
+the normalized sensitivities ∂ln F/∂ln p of the seven stiffnesses, P, R and b. The study
+follows the sidebar: when the design changes it is recomputed (in a worker thread in a
+server session, so the sidebar stays responsive), but only while the tab is shown; otherwise
+on the next visit.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import threading
+from functools import partial
+from typing import Any
+
+import numpy as np
+import panel as pn
+
+from tire2d_core.errors import ConvergenceError
+from tire2d_core.params import parameter_specs
+from tire2d_core.sensitivity import (
+    DEFAULT_FACTORS,
+    SENSITIVITY_NAMES,
+    normalized_sensitivities,
+    parameter_sweep,
+)
+
+from .sensitivity_plots import SweepFigures, TornadoFigure
+
+__all__ = ["SensitivityTab", "study_levels"]
+
+log = logging.getLogger(__name__)
+
+MAX_LEVELS = 9
+THETA_MAX_DEG = 30.0
+
+
+def study_levels(smallest: float | None, largest: float | None, n: int | None) -> np.ndarray:
+    """Levels ``smallest … largest`` (× the base value) in equal ratios; ValueError naming
+    the bad input otherwise."""
+    for label, x in (("Smallest level", smallest), ("Largest level", largest)):
+        if x is None or not math.isfinite(x) or x <= 0.0:
+            raise ValueError(f"{label} = {x} is not allowed; give a factor > 0 (× the base "
+                             f"value)")
+    if not largest > smallest:
+        raise ValueError(f"Largest level (×{largest:g}) must exceed the smallest "
+                         f"(×{smallest:g})")
+    if n is None or not 2 <= n <= MAX_LEVELS:
+        raise ValueError(f"Number of levels = {n} is out of range; allowed 2 … {MAX_LEVELS}")
+    levels = np.geomspace(smallest, largest, n)
+    near_one = np.isclose(levels, 1.0, rtol=1e-9)
+    levels[near_one] = 1.0
+    return levels
+
+
+class SensitivityTab(pn.viewable.Viewer):
+    """Curve families and tornado chart for the sidebar's design (thesis Chapter 4)."""
+
+    def __init__(self, dashboard: Any, **params: Any) -> None:
+        super().__init__(**params)
+        self._dash = dashboard
+        self._specs = {s.name: s for s in parameter_specs()}
+        self._shown_key: tuple | None = None
+        self._generation = 0
+        self._lock = threading.Lock()
+        self.compute_count = 0
+        self.sweep_figs = SweepFigures()
+        self.tornado = TornadoFigure()
+        self._build_widgets()
+        dashboard.add_design_listener(self._on_design)
+
+    # ------------------------------------------------------------------------------ widgets
+    def _build_widgets(self) -> None:
+        opts = {f"{self._specs[n].label} ({self._specs[n].symbol}) "
+                f"[{self._specs[n].display_unit}]": n for n in SENSITIVITY_NAMES}
+        self.name_select = pn.widgets.Select(
+            name="Input to vary", options=opts, value="GA", width=260,
+            css_classes=["sens-name"],
+            description="The curves show the sidebar design with this one input scaled.")
+        self.lo_input = pn.widgets.FloatInput(
+            name="Smallest level [× base]", value=DEFAULT_FACTORS[0], step=0.1, width=150,
+            css_classes=["sens-lo"])
+        self.hi_input = pn.widgets.FloatInput(
+            name="Largest level [× base]", value=DEFAULT_FACTORS[-1], step=0.1, width=150,
+            css_classes=["sens-hi"])
+        self.n_input = pn.widgets.IntInput(
+            name=f"Levels (2 … {MAX_LEVELS})", value=len(DEFAULT_FACTORS), start=2,
+            end=MAX_LEVELS, width=120, css_classes=["sens-n"])
+        self.d_input = pn.widgets.FloatInput(
+            name="Deflection D for the tornado [mm]", value=None, width=230,
+            placeholder="empty: the sidebar design's D", css_classes=["sens-d"])
+        for w in (self.name_select, self.lo_input, self.hi_input, self.n_input, self.d_input):
+            w.param.watch(self._on_widget, "value")
+        self.spinner = pn.indicators.LoadingSpinner(value=False, size=28, margin=(22, 10),
+                                                    visible=False, css_classes=["sens-busy"])
+        self.status = pn.pane.Alert("", alert_type="danger", visible=False, width=1060,
+                                    margin=(5, 10), css_classes=["sens-status"])
+        self.caption = pn.pane.HTML("", width=1060, margin=(0, 10),
+                                    css_classes=["sens-caption"])
+
+    def __panel__(self):
+        intro = pn.pane.Markdown(
+            "How each input shapes the load curves (thesis Chapter 4, Figs. 4.1–4.13), for "
+            "the design in the sidebar. Top: one input scaled over levels, the base design "
+            "in black. Bottom: the normalized sensitivity ∂ln F/∂ln p of every input, at a "
+            "deflection D (blue) and at the counter-deflection the base design has at that "
+            "D (orange). An input whose base value is 0 (often K_r^C or F_p) has no bar.",
+            width=1060, margin=(5, 10))
+        return pn.Column(
+            intro,
+            pn.Row(self.name_select, self.lo_input, self.hi_input, self.n_input,
+                   self.d_input, self.spinner, margin=(0, 5)),
+            self.status, self.caption,
+            pn.Row(*(pn.pane.Bokeh(f, margin=(5, 10)) for f in self.sweep_figs.figs)),
+            pn.pane.Bokeh(self.tornado.fig, margin=(5, 10)),
+            margin=0, css_classes=["sensitivity-tab"])
+
+    # ------------------------------------------------------------------------------ events
+    def _is_shown(self) -> bool:
+        tabs = getattr(self._dash, "tabs", None)
+        return tabs is None or tabs.active == self._dash.tab_index("Sensitivity")
+
+    def _on_design(self, design) -> None:
+        if self._is_shown():
+            self.request()
+
+    def _on_widget(self, event=None) -> None:
+        self.request()
+
+    def on_shown(self) -> None:
+        """Called when the tab is selected: catch up with the sidebar."""
+        self.request()
+
+    # ------------------------------------------------------------------------------ work
+    def _inputs(self) -> tuple[Any, np.ndarray, float | None]:
+        design = self._dash.current_design()
+        levels = study_levels(self.lo_input.value, self.hi_input.value, self.n_input.value)
+        d_mm = self.d_input.value
+        if d_mm is not None and (not math.isfinite(d_mm) or d_mm <= 0.0):
+            raise ValueError(f"Deflection D for the tornado = {d_mm} mm is not allowed; give "
+                             f"D > 0 mm, or leave it empty for the sidebar design's D")
+        return design, levels, d_mm
+
+    def request(self) -> None:
+        """Recompute for the current inputs unless they are already shown."""
+        try:
+            design, levels, d_mm = self._inputs()
+        except ValueError as e:
+            self._show_error(str(e))
+            return
+        key = (design, self.name_select.value, tuple(levels), d_mm)
+        if key == self._shown_key:
+            return
+        with self._lock:
+            self._generation += 1
+            generation = self._generation
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            self._apply(generation, key, self._compute(design, levels, d_mm))
+            return
+        self.spinner.value = self.spinner.visible = True
+        threading.Thread(target=self._work, args=(doc, generation, key, design, levels, d_mm),
+                         daemon=True, name="tire2d-sensitivity").start()
+
+    def _work(self, doc, generation: int, key: tuple, design, levels, d_mm) -> None:
+        result = self._compute(design, levels, d_mm)
+        doc.add_next_tick_callback(partial(self._apply, generation, key, result))
+
+    def _compute(self, design, levels: np.ndarray, d_mm: float | None) -> tuple[str, Any]:
+        """(``"ok"``, (sweep, sensitivities, D [mm])) or (``"error"``, message)."""
+        opts = {"m": design.m, "corrected": design.corrected,
+                "sidewall_law": design.sidewall_law}
+        name = self.name_select.value
+        try:
+            from .dashboard import cached_solve
+
+            if d_mm is None:
+                d_mm = cached_solve(design.params, design.theta_L_deg, design.m,
+                                    design.corrected, design.sidewall_law).deflection * 1e3
+            else:
+                reach = cached_solve(design.params, THETA_MAX_DEG, design.m, design.corrected,
+                                     design.sidewall_law).deflection * 1e3
+                if d_mm > reach:
+                    raise ValueError(
+                        f"Deflection D for the tornado = {d_mm:g} mm is beyond what this "
+                        f"design reaches at θ_L = {THETA_MAX_DEG:g}° ({reach:.4g} mm); give "
+                        f"0 < D ≤ {reach:.4g} mm")
+            sweep = parameter_sweep(design.params, name, levels, **opts)
+            sens = normalized_sensitivities(design.params, d_mm * 1e-3, **opts)
+        except (ValueError, ConvergenceError) as e:
+            kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
+            return "error", f"{kind}: {e}"
+        except Exception as e:  # never a traceback in the page
+            log.exception("unexpected error in the sensitivity study")
+            return "error", f"Unexpected error in the sensitivity study ({type(e).__name__}: {e})"
+        return "ok", (sweep, sens, d_mm)
+
+    def _apply(self, generation: int, key: tuple, result: tuple[str, Any]) -> None:
+        if generation != self._generation:
+            return  # a newer request is on its way
+        kind, payload = result
+        with pn.io.hold():
+            self.spinner.value = self.spinner.visible = False
+            if kind == "error":
+                self._show_error(payload)
+                return
+            sweep, sens, d_mm = payload
+            self.sweep_figs.update(sweep)
+            self.tornado.update(sens, d_mm)
+            self.status.visible = False
+            design = key[0]
+            self.caption.object = (
+                f"<span style='color:#444'>Base design: the sidebar ({design.model_text()}); "
+                f"tornado at D = {d_mm:.4g} mm.</span>")
+            self._shown_key = key
+            self.compute_count += 1
+
+    def _show_error(self, text: str) -> None:
+        self.spinner.value = self.spinner.visible = False
+        self.status.object = text + " — the plots still show the last valid study."
+        self.status.visible = True

@@ -76,20 +76,20 @@ class SensitivityTab(pn.viewable.Viewer):
         opts = {f"{self._specs[n].label} ({self._specs[n].symbol}) "
                 f"[{self._specs[n].display_unit}]": n for n in SENSITIVITY_NAMES}
         self.name_select = pn.widgets.Select(
-            name="Input to vary", options=opts, value="GA", width=260,
+            label="Input to vary", options=opts, value="GA", width=260,
             css_classes=["sens-name"],
             description="The curves show the sidebar design with this one input scaled.")
         self.lo_input = pn.widgets.FloatInput(
-            name="Smallest level [× base]", value=DEFAULT_FACTORS[0], step=0.1, width=150,
+            label="Smallest level [× base]", value=DEFAULT_FACTORS[0], step=0.1, width=150,
             css_classes=["sens-lo"])
         self.hi_input = pn.widgets.FloatInput(
-            name="Largest level [× base]", value=DEFAULT_FACTORS[-1], step=0.1, width=150,
+            label="Largest level [× base]", value=DEFAULT_FACTORS[-1], step=0.1, width=150,
             css_classes=["sens-hi"])
         self.n_input = pn.widgets.IntInput(
-            name=f"Levels (2 … {MAX_LEVELS})", value=len(DEFAULT_FACTORS), start=2,
+            label=f"Levels (2 … {MAX_LEVELS})", value=len(DEFAULT_FACTORS), start=2,
             end=MAX_LEVELS, width=120, css_classes=["sens-n"])
         self.d_input = pn.widgets.FloatInput(
-            name="Deflection D for the tornado [mm]", value=None, width=230,
+            label="Deflection D for the tornado [mm]", value=None, width=230,
             placeholder="empty: the sidebar design's D", css_classes=["sens-d"])
         for w in (self.name_select, self.lo_input, self.hi_input, self.n_input, self.d_input):
             w.param.watch(self._on_widget, "value")

@@ -1,4 +1,4 @@
-"""Command-line interface: ``tire2d solve``, ``tire2d curve``, ``tire2d serve``.
+"""Command-line interface: ``tire2d solve``, ``tire2d curve``, ``tire2d fit``, ``tire2d serve``.
 
 Values in ``--params FILE.json`` and ``--set NAME=VALUE`` are SI, under the names of
 :class:`tire2d_core.TireParams`. Bad input exits with code 2 and a one-line message.
@@ -69,6 +69,8 @@ def build_parser() -> argparse.ArgumentParser:
     fmt.add_argument("--csv", action="store_true", help="print CSV (SI units)")
     fmt.add_argument("--json", action="store_true", help="print JSON (SI units)")
 
+    _add_fit_parser(sub)
+
     pv = sub.add_parser("serve", help="start the dashboard (http://localhost:5006)")
     pv.add_argument("--port", type=int, default=5006)
     pv.add_argument("--address", default=None,
@@ -80,6 +82,32 @@ def build_parser() -> argparse.ArgumentParser:
                          "comma-separated)")
     pv.add_argument("--show", action="store_true", help="open a browser")
     return parser
+
+
+def _add_fit_parser(sub) -> None:
+    from .fit import STIFFNESS_NAMES
+
+    pf = sub.add_parser("fit", help="fit stiffnesses to measured load-deflection data (CSV)")
+    pf.add_argument("data", metavar="DATA.csv",
+                    help="header pressure_bar, deflection_mm, load_kN[, counter_deflection_mm]")
+    pf.add_argument("--free", nargs="+", required=True, metavar="NAME",
+                    help=f"parameters to fit, from {', '.join(STIFFNESS_NAMES)}")
+    pf.add_argument("--per-pressure", nargs="+", default=[], metavar="NAME",
+                    help="free parameters fitted with one value per pressure (e.g. F_p)")
+    pf.add_argument("--k-theta-linear", action="store_true",
+                    help="fit K_theta = C*P + D (2.1.20): C and D free instead of K_theta")
+    pf.add_argument("--bound", action="append", default=[], metavar="NAME=LO:HI",
+                    help="bounds of a free parameter, SI (default: its allowed range)")
+    pf.add_argument("--start", dest="preset", default="thesis-2bar", choices=sorted(PRESETS),
+                    help="start design and fixed values (default: thesis-2bar)")
+    pf.add_argument("--params", metavar="FILE.json",
+                    help="JSON object of SI values overriding the start preset")
+    pf.add_argument("--set", dest="overrides", action="append", default=[],
+                    metavar="NAME=VALUE", help="override one SI start value")
+    _add_model_options(pf)
+    pf.add_argument("--max-nfev", type=int, default=100, metavar="N",
+                    help="most least-squares iterations' residual evaluations (default 100)")
+    pf.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
 
 
 def _parse_value(name: str, text: str) -> float:
@@ -198,6 +226,55 @@ def _cmd_curve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_bounds(items: Sequence[str]) -> dict[str, tuple[float, float]]:
+    out = {}
+    for item in items:
+        name, sep, rng = item.partition("=")
+        lo, sep2, hi = rng.partition(":")
+        try:
+            if not (sep and sep2):
+                raise ValueError
+            out[name.strip()] = (float(lo), float(hi))
+        except ValueError:
+            raise UsageError(f"--bound {item}: expected NAME=LO:HI in SI units, e.g. "
+                             "EI=1:100") from None
+    return out
+
+
+def _cmd_fit(args: argparse.Namespace) -> int:
+    from .fit import fit
+    from .measurements import read_measurements
+
+    start = params_from_args(args)
+    bounds = _parse_bounds(args.bound)
+    data = read_measurements(Path(args.data))
+    result = fit(data, args.free, start=start, bounds=bounds,
+                 per_pressure=args.per_pressure, k_theta_linear_in_pressure=args.k_theta_linear,
+                 max_nfev=args.max_nfev, **_model_kwargs(args))
+    if args.json:
+        print(json.dumps(result.to_dict(), allow_nan=False))
+    else:
+        specs = {s.name: s for s in parameter_specs()}
+        print(f"fit of {len(data)} points at "
+              f"{', '.join(f'{P * 1e-5:g}' for P in data.pressures)} bar: {result.message}")
+        for label in result.free:
+            spec = specs.get(label.split("@")[0])
+            scale, unit = (spec.display_scale, spec.display_unit) if spec else (
+                1.0, result.unit(label))
+            v, se = result.values[label] * scale, result.stderr[label] * scale
+            lo, hi = (x * scale for x in result.ci95[label])
+            print(f"  {label:<16} {v:.5g} ± {se:.3g} {unit}   95 % CI [{lo:.5g}, {hi:.5g}]")
+        print(f"  RMS load residual {result.rms_load_N * 1e-3:.4g} kN"
+              + (f", counter-deflection {result.rms_counter_deflection_m * 1e3:.4g} mm"
+                 if math.isfinite(result.rms_counter_deflection_m) else "")
+              + f"; {result.nfev} model evaluations")
+        for w in result.warnings:
+            print(f"warning: {w}")
+        for n in result.notes:
+            print(f"note: {n}")
+    return 0 if result.success else 1
+
+
 def _cmd_serve(args: argparse.Namespace) -> int:
     from app.server import serve  # the core imports the app only here
 
@@ -209,7 +286,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``tire2d`` console script; returns the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    handlers = {"solve": _cmd_solve, "curve": _cmd_curve, "serve": _cmd_serve}
+    handlers = {"solve": _cmd_solve, "curve": _cmd_curve, "fit": _cmd_fit,
+                "serve": _cmd_serve}
     try:
         return handlers[args.command](args)
     except (UsageError, ValueError) as e:

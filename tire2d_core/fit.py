@@ -219,6 +219,10 @@ class FitResult:
         }
 
 
+def _exp(x: float) -> float:
+    return math.exp(x) if x < 700.0 else math.inf
+
+
 def _bar(P: float) -> str:
     return f"{P * 1e-5:g} bar"
 
@@ -254,7 +258,7 @@ class _PressureModel:
         if self.D_need:
             need = max(need, self.D_need * _MARGIN / curve.deflection[-1])
         if self.F_need:
-            need = max(need, self.F_need * _MARGIN / curve.load[-1])
+            need = max(need, self.F_need * _MARGIN / float(np.max(curve.load)))
         return need
 
     def _curve(self, p: TireParams) -> LoadCurve:
@@ -285,13 +289,21 @@ class _PressureModel:
         curve = self._curve(p)
         D = np.r_[0.0, curve.deflection]
         F = np.r_[0.0, curve.load]
-        if np.any(np.diff(D) <= 0.0) or np.any(np.diff(F) <= 0.0):
-            raise _TrialFailed(f"at {_bar(self.P)} load or deflection does not increase "
-                               "with θ_L for this design")
+        if np.any(np.diff(D) <= 0.0):
+            raise _TrialFailed(f"at {_bar(self.P)} the deflection does not increase with θ_L "
+                               "for this design")
         F_at_D = CubicSpline(D, F)(self.D) if self.D.size else np.empty(0)
-        c_at_F = (CubicSpline(F, np.r_[0.0, curve.counter_deflection])(self.F_c)
-                  if self.F_c.size else np.empty(0))
-        return F_at_D, c_at_F
+        if not self.F_c.size:
+            return F_at_D, np.empty(0)
+        # c over F on the rising part of the load curve (it may peak at large θ_L)
+        falls = np.flatnonzero(np.diff(F) <= 0.0)
+        k = int(falls[0]) + 1 if falls.size else F.size
+        if F[k - 1] < self.F_need:
+            raise _TrialFailed(f"at {_bar(self.P)} the model's load peaks at "
+                               f"{F[k - 1] * 1e-3:.4g} kN, below the measured "
+                               f"{self.F_need * 1e-3:.4g} kN")
+        c = np.r_[0.0, curve.counter_deflection]
+        return F_at_D, CubicSpline(F[:k], c[:k])(self.F_c)
 
     def plot_curve(self, p: TireParams) -> LoadCurve:
         theta_max = self.theta_max or 20.0
@@ -328,8 +340,7 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
         free = [n for n in free if n != "K_theta"]
     if not free and not linear_k:
         raise FitError(f"no free parameters; choose some of {', '.join(STIFFNESS_NAMES)}")
-    known_bounds = set(STIFFNESS_NAMES) | ({K_THETA_C, K_THETA_D} if linear_k else set())
-    extra = set(bounds) - known_bounds
+    extra = set(bounds) - set(free) - ({K_THETA_C, K_THETA_D} if linear_k else set())
     if extra:
         raise FitError(f"bounds given for {', '.join(sorted(extra))}, which is not fitted")
 
@@ -504,10 +515,10 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
     state: dict[str, Any] = {"nfev": 0, "failures": 0, "first_failure": None,
                              "best_rms": math.inf}
 
-    def model(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def model(x: np.ndarray, count: bool = True) -> tuple[np.ndarray, np.ndarray]:
         if cancel is not None and cancel.is_set():
             raise FitCancelled("fit cancelled")
-        state["nfev"] += 1
+        state["nfev"] += count
         params = _params_at(start, pressures, unknowns, x)
         F = np.full(len(m), np.nan)
         c = np.full(len(m), np.nan)
@@ -546,12 +557,14 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
     lower = np.array([u.unknown(u.lower) for u in unknowns])
     upper = np.array([u.unknown(u.upper) for u in unknowns])
     try:
-        r0 = residuals_of(*model(x0))
+        F0, c0 = model(x0)
+        report(F0)
+        r0 = residuals_of(F0, c0)
     except (ValueError, ConvergenceError, _TrialFailed) as e:
         raise FitError(f"the start design cannot be solved at the data: {e}") from None
     penalty = np.full(r0.size, _PENALTY * (1.0 + float(np.max(np.abs(r0)))))
 
-    cache: dict[bytes, np.ndarray | None] = {}
+    cache: dict[bytes, np.ndarray | None] = {x0.tobytes(): r0}
 
     def fun(x: np.ndarray) -> np.ndarray:
         key = x.tobytes()
@@ -599,7 +612,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
         raise FitError(f"the fit ended at a point the model cannot solve: "
                        f"{state['first_failure']}")
     J = jac(x)
-    F, c = model(x)
+    F, c = model(x, count=False)       # the solves of fun(x) again, from the solver's cache
     params = _params_at(start, pressures, unknowns, x)
 
     n = r.size
@@ -630,11 +643,11 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
         v = u.value(float(xi))
         values[u.label] = v
         if u.log:
-            stderr[u.label] = v * si
-            ci95[u.label] = ((math.exp(xi - tq * si), math.exp(xi + tq * si))
+            stderr[u.label] = float(v * si)
+            ci95[u.label] = ((_exp(xi - tq * si), _exp(xi + tq * si))
                              if math.isfinite(si) else (0.0, math.inf))
         else:
-            stderr[u.label] = u.scale * si
+            stderr[u.label] = float(u.scale * si)
             ci95[u.label] = ((u.scale * (xi - tq * si), u.scale * (xi + tq * si))
                              if math.isfinite(si) else (-math.inf, math.inf))
 
@@ -673,7 +686,7 @@ def _identifiability(unknowns: list[_Unknown], x: np.ndarray, sigma: np.ndarray,
             out.append(f"{u.label} is not identifiable from these data: only a combination "
                        f"with other parameters is (condition number {cond:.3g})")
         elif sigma[i] > _STDERR_LIMIT:
-            ratio = math.exp(1.96 * sigma[i]) if u.log else math.nan
+            ratio = _exp(1.96 * sigma[i]) if u.log else math.nan
             span = (f"its 95 % interval spans ×1/{ratio:.3g} … ×{ratio:.3g}" if u.log else
                     f"its standard error is {100 * sigma[i]:.3g} % of P·b")
             out.append(f"{u.label} is poorly determined by these data: {span} (fix it, or "

@@ -283,9 +283,10 @@ class Dashboard(pn.viewable.Viewer):
 
     def _study_tabs(self) -> list[tuple[str, Any]]:
         """The tabs after "Design": studies that start from the design in the sidebar."""
+        from .fit_tab import FitTab
         from .sensitivity_tab import SensitivityTab
 
-        return [("Sensitivity", SensitivityTab(self))]
+        return [("Sensitivity", SensitivityTab(self)), ("Fit to data", FitTab(self))]
 
     def tab_index(self, title: str) -> int:
         """Position of the tab called ``title`` in :attr:`tabs`."""

@@ -129,7 +129,8 @@ def test_per_pressure_pre_tension_round_trip():
     data = _concat([synthetic_measurements(t.replace(F_p=0.3 * P * t.b), [P], DEFLECTIONS,
                                            noise=0.01, counter_deflection=True, seed=10 + i)
                     for i, P in enumerate(PRESSURES)])
-    r = fit(data, ["F_p", "K_rT"], per_pressure=["F_p"], start=t.replace(K_rT=1e5))
+    r = fit(data, ["F_p", "K_rT"], per_pressure=["F_p"], start=t.replace(K_rT=1e5),
+            bounds={"F_p": (0.0, 1e6)})          # cut to [0, P·b] at each pressure
     assert r.success
     assert r.free == ("F_p@1 bar", "F_p@2 bar", "F_p@3 bar", "K_rT")
     for P in PRESSURES:
@@ -233,11 +234,7 @@ def test_per_pressure_f_p_stays_zero_at_zero_pressure():
 
 
 def _write_csv(path, m: Measurements) -> None:
-    rows = ["pressure_bar,deflection_mm,load_kN,counter_deflection_mm"]
-    for i in range(len(m)):
-        rows.append(f"{m.pressure[i] * 1e-5:g},{m.deflection[i] * 1e3:.6f},"
-                    f"{m.load[i] * 1e-3:.7f},{m.counter_deflection[i] * 1e3:.7f}")
-    path.write_text("\n".join(rows) + "\n")
+    path.write_text(m.to_csv())
 
 
 def _cli(*args):

@@ -117,3 +117,10 @@ def test_from_arrays_checks_like_the_reader():
         Measurements.from_arrays([2e5, 2e5], [0.01, 0.02], [1800.0, -3600.0])
     with pytest.raises(MeasurementError, match="deflection_m has 1 values"):
         Measurements.from_arrays([2e5, 2e5], [0.01], [1800.0, 3600.0])
+
+
+def test_to_csv_reads_back_the_same_points():
+    m = read_measurements(GOOD)
+    again = read_measurements(m.to_csv())
+    for a in ("pressure", "deflection", "load", "counter_deflection"):
+        np.testing.assert_allclose(getattr(again, a), getattr(m, a), rtol=1e-12)

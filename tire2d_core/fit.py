@@ -345,7 +345,8 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
         raise FitError(f"bounds given for {', '.join(sorted(extra))}, which is not fitted")
 
     def make(name: str, P: float | None, lo: float, hi: float, log: bool, start_value: float,
-             scale: float = 1.0) -> _Unknown | None:
+             scale: float = 1.0, cap: float = math.inf) -> _Unknown:
+        """``cap``: a further upper limit the user's bounds are cut to (F_p ≤ P·b)."""
         label = name if P is None else f"{name}@{_bar(P)}"
         if name in bounds:
             ulo, uhi = (float(v) for v in bounds[name])
@@ -355,8 +356,10 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
                 raise FitError(f"bounds of {name} [{ulo:g}, {uhi:g}] leave its allowed range "
                                f"[{lo:g}, {hi:g}]")
             lo, hi = ulo, uhi
-        if hi <= lo:
-            return None
+        hi = min(hi, cap)
+        if not lo < hi:
+            raise FitError(f"bounds of {label}: the lower bound {lo:g} is not below the upper "
+                           f"limit P·b = {hi:g} N/m")
         v = start_value
         if log and v <= 0.0:
             v = math.sqrt(lo * hi)
@@ -375,8 +378,7 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
         for P in targets:
             if name == "F_p":
                 P_lim = min(pressures) if P is None else P
-                hi_p = min(hi, P_lim * b)
-                if hi_p <= 0.0:
+                if P_lim * b <= 0.0:
                     if P is None:
                         raise FitError(
                             "F_p cannot be shared across pressures here: F_p ≤ P·b is 0 at "
@@ -385,11 +387,9 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
                     notes.append(f"F_p@{_bar(P)} stays 0 (F_p ≤ P·b = 0 at 0 bar)")
                     continue
                 scale = max(pressures) * b if P is None else P * b
-                u = make(name, P, 0.0, hi_p, False, start.F_p, scale)
+                out.append(make(name, P, 0.0, hi, False, start.F_p, scale, cap=P_lim * b))
             else:
-                u = make(name, P, lo, hi, log, getattr(start, name))
-            if u is not None:
-                out.append(u)
+                out.append(make(name, P, lo, hi, log, getattr(start, name)))
     if linear_k:
         P_ref = start.P if start.P > 0 else max(pressures)
         K0 = start.K_theta if start.K_theta > 0 else 6e4

@@ -125,6 +125,18 @@ class Measurements:
         """Indices of the points at one pressure [Pa]."""
         return np.flatnonzero(self.pressure == pressure)
 
+    def to_csv(self) -> str:
+        """The points as CSV text in the format :func:`read_measurements` reads."""
+        def cell(x: float, scale: float) -> str:
+            return "" if math.isnan(x) else f"{x * scale:.10g}"
+
+        rows = [", ".join(COLUMNS)]
+        for i in range(len(self)):
+            rows.append(", ".join((cell(self.pressure[i], 1e-5), cell(self.deflection[i], 1e3),
+                                   cell(self.load[i], 1e-3),
+                                   cell(self.counter_deflection[i], 1e3))))
+        return "\n".join(rows) + "\n"
+
     def where(self, index: int) -> str:
         """``"data.csv line 7"`` (or ``"point 7"``) for error messages."""
         line = int(self.line[index])
@@ -246,15 +258,16 @@ def _check_overall(m: Measurements, source: str) -> None:
             "looks like metres: give millimetres")
 
 
-def _read_text(source: str | Path | bytes) -> tuple[str, str]:
+def _read_text(source: str | Path | bytes, name: str | None) -> tuple[str, str]:
     if isinstance(source, bytes):
         if len(source) > MAX_BYTES:
-            raise MeasurementError(f"<upload>: {len(source)} bytes is more than the limit of "
-                                   f"{MAX_BYTES} bytes (1 MB)")
+            raise MeasurementError(f"{name or '<upload>'}: {len(source)} bytes is more than "
+                                   f"the limit of {MAX_BYTES} bytes (1 MB)")
         try:
             return source.decode("utf-8-sig"), "<upload>"
         except UnicodeDecodeError:
-            raise MeasurementError("<upload>: not a text (UTF-8) CSV file") from None
+            raise MeasurementError(f"{name or '<upload>'}: not a text (UTF-8) CSV file") \
+                from None
     if isinstance(source, str) and ("\n" in source or "," in source or ";" in source):
         if len(source.encode()) > MAX_BYTES:
             raise MeasurementError(f"<text>: more than the limit of {MAX_BYTES} bytes (1 MB)")
@@ -299,7 +312,7 @@ def read_measurements(source: str | Path | bytes, name: str | None = None) -> Me
         an empty file, more than :data:`MAX_BYTES` bytes, :data:`MAX_ROWS` lines or
         :data:`MAX_PRESSURES` pressures.
     """
-    text, src = _read_text(source)
+    text, src = _read_text(source, name)
     src = name or src
     lines = [(i + 1, ln) for i, ln in enumerate(text.splitlines())
              if ln.strip() and not ln.lstrip().startswith("#")]

@@ -113,9 +113,10 @@ class FitTab(pn.viewable.Viewer):
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
-        self.upload = pn.widgets.FileInput(accept=".csv,.txt,text/csv,text/plain",
-                                           multiple=False, css_classes=["fit-upload"],
-                                           margin=(8, 10))
+        self.upload = pn.widgets.FileDropper(
+            accepted_filetypes=[".csv", ".txt", "text/csv", "text/plain"], multiple=False,
+            max_file_size=f"{MAX_BYTES // 1000}KB", layout="compact", width=420,
+            css_classes=["fit-upload"], margin=(8, 10))
         self.upload.param.watch(self._on_upload, "value")
         self.example_button = pn.widgets.Button(
             label="Use example data", color="default", width=150, css_classes=["fit-example"],
@@ -221,10 +222,9 @@ class FitTab(pn.viewable.Viewer):
         self.rows["K_theta"].free.disabled = on
 
     def _on_upload(self, event) -> None:
-        value = event.new
-        if value is None:
+        if not event.new:
             return
-        name = self.upload.filename or "upload"
+        name, value = next(iter(event.new.items()))
         try:
             data = read_measurements(value if isinstance(value, bytes) else value.encode(),
                                      name=name)

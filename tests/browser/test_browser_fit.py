@@ -28,6 +28,7 @@ def shadow_text(app, css: str) -> str:
 
 
 def upload(app, path) -> None:
+    """Through the FileDropper's (FilePond's) file input."""
     app.page.locator(".fit-upload input[type=file]").set_input_files(str(path))
 
 
@@ -103,10 +104,12 @@ def test_bad_csv_names_the_line(app, tmp_path):
     assert "bad.csv line 3: load_kN = -3.6 must be positive" in shadow_text(
         app, ".fit-data-status")
     assert app.page.locator(".fit-run button").is_disabled()
+    # a huge upload is refused in the browser, before it is sent (the server checks too)
     big = tmp_path / "big.csv"
-    big.write_text("pressure_bar,deflection_mm,load_kN\n" + "2,10,1.8\n" * 120_000)
+    big.write_text("pressure_bar,deflection_mm,load_kN\n" + "2,10,1.8\n" * 2_000_000)
     upload(app, big)
-    app.page.locator(".fit-data-status").filter(has_text="more than the limit").wait_for()
-    assert "big.csv: " in shadow_text(app, ".fit-data-status")
+    app.page.locator(".fit-upload").filter(has_text="File is too large").wait_for()
+    assert "Maximum file size is 1 MB" in app.text()
+    assert app.page.locator(".fit-run button").is_disabled()
     assert "Traceback" not in app.text()
     assert app.errors == []

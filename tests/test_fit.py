@@ -84,6 +84,20 @@ def test_noise_free_round_trip_recovers_the_parameters():
                                     K_rT=r.values["K_rT"])
 
 
+def test_lines_with_only_a_deflection_or_only_a_counter_deflection():
+    """Separate load–deflection and load–counter-deflection points (as in thesis Fig. 3.18)."""
+    full = synthetic_measurements(TRUE, PRESSURES, DEFLECTIONS, counter_deflection=True)
+    odd = np.arange(len(full)) % 2 == 1
+    D = np.where(odd, np.nan, full.deflection)
+    c = np.where(odd, full.counter_deflection, np.nan)
+    data = Measurements.from_arrays(full.pressure, D, full.load, c)
+    r = fit(data, ["EI", "GA", "K_rT"], start=preset("thesis-2bar"))
+    for name in ("EI", "GA", "K_rT"):
+        assert r.values[name] == pytest.approx(getattr(TRUE, name), rel=1e-3)
+    assert np.isnan(r.residual_load[odd]).all() and np.isfinite(r.residual_load[~odd]).all()
+    assert np.isnan(r.residual_counter_deflection[~odd]).all()
+
+
 def test_noisy_round_trip_three_pressures(noisy):
     """1 % noise, 30 points: relative standard errors are about 4.5 % (EI), 0.8 % (GA) and
     1.2 % (K_rT); each fit is within 3 of them of the truth, and within 15 %, 3 %, 4 %."""

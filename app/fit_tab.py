@@ -110,6 +110,13 @@ class FitTab(pn.viewable.Viewer):
         self.run_count = 0
         self.figs = FitFigures()
         self._build_widgets()
+        doc = pn.state.curdoc
+        if doc is not None and doc.session_context is not None:
+            pn.state.on_session_destroyed(self._on_session_destroyed)
+
+    def _on_session_destroyed(self, session_context) -> None:
+        if self._cancel is not None:
+            self._cancel.set()
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -237,8 +244,13 @@ class FitTab(pn.viewable.Viewer):
         self._set_data(example_measurements())
 
     def _set_data(self, data: Measurements | None, error: str = "") -> None:
+        if self._cancel is not None:        # new data: a running fit is of the old data
+            self._cancel.set()
+            self._generation += 1
         with pn.io.hold():
             self._data = data
+            self.cancel_button.disabled = True
+            self.progress.visible = False
             self._result = None
             self.data_status.object = error
             self.data_status.visible = bool(error)

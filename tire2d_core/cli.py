@@ -106,7 +106,8 @@ def _add_fit_parser(sub) -> None:
                     metavar="NAME=VALUE", help="override one SI start value")
     _add_model_options(pf)
     pf.add_argument("--max-nfev", type=int, default=100, metavar="N",
-                    help="most least-squares iterations' residual evaluations (default 100)")
+                    help="most residual evaluations of least squares, Jacobians not counted "
+                         "(default 100)")
     pf.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
 
 

@@ -302,26 +302,27 @@ def _march(m: _Model, targets: Sequence[float], cancel, progress, first_step: fl
     return out, iters
 
 
-def _edge(m: _Model, st: _State, x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
-    """Patch edge (x_e [m], reference angle [rad]) refined between the last node on the
-    ground and the next: the gap opens quadratically beyond the edge (shear-deformable belt:
-    the curvature jumps with the pressure there), so √gap is extrapolated linearly from the
-    next two nodes to zero, and kept between the two nodes."""
+def _edge(m: _Model, st: _State, x: np.ndarray, pressure: np.ndarray) -> tuple[float, float]:
+    """Patch edge (x_e [m], reference angle [rad]) refined within the last node on the
+    ground: its tributary strip (half an element either side) is taken as covered in the
+    proportion of its pressure to the pressure extrapolated linearly from the two nodes
+    before it.  (Converges at O(h²) to the analytical patch in the linear model and
+    smoothly with the mesh in the nonlinear one; a √gap extrapolation from the free side
+    does not, because the discrete gap opens with a kink at the last contact node.)"""
     mesh = m.mesh
-    idx = np.nonzero(st.active)[0]
-    a = int(idx.max())
-    if a + 2 >= mesh.n_nodes:
-        return float(x[a]), float(mesh.theta[a])
-    y_g = -m.r_inf + st.D
-    g1, g2 = max(y[a + 1] - y_g, 0.0), max(y[a + 2] - y_g, 0.0)
-    s1, s2 = math.sqrt(g1), math.sqrt(g2)
-    frac = 1.0
-    if s2 > s1:
-        xe = x[a + 1] - s1 * (x[a + 2] - x[a + 1]) / (s2 - s1)
-        frac = (xe - x[a]) / (x[a + 1] - x[a]) if x[a + 1] != x[a] else 1.0
-    frac = min(max(frac, 0.0), 1.0)
-    xe = x[a] + frac * (x[a + 1] - x[a])
-    return float(xe), float(mesh.theta[a] + frac * mesh.delta)
+    a = int(np.nonzero(st.active)[0].max())
+    if a == 0 or a + 1 >= mesh.n_nodes:
+        frac = 1.0
+    else:
+        full = pressure[a - 1] if a == 1 else 2.0 * pressure[a - 1] - pressure[a - 2]
+        if full <= 0.0:
+            full = pressure[a - 1]
+        frac = min(max(pressure[a] / full, 0.0), 1.0) if full > 0.0 else 1.0
+    if a == 0:
+        h = x[1] - x[0]
+        return float(0.5 * h), float(0.5 * mesh.delta)
+    h = 0.5 * (x[min(a + 1, mesh.n_nodes - 1)] - x[a - 1])
+    return float(x[a] + (frac - 0.5) * h), float(mesh.theta[a] + (frac - 0.5) * mesh.delta)
 
 
 def _solution(m: _Model, st: _State, iters: int) -> FESolution:
@@ -344,7 +345,7 @@ def _solution(m: _Model, st: _State, iters: int) -> FESolution:
     load = 2.0 * float(np.sum(st.lam))
     wr = mesh.r_ref if m.linear else m.r_inf
     pressure = np.where(st.active, st.lam / (p.b * wr * mesh.weight), 0.0)
-    xe, th_e = _edge(m, st, x, y)
+    xe, th_e = _edge(m, st, x, pressure)
     arrays = dict(theta=mesh.theta, x=x, y=y, radial=radial, phi=u[2::3], pressure=pressure,
                   in_contact=st.active.copy(),
                   theta_mid=0.5 * (mesh.theta[:-1] + mesh.theta[1:]), N=N, V=-Q, M=M)

@@ -1,0 +1,67 @@
+"""FE against the analytical model at equal deflection (the tables of docs/fe.md).
+
+For a contact half-angle θ_L the P*-corrected analytical solution gives a deflection D; the
+FE (geometrically exact) is solved at that D and the analytical *linear* solution (no P*)
+at the θ_L that gives the same D.  Loads, counter-deflections and contact lengths are then
+compared at equal D, the quantity the FE prescribes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from ..params import TireParams
+from ..solver import solve
+from .solve import DEFAULT_ELEMENTS, fe_load_curve
+
+__all__ = ["ComparisonRow", "compare_with_analytical", "linear_at_deflection"]
+
+
+@dataclass(frozen=True)
+class ComparisonRow:
+    """One deflection: FE (nonlinear) vs analytical corrected and linear [SI]."""
+
+    theta_L_deg: float              # of the corrected analytical solution
+    deflection: float
+    load_fe: float
+    load_corrected: float
+    load_linear: float
+    counter_fe: float
+    counter_corrected: float
+    counter_linear: float
+    length_fe: float
+    length_corrected: float
+    theta_L_fe_deg: float
+
+
+def linear_at_deflection(params: TireParams, D: float):
+    """The analytical linear (uncorrected) solution whose deflection is D [m]."""
+    def f(t: float) -> float:
+        return solve(params, t, corrected=False, n_theta=3).deflection - D
+    lo, hi = 0.05, 30.0
+    if f(hi) < 0.0:
+        raise ValueError(f"D = {D:g} m is beyond the analytical model's θ_L ≤ 30°")
+    t = scipy.optimize.brentq(f, lo, hi, xtol=1e-10)
+    return solve(params, t, corrected=False, n_theta=3)
+
+
+def compare_with_analytical(params: TireParams, theta_L_deg: Sequence[float] = (5, 10, 15, 20),
+                            *, n_elements: int = DEFAULT_ELEMENTS) -> list[ComparisonRow]:
+    """FE vs analytical at the corrected deflections of the given θ_L [deg]."""
+    cor = [solve(params, t, n_theta=3) for t in theta_L_deg]
+    curve = fe_load_curve(params, [s.deflection for s in cor], n_elements=n_elements)
+    rows = []
+    for i, s in enumerate(cor):
+        lin = linear_at_deflection(params, s.deflection)
+        rows.append(ComparisonRow(
+            theta_L_deg=float(theta_L_deg[i]), deflection=s.deflection,
+            load_fe=float(curve.load[i]), load_corrected=s.load, load_linear=lin.load,
+            counter_fe=float(curve.counter_deflection[i]),
+            counter_corrected=s.counter_deflection, counter_linear=lin.counter_deflection,
+            length_fe=float(curve.contact_length[i]), length_corrected=s.contact_length,
+            theta_L_fe_deg=float(np.degrees(curve.theta_L[i]))))
+    return rows

@@ -1,4 +1,4 @@
-"""Command-line interface: ``tire2d solve``, ``tire2d curve``, ``tire2d serve``.
+"""Command-line interface: ``tire2d solve``, ``curve``, ``serve``, ``fe``, ``fe-curve``.
 
 Values in ``--params FILE.json`` and ``--set NAME=VALUE`` are SI, under the names of
 :class:`tire2d_core.TireParams`. Bad input exits with code 2 and a one-line message.
@@ -68,6 +68,10 @@ def build_parser() -> argparse.ArgumentParser:
     fmt = pc.add_mutually_exclusive_group()
     fmt.add_argument("--csv", action="store_true", help="print CSV (SI units)")
     fmt.add_argument("--json", action="store_true", help="print JSON (SI units)")
+
+    from .fe.cli import add_fe_parsers
+
+    add_fe_parsers(sub, _add_param_options)
 
     pv = sub.add_parser("serve", help="start the dashboard (http://localhost:5006)")
     pv.add_argument("--port", type=int, default=5006)
@@ -210,6 +214,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     handlers = {"solve": _cmd_solve, "curve": _cmd_curve, "serve": _cmd_serve}
+    from .fe.cli import FE_HANDLERS
+
+    for name, cmd in FE_HANDLERS.items():
+        handlers[name] = lambda a, cmd=cmd: cmd(a, params_from_args, UsageError)
     try:
         return handlers[args.command](args)
     except (UsageError, ValueError) as e:

@@ -1,0 +1,74 @@
+"""FE timings: a 20-point geometrically nonlinear FE load curve per preset, against the
+analytical load curve over the same deflections (not a test; prints medians).
+
+    python benchmarks/bench_fe.py [--repeat N] [--elements N]
+
+Both are measured in the same run, on one core, with the solver caches cleared: the FE curve
+(fe_load_curve, default 20 deflections up to the analytical D at θ_L = 20°, continuation) and
+the analytical load_curve at 20 angles 1°…20°.  Target from the issue: FE curve ≤ 10 s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from tire2d_core import load_curve, preset  # noqa: E402
+from tire2d_core import ring as _ring  # noqa: E402
+from tire2d_core import solver as _solver  # noqa: E402
+from tire2d_core.fe import DEFAULT_ELEMENTS, default_deflections, fe_load_curve  # noqa: E402
+
+
+def _clear() -> None:
+    for f in (_solver._solve_cached, _solver._internal, _solver._curve_cached,
+              _ring.loaded_ring):
+        f.cache_clear()
+
+
+def _median(fn, repeat: int) -> tuple[float, float]:
+    wall, cpu = [], []
+    for _ in range(repeat):
+        _clear()
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(wall), statistics.median(cpu)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--elements", type=int, default=DEFAULT_ELEMENTS)
+    args = parser.parse_args()
+    try:
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    except (AttributeError, OSError):
+        pass
+    angles = np.linspace(1.0, 20.0, 20)
+    print(f"{'preset':<15} {'FE 20 pts wall':>15} {'FE cpu':>9} {'analytical 20':>14} "
+          f"{'ratio an./FE':>13}")
+    warm = preset("thesis-2bar")
+    fe_load_curve(warm, default_deflections(warm, 20), n_elements=args.elements)
+    for name in ("thesis-2bar", "thesis-0bar", "non-pneumatic"):
+        p = preset(name)
+        Ds = default_deflections(p, 20)
+        fe_w, fe_c = _median(lambda p=p, Ds=Ds: fe_load_curve(p, Ds, n_elements=args.elements),
+                             args.repeat)
+        an_w, _ = _median(lambda p=p: load_curve(p, angles), max(5, args.repeat))
+        print(f"{name:<15} {fe_w:>13.3f} s {fe_c:>7.3f} s {an_w * 1e3:>11.2f} ms "
+              f"{an_w / fe_w:>13.2e}")
+    print(f"({args.elements} elements on the half ring; medians of {args.repeat} runs; "
+          f"load average {os.getloadavg()[0]:.2f})")
+
+
+if __name__ == "__main__":
+    main()

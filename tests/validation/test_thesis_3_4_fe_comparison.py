@@ -1,0 +1,79 @@
+"""Thesis section 3.4 (Figs. 3.14–3.17) and 6.2: the P* correction against a geometrically
+nonlinear finite-element model of the same 2-D tire (tire2d_core.fe).
+
+The thesis reports that the corrected load matches a nonlinear FE model of the
+non-pneumatic tire (Fig. 3.15) and, at 22.6 mm, that P* with N(θ_L) = 0 gives the FE load
+precisely (Fig. 3.17).  Where the thesis claims agreement the tolerance is stated; elsewhere
+the tests pin down what the FE finds (docs/fe.md, "Findings"), so a change to either model
+that moves these numbers is noticed.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from tire2d_core import preset
+from tire2d_core.fe.compare import compare_with_analytical
+
+ANGLES = (5.0, 10.0, 15.0, 20.0)
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return {name: compare_with_analytical(preset(name), ANGLES, n_elements=180)
+            for name in ("non-pneumatic", "thesis-0bar", "thesis-2bar")}
+
+
+def _rel(a: float, ref: float) -> float:
+    return a / ref - 1.0
+
+
+def test_non_pneumatic_correction_matches_fe_where_the_thesis_says(rows):
+    """Figs. 3.15/3.17: up to θ_L = 10° (D = 22.6 mm) the corrected load is within 3 % of
+    the nonlinear FE, and far closer than the linear solution."""
+    for r in rows["non-pneumatic"][:2]:
+        assert abs(_rel(r.load_corrected, r.load_fe)) < 0.03
+        assert abs(r.load_corrected - r.load_fe) < 0.25 * abs(r.load_linear - r.load_fe)
+    fig_3_17 = rows["non-pneumatic"][1]
+    assert fig_3_17.deflection == pytest.approx(22.6e-3, abs=0.05e-3)
+
+
+def test_non_pneumatic_correction_underestimates_at_large_angles(rows):
+    """Finding: the corrected load falls increasingly below the FE beyond 10°
+    (≈ −6 % at 15°, ≈ −12 % at 20°), the linear one lies above it (+26 %, +37 %)."""
+    r15, r20 = rows["non-pneumatic"][2:]
+    assert -0.09 < _rel(r15.load_corrected, r15.load_fe) < -0.04
+    assert -0.16 < _rel(r20.load_corrected, r20.load_fe) < -0.09
+    assert _rel(r20.load_linear, r20.load_fe) > 0.3
+
+
+def test_counter_deflection_is_overestimated_by_both_analytical_forms(rows):
+    """Finding: the counter-deflection is not corrected by P* (the displacements are those
+    of the P* structural solution, which equal the linear ones to 1e-3), and it is larger
+    than the FE's: +9 % at 5° to +42 % at 20° for the non-pneumatic tire."""
+    for r in rows["non-pneumatic"]:
+        assert r.counter_corrected == pytest.approx(r.counter_linear, rel=2e-3)
+    assert 0.05 < _rel(rows["non-pneumatic"][0].counter_corrected,
+                       rows["non-pneumatic"][0].counter_fe) < 0.15
+    assert _rel(rows["non-pneumatic"][-1].counter_corrected,
+                rows["non-pneumatic"][-1].counter_fe) > 0.3
+
+
+def test_deflated_tire_correction_good_at_small_angles_only(rows):
+    """thesis-0bar: within 2 % at 5°, 10–25 % below the FE at 20°."""
+    r5, r20 = rows["thesis-0bar"][0], rows["thesis-0bar"][-1]
+    assert abs(_rel(r5.load_corrected, r5.load_fe)) < 0.02
+    assert -0.25 < _rel(r20.load_corrected, r20.load_fe) < -0.10
+
+
+def test_inflated_tire_load_must_pass_through_the_sidewall_springs(rows):
+    """Finding (thesis-2bar): in the 2-D model the pressure on the closed belt has no
+    resultant, so the ground load reaches the rim only through the sidewall springs; the
+    membrane part (P − P*)·A of the corrected load has no such path.  The FE carries about
+    a third of the corrected load at the same deflection, with a counter-deflection 6–8
+    times larger and a much shorter patch."""
+    for r in rows["thesis-2bar"]:
+        assert 0.25 < r.load_fe / r.load_corrected < 0.45
+        assert r.load_fe > 3.0 * r.load_linear
+        assert r.counter_fe > 5.0 * r.counter_corrected
+        assert r.length_fe < 0.5 * r.length_corrected

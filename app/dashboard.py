@@ -31,6 +31,7 @@ from tire2d_core.params import (
 from tire2d_core.results import REGION_CODES
 
 from .controls import ParamControl, round_sig
+from .fe_check import FECheck
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
 from .teaching import teaching_markdown
 
@@ -226,6 +227,7 @@ class Dashboard(pn.viewable.Viewer):
             callback=self._design_json, filename="tire2d_design.json",
             label="Parameters + results JSON", color="default", width=200,
             css_classes=["download-json"], embed=False)
+        self.fe_check = FECheck(self, self.plots)
 
     # ------------------------------------------------------------------------------ layout
     def __panel__(self):
@@ -270,7 +272,7 @@ class Dashboard(pn.viewable.Viewer):
             self.status,
             pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
             pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
-            pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
+            pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])), self.fe_check,
             teaching, margin=0)
         self.tabs = pn.Tabs(("Design", design_tab), *self._study_tabs(), dynamic=False,
                             margin=0, css_classes=["main-tabs"])
@@ -571,6 +573,7 @@ class Dashboard(pn.viewable.Viewer):
             else:
                 self._show("info", "")
             self._push_url()
+            self.fe_check.design_changed(design.params)
         self._last = (design, sol, curve)
         self.update_count += 1
         self.last_update_ms = (time.perf_counter() - t0) * 1e3

@@ -143,6 +143,8 @@ class Plots:
         self.pins = [ColumnDataSource(_empty("D", "c", "F", "t"), name=f"pin{k}_source")
                      for k in range(MAX_PINS)]
         self.pin_items: list[list] = [[], []]
+        self.fe_curve = ColumnDataSource(_empty("D", "c", "F"), name="fe_curve_source")
+        self.fe_items: list = []
         figs = []
         for j, (xcol, xlabel, title) in enumerate([
                 ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
@@ -168,6 +170,12 @@ class Plots:
                 item = next(it for it in f.legend[0].items if pr in it.renderers)
                 item.visible = False
                 self.pin_items[j].append(item)
+            fr = f.scatter(xcol, "F", source=self.fe_curve, marker="square", size=7,
+                           color="#e6550d", legend_label="nonlinear FE (check)")
+            f.line(xcol, "F", source=self.fe_curve, color="#e6550d", line_width=1.2)
+            item = next(it for it in f.legend[0].items if fr in it.renderers)
+            item.visible = False
+            self.fe_items.append(item)
             legend.name = f"legend_curve_{xcol}"  # after legend_label has found it
             figs.append(f)
         self.fig_curve_D, self.fig_curve_c = figs
@@ -270,6 +278,16 @@ class Plots:
                 items[k].visible = k < len(pins)
                 if k < len(pins):
                     items[k].label = {"value": pins[k][1]}
+
+    def set_fe_curve(self, curve) -> None:
+        """Overlay a :class:`tire2d_core.fe.FECurve` on the load curves (None clears it)."""
+        if curve is None:
+            self.fe_curve.data = _empty("D", "c", "F")
+        else:
+            self.fe_curve.data = {"D": curve.deflection * 1e3,
+                                  "c": curve.counter_deflection * 1e3, "F": curve.load * 1e-3}
+        for item in self.fe_items:
+            item.visible = curve is not None
 
     def _autohide(self) -> None:
         for f in (self.fig_shape, self.fig_pressure, self.fig_N, self.fig_V, self.fig_M,

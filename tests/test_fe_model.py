@@ -12,7 +12,7 @@ import pytest
 from tire2d_core import TireParams, preset, solve
 from tire2d_core.fe import FECancelled, fe_load_curve, fe_solve
 from tire2d_core.fe import solve as fes
-from tire2d_core.fe.beam import beam_forces
+from tire2d_core.fe.beam import BEAM_LAWS, beam_forces
 from tire2d_core.fe.foundation import pressure_forces, spring_forces
 from tire2d_core.fe.mesh import ring_mesh
 
@@ -71,13 +71,14 @@ def test_linear_fe_converges_with_the_mesh_at_second_order(name):
 
 
 # ------------------------------------------------------------------ element and tangent
-def _model(name: str, linear: bool = False, n: int = 24, **changes):
-    return fes._build(preset(name).replace(**changes), linear, n)
+def _model(name: str, linear: bool = False, n: int = 24, law: str = "centre-line"):
+    return fes._build(preset(name), linear, n, law)
 
 
+@pytest.mark.parametrize("law", BEAM_LAWS)
 @pytest.mark.parametrize("name", ["thesis-2bar", "non-pneumatic"])
-def test_tangent_matches_finite_differences_of_the_residual(name):
-    m = _model(name)
+def test_tangent_matches_finite_differences_of_the_residual(name, law):
+    m = _model(name, law=law)
     rng = np.random.default_rng(1)
     u = m.u_inf + 2e-3 * rng.standard_normal(m.mesh.n_dofs)
     _, K = fes._assemble(m, u)
@@ -103,6 +104,30 @@ def test_rigid_rotation_strains_nothing():
     f, _, st = beam_forces(mesh, u, 1e7, 800.0, 6.0)
     assert np.max(np.abs(st.N)) < 1e-6 and np.max(np.abs(st.Q)) < 1e-6
     assert np.max(np.abs(st.M)) < 1e-9 and np.max(np.abs(f)) < 1e-6
+
+
+def _min_eig_inflated(law: str) -> float:
+    m = _model("thesis-2bar", n=90, law=law)
+    _, K = fes._assemble(m, m.u_inf)
+    free = np.ones(m.mesh.n_dofs, dtype=bool)
+    free[m.mesh.fixed] = False
+    K = K.toarray()[np.ix_(free, free)]
+    return float(np.min(np.linalg.eigvals(K).real))
+
+
+def test_reissner_law_makes_the_inflated_belt_unstable_centre_line_law_does_not():
+    """Why the centre-line law: under the inflation tension N ≈ 12 kN > GA = 800 N,
+    Reissner's measures let a section turn against the centre line for free."""
+    assert _min_eig_inflated("centre-line") > 0.0
+    assert _min_eig_inflated("reissner") < 0.0
+
+
+@pytest.mark.parametrize("name", ["thesis-0bar", "non-pneumatic"])
+def test_both_laws_share_the_linear_limit(name):
+    p = preset(name)
+    a = fe_solve(p, 2e-5, n_elements=180)
+    b = fe_solve(p, 2e-5, n_elements=180, beam_law="reissner")
+    assert b.load == pytest.approx(a.load, rel=2e-3)
 
 
 def test_inflated_state_is_in_equilibrium_at_the_thesis_radius():

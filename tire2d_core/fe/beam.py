@@ -29,7 +29,7 @@ import numpy as np
 
 from .mesh import RingMesh
 
-__all__ = ["ElementState", "beam_forces"]
+__all__ = ["BEAM_LAWS", "ElementState", "beam_forces"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,14 +41,24 @@ class ElementState:
     M: np.ndarray
 
 
+#: Finite-strain laws of the belt section (docs/fe.md, "The belt's finite-shear law").
+BEAM_LAWS = ("centre-line", "reissner")
+
+
 def beam_forces(mesh: RingMesh, u: np.ndarray, EA: float, GA: float, EI: float,
-                *, tangent: bool = True
+                *, tangent: bool = True, law: str = "centre-line"
                 ) -> tuple[np.ndarray, np.ndarray | None, ElementState]:
     """Internal nodal forces of the elements (and their 6×6 tangents) at displacement ``u``.
+
+    ``law="centre-line"`` (default): N along the centre line, as above.  ``law="reissner"``:
+    Reissner's measures Γ1 = t·x′ − 1, Γ2 = n·x′ (normal force along the section normal);
+    the same linearization, different at finite shear (offered to show that sensitivity).
 
     Returns ``(f_e, K_e, state)`` with f_e of shape (n, 6) [N, N, N·m] per element in the
     dof order of :attr:`RingMesh.dofs`, K_e of shape (n, 6, 6) (None if not asked for).
     """
+    if law not in BEAM_LAWS:
+        raise ValueError(f"law = {law!r}; choose one of {BEAM_LAWS}")
     L0 = mesh.L0
     ue = u[mesh.dofs]                                    # (n, 6)
     X = mesh.X
@@ -56,37 +66,63 @@ def beam_forces(mesh: RingMesh, u: np.ndarray, EA: float, GA: float, EI: float,
     xi = X[:-1] + ue[:, 0:2]
     xj = X[1:] + ue[:, 3:5]
     a = (xj - xi) / L0                                   # x′
-    la = np.hypot(a[:, 0], a[:, 1])
-    tau = a / la[:, None]
-    nu = np.column_stack([-tau[:, 1], tau[:, 0]])
     pm = 0.5 * (th[:-1] + ue[:, 2] + th[1:] + ue[:, 5])
     c, s = np.cos(pm), np.sin(pm)
-    gam = np.arctan2(c * tau[:, 1] - s * tau[:, 0], c * tau[:, 0] + s * tau[:, 1])
     kap = (ue[:, 5] - ue[:, 2]) / L0
-    N, Q, M = EA * (la - 1.0), GA * gam, EI * kap
-    ne = len(N)
+    ne = len(kap)
     B = np.zeros((ne, 3, 6))
-    B[:, 0, 0:2] = -tau / L0
-    B[:, 0, 3:5] = tau / L0
-    gb = nu / (la[:, None] * L0)
-    B[:, 1, 0:2] = -gb
-    B[:, 1, 3:5] = gb
-    B[:, 1, 2] = B[:, 1, 5] = -0.5
     B[:, 2, 2] = -1.0 / L0
     B[:, 2, 5] = 1.0 / L0
+    if law == "centre-line":
+        la = np.hypot(a[:, 0], a[:, 1])
+        tau = a / la[:, None]
+        nu = np.column_stack([-tau[:, 1], tau[:, 0]])
+        gam = np.arctan2(c * tau[:, 1] - s * tau[:, 0], c * tau[:, 0] + s * tau[:, 1])
+        N, Q = EA * (la - 1.0), GA * gam
+        B[:, 0, 0:2] = -tau / L0
+        B[:, 0, 3:5] = tau / L0
+        gb = nu / (la[:, None] * L0)
+        B[:, 1, 0:2] = -gb
+        B[:, 1, 3:5] = gb
+        B[:, 1, 2] = B[:, 1, 5] = -0.5
+    else:
+        t = np.column_stack([c, s])
+        nn = np.column_stack([-s, c])
+        ta = np.einsum("ij,ij->i", t, a)
+        na = np.einsum("ij,ij->i", nn, a)
+        N, Q = EA * (ta - 1.0), GA * na
+        B[:, 0, 0:2] = -t / L0
+        B[:, 0, 3:5] = t / L0
+        B[:, 0, 2] = B[:, 0, 5] = 0.5 * na
+        B[:, 1, 0:2] = -nn / L0
+        B[:, 1, 3:5] = nn / L0
+        B[:, 1, 2] = B[:, 1, 5] = -0.5 * ta
+    M = EI * kap
     S = np.column_stack([N, Q, M])
     f = L0 * np.einsum("eki,ek->ei", B, S)
     K = None
     if tangent:
         C = np.array([EA, GA, EI])
         K = L0 * np.einsum("eki,k,ekj->eij", B, C, B)
-        # geometric part on the positions: N ∂²|a|/∂a² + Q ∂²β/∂a², with δa = δ(x_j − x_i)/L0
-        nn = np.einsum("ei,ej->eij", nu, nu)
-        tn = np.einsum("ei,ej->eij", tau, nu)
-        G = ((N / la)[:, None, None] * nn
-             - (Q / la ** 2)[:, None, None] * (tn + tn.transpose(0, 2, 1))) / L0
-        K[:, 0:2, 0:2] += G
-        K[:, 3:5, 3:5] += G
-        K[:, 0:2, 3:5] -= G
-        K[:, 3:5, 0:2] -= G
+        if law == "centre-line":
+            # geometric part: N ∂²|a|/∂a² + Q ∂²β/∂a², with δa = δ(x_j − x_i)/L0
+            nn2 = np.einsum("ei,ej->eij", nu, nu)
+            tn = np.einsum("ei,ej->eij", tau, nu)
+            G = ((N / la)[:, None, None] * nn2
+                 - (Q / la ** 2)[:, None, None] * (tn + tn.transpose(0, 2, 1))) / L0
+            K[:, 0:2, 0:2] += G
+            K[:, 3:5, 3:5] += G
+            K[:, 0:2, 3:5] -= G
+            K[:, 3:5, 0:2] -= G
+        else:
+            # geometric part: N ∂²Γ1 + Q ∂²Γ2 (cross terms x′–ψm and ψm–ψm)
+            g = N[:, None] * nn - Q[:, None] * t
+            h = -(N * ta + Q * na) * 0.25 * L0
+            for ix, sign in ((slice(0, 2), -0.5), (slice(3, 5), 0.5)):
+                for ip in (2, 5):
+                    K[:, ix, ip] += sign * g
+                    K[:, ip, ix] += sign * g
+            for ip in (2, 5):
+                for jp in (2, 5):
+                    K[:, ip, jp] += h
     return f, K, ElementState(N=N, Q=Q, M=M)

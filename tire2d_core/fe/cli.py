@@ -8,6 +8,7 @@ import json
 import math
 import sys
 
+from .beam import BEAM_LAWS
 from .solve import DEFAULT_ELEMENTS, max_deflection
 
 __all__ = ["add_fe_parsers", "FE_HANDLERS"]
@@ -43,6 +44,8 @@ def _add_fe_options(p: argparse.ArgumentParser) -> None:
                         "ring, the thesis's linear model)")
     p.add_argument("--elements", type=int, default=DEFAULT_ELEMENTS, metavar="N",
                    help=f"elements on the half ring (default {DEFAULT_ELEMENTS})")
+    p.add_argument("--beam-law", choices=BEAM_LAWS, default="centre-line",
+                   help="finite-strain law of the belt (default centre-line; docs/fe.md)")
 
 
 def _deflection_m(params, value_mm: float, usage_error) -> float:
@@ -58,7 +61,8 @@ def _cmd_fe(args, params_from_args, usage_error) -> int:
 
     params = params_from_args(args)
     D = _deflection_m(params, args.deflection_mm, usage_error)
-    sol = fe_solve(params, D, linear=args.linear, n_elements=args.elements)
+    sol = fe_solve(params, D, linear=args.linear, n_elements=args.elements,
+                   beam_law=args.beam_law)
     out = sol.scalars()
     if args.json:
         out["params"] = params.to_dict()
@@ -90,7 +94,7 @@ def _cmd_fe_curve(args, params_from_args, usage_error) -> int:
     elif not 1 <= args.points <= 1000:
         raise usage_error(f"--points = {args.points} is out of range; allowed 1…1000")
     curve = fe_load_curve(params, Ds, linear=args.linear, n_elements=args.elements,
-                          n_points=args.points)
+                          beam_law=args.beam_law, n_points=args.points)
     columns = {
         "deflection_m": curve.deflection,
         "load_N": curve.load,

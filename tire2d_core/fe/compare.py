@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
+from ..errors import ConvergenceError
 from ..params import TireParams
 from ..solver import solve
 from .solve import DEFAULT_ELEMENTS, fe_load_curve
@@ -36,6 +37,7 @@ class ComparisonRow:
     length_fe: float
     length_corrected: float
     theta_L_fe_deg: float
+    load_fe_reissner: float         # nan where that law has no solution (inflated belt)
 
 
 def linear_at_deflection(params: TireParams, D: float):
@@ -50,10 +52,20 @@ def linear_at_deflection(params: TireParams, D: float):
 
 
 def compare_with_analytical(params: TireParams, theta_L_deg: Sequence[float] = (5, 10, 15, 20),
-                            *, n_elements: int = DEFAULT_ELEMENTS) -> list[ComparisonRow]:
-    """FE vs analytical at the corrected deflections of the given θ_L [deg]."""
+                            *, n_elements: int = DEFAULT_ELEMENTS,
+                            with_reissner: bool = False) -> list[ComparisonRow]:
+    """FE vs analytical at the corrected deflections of the given θ_L [deg]; with
+    ``with_reissner`` also the FE load with Reissner's finite-strain law."""
     cor = [solve(params, t, n_theta=3) for t in theta_L_deg]
-    curve = fe_load_curve(params, [s.deflection for s in cor], n_elements=n_elements)
+    Ds = [s.deflection for s in cor]
+    curve = fe_load_curve(params, Ds, n_elements=n_elements)
+    reissner = np.full(len(Ds), np.nan)
+    if with_reissner:
+        try:
+            reissner = fe_load_curve(params, Ds, n_elements=n_elements,
+                                     beam_law="reissner").load
+        except ConvergenceError:      # unstable under an inflation tension above GA
+            pass
     rows = []
     for i, s in enumerate(cor):
         lin = linear_at_deflection(params, s.deflection)
@@ -63,5 +75,6 @@ def compare_with_analytical(params: TireParams, theta_L_deg: Sequence[float] = (
             counter_fe=float(curve.counter_deflection[i]),
             counter_corrected=s.counter_deflection, counter_linear=lin.counter_deflection,
             length_fe=float(curve.contact_length[i]), length_corrected=s.contact_length,
-            theta_L_fe_deg=float(np.degrees(curve.theta_L[i]))))
+            theta_L_fe_deg=float(np.degrees(curve.theta_L[i])),
+            load_fe_reissner=float(reissner[i])))
     return rows

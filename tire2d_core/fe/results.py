@@ -25,6 +25,8 @@ class FESolution:
     linear : bool
         True: geometric nonlinearity off (small displacements about the inflated ring, the
         thesis's linear model); False: geometrically exact.
+    beam_law : str
+        Finite-strain law of the belt (``"centre-line"`` or ``"reissner"``).
     n_elements : int
         Elements on the half ring.
     deflection : float
@@ -67,6 +69,7 @@ class FESolution:
 
     params: TireParams
     linear: bool
+    beam_law: str
     n_elements: int
     deflection: float
     load: float
@@ -105,6 +108,7 @@ class FESolution:
             "r_inf_m": self.r_inf,
             "peak_contact_pressure_Pa": float(np.max(self.pressure)),
             "linear": self.linear,
+            "beam_law": self.beam_law,
             "n_elements": self.n_elements,
             "residual": self.residual,
             "iterations": self.iterations,
@@ -121,6 +125,8 @@ class FECurve:
         The inputs.
     linear : bool
         Geometric nonlinearity off (True) or on.
+    beam_law : str
+        Finite-strain law of the belt.
     n_elements : int
         Elements on the half ring.
     deflection : ndarray
@@ -137,6 +143,7 @@ class FECurve:
 
     params: TireParams
     linear: bool
+    beam_law: str
     n_elements: int
     deflection: np.ndarray
     load: np.ndarray

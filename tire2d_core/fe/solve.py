@@ -24,7 +24,7 @@ import scipy.sparse.linalg
 from ..errors import ConvergenceError
 from ..params import TireParams
 from ..ring import inflation_displacement
-from .beam import beam_forces
+from .beam import BEAM_LAWS, beam_forces
 from .foundation import pressure_forces, spring_forces
 from .mesh import RingMesh, ring_mesh
 from .results import FECurve, FESolution
@@ -70,10 +70,17 @@ def _check_elements(n_elements: int) -> int:
     return int(n_elements)
 
 
+def _check_law(beam_law: str) -> str:
+    if beam_law not in BEAM_LAWS:
+        raise ValueError(f"beam_law = {beam_law!r}; choose one of {', '.join(BEAM_LAWS)}")
+    return beam_law
+
+
 @dataclass(frozen=True, eq=False)
 class _Model:
     params: TireParams
     linear: bool
+    beam_law: str
     mesh: RingMesh
     r_inf: float
     u_inf: np.ndarray                  # inflated state
@@ -87,7 +94,8 @@ class _Model:
         return self.params
 
 
-def _build(params: TireParams, linear: bool, n_elements: int) -> _Model:
+def _build(params: TireParams, linear: bool, n_elements: int,
+           beam_law: str = "centre-line") -> _Model:
     p = params
     if p.K_rT == 0.0 and p.K_theta == 0.0:
         raise ValueError(
@@ -129,8 +137,8 @@ def _build(params: TireParams, linear: bool, n_elements: int) -> _Model:
                                      shape=(mesh.n_dofs,) * 2).tocsr()
     scale = max(p.GA, p.EI / r_ref ** 2, p.P * p.b * r_ref, p.K_rT * r_ref ** 2,
                 p.K_theta * r_ref ** 2, 1.0) * mesh.delta
-    return _Model(params=p, linear=linear, mesh=mesh, r_inf=r_inf, u_inf=u_inf, K0=K0,
-                  rows=rows, cols=cols, force_scale=scale)
+    return _Model(params=p, linear=linear, beam_law=beam_law, mesh=mesh, r_inf=r_inf,
+                  u_inf=u_inf, K0=K0, rows=rows, cols=cols, force_scale=scale)
 
 
 def _assemble(m: _Model, u: np.ndarray, tangent: bool = True):
@@ -142,7 +150,8 @@ def _assemble(m: _Model, u: np.ndarray, tangent: bool = True):
         state = None
         Ke = None
     else:
-        fe, Ke, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=tangent)
+        fe, Ke, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=tangent,
+                                    law=m.beam_law)
         res = np.zeros(n)
         np.add.at(res, mesh.dofs, fe)
     fs, dfs, stretch = spring_forces(mesh, u, r_inf=m.r_inf, F_p=p.F_p, K_rT=p.K_rT,
@@ -337,7 +346,8 @@ def _solution(m: _Model, st: _State, iters: int) -> FESolution:
         N, Q, M = _linear_resultants(m, u)
     else:
         radial = np.hypot(x, y) - m.r_inf
-        _, _, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=False)
+        _, _, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=False,
+                                  law=m.beam_law)
         N, Q, M = state.N, state.Q, state.M
     res, _ = _assemble(m, u, tangent=False)
     res[3 * np.nonzero(st.active)[0] + 1] -= st.lam[st.active]
@@ -351,7 +361,8 @@ def _solution(m: _Model, st: _State, iters: int) -> FESolution:
                   theta_mid=0.5 * (mesh.theta[:-1] + mesh.theta[1:]), N=N, V=-Q, M=M)
     for arr in arrays.values():
         arr.flags.writeable = False
-    return FESolution(params=p, linear=m.linear, n_elements=mesh.n_elements,
+    return FESolution(params=p, linear=m.linear, beam_law=m.beam_law,
+                      n_elements=mesh.n_elements,
                       deflection=st.D, load=load, counter_deflection=float(y[-1] - m.r_inf),
                       contact_length=2.0 * xe, theta_L=th_e, r_inf=m.r_inf,
                       ground_y=-m.r_inf + st.D,
@@ -376,7 +387,7 @@ def _linear_resultants(m: _Model, u: np.ndarray):
 
 
 def fe_solve(params: TireParams, deflection: float, *, linear: bool = False,
-             n_elements: int = DEFAULT_ELEMENTS,
+             n_elements: int = DEFAULT_ELEMENTS, beam_law: str = "centre-line",
              cancel: threading.Event | None = None) -> FESolution:
     """Finite-element solution of the tire pressed on flat ground by D.
 
@@ -392,6 +403,10 @@ def fe_solve(params: TireParams, deflection: float, *, linear: bool = False,
         follower pressure).
     n_elements : int
         Elements on the half ring (default 360, 0.5° each).
+    beam_law : str
+        Finite-strain law of the belt: ``"centre-line"`` (default; normal force along the
+        centre line, the cords) or ``"reissner"`` (along the section normal; unstable under
+        an inflation tension above GA).  They differ only at finite shear (docs/fe.md).
     cancel : threading.Event or None
         Set it to stop the computation (raises :class:`FECancelled`).
 
@@ -409,7 +424,7 @@ def fe_solve(params: TireParams, deflection: float, *, linear: bool = False,
     if not isinstance(params, TireParams):
         raise ValueError(f"params must be a TireParams, got {type(params).__name__}")
     D = _check_deflection(params, deflection)
-    m = _build(params, bool(linear), _check_elements(n_elements))
+    m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law))
     first = D if linear else min(D, 0.02 * params.R)
     states, iters = _march(m, [D], cancel, None, first)
     return _solution(m, states[-1], iters)
@@ -426,6 +441,7 @@ def default_deflections(params: TireParams, n_points: int = 20) -> np.ndarray:
 
 def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None, *,
                   linear: bool = False, n_elements: int = DEFAULT_ELEMENTS,
+                  beam_law: str = "centre-line",
                   n_points: int = 20,
                   progress: Callable[[int, int], None] | None = None,
                   cancel: threading.Event | None = None) -> FECurve:
@@ -438,7 +454,7 @@ def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None
     deflections : sequence of float or None
         Ground displacements D [m] (each in (0, R/4]; solved in increasing order); None:
         :func:`default_deflections` with ``n_points``.
-    linear, n_elements, cancel
+    linear, n_elements, beam_law, cancel
         As in :func:`fe_solve`.
     n_points : int
         Number of points when ``deflections`` is None.
@@ -459,7 +475,7 @@ def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None
     Ds = np.array([_check_deflection(params, d, "deflections") for d in deflections])
     if Ds.size == 0:
         raise ValueError("deflections is empty; give at least one value in (0, R/4] m")
-    m = _build(params, bool(linear), _check_elements(n_elements))
+    m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law))
     order = np.argsort(Ds)
     first = float(Ds[order[0]]) if linear else min(float(Ds[order[0]]), 0.02 * params.R)
     states, _ = _march(m, [float(Ds[i]) for i in order], cancel, progress, first)
@@ -469,6 +485,7 @@ def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None
         cols[:, i] = (s.deflection, s.load, s.counter_deflection, s.contact_length, s.theta_L)
     for c in cols:
         c.flags.writeable = False
-    return FECurve(params=params, linear=bool(linear), n_elements=m.mesh.n_elements,
+    return FECurve(params=params, linear=bool(linear), beam_law=m.beam_law,
+                   n_elements=m.mesh.n_elements,
                    deflection=cols[0], load=cols[1], counter_deflection=cols[2],
                    contact_length=cols[3], theta_L=cols[4])

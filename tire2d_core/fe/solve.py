@@ -284,7 +284,7 @@ def _march(m: _Model, targets: Sequence[float], cancel, progress, first_step: fl
             halvings = 0
             while True:
                 u0 = last.u.copy()
-                if len(history) > 1 and last.D > 0.0:
+                if len(history) > 1 and last.D > history[-2].D:     # secant predictor
                     prev = history[-2]
                     u0 += (last.u - prev.u) * (Dn - last.D) / (last.D - prev.D)
                 # the contact set grows from the last one (a first guess from the
@@ -300,7 +300,7 @@ def _march(m: _Model, targets: Sequence[float], cancel, progress, first_step: fl
                         raise ConvergenceError(
                             f"the finite-element solve did not converge at D = {Dn:.5g} m "
                             f"({e}); try more elements or a smaller deflection") from None
-                    step *= 0.5
+                    step = 0.5 * (Dn - last.D)      # halve the increment that failed
                     Dn = last.D + step
             history = [*history[-1:], _State(Dn, u, active, lam)]
             if halvings == 0:

@@ -12,36 +12,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import statistics
-import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
+from bench_solver import _median_ms  # noqa: E402  (same folder: caches cleared per run)
 
 from tire2d_core import load_curve, preset  # noqa: E402
-from tire2d_core import ring as _ring  # noqa: E402
-from tire2d_core import solver as _solver  # noqa: E402
 from tire2d_core.fe import DEFAULT_ELEMENTS, default_deflections, fe_load_curve  # noqa: E402
-
-
-def _clear() -> None:
-    for f in (_solver._solve_cached, _solver._internal, _solver._curve_cached,
-              _ring.loaded_ring):
-        f.cache_clear()
-
-
-def _median(fn, repeat: int) -> tuple[float, float]:
-    wall, cpu = [], []
-    for _ in range(repeat):
-        _clear()
-        t0, c0 = time.perf_counter(), time.process_time()
-        fn()
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
-    return statistics.median(wall), statistics.median(cpu)
 
 
 def main() -> None:
@@ -61,10 +41,10 @@ def main() -> None:
     for name in ("thesis-2bar", "thesis-0bar", "non-pneumatic"):
         p = preset(name)
         Ds = default_deflections(p, 20)
-        fe_w, fe_c = _median(lambda p=p, Ds=Ds: fe_load_curve(p, Ds, n_elements=args.elements),
-                             args.repeat)
-        an_w, _ = _median(lambda p=p: load_curve(p, angles), max(5, args.repeat))
-        print(f"{name:<15} {fe_w:>13.3f} s {fe_c:>7.3f} s {an_w * 1e3:>11.2f} ms "
+        fe_w, fe_c = _median_ms(
+            lambda p=p, Ds=Ds: fe_load_curve(p, Ds, n_elements=args.elements), args.repeat)
+        an_w, _ = _median_ms(lambda p=p: load_curve(p, angles), max(5, args.repeat))
+        print(f"{name:<15} {fe_w * 1e-3:>13.3f} s {fe_c * 1e-3:>7.3f} s {an_w:>11.2f} ms "
               f"{an_w / fe_w:>13.2e}")
     print(f"({args.elements} elements on the half ring; medians of {args.repeat} runs; "
           f"load average {os.getloadavg()[0]:.2f})")

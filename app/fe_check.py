@@ -65,6 +65,13 @@ class FECheck(pn.viewable.Viewer):
             value=0, max=FE_POINTS, width=160, visible=False, css_classes=["fe-progress"],
             margin=(12, 5))
         self.message = pn.pane.HTML("", width=560, css_classes=["fe-message"], margin=(5, 5))
+        doc = pn.state.curdoc
+        if doc is not None and doc.session_context is not None:
+            pn.state.on_session_destroyed(self._on_session_destroyed)
+
+    def _on_session_destroyed(self, session_context) -> None:
+        if self._cancel is not None:      # the page was closed: stop the worker
+            self._cancel.set()
 
     def __panel__(self):
         return pn.Row(self.button, self.cancel_button, self.progress, self.message,
@@ -147,10 +154,13 @@ class FECheck(pn.viewable.Viewer):
 
     @staticmethod
     def _post(doc, fn) -> None:
-        if doc is not None and doc.session_context is not None:
-            doc.add_next_tick_callback(fn)    # thread-safe; runs with the document locked
-        else:
+        if doc is None or doc.session_context is None:
             fn()
+            return
+        try:
+            doc.add_next_tick_callback(fn)    # thread-safe; runs with the document locked
+        except Exception:                     # the session has gone meanwhile
+            log.debug("FE check: session closed before the result arrived", exc_info=True)
 
     # ------------------------------------------------------------------------------ on the loop
     def _on_progress(self, token: int, done: int) -> None:

@@ -1,0 +1,201 @@
+"""What a design-space sweep computes for one design, and the names of its output columns.
+
+Each design gets one load–deflection curve (:func:`tire2d_core.load_curve` over
+:attr:`SweepSettings.curve_deg`, 20 angles from 1° to 20° by default). The outputs are read
+off that curve by cubic-spline interpolation in θ_L (D, F, counter-deflection, contact length
+and P* are smooth functions of θ_L):
+
+* ``load_N_at_D_{d}m`` — load F [N] at each chosen deflection d [m] (θ_L from D(θ_L) = d);
+* at the reference load F_ref (:attr:`SweepSettings.load_N`), θ_L from F(θ_L) = F_ref:
+  ``stiffness_N_per_m_at_F_{F}N`` (vertical stiffness dF/dD = F'(θ_L)/D'(θ_L) [N/m]),
+  ``theta_L_deg_at_F_{F}N``, ``deflection_m_at_F_{F}N``, ``counter_deflection_m_at_F_{F}N``,
+  ``contact_length_m_at_F_{F}N`` and ``p_star_Pa_at_F_{F}N``;
+* ``max_deflection_m`` and ``max_load_N`` — D and F at the largest angle of the curve (the
+  range the interpolated outputs can come from).
+
+A deflection or load outside the curve's range gives NaN in that column and a sentence in
+``warnings``; the design's ``status`` stays ``"ok"``. Accuracy against exact solves at the
+same deflection or load (tests/test_sweep_outputs.py): relative 1e-4 or better with the
+default 20-point curve, typically 1e-7; worst in the first interval of the curve.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from .params import TireParams
+from .solver import M_CHOICES, SIDEWALL_LAWS, load_curve
+
+__all__ = ["SweepSettings", "DEFAULT_SWEEP_CURVE_DEG", "evaluate_design", "output_names"]
+
+#: Default curve of a sweep: 20 angles, 1° to 20°.
+DEFAULT_SWEEP_CURVE_DEG: tuple[float, ...] = tuple(np.linspace(1.0, 20.0, 20).tolist())
+
+
+def _label(x: float) -> str:
+    return f"{x:g}"
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    """What is computed for each design (validated on construction).
+
+    Attributes
+    ----------
+    deflections_m : tuple of float
+        Deflections D at which the load is reported [m] (distinct, > 0).
+    load_N : float
+        Reference load F_ref [N] (> 0): vertical stiffness, θ_L, D, counter-deflection,
+        contact length and P* are reported there.
+    curve_deg : tuple of float
+        Contact half-angles of each design's curve [deg]: at least 4, increasing, in (0, 30].
+    m, corrected, sidewall_law
+        Model options, as in :func:`tire2d_core.solve`.
+    """
+
+    deflections_m: tuple[float, ...] = (0.01, 0.02)
+    load_N: float = 1000.0
+    curve_deg: tuple[float, ...] = DEFAULT_SWEEP_CURVE_DEG
+    m: int | None = None
+    corrected: bool = True
+    sidewall_law: str = "bilinear"
+
+    def __post_init__(self) -> None:
+        d = tuple(float(x) for x in self.deflections_m)
+        if not d or not all(math.isfinite(x) and x > 0.0 for x in d):
+            raise ValueError(f"deflections must be positive numbers [m], got {list(d)}")
+        if len(set(map(_label, d))) != len(d):
+            raise ValueError(f"deflections must be distinct, got {list(d)}")
+        object.__setattr__(self, "deflections_m", d)
+        f = float(self.load_N)
+        if not (math.isfinite(f) and f > 0.0):
+            raise ValueError(f"the reference load must be a positive number [N], got {f!r}")
+        object.__setattr__(self, "load_N", f)
+        c = tuple(float(x) for x in self.curve_deg)
+        if len(c) < 4:
+            raise ValueError(f"the curve needs at least 4 angles for the cubic interpolation, "
+                             f"got {len(c)}")
+        if not all(math.isfinite(x) and 0.0 < x <= 30.0 for x in c):
+            raise ValueError(f"curve angles must be in (0, 30] deg, got {list(c)}")
+        if any(b <= a for a, b in zip(c[:-1], c[1:], strict=True)):
+            raise ValueError("curve angles must be strictly increasing")
+        object.__setattr__(self, "curve_deg", c)
+        if self.sidewall_law not in SIDEWALL_LAWS:
+            raise ValueError(f"sidewall_law = {self.sidewall_law!r}; choose one of "
+                             f"{SIDEWALL_LAWS}")
+        if self.m is not None and (isinstance(self.m, bool) or self.m not in M_CHOICES):
+            raise ValueError(f"m = {self.m!r} is out of range; allowed: None (converged) or an "
+                             f"integer {M_CHOICES[0]}…{M_CHOICES[-1]}")
+        object.__setattr__(self, "corrected", bool(self.corrected))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready (stored in the output's metadata)."""
+        out = asdict(self)
+        out["deflections_m"] = list(self.deflections_m)
+        out["curve_deg"] = list(self.curve_deg)
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> SweepSettings:
+        """Inverse of :meth:`to_dict`."""
+        return cls(deflections_m=tuple(data["deflections_m"]), load_N=data["load_N"],
+                   curve_deg=tuple(data["curve_deg"]), m=data["m"],
+                   corrected=data["corrected"], sidewall_law=data["sidewall_law"])
+
+    # ------------------------------------------------------------------ column names
+    def load_columns(self) -> list[str]:
+        """``load_N_at_D_{d}m`` for each chosen deflection."""
+        return [f"load_N_at_D_{_label(d)}m" for d in self.deflections_m]
+
+    def reference_columns(self) -> list[str]:
+        """Columns at the reference load, stiffness first."""
+        f = _label(self.load_N)
+        return [f"stiffness_N_per_m_at_F_{f}N", f"theta_L_deg_at_F_{f}N",
+                f"deflection_m_at_F_{f}N", f"counter_deflection_m_at_F_{f}N",
+                f"contact_length_m_at_F_{f}N", f"p_star_Pa_at_F_{f}N"]
+
+
+def output_names(settings: SweepSettings) -> list[str]:
+    """Names of the numeric output columns, in file order."""
+    return [*settings.load_columns(), *settings.reference_columns(), "max_deflection_m",
+            "max_load_N"]
+
+
+def _first_root(spline: CubicSpline, value: float, lo: float, hi: float) -> float:
+    """Smallest θ in [lo, hi] with spline(θ) = value, or NaN."""
+    roots = spline.solve(value, extrapolate=False)
+    roots = roots[np.isfinite(roots) & (roots >= lo - 1e-12) & (roots <= hi + 1e-12)]
+    return float(roots.min()) if roots.size else math.nan
+
+
+def evaluate_design(params: TireParams, settings: SweepSettings
+                    ) -> tuple[dict[str, float], list[str]]:
+    """The outputs of one design and the warnings (values outside the curve, non-monotonic
+    curve). Raises what the solver raises (ValueError, ConvergenceError)."""
+    curve = load_curve(params, settings.curve_deg, m=settings.m, corrected=settings.corrected,
+                       sidewall_law=settings.sidewall_law)
+    th = np.asarray(curve.theta_L)
+    D, F = np.asarray(curve.deflection), np.asarray(curve.load)
+    lo, hi = float(th[0]), float(th[-1])
+    s_D, s_F = CubicSpline(th, D), CubicSpline(th, F)
+    notes: list[str] = []
+    if np.any(np.diff(D) <= 0.0) or np.any(np.diff(F) <= 0.0):
+        notes.append("the load–deflection curve is not monotonic in θ_L; values are taken at "
+                     "the first crossing")
+    out: dict[str, float] = {}
+    for d, name in zip(settings.deflections_m, settings.load_columns(), strict=True):
+        t = _first_root(s_D, d, lo, hi)
+        if math.isnan(t):
+            notes.append(f"D = {d:g} m is outside this design's curve, D in "
+                         f"[{D.min():.4g}, {D.max():.4g}] m")
+        out[name] = float(s_F(t)) if not math.isnan(t) else math.nan
+    f_ref = settings.load_N
+    t = _first_root(s_F, f_ref, lo, hi)
+    ref = settings.reference_columns()
+    if math.isnan(t):
+        notes.append(f"F = {f_ref:g} N is outside this design's curve, F in "
+                     f"[{F.min():.4g}, {F.max():.4g}] N")
+        values = [math.nan] * len(ref)
+    else:
+        series = (curve.counter_deflection, curve.contact_length, curve.p_star)
+        values = [float(s_F(t, 1) / s_D(t, 1)), math.degrees(t), float(s_D(t)),
+                  *(float(CubicSpline(th, np.asarray(y))(t)) for y in series)]
+    out.update(zip(ref, values, strict=True))
+    out["max_deflection_m"] = float(D[-1])
+    out["max_load_N"] = float(F[-1])
+    return out, notes
+
+
+def evaluate_rows(values: np.ndarray, names: Sequence[str], settings: SweepSettings
+                  ) -> dict[str, list]:
+    """Outputs of a block of designs (rows of SI values in ``names`` order), never raising:
+    a design that is invalid or does not converge gets status ``"error"``, its message in
+    ``error`` and NaN outputs."""
+    from .errors import ConvergenceError
+
+    cols = output_names(settings)
+    out: dict[str, list] = {c: [] for c in (*cols, "status", "error", "warnings")}
+    for row in np.asarray(values, dtype=float):
+        status, error, notes = "ok", "", []
+        result = dict.fromkeys(cols, math.nan)
+        try:
+            params = TireParams(**dict(zip(names, row.tolist(), strict=True)))
+            result, notes = evaluate_design(params, settings)
+        except ValueError as e:
+            status, error = "error", f"invalid design: {e}"
+        except ConvergenceError as e:
+            status, error = "error", f"did not converge: {e}"
+        except Exception as e:  # recorded, never stops the sweep
+            status, error = "error", f"unexpected {type(e).__name__}: {e}"
+        for c in cols:
+            out[c].append(result[c])
+        out["status"].append(status)
+        out["error"].append(error)
+        out["warnings"].append("; ".join(notes))
+    return out

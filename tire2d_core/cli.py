@@ -1,4 +1,4 @@
-"""Command-line interface: ``tire2d solve``, ``tire2d curve``, ``tire2d serve``.
+"""Command-line interface: ``tire2d solve``, ``tire2d curve``, ``tire2d sweep``, ``tire2d serve``.
 
 Values in ``--params FILE.json`` and ``--set NAME=VALUE`` are SI, under the names of
 :class:`tire2d_core.TireParams`. Bad input exits with code 2 and a one-line message.
@@ -68,6 +68,10 @@ def build_parser() -> argparse.ArgumentParser:
     fmt = pc.add_mutually_exclusive_group()
     fmt.add_argument("--csv", action="store_true", help="print CSV (SI units)")
     fmt.add_argument("--json", action="store_true", help="print JSON (SI units)")
+
+    from .sweep_cli import add_sweep_parser
+
+    add_sweep_parser(sub, _add_model_options)
 
     pv = sub.add_parser("serve", help="start the dashboard (http://localhost:5006)")
     pv.add_argument("--port", type=int, default=5006)
@@ -198,6 +202,12 @@ def _cmd_curve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep_cli import run
+
+    return run(args)
+
+
 def _cmd_serve(args: argparse.Namespace) -> int:
     from app.server import serve  # the core imports the app only here
 
@@ -209,7 +219,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``tire2d`` console script; returns the exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    handlers = {"solve": _cmd_solve, "curve": _cmd_curve, "serve": _cmd_serve}
+    handlers = {"solve": _cmd_solve, "curve": _cmd_curve, "sweep": _cmd_sweep,
+                "serve": _cmd_serve}
     try:
         return handlers[args.command](args)
     except (UsageError, ValueError) as e:

@@ -181,9 +181,9 @@ def _grid_levels(ranges: tuple[ParamRange, ...], n: int | None) -> tuple[int, ..
     if per ** k != n or per < 2:
         lower = max(2, math.floor(n ** (1.0 / k)))
         options = sorted({lower ** k, (lower + 1) ** k})
-        raise SpecError(f"grid: n = {n} is not the {k}-th power of an integer ≥ 2 for {k} "
-                        f"ranges; use n = {' or '.join(map(str, options))}, or give "
-                        "'levels' per range")
+        raise SpecError(f"grid: n = {n} is not L**{k} for an integer L ≥ 2 (L levels for "
+                        f"each of the {k} ranges); use n = {' or '.join(map(str, options))}, "
+                        "or give 'levels' per range")
     return (per,) * k
 
 

@@ -271,9 +271,9 @@ class _Progress:
         dt = now - self.t0
         rate = self.designs_now / dt if dt > 0 else 0.0
         left = (self.todo_designs - self.designs_now) / rate if rate > 0 else math.nan
-        eta = "" if math.isnan(left) else f", {left:.0f} s left"
+        speed = "" if math.isnan(left) else f", {rate:.1f} designs/s, {left:.0f} s left"
         text = (f"sweep: {self.done}/{self.n_chunks} chunks "
-                f"({100.0 * self.done / self.n_chunks:.0f} %), {rate:.1f} designs/s{eta}")
+                f"({100.0 * self.done / self.n_chunks:.0f} %){speed}")
         if self.tty:
             self.stream.write("\r" + text.ljust(78) + end)
         else:

@@ -67,7 +67,8 @@ class ParamRange:
             v = np.exp(lo + u * (hi - lo))
         else:
             v = self.minimum + u * (self.maximum - self.minimum)
-        # keep rounding from stepping outside the bounds (exp(log(x)) may differ in the last ulp)
+        # the bounds exactly (exp(log(x)) may differ from x in the last ulp)
+        v = np.where(u <= 0.0, self.minimum, np.where(u >= 1.0, self.maximum, v))
         return np.clip(v, self.minimum, self.maximum)
 
 

@@ -60,7 +60,7 @@ def add_sweep_parser(sub: Any, add_model_options: Callable[[argparse.ArgumentPar
                           "contact length and P* [kN] (default 1)")
     out.add_argument("--curve-deg", type=float, nargs="+", default=None, metavar="A",
                      help="contact half-angles of each design's curve [deg] (default: 20 "
-                          "angles, 1°–20°)")
+                          "angles 20·(k/20)^1.5, 0.22°–20°)")
     add_model_options(p)
     run_g = p.add_argument_group("running")
     run_g.add_argument("--chunk-size", type=int, default=None, metavar="K",

@@ -1,7 +1,8 @@
 """What a design-space sweep computes for one design, and the names of its output columns.
 
 Each design gets one load–deflection curve (:func:`tire2d_core.load_curve` over
-:attr:`SweepSettings.curve_deg`, 20 angles from 1° to 20° by default). The outputs are read
+:attr:`SweepSettings.curve_deg`, by default 20 angles from 0.22° to 20°, graded towards small
+θ_L, see :data:`DEFAULT_SWEEP_CURVE_DEG`). The outputs are read
 off that curve by cubic-spline interpolation in θ_L (D, F, counter-deflection, contact length
 and P* are smooth functions of θ_L):
 
@@ -15,8 +16,12 @@ and P* are smooth functions of θ_L):
 
 A deflection or load outside the curve's range gives NaN in that column and a sentence in
 ``warnings``; the design's ``status`` stays ``"ok"``. Accuracy against exact solves at the
-same deflection or load (tests/test_sweep_outputs.py): relative 1e-4 or better with the
-default 20-point curve, typically 1e-7; worst in the first interval of the curve.
+same deflection or load (tests/test_sweep_outputs.py, default curve, designs over wide
+ranges): relative error at most 5e-4 for the loads, 1e-3 for the stiffness and 1e-4 for the
+other reference values, typically 1e-6, wherever the value lies beyond the curve's first
+interval. In the first interval (θ_L below the second angle, 0.63° by default: very small
+deflections, or very soft belts) the error can reach about 1 %, and ``warnings`` says so.
+Give a denser or lower-starting ``curve_deg`` for more.
 """
 
 from __future__ import annotations
@@ -34,8 +39,11 @@ from .solver import M_CHOICES, SIDEWALL_LAWS, load_curve
 
 __all__ = ["SweepSettings", "DEFAULT_SWEEP_CURVE_DEG", "evaluate_design", "output_names"]
 
-#: Default curve of a sweep: 20 angles, 1° to 20°.
-DEFAULT_SWEEP_CURVE_DEG: tuple[float, ...] = tuple(np.linspace(1.0, 20.0, 20).tolist())
+#: Default curve of a sweep: 20 angles θ_k = 20°·(k/20)^1.5 (0.22°, 0.63°, 1.16° … 20°),
+#: graded towards small θ_L where D(θ_L) bends most (D grows about like θ_L there, not θ_L²):
+#: ten times more accurate at small deflections than 20 equal steps, at the same cost.
+DEFAULT_SWEEP_CURVE_DEG: tuple[float, ...] = tuple(
+    (20.0 * (np.arange(1, 21) / 20.0) ** 1.5).tolist())
 
 
 def _label(x: float) -> str:
@@ -127,6 +135,10 @@ def output_names(settings: SweepSettings) -> list[str]:
             "max_load_N"]
 
 
+_FIRST = ("{} falls in the first interval of the curve (θ_L below {:.3g}°), where the "
+          "interpolation is less accurate (up to about 1 %)")
+
+
 def _first_root(spline: CubicSpline, value: float, lo: float, hi: float) -> float:
     """Smallest θ in [lo, hi] with spline(θ) = value, or NaN."""
     roots = spline.solve(value, extrapolate=False)
@@ -154,6 +166,8 @@ def evaluate_design(params: TireParams, settings: SweepSettings
         if math.isnan(t):
             notes.append(f"D = {d:g} m is outside this design's curve, D in "
                          f"[{D.min():.4g}, {D.max():.4g}] m")
+        elif t < th[1]:
+            notes.append(_FIRST.format(f"D = {d:g} m", math.degrees(th[1])))
         out[name] = float(s_F(t)) if not math.isnan(t) else math.nan
     f_ref = settings.load_N
     t = _first_root(s_F, f_ref, lo, hi)
@@ -163,6 +177,8 @@ def evaluate_design(params: TireParams, settings: SweepSettings
                      f"[{F.min():.4g}, {F.max():.4g}] N")
         values = [math.nan] * len(ref)
     else:
+        if t < th[1]:
+            notes.append(_FIRST.format(f"F = {f_ref:g} N", math.degrees(th[1])))
         series = (curve.counter_deflection, curve.contact_length, curve.p_star)
         values = [float(s_F(t, 1) / s_D(t, 1)), math.degrees(t), float(s_D(t)),
                   *(float(CubicSpline(th, np.asarray(y))(t)) for y in series)]

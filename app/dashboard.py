@@ -31,6 +31,7 @@ from tire2d_core.params import (
 from tire2d_core.results import REGION_CODES
 
 from .controls import ParamControl, round_sig
+from .design_space import DesignSpace
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
 from .teaching import teaching_markdown
 
@@ -279,7 +280,7 @@ class Dashboard(pn.viewable.Viewer):
 
     def _study_tabs(self) -> list[tuple[str, Any]]:
         """The tabs after "Design": studies that start from the design in the sidebar."""
-        return []
+        return [("Design space", DesignSpace(self))]
 
     @staticmethod
     def _local_stylesheets() -> None:

@@ -11,6 +11,9 @@ __all__ = ["serve", "websocket_origins", "ORIGIN_ENV"]
 #: comma-separated websocket origins used when none are given on the command line
 ORIGIN_ENV = "TIRE2D_ALLOW_WEBSOCKET_ORIGIN"
 TITLE = "tire2d — 2-D tire model"
+#: Largest websocket message: an upload in the Design space tab arrives base64-encoded in one
+#: message (files up to app.design_space.MAX_UPLOAD_BYTES, 100 MB; Bokeh's default is 20 MB)
+WEBSOCKET_MAX_MESSAGE_BYTES = 160 * 2**20
 
 
 def websocket_origins(port: int, allow_websocket_origin: Sequence[str] | None = None) -> list[str]:
@@ -44,7 +47,8 @@ def serve(port: int = 5006, address: str | None = None,
           f"(liveness: /liveness; websocket origins: {', '.join(origins)})", flush=True)
     try:
         pn.serve({"/": _session}, port=port, address=address, websocket_origin=origins,
-                 show=show, title=TITLE, liveness=True, verbose=False, threaded=False)
+                 show=show, title=TITLE, liveness=True, verbose=False, threaded=False,
+                 websocket_max_message_size=WEBSOCKET_MAX_MESSAGE_BYTES)
     except KeyboardInterrupt:
         pass
     except OSError as e:

@@ -1,0 +1,115 @@
+"""The "Design space" view without a browser (fast): loading a sweep's output, axes,
+units, the current design's marker, bad files.  Not marked ``browser``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from app.dashboard import Dashboard
+from app.design_space import MAX_POINTS, DesignSpace
+from tire2d_core import preset
+from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
+from tire2d_core.sweep_outputs import evaluate_design
+
+SETTINGS = SweepSettings(deflections_m=(0.01, 0.02), load_N=2000.0,
+                         curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0))
+
+
+@pytest.fixture(scope="module")
+def sweep_file(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ds") / "sweep.parquet"
+    designs = DesignTable.from_spec({"method": "lhs", "n": 10, "seed": 3,
+                                     "ranges": {"EI": {"min": 2.0, "max": 40.0},
+                                                "P": {"min": 1e5, "max": 3e5},
+                                                "F_p": {"min": 0.0, "max": 4e4,
+                                                        "scale": "linear"}}})
+    run_sweep(designs, out, SETTINGS, jobs=1, progress=False)
+    return out
+
+
+@pytest.fixture(scope="module")
+def dash():
+    return Dashboard(query={})
+
+
+def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, dash):
+    view = DesignSpace(dash)
+    assert view.load_path(sweep_file)
+    st = view.state()
+    table = pq.read_table(sweep_file).to_pydict()
+    assert st["message"] == ""
+    assert st["x"] in ("EI", "P", "F_p") and st["y"] == "load_N_at_D_0.01m"
+    assert st["n"] == 10
+    # the y values are the file's loads in kN, x the inputs in their display units
+    view.x_select.value, view.logx.value = "P", False
+    xs = np.array(view.points.data["x"])
+    assert np.allclose(xs, np.array(table["P"]) * 1e-5)            # Pa → bar
+    ys = np.array(view.points.data["y"])
+    assert np.allclose(ys, np.array(table["load_N_at_D_0.01m"]) * 1e-3, equal_nan=True)
+    assert view.figure.xaxis[0].axis_label == "Inflation pressure P [bar]"
+    assert view.figure.yaxis[0].axis_label == "Load at D = 10 mm [kN]"
+    n_err = table["status"].count("error")
+    assert n_err > 0 and f"{n_err} with errors" in view.summary.object
+    # the current design (the 2 bar preset) is marked where the sweep's settings put it
+    expect, _ = evaluate_design(preset("thesis-2bar"), SETTINGS)
+    cur = view.current.data
+    assert cur["x"] == [pytest.approx(2.0)]
+    assert cur["y"] == [pytest.approx(expect["load_N_at_D_0.01m"] * 1e-3)]
+
+
+def test_axes_change_and_log_scale(sweep_file, dash):
+    view = DesignSpace(dash)
+    view.load_path(sweep_file)
+    view.y_select.value = "stiffness_N_per_m_at_F_2000N"
+    view.x_select.value = "EI"
+    view.logx.value = True
+    table = pq.read_table(sweep_file).to_pydict()
+    assert np.allclose(view.points.data["x"], np.log10(table["EI"]))
+    assert view.figure.xaxis[0].axis_label == "log₁₀ Belt bending stiffness EI [N·m²]"
+    assert view.figure.yaxis[0].axis_label.startswith("Vertical stiffness at F = 2 kN [kN/mm]")
+    assert view.current.data["x"] == [pytest.approx(math.log10(6.0))]
+    view.c_select.value = "p_star_Pa_at_F_2000N"
+    assert view.colorbar.title == "P* at F = 2 kN [bar]"
+    finite = [c for c in view.points.data["c"] if math.isfinite(c)]
+    assert view.mapper.low == pytest.approx(min(finite))
+
+
+def test_marker_follows_the_sidebar(sweep_file):
+    d = Dashboard(query={})
+    view = d._study_tabs()[0][1]
+    view.load_path(sweep_file)
+    view.x_select.value, view.logx.value = "EI", False
+    d.apply_params(preset("thesis-2bar").replace(EI=12.0))
+    assert view.current.data["x"] == [pytest.approx(12.0)]
+    d._on_param("F_p", 1e6)                          # invalid: no marker, a note
+    assert view.current.data["x"] == []
+    assert "current design not marked" in view.summary.object
+
+
+def test_bad_files_give_messages(tmp_path):
+    view = DesignSpace()
+    assert not view.load_bytes(b"not parquet at all", "x.parquet")
+    assert "x.parquet is not a readable Parquet file" in view.state()["message"]
+    plain = tmp_path / "plain.parquet"
+    pq.write_table(pa.table({"a": [1.0]}), plain)
+    assert not view.load_path(plain)
+    assert "is not the output of tire2d sweep" in view.state()["message"]
+    assert not view.load_path(tmp_path / "none.parquet")
+    assert "cannot read" in view.state()["message"]
+    assert not view.load_bytes(b"0" * (101 * 2**20), "big.parquet")
+    assert "the limit is 100 MB" in view.state()["message"]
+
+
+def test_large_sweeps_are_sampled(sweep_file):
+    t = pq.read_table(sweep_file)
+    reps = MAX_POINTS // t.num_rows + 2
+    big = pa.concat_tables([t] * reps).replace_schema_metadata(t.schema.metadata)
+    view = DesignSpace()
+    assert view.load_table(big, "big")
+    assert view.state()["n"] == MAX_POINTS
+    assert "random sample" in view.summary.object

@@ -109,7 +109,7 @@ class DesignSpace(pn.viewable.Viewer):
         self.upload = pn.widgets.FileInput(accept=".parquet", multiple=False, width=330,
                                            css_classes=["ds-upload"])
         self.upload.param.watch(self._on_upload, "value")
-        common = dict(width=250, disabled=True)
+        common = dict(width=330, disabled=True)
         self.x_select = pn.widgets.Select(label="x axis (an input)", css_classes=["ds-x"],
                                           **common)
         self.y_select = pn.widgets.Select(label="y axis (an output)", css_classes=["ds-y"],

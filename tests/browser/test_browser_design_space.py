@@ -1,0 +1,98 @@
+"""The "Design space" tab in headless Chromium: upload a small sweep's output, change the
+axes and see the plot follow, the current design marked, a bad file reported."""
+
+from __future__ import annotations
+
+import math
+
+import pyarrow.parquet as pq
+import pytest
+
+from tire2d_core import preset
+from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
+from tire2d_core.sweep_outputs import evaluate_design
+
+pytestmark = [pytest.mark.browser, pytest.mark.timeout(180)]
+
+SETTINGS = SweepSettings(deflections_m=(0.01, 0.02), load_N=2000.0,
+                         curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0))
+
+
+@pytest.fixture(scope="module")
+def sweep_file(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ds") / "small_sweep.parquet"
+    designs = DesignTable.from_spec({"method": "lhs", "n": 12, "seed": 5,
+                                     "ranges": {"EI": {"min": 2.0, "max": 40.0},
+                                                "P": {"min": 1e5, "max": 3e5}}})
+    run_sweep(designs, out, SETTINGS, jobs=1, progress=False)
+    return out
+
+
+def _open_tab(app):
+    app.open()
+    app.page.get_by_text("Design space", exact=True).click()
+    app.page.locator(".ds-upload input[type=file]").wait_for(state="attached")
+
+
+def _axis_label(app, which: str) -> str:
+    return app.page.evaluate(
+        """(which) => { const f = Bokeh.documents[0].get_model_by_name('ds_figure');
+                        const ax = which === 'x' ? f.below[0] : f.left[0];
+                        return ax.axis_label; }""", which)
+
+
+def test_upload_change_axes_current_design_marked(app, sweep_file, tmp_path):
+    """Screenshots (design_space*.png) go to the test's tmp_path, to look at."""
+    _open_tab(app)
+    page = app.page
+    page.locator(".ds-upload input[type=file]").set_input_files(str(sweep_file))
+    page.wait_for_function("""() => { const s = Bokeh.documents[0]
+        .get_model_by_name('ds_points'); return s && s.data.x && s.data.x.length === 12; }""")
+    table = pq.read_table(sweep_file).to_pydict()
+    # y: the load at 10 mm in kN, as in the file
+    ys = app.source("ds_points", "y")
+    assert sorted(ys) == pytest.approx(sorted(v * 1e-3 for v in table["load_N_at_D_0.01m"]))
+    assert _axis_label(app, "y") == "Load at D = 10 mm [kN]"
+    # the current design (sidebar: the 2 bar preset) is marked with the sweep's settings
+    expect, _ = evaluate_design(preset("thesis-2bar"), SETTINGS)
+    assert app.source("ds_current", "y") == [pytest.approx(expect["load_N_at_D_0.01m"] * 1e-3)]
+    body = app.text()
+    assert "small_sweep.parquet" in body and "12 designs" in body
+    page.screenshot(path=str(tmp_path / "design_space.png"), full_page=True)
+
+    # another output on y, another input on x: the plot follows
+    page.locator(".ds-y select").select_option(label="Vertical stiffness at F = 2 kN [kN/mm]")
+    page.wait_for_function("""() => Bokeh.documents[0].get_model_by_name('ds_figure')
+        .left[0].axis_label.startsWith('Vertical stiffness')""")
+    ks = app.source("ds_points", "y")
+    assert sorted(k for k in ks if not math.isnan(k)) == pytest.approx(
+        sorted(v * 1e-6 for v in table["stiffness_N_per_m_at_F_2000N"] if not math.isnan(v)))
+    page.locator(".ds-x select").select_option(label="Inflation pressure P [bar]")
+    page.locator(".ds-logx input").uncheck()
+    page.wait_for_function("""() => Bokeh.documents[0].get_model_by_name('ds_figure')
+        .below[0].axis_label === 'Inflation pressure P [bar]'""")
+    assert sorted(app.source("ds_points", "x")) == pytest.approx(
+        sorted(v * 1e-5 for v in table["P"]))
+    assert app.source("ds_current", "x") == [pytest.approx(2.0)]
+    expect_k = expect["stiffness_N_per_m_at_F_2000N"] * 1e-6
+    assert app.source("ds_current", "y") == [pytest.approx(expect_k)]
+
+    # the marker follows the sidebar
+    app.page.get_by_text("Design space", exact=True).wait_for()
+    app.type_value("P", "2.5")
+    page.wait_for_function("""() => { const s = Bokeh.documents[0]
+        .get_model_by_name('ds_current'); return s.data.x.length === 1
+        && Math.abs(s.data.x[0] - 2.5) < 1e-9; }""")
+    page.screenshot(path=str(tmp_path / "design_space_axes.png"), full_page=True)
+    assert app.errors == []
+
+
+def test_bad_file_gives_a_message(app, tmp_path):
+    _open_tab(app)
+    bad = tmp_path / "notes.parquet"
+    bad.write_text("this is not a parquet file")
+    app.page.locator(".ds-upload input[type=file]").set_input_files(str(bad))
+    app.page.locator(".ds-message").filter(
+        has_text="notes.parquet is not a readable Parquet file").wait_for()
+    assert "Traceback" not in app.text()
+    assert app.errors == []

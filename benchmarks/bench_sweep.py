@@ -30,7 +30,8 @@ from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep  # noqa: E40
 SPEC = {"method": "lhs", "seed": 1, "base": "thesis-2bar",
         "ranges": {"EA": {"min": 2e6, "max": 5e7}, "EI": {"min": 2.0, "max": 60.0},
                    "GA": {"min": 300.0, "max": 1e4}, "K_theta": {"min": 1e4, "max": 5e5},
-                   "K_rT": {"min": 2e4, "max": 5e5}, "K_rC": {"min": 0.0, "max": 1e5, "scale": "linear"},
+                   "K_rT": {"min": 2e4, "max": 5e5},
+                   "K_rC": {"min": 0.0, "max": 1e5, "scale": "linear"},
                    "F_p": {"min": 0.0, "max": 5e3}, "P": {"min": 1.2e5, "max": 3e5},
                    "R": {"min": 0.25, "max": 0.4}, "b": {"min": 0.12, "max": 0.25}}}
 

@@ -87,3 +87,19 @@ def test_worker_killed_mid_sweep_leaves_complete_unduplicated_output(tmp_path, s
     got = rows(out)
     assert [r[0] for r in got] == list(range(16))                 # nothing lost or doubled
     assert same(got, serial)
+
+
+def test_cli_workers_option_runs_on_a_local_cluster(tmp_path, serial):
+    """``tire2d sweep --workers 2``: the command a user runs, same rows as the serial run."""
+    import subprocess
+    import sys
+
+    ranges = [f"{k}={v['min']:g}:{v['max']:g}" for k, v in SPEC["ranges"].items()]
+    cmd = [sys.executable, "-m", "tire2d_core", "sweep", "--n", str(SPEC["n"]), "--seed",
+           str(SPEC["seed"]), *[a for r in ranges for a in ("--range", r)], "--chunk-size", "4",
+           "--workers", "2", "--no-progress", "--out", str(tmp_path / "cli.parquet"),
+           "--deflection-mm", "10", "20", "--load-kN", "1"]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0, done.stderr
+    assert "[dask:tcp://" in done.stdout and "16 designs" in done.stdout
+    assert same(rows(tmp_path / "cli.parquet"), serial)

@@ -36,6 +36,8 @@ __all__ = ["ChunkStore", "SweepError", "FORMAT", "METADATA_KEY", "parts_dir_for"
 FORMAT = "tire2d-sweep/1"
 #: Key of the JSON metadata in the Parquet schema (chunks and final output).
 METADATA_KEY = b"tire2d.sweep"
+#: Rows per row group of the output (chunks are joined up to this; readers like large groups).
+ROW_GROUP_ROWS = 65_536
 
 
 class SweepError(RuntimeError):
@@ -246,14 +248,24 @@ class ChunkStore:
         meta = {METADATA_KEY: json.dumps({**metadata, **self.identity}).encode()}
         rows = 0
         writer = None
+        batch: list[pa.Table] = []
+
+        def flush() -> None:
+            if batch:
+                writer.write_table(pa.concat_tables(batch))
+                batch.clear()
+
         try:
             for table in self._tables():
                 table = table.replace_schema_metadata(meta)
                 if writer is None:
                     writer = pq.ParquetWriter(tmp, table.schema)
-                writer.write_table(table)
+                batch.append(table)
                 rows += table.num_rows
+                if sum(t.num_rows for t in batch) >= ROW_GROUP_ROWS:
+                    flush()
             if writer is not None:
+                flush()
                 writer.close()
                 writer = None
             if rows != self.n_designs:

@@ -5,7 +5,8 @@
 Each design is one 20-point load–deflection curve and the outputs read off it (the default
 :class:`tire2d_core.sweep.SweepSettings`), over a Latin hypercube of the seven stiffnesses,
 the pressure and the size (every design distinct, so no solver cache helps). Serial runs in
-this process (``jobs=1``); the cluster is a ``LocalCluster`` of 2 worker processes with one
+this process (``jobs=1``; its designs per CPU second are printed too, being less sensitive
+to other load on a shared machine); the cluster is a ``LocalCluster`` of 2 worker processes with one
 thread each, started once before timing (its start-up is printed separately). Each run writes
 its Parquet output (chunks, assembly) like a real sweep. Repetitions alternate serial and
 cluster so machine load affects both alike; medians and their ratio come from this one run.
@@ -52,6 +53,7 @@ def main() -> None:
     client = Client(cluster)
     startup = time.perf_counter() - t0
     rates: dict[str, list[float]] = {"serial": [], "dask 2 workers": []}
+    cpu_rates: list[float] = []
     errors = 0
     with tempfile.TemporaryDirectory() as tmp:
         # warm-up: imports and code paths in this process and on both workers
@@ -63,9 +65,12 @@ def main() -> None:
         for r in range(args.repeat):
             designs = DesignTable.from_spec({**SPEC, "n": args.n, "seed": 1 + r})
             for name, kw in (("serial", {"jobs": 1}), ("dask 2 workers", {"client": client})):
+                c0 = time.process_time()
                 rep = run_sweep(designs, Path(tmp) / f"{name[0]}{r}.parquet", settings,
                                 chunk_size=args.chunk_size, progress=False, **kw)
                 rates[name].append(rep.n_designs / rep.elapsed_s)
+                if name == "serial":
+                    cpu_rates.append(rep.n_designs / (time.process_time() - c0))
                 errors = rep.n_errors
     client.close()
     cluster.close()
@@ -78,6 +83,8 @@ def main() -> None:
     for name, values in rates.items():
         runs = ", ".join(f"{v:.1f}" for v in values)
         print(f"{name:<16}  {statistics.median(values):18.1f}  {runs}")
+    print(f"serial per CPU second (less sensitive to other load): "
+          f"{statistics.median(cpu_rates):.1f} designs/s")
     ratio = statistics.median(rates["dask 2 workers"]) / statistics.median(rates["serial"])
     print(f"ratio dask 2 workers / serial (medians, same run): {ratio:.2f}")
 

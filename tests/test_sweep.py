@@ -188,7 +188,7 @@ def _wait_for_chunks(parts: Path, proc: subprocess.Popen, count: int) -> list[Pa
     raise AssertionError("the sweep wrote no chunks")
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
 def test_interrupted_run_resumes_computing_only_the_missing_chunks(tmp_path, sig):
     """A real ``tire2d sweep`` process stopped mid-sweep (killed, or Ctrl-C); the same
     command then computes only the chunks that were not finished."""

@@ -94,6 +94,20 @@ def _parse_value(name: str, text: str) -> float:
     return value
 
 
+def read_json_object(flag: str, path: Path, what: str = "a JSON object") -> dict:
+    """The JSON object in ``path`` (given with ``flag``); UsageError naming the problem."""
+    try:
+        data = json.loads(path.read_text())
+    except OSError as e:
+        raise UsageError(f"{flag} {path}: cannot read ({e.strerror})") from None
+    except json.JSONDecodeError as e:
+        raise UsageError(f"{flag} {path}: not valid JSON ({e.msg} at line {e.lineno})") \
+            from None
+    if not isinstance(data, dict):
+        raise UsageError(f"{flag} {path}: expected {what}")
+    return data
+
+
 def params_from_args(args: argparse.Namespace) -> TireParams:
     """Preset, then ``--params`` file, then ``--set`` overrides; validated."""
     base = preset(args.preset)
@@ -101,15 +115,7 @@ def params_from_args(args: argparse.Namespace) -> TireParams:
     known = {s.name for s in parameter_specs()}
     if args.params:
         path = Path(args.params)
-        try:
-            data = json.loads(path.read_text())
-        except OSError as e:
-            raise UsageError(f"--params {path}: cannot read ({e.strerror})") from None
-        except json.JSONDecodeError as e:
-            raise UsageError(f"--params {path}: not valid JSON ({e.msg} at line {e.lineno})") \
-                from None
-        if not isinstance(data, dict):
-            raise UsageError(f"--params {path}: expected a JSON object of SI values by name")
+        data = read_json_object("--params", path, "a JSON object of SI values by name")
         for k, v in data.items():
             if k not in known:
                 raise UsageError(f"--params {path}: unknown parameter {k!r}; known: "

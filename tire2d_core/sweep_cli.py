@@ -10,7 +10,6 @@ one-line message; an interrupted sweep (Ctrl-C) exits with 130 and resumes when 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from collections.abc import Callable
@@ -105,20 +104,9 @@ def _parse_range(item: str) -> tuple[str, dict[str, Any]]:
 
 
 def _spec_data(args: argparse.Namespace) -> dict[str, Any]:
-    from .cli import UsageError
+    from .cli import read_json_object
 
-    data: dict[str, Any] = {}
-    if args.spec:
-        path = Path(args.spec)
-        try:
-            data = json.loads(path.read_text())
-        except OSError as e:
-            raise UsageError(f"--spec {path}: cannot read ({e.strerror})") from None
-        except json.JSONDecodeError as e:
-            raise UsageError(f"--spec {path}: not valid JSON ({e.msg} at line {e.lineno})") \
-                from None
-        if not isinstance(data, dict):
-            raise UsageError(f"--spec {path}: expected a JSON object")
+    data: dict[str, Any] = read_json_object("--spec", Path(args.spec)) if args.spec else {}
     for key in ("method", "n", "seed", "base"):
         if getattr(args, key) is not None:
             data[key] = getattr(args, key)

@@ -139,3 +139,24 @@ def app(server, browser):
         yield a
     finally:
         context.close()
+
+
+#: Settings of :func:`small_sweep` (a short curve: the tests need points, not 20 angles).
+SMALL_SWEEP_SETTINGS_KW = dict(deflections_m=(0.01, 0.02), load_N=2000.0,
+                               curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0))
+
+
+@pytest.fixture(scope="session")
+def small_sweep(tmp_path_factory):
+    """``(path, settings)`` of a 12-design sweep output over EI, P and F_p (some designs have
+    F_p > P·b, so the file has error rows)."""
+    from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
+
+    settings = SweepSettings(**SMALL_SWEEP_SETTINGS_KW)
+    out = tmp_path_factory.mktemp("sweep") / "small_sweep.parquet"
+    designs = DesignTable.from_spec({
+        "method": "lhs", "n": 12, "seed": 3,
+        "ranges": {"EI": {"min": 2.0, "max": 40.0}, "P": {"min": 1e5, "max": 3e5},
+                   "F_p": {"min": 0.0, "max": 4e4, "scale": "linear"}}})
+    run_sweep(designs, out, settings, jobs=1, progress=False)
+    return out, settings

@@ -9,24 +9,9 @@ import pyarrow.parquet as pq
 import pytest
 
 from tire2d_core import preset
-from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
 from tire2d_core.sweep_outputs import evaluate_design
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(180)]
-
-SETTINGS = SweepSettings(deflections_m=(0.01, 0.02), load_N=2000.0,
-                         curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0))
-
-
-@pytest.fixture(scope="module")
-def sweep_file(tmp_path_factory):
-    out = tmp_path_factory.mktemp("ds") / "small_sweep.parquet"
-    designs = DesignTable.from_spec({"method": "lhs", "n": 12, "seed": 5,
-                                     "ranges": {"EI": {"min": 2.0, "max": 40.0},
-                                                "P": {"min": 1e5, "max": 3e5}}})
-    run_sweep(designs, out, SETTINGS, jobs=1, progress=False)
-    return out
-
 
 def _open_tab(app):
     app.open()
@@ -41,8 +26,13 @@ def _axis_label(app, which: str) -> str:
                         return ax.axis_label; }""", which)
 
 
-def test_upload_change_axes_current_design_marked(app, sweep_file, tmp_path):
+def finite(values):
+    return sorted(v for v in values if not math.isnan(v))
+
+
+def test_upload_change_axes_current_design_marked(app, small_sweep, tmp_path):
     """Screenshots (design_space*.png) go to the test's tmp_path, to look at."""
+    sweep_file, settings = small_sweep
     _open_tab(app)
     page = app.page
     page.locator(".ds-upload input[type=file]").set_input_files(str(sweep_file))
@@ -51,10 +41,11 @@ def test_upload_change_axes_current_design_marked(app, sweep_file, tmp_path):
     table = pq.read_table(sweep_file).to_pydict()
     # y: the load at 10 mm in kN, as in the file
     ys = app.source("ds_points", "y")
-    assert sorted(ys) == pytest.approx(sorted(v * 1e-3 for v in table["load_N_at_D_0.01m"]))
+    assert finite(ys) == pytest.approx(finite(v * 1e-3 for v in table["load_N_at_D_0.01m"]))
+    assert len(finite(ys)) == table["status"].count("ok") < 12
     assert _axis_label(app, "y") == "Load at D = 10 mm [kN]"
     # the current design (sidebar: the 2 bar preset) is marked with the sweep's settings
-    expect, _ = evaluate_design(preset("thesis-2bar"), SETTINGS)
+    expect, _ = evaluate_design(preset("thesis-2bar"), settings)
     assert app.source("ds_current", "y") == [pytest.approx(expect["load_N_at_D_0.01m"] * 1e-3)]
     body = app.text()
     assert "small_sweep.parquet" in body and "12 designs" in body
@@ -65,8 +56,8 @@ def test_upload_change_axes_current_design_marked(app, sweep_file, tmp_path):
     page.wait_for_function("""() => Bokeh.documents[0].get_model_by_name('ds_figure')
         .left[0].axis_label.startsWith('Vertical stiffness')""")
     ks = app.source("ds_points", "y")
-    assert sorted(k for k in ks if not math.isnan(k)) == pytest.approx(
-        sorted(v * 1e-6 for v in table["stiffness_N_per_m_at_F_2000N"] if not math.isnan(v)))
+    assert finite(ks) == pytest.approx(
+        finite(v * 1e-6 for v in table["stiffness_N_per_m_at_F_2000N"]))
     page.locator(".ds-x select").select_option(label="Inflation pressure P [bar]")
     page.locator(".ds-logx input").uncheck()
     page.wait_for_function("""() => Bokeh.documents[0].get_model_by_name('ds_figure')

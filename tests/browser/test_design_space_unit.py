@@ -13,23 +13,17 @@ import pytest
 from app.dashboard import Dashboard
 from app.design_space import MAX_POINTS, DesignSpace
 from tire2d_core import preset
-from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
 from tire2d_core.sweep_outputs import evaluate_design
-
-SETTINGS = SweepSettings(deflections_m=(0.01, 0.02), load_N=2000.0,
-                         curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0))
 
 
 @pytest.fixture(scope="module")
-def sweep_file(tmp_path_factory):
-    out = tmp_path_factory.mktemp("ds") / "sweep.parquet"
-    designs = DesignTable.from_spec({"method": "lhs", "n": 10, "seed": 3,
-                                     "ranges": {"EI": {"min": 2.0, "max": 40.0},
-                                                "P": {"min": 1e5, "max": 3e5},
-                                                "F_p": {"min": 0.0, "max": 4e4,
-                                                        "scale": "linear"}}})
-    run_sweep(designs, out, SETTINGS, jobs=1, progress=False)
-    return out
+def sweep_file(small_sweep):
+    return small_sweep[0]
+
+
+@pytest.fixture(scope="module")
+def settings(small_sweep):
+    return small_sweep[1]
 
 
 @pytest.fixture(scope="module")
@@ -37,14 +31,15 @@ def dash():
     return Dashboard(query={})
 
 
-def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, dash):
+def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, settings,
+                                                                   dash):
     view = DesignSpace(dash)
     assert view.load_path(sweep_file)
     st = view.state()
     table = pq.read_table(sweep_file).to_pydict()
     assert st["message"] == ""
     assert st["x"] in ("EI", "P", "F_p") and st["y"] == "load_N_at_D_0.01m"
-    assert st["n"] == 10
+    assert st["n"] == 12
     # the y values are the file's loads in kN, x the inputs in their display units
     view.x_select.value, view.logx.value = "P", False
     xs = np.array(view.points.data["x"])
@@ -56,7 +51,7 @@ def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, d
     n_err = table["status"].count("error")
     assert n_err > 0 and f"{n_err} with errors" in view.summary.object
     # the current design (the 2 bar preset) is marked where the sweep's settings put it
-    expect, _ = evaluate_design(preset("thesis-2bar"), SETTINGS)
+    expect, _ = evaluate_design(preset("thesis-2bar"), settings)
     cur = view.current.data
     assert cur["x"] == [pytest.approx(2.0)]
     assert cur["y"] == [pytest.approx(expect["load_N_at_D_0.01m"] * 1e-3)]

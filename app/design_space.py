@@ -146,6 +146,7 @@ class DesignSpace(pn.viewable.Viewer):
         f.legend.background_fill_alpha = 0.7
         f.legend.label_text_font_size = "11px"
         self.figure = f
+        self.plot_pane = pn.pane.Bokeh(f, visible=False)     # shown once a sweep is loaded
 
     def __panel__(self):
         if getattr(self, "_layout", None) is None:
@@ -155,7 +156,7 @@ class DesignSpace(pn.viewable.Viewer):
                 self.upload, self.x_select, self.logx, self.y_select, self.logy,
                 self.c_select, width=340)
             self._layout = pn.Column(self.message, self.summary,
-                                     pn.Row(controls, pn.pane.Bokeh(self.figure)), margin=0)
+                                     pn.Row(controls, self.plot_pane), margin=0)
         return self._layout
 
     # ------------------------------------------------------------------------------ loading
@@ -229,8 +230,10 @@ class DesignSpace(pn.viewable.Viewer):
         if n_err:
             self._notes.append(f"{n_err} with errors (status “error”, no outputs) not plotted")
         self._set_options(inputs, carried)
-        self.message.visible = False
-        self._redraw()
+        with pn.io.hold():
+            self.message.visible = False
+            self.plot_pane.visible = True
+            self._redraw()
         return True
 
     def _set_options(self, inputs: list[str], carried: list[str]) -> None:

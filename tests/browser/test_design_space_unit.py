@@ -34,7 +34,9 @@ def dash():
 def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, settings,
                                                                    dash):
     view = DesignSpace(dash)
+    assert not view.plot_pane.visible                      # nothing to plot yet
     assert view.load_path(sweep_file)
+    assert view.plot_pane.visible
     st = view.state()
     table = pq.read_table(sweep_file).to_pydict()
     assert st["message"] == ""
@@ -89,6 +91,7 @@ def test_marker_follows_the_sidebar(sweep_file):
 def test_bad_files_give_messages(tmp_path):
     view = DesignSpace()
     assert not view.load_bytes(b"not parquet at all", "x.parquet")
+    assert not view.plot_pane.visible
     assert "x.parquet is not a readable Parquet file" in view.state()["message"]
     plain = tmp_path / "plain.parquet"
     pq.write_table(pa.table({"a": [1.0]}), plain)

@@ -137,6 +137,7 @@ def test_failing_designs_are_recorded_not_raised(monkeypatch):
     ({"curve_deg": (1.0, 2.0, 3.0, 40.0)}, "in (0, 30] deg"),
     ({"sidewall_law": "linear"}, "sidewall_law = 'linear'"),
     ({"m": 99}, "m = 99 is out of range"),
+    ({"m": 4.0}, "m = 4.0 is out of range"),
 ])
 def test_bad_settings(kw, needle):
     with pytest.raises(ValueError) as e:

@@ -97,9 +97,12 @@ class SweepSettings:
         if self.sidewall_law not in SIDEWALL_LAWS:
             raise ValueError(f"sidewall_law = {self.sidewall_law!r}; choose one of "
                              f"{SIDEWALL_LAWS}")
-        if self.m is not None and (isinstance(self.m, bool) or self.m not in M_CHOICES):
-            raise ValueError(f"m = {self.m!r} is out of range; allowed: None (converged) or an "
-                             f"integer {M_CHOICES[0]}…{M_CHOICES[-1]}")
+        if self.m is not None:
+            if isinstance(self.m, bool) or not isinstance(self.m, (int, np.integer)) or \
+                    self.m not in M_CHOICES:
+                raise ValueError(f"m = {self.m!r} is out of range; allowed: None (converged) "
+                                 f"or an integer {M_CHOICES[0]}…{M_CHOICES[-1]}")
+            object.__setattr__(self, "m", int(self.m))
         object.__setattr__(self, "corrected", bool(self.corrected))
 
     def to_dict(self) -> dict[str, Any]:

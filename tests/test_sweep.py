@@ -309,3 +309,33 @@ def test_local_process_pool_matches_serial(tmp_path):
     assert rep.executor == "processes:2"
     assert same_rows(table(a), table(b))
     assert os.cpu_count()
+
+
+def test_local_pool_survives_a_killed_worker_process(tmp_path):
+    """SIGKILL one of the pool's processes mid-sweep: the pool is replaced, the chunks it held
+    are computed again, and the output equals the serial run."""
+    import threading
+
+    import psutil
+
+    designs = DesignTable.from_spec({**SPEC, "n": 24})
+    ref, out = tmp_path / "ref.parquet", tmp_path / "pool.parquet"
+    run_sweep(designs, ref, SweepSettings(), chunk_size=2, jobs=1, progress=False)
+    result: dict = {}
+    worker = threading.Thread(target=lambda: result.update(rep=run_sweep(
+        designs, out, SweepSettings(), chunk_size=2, jobs=2, progress=False)))
+    worker.start()
+    parts = parts_dir_for(out)
+    deadline = time.monotonic() + 120
+    while not list(parts.glob("chunk-*.parquet")) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    children = [c for c in psutil.Process().children() if "spawn_main" in
+                " ".join(c.cmdline())]                     # the pool's workers, not its tracker
+    assert worker.is_alive() and children
+    os.kill(children[0].pid, signal.SIGKILL)
+    worker.join(timeout=180)
+    assert not worker.is_alive()
+    rep = result["rep"]
+    assert rep.executor == "processes:2" and rep.pool_restarts == 1
+    assert sorted(rep.computed_chunks) == list(range(12))      # each chunk written once
+    assert same_rows(table(out), table(ref))

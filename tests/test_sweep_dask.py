@@ -103,3 +103,37 @@ def test_cli_workers_option_runs_on_a_local_cluster(tmp_path, serial):
     assert done.returncode == 0, done.stderr
     assert "[dask:tcp://" in done.stdout and "16 designs" in done.stdout
     assert same(rows(tmp_path / "cli.parquet"), serial)
+
+
+class _KillAlways(distributed.WorkerPlugin):
+    """Kills its worker whenever one chunk starts executing: the chunk can never finish."""
+
+    def __init__(self, chunk: int) -> None:
+        self.chunk = chunk
+
+    def transition(self, key, start, finish, **kwargs):
+        if finish == "executing" and str(key).endswith(f"-chunk-{self.chunk:06d}"):
+            os._exit(1)
+
+
+def test_chunk_that_keeps_killing_workers_stops_the_sweep_with_a_message_then_resumes(
+        tmp_path, serial):
+    import dask
+
+    from tire2d_core.sweep import SweepError, parts_dir_for
+
+    out = tmp_path / "dask.parquet"
+    designs = DesignTable.from_spec(SPEC)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                     dashboard_address=None, silence_logs=logging.CRITICAL
+                                     ) as cluster, distributed.Client(cluster) as client:
+        client.register_plugin(_KillAlways(chunk=3))
+        with pytest.raises(SweepError, match="chunk 3 failed on the cluster .*KilledWorker"):
+            run_sweep(designs, out, SweepSettings(), chunk_size=4, client=client,
+                      progress=False)
+    kept = sorted(p.name for p in parts_dir_for(out).glob("chunk-*.parquet"))
+    assert "chunk-000003.parquet" not in kept and not out.exists()
+    rep = run_sweep(designs, out, SweepSettings(), chunk_size=4, jobs=1, progress=False)
+    assert 3 in rep.computed_chunks and rep.skipped_chunks == len(kept)
+    assert same(rows(out), serial)

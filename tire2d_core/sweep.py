@@ -315,9 +315,10 @@ def _stop_pool(pool: Any) -> None:
 
 def _run_pool(todo: Sequence[int], block: Callable[[int], np.ndarray],
               settings: SweepSettings, on_result: _OnResult, jobs: int,
-              max_restarts: int = 3) -> None:
+              max_restarts: int = 3) -> int:
     """Chunks over ``jobs`` processes; a pool whose process died is replaced and the chunks
-    it held are computed again (their results were never written)."""
+    it held are computed again (their results were never written). Returns the number of
+    replacements."""
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
@@ -356,6 +357,7 @@ def _run_pool(todo: Sequence[int], block: Callable[[int], np.ndarray],
                                  "kept, rerun to resume")
         else:
             pool.shutdown(wait=True)
+    return restarts
 
 
 def _run_dask(todo: Sequence[int], block: Callable[[int], np.ndarray],
@@ -371,7 +373,7 @@ def _run_dask(todo: Sequence[int], block: Callable[[int], np.ndarray],
 
     queue = collections.deque(todo)
     chunk_of: dict[str, int] = {}
-    ready = as_completed()
+    ready = as_completed(loop=client.loop)
     window = 4 * threads()
 
     def submit() -> None:
@@ -404,7 +406,7 @@ def _run_dask(todo: Sequence[int], block: Callable[[int], np.ndarray],
                 submit()
                 futures_live += 1
     except BaseException:
-        for fut in ready.futures:
+        for fut in list(ready.futures):
             fut.cancel()
         raise
 
@@ -459,6 +461,9 @@ class SweepReport:
         Wall time of this run [s].
     executor : str
         ``"serial"``, ``"processes:N"`` or ``"dask:ADDRESS"``.
+    pool_restarts : int
+        Times the local process pool was replaced because a process died (Dask reschedules
+        by itself and is not counted).
     """
 
     out: Path
@@ -470,6 +475,7 @@ class SweepReport:
     n_errors: int
     elapsed_s: float
     executor: str
+    pool_restarts: int = 0
 
     @property
     def designs_per_s(self) -> float:
@@ -576,6 +582,7 @@ def run_sweep(designs: DesignTable, out: str | os.PathLike[str],
             bar.advance(stop - start)
 
         n_jobs = jobs if jobs is not None else _default_jobs()
+        restarts = 0
         if chosen:
             with _dask_client(client, scheduler, workers) as c:
                 executor = f"dask:{getattr(c.scheduler, 'address', '?')}"
@@ -586,14 +593,15 @@ def run_sweep(designs: DesignTable, out: str | os.PathLike[str],
             _run_serial(todo, block, settings, on_result)
         else:
             executor = f"processes:{n_jobs}"
-            _run_pool(todo, block, settings, on_result, n_jobs)
+            restarts = _run_pool(todo, block, settings, on_result, n_jobs)
         bar.close()
         store.assemble(metadata, keep_parts=keep_parts)
     finally:
         store.close()
     n_computed = sum(store.chunk_bounds(k)[1] - store.chunk_bounds(k)[0] for k in computed)
     return SweepReport(out, len(designs), store.n_chunks, tuple(computed), len(done),
-                       n_computed, _count_errors(out), time.perf_counter() - t0, executor)
+                       n_computed, _count_errors(out), time.perf_counter() - t0, executor,
+                       restarts)
 
 
 def _count_errors(out: Path) -> int:

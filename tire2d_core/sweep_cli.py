@@ -173,5 +173,7 @@ def run(args: argparse.Namespace) -> int:
     speed = f", {rate:.1f} designs/s" if rate == rate else ""
     print(f"wrote {out}: {report.n_designs} designs ({report.n_errors} with errors); computed "
           f"{len(report.computed_chunks)} of {report.n_chunks} chunks ({report.skipped_chunks} "
-          f"already done) in {report.elapsed_s:.1f} s{speed} [{report.executor}]")
+          f"already done) in {report.elapsed_s:.1f} s{speed} [{report.executor}]"
+          + (f"; worker processes died, pool replaced {report.pool_restarts}×"
+             if report.pool_restarts else ""))
     return 0

@@ -91,7 +91,8 @@ def _current_outputs(params: TireParams, settings: Any) -> tuple[dict[str, float
 
 class DesignSpace(pn.viewable.Viewer):
     """Scatter of a sweep's designs. ``DesignSpace(dashboard)`` marks ``dashboard``'s current
-    design (and follows it); without a dashboard nothing is marked."""
+    design and follows it (the last valid one, like the Design tab); without a dashboard
+    nothing is marked."""
 
     def __init__(self, dashboard: Any = None, **params: Any) -> None:
         super().__init__(**params)
@@ -100,9 +101,15 @@ class DesignSpace(pn.viewable.Viewer):
         self._info: dict[str, ColumnInfo] = {}
         self._settings: Any = None
         self._notes: list[str] = []
+        self._design: Any = None
+        self._stale = False
         self._build()
-        if dashboard is not None and hasattr(dashboard, "card"):
-            dashboard.card.param.watch(self._on_design_change, "object")
+        if dashboard is not None:
+            try:
+                self._design = dashboard.current_design()
+            except ValueError:
+                self._design = None
+            dashboard.add_design_listener(self._on_design)
 
     # ------------------------------------------------------------------------------ widgets
     def _build(self) -> None:
@@ -308,24 +315,36 @@ class DesignSpace(pn.viewable.Viewer):
             self.summary.object = "; ".join(notes) + "."
 
     # ------------------------------------------------------------------------------ marker
-    def _on_design_change(self, event=None) -> None:
+    def _is_shown(self) -> bool:
+        tabs = getattr(self._dashboard, "tabs", None)
+        return tabs is None or tabs.active == self._dashboard.tab_index("Design space")
+
+    def _on_design(self, design: Any) -> None:
+        """The sidebar's design changed (and solved): move the marker, now if shown."""
+        self._design = design
         if self._data is None:
+            return
+        if not self._is_shown():
+            self._stale = True
             return
         doc = pn.state.curdoc
         if doc is not None and doc.session_context is not None:
-            pn.state.execute(self._redraw, schedule=True)   # after the sidebar's redraw
+            pn.state.execute(self._redraw, schedule=True)   # after the sidebar's message
         else:
+            self._redraw()
+
+    def on_shown(self) -> None:
+        """Called when the tab is selected: catch up with the sidebar."""
+        if self._stale:
+            self._stale = False
             self._redraw()
 
     def _update_marker(self) -> str:
         """Put the current design's point on the plot; return a note if it cannot be."""
         self.current.data = {"x": [], "y": []}
-        if self._dashboard is None:
-            return ""
-        try:
-            params = self._dashboard.current_design().params
-        except ValueError as e:
-            return f"current design not marked: {e}"
+        if self._design is None:
+            return "" if self._dashboard is None else "current design not marked: it is invalid"
+        params = self._design.params
         values: dict[str, float] = {}
         coords = []
         for name, log10 in ((self.x_select.value, self.logx.value),

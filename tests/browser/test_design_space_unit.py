@@ -78,14 +78,22 @@ def test_axes_change_and_log_scale(sweep_file, dash):
 
 def test_marker_follows_the_sidebar(sweep_file):
     d = Dashboard(query={})
-    view = d._study_tabs()[0][1]
+    d.__panel__()
+    view = dict(d._studies)["Design space"]
     view.load_path(sweep_file)
     view.x_select.value, view.logx.value = "EI", False
+    d.tabs.active = d.tab_index("Design space")
     d.apply_params(preset("thesis-2bar").replace(EI=12.0))
     assert view.current.data["x"] == [pytest.approx(12.0)]
-    d._on_param("F_p", 1e6)                          # invalid: no marker, a note
-    assert view.current.data["x"] == []
-    assert "current design not marked" in view.summary.object
+    d._on_param("F_p", 1e6)              # invalid: the last valid design stays marked
+    assert d.status.alert_type == "danger"
+    assert view.current.data["x"] == [pytest.approx(12.0)]
+    # while another tab is shown the marker waits, and catches up when the tab is selected
+    d.tabs.active = 0
+    d.apply_params(preset("thesis-2bar").replace(EI=20.0))
+    assert view.current.data["x"] == [pytest.approx(12.0)]
+    d.tabs.active = d.tab_index("Design space")
+    assert view.current.data["x"] == [pytest.approx(20.0)]
 
 
 def test_bad_files_give_messages(tmp_path):

@@ -1,4 +1,5 @@
-"""Command-line interface: ``tire2d solve``, ``tire2d curve``, ``tire2d fit``, ``tire2d serve``.
+"""Command-line interface: ``tire2d solve``, ``curve``, ``fit``, ``sweep``, ``fe``, ``fe-curve``,
+``serve``.
 
 Values in ``--params FILE.json`` and ``--set NAME=VALUE`` are SI, under the names of
 :class:`tire2d_core.TireParams`. Bad input exits with code 2 and a one-line message.
@@ -70,6 +71,11 @@ def build_parser() -> argparse.ArgumentParser:
     fmt.add_argument("--json", action="store_true", help="print JSON (SI units)")
 
     _add_fit_parser(sub)
+    from .fe.cli import add_fe_parsers
+    from .sweep_cli import add_sweep_parser
+
+    add_fe_parsers(sub, _add_param_options)
+    add_sweep_parser(sub, _add_model_options)
 
     pv = sub.add_parser("serve", help="start the dashboard (http://localhost:5006)")
     pv.add_argument("--port", type=int, default=5006)
@@ -119,6 +125,20 @@ def _parse_value(name: str, text: str) -> float:
     return value
 
 
+def read_json_object(flag: str, path: Path, what: str = "a JSON object") -> dict:
+    """The JSON object in ``path`` (given with ``flag``); UsageError naming the problem."""
+    try:
+        data = json.loads(path.read_text())
+    except OSError as e:
+        raise UsageError(f"{flag} {path}: cannot read ({e.strerror})") from None
+    except json.JSONDecodeError as e:
+        raise UsageError(f"{flag} {path}: not valid JSON ({e.msg} at line {e.lineno})") \
+            from None
+    if not isinstance(data, dict):
+        raise UsageError(f"{flag} {path}: expected {what}")
+    return data
+
+
 def params_from_args(args: argparse.Namespace) -> TireParams:
     """Preset, then ``--params`` file, then ``--set`` overrides; validated."""
     base = preset(args.preset)
@@ -126,15 +146,7 @@ def params_from_args(args: argparse.Namespace) -> TireParams:
     known = {s.name for s in parameter_specs()}
     if args.params:
         path = Path(args.params)
-        try:
-            data = json.loads(path.read_text())
-        except OSError as e:
-            raise UsageError(f"--params {path}: cannot read ({e.strerror})") from None
-        except json.JSONDecodeError as e:
-            raise UsageError(f"--params {path}: not valid JSON ({e.msg} at line {e.lineno})") \
-                from None
-        if not isinstance(data, dict):
-            raise UsageError(f"--params {path}: expected a JSON object of SI values by name")
+        data = read_json_object("--params", path, "a JSON object of SI values by name")
         for k, v in data.items():
             if k not in known:
                 raise UsageError(f"--params {path}: unknown parameter {k!r}; known: "
@@ -276,6 +288,12 @@ def _cmd_fit(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep_cli import run
+
+    return run(args)
+
+
 def _cmd_serve(args: argparse.Namespace) -> int:
     from app.server import serve  # the core imports the app only here
 
@@ -288,7 +306,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     handlers = {"solve": _cmd_solve, "curve": _cmd_curve, "fit": _cmd_fit,
-                "serve": _cmd_serve}
+                "sweep": _cmd_sweep, "serve": _cmd_serve}
+    from .fe.cli import FE_HANDLERS
+
+    for name, cmd in FE_HANDLERS.items():
+        handlers[name] = lambda a, cmd=cmd: cmd(a, params_from_args, UsageError)
     try:
         return handlers[args.command](args)
     except (UsageError, ValueError) as e:

@@ -612,6 +612,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
         raise FitError(f"the fit ended at a point the model cannot solve: "
                        f"{state['first_failure']}")
     J = jac(x)
+    r = fun(x)                         # on the grid J was computed on
     F, c = model(x, count=False)       # the solves of fun(x) again, from the solver's cache
     params = _params_at(start, pressures, unknowns, x)
 

@@ -334,7 +334,14 @@ def _run_pool(todo: Sequence[int], block: Callable[[int], np.ndarray],
             while (pending or inflight) and not broken:
                 while pending and len(inflight) < 2 * jobs:
                     k = pending.popleft()
-                    inflight[pool.submit(compute_chunk, settings, block(k))] = k
+                    try:
+                        inflight[pool.submit(compute_chunk, settings, block(k))] = k
+                    except BrokenProcessPool:  # a process died since the last wait
+                        pending.appendleft(k)
+                        broken = True
+                        break
+                if broken:
+                    break
                 done, _ = wait(inflight, return_when=FIRST_COMPLETED)
                 for f in done:
                     k = inflight.pop(f)

@@ -18,14 +18,15 @@ from pathlib import Path
 from .errors import ConvergenceError
 from .params import PRESETS, TireParams, parameter_specs, preset
 
-__all__ = ["main", "build_parser", "params_from_args"]
+__all__ = ["main", "build_parser", "params_from_args", "add_param_options", "print_table",
+           "print_columns"]
 
 
 class UsageError(Exception):
     """Bad command-line input: printed as one line, exit code 2."""
 
 
-def _add_param_options(p: argparse.ArgumentParser) -> None:
+def add_param_options(p: argparse.ArgumentParser) -> None:
     names = ", ".join(s.name for s in parameter_specs())
     p.add_argument("--preset", default="thesis-2bar", choices=sorted(PRESETS),
                    help="base parameter set (default: thesis-2bar)")
@@ -55,14 +56,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     ps = sub.add_parser("solve", help="solve one loaded tire for a contact half-angle")
-    _add_param_options(ps)
+    add_param_options(ps)
     _add_model_options(ps)
     ps.add_argument("--theta-L-deg", type=float, required=True, metavar="X",
                     help="contact half-angle θ_L [deg], 0 < X ≤ 30")
     ps.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
 
     pc = sub.add_parser("curve", help="load vs deflection and counter-deflection over θ_L")
-    _add_param_options(pc)
+    add_param_options(pc)
     _add_model_options(pc)
     pc.add_argument("--theta-L-deg", type=float, nargs="+", default=None, metavar="X",
                     help="contact half-angles [deg] (default: 40 angles, 0.5°–20°)")
@@ -74,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .fe.cli import add_fe_parsers
     from .sweep_cli import add_sweep_parser
 
-    add_fe_parsers(sub, _add_param_options)
+    add_fe_parsers(sub)
     add_sweep_parser(sub, _add_model_options)
 
     pv = sub.add_parser("serve", help="start the dashboard (http://localhost:5006)")
@@ -207,9 +208,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             ("N(θ_L)", f"{sol.N_edge * 1e-3:.4f}", "kN"),
             ("regions", ", ".join(sol.region_kinds), ""),
         ]
-        width = max(len(r[0]) for r in rows)
-        for name, value, unit in rows:
-            print(f"{name:<{width}}  {value} {unit}".rstrip())
+        print_table(rows)
     return 0
 
 
@@ -228,15 +227,28 @@ def _cmd_curve(args: argparse.Namespace) -> int:
         "theta_s_deg": curve.theta_s * 180.0 / math.pi,
         "contact_length_m": curve.contact_length,
     }
-    if args.json:
+    print_columns(columns, as_json=args.json)
+    return 0
+
+
+def print_table(rows: Sequence[tuple[str, str, str]]) -> None:
+    """Print ``(quantity, value, unit)`` rows as an aligned table."""
+    width = max(len(r[0]) for r in rows)
+    for name, value, unit in rows:
+        print(f"{name:<{width}}  {value} {unit}".rstrip())
+
+
+def print_columns(columns: dict[str, Sequence[float]], as_json: bool) -> None:
+    """Print equal-length columns as CSV (a header, 10 significant digits) or one JSON object
+    of lists (non-finite values as null)."""
+    if as_json:
         print(json.dumps({k: [float(x) for x in v] for k, v in columns.items()},
                          default=_json_default))
-        return 0
+        return
     writer = csv.writer(sys.stdout, lineterminator="\n")
     writer.writerow(columns)
-    for i in range(len(curve.theta_L)):
-        writer.writerow([f"{columns[k][i]:.10g}" for k in columns])
-    return 0
+    for row in zip(*columns.values(), strict=True):
+        writer.writerow([f"{x:.10g}" for x in row])
 
 
 def _parse_bounds(items: Sequence[str]) -> dict[str, tuple[float, float]]:
@@ -309,8 +321,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "sweep": _cmd_sweep, "serve": _cmd_serve}
     from .fe.cli import FE_HANDLERS
 
-    for name, cmd in FE_HANDLERS.items():
-        handlers[name] = lambda a, cmd=cmd: cmd(a, params_from_args, UsageError)
+    handlers.update(FE_HANDLERS)
     try:
         return handlers[args.command](args)
     except (UsageError, ValueError) as e:

@@ -3,18 +3,17 @@
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
-import sys
 
+from ..cli import UsageError, add_param_options, params_from_args, print_columns, print_table
 from .beam import BEAM_LAWS
 from .solve import DEFAULT_ELEMENTS, max_deflection
 
 __all__ = ["add_fe_parsers", "FE_HANDLERS"]
 
 
-def add_fe_parsers(sub, add_param_options) -> None:
+def add_fe_parsers(sub) -> None:
     """Add the ``fe`` and ``fe-curve`` subcommands to the ``tire2d`` parser."""
     pf = sub.add_parser("fe", help="finite-element (geometrically nonlinear) solution at a "
                                    "prescribed deflection")
@@ -48,19 +47,19 @@ def _add_fe_options(p: argparse.ArgumentParser) -> None:
                    help="finite-strain law of the belt (default centre-line; docs/fe.md)")
 
 
-def _deflection_m(params, value_mm: float, usage_error) -> float:
+def _deflection_m(params, value_mm: float) -> float:
     top = max_deflection(params) * 1e3
     if not math.isfinite(value_mm) or not 0.0 < value_mm <= top:
-        raise usage_error(f"--deflection-mm = {value_mm:g} is out of range; allowed range "
+        raise UsageError(f"--deflection-mm = {value_mm:g} is out of range; allowed range "
                           f"(0, {top:.6g}] mm (0 < D ≤ R/4 for R = {params.R * 1e3:g} mm)")
     return value_mm * 1e-3
 
 
-def _cmd_fe(args, params_from_args, usage_error) -> int:
+def _cmd_fe(args: argparse.Namespace) -> int:
     from .solve import fe_solve
 
     params = params_from_args(args)
-    D = _deflection_m(params, args.deflection_mm, usage_error)
+    D = _deflection_m(params, args.deflection_mm)
     sol = fe_solve(params, D, linear=args.linear, n_elements=args.elements,
                    beam_law=args.beam_law)
     out = sol.scalars()
@@ -78,21 +77,19 @@ def _cmd_fe(args, params_from_args, usage_error) -> int:
         ("peak contact pressure", f"{out['peak_contact_pressure_Pa'] * 1e-5:.4f}", "bar"),
         ("elements (half ring)", f"{sol.n_elements}", ""),
     ]
-    width = max(len(r[0]) for r in rows)
-    for name, value, unit in rows:
-        print(f"{name:<{width}}  {value} {unit}".rstrip())
+    print_table(rows)
     return 0
 
 
-def _cmd_fe_curve(args, params_from_args, usage_error) -> int:
+def _cmd_fe_curve(args: argparse.Namespace) -> int:
     from .solve import fe_load_curve
 
     params = params_from_args(args)
     Ds = None
     if args.deflection_mm is not None:
-        Ds = [_deflection_m(params, d, usage_error) for d in args.deflection_mm]
+        Ds = [_deflection_m(params, d) for d in args.deflection_mm]
     elif not 1 <= args.points <= 1000:
-        raise usage_error(f"--points = {args.points} is out of range; allowed 1…1000")
+        raise UsageError(f"--points = {args.points} is out of range; allowed 1…1000")
     curve = fe_load_curve(params, Ds, linear=args.linear, n_elements=args.elements,
                           beam_law=args.beam_law, n_points=args.points)
     columns = {
@@ -102,13 +99,7 @@ def _cmd_fe_curve(args, params_from_args, usage_error) -> int:
         "contact_length_m": curve.contact_length,
         "theta_L_deg": curve.theta_L_deg,
     }
-    if args.json:
-        print(json.dumps({k: [float(x) for x in v] for k, v in columns.items()}))
-        return 0
-    writer = csv.writer(sys.stdout, lineterminator="\n")
-    writer.writerow(columns)
-    for i in range(len(curve.deflection)):
-        writer.writerow([f"{columns[k][i]:.10g}" for k in columns])
+    print_columns(columns, as_json=args.json)
     return 0
 
 

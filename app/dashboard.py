@@ -157,12 +157,15 @@ class Dashboard(pn.viewable.Viewer):
         self.update_count = 0
         self.last_update_ms = float("nan")
 
+        doc = pn.state.curdoc
+        in_server = doc is not None and doc.session_context is not None
+        if in_server:
+            self._local_dist_url(doc)
         self.plots = Plots()
         self._build_widgets()
         notices = self._apply_query(self._session_query() if query is None else query)
         self._refresh(notices=notices)
-        doc = pn.state.curdoc
-        if doc is not None and doc.session_context is not None:
+        if in_server:
             pn.state.onload(self._local_stylesheets)
 
     # ------------------------------------------------------------------------------ widgets
@@ -305,6 +308,20 @@ class Dashboard(pn.viewable.Viewer):
     def add_design_listener(self, callback: Callable[[Design], None]) -> None:
         """Call ``callback(design)`` after every successful redraw of the sidebar's design."""
         self._design_listeners.append(callback)
+
+    @staticmethod
+    def _local_dist_url(doc) -> None:
+        """Tell Panel where this server keeps its stylesheets before any component is built.
+
+        Panel points a component's stylesheets at its CDN and rewrites them to the server's
+        copies with the document's ``dist_url``, which it sets only when it renders the page;
+        a component model made before that and outside the page's roots at render time keeps
+        the CDN address (seen under many concurrent session starts: the browser then asks the
+        CDN, unreachable offline). Setting the same value first makes every model local."""
+        from panel.io.resources import LOCAL_DIST
+
+        rel = pn.state.rel_path
+        doc._template_variables.setdefault("dist_url", f"{rel}/{LOCAL_DIST}" if rel else LOCAL_DIST)
 
     @staticmethod
     def _local_stylesheets() -> None:

@@ -22,21 +22,14 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from tire2d_core import preset  # noqa: E402
-from tire2d_core import ring as _ring  # noqa: E402
-from tire2d_core import solver as _solver  # noqa: E402
 from tire2d_core.fit import fit, synthetic_measurements  # noqa: E402
-
-
-def _clear() -> None:
-    for f in (_solver._solve_cached, _solver._internal, _solver._curve_cached,
-              _ring.loaded_ring):
-        f.cache_clear()
+from tire2d_core.solver import clear_caches  # noqa: E402
 
 
 def _run(data, repeat: int, **kwargs) -> tuple[float, float, int, object]:
     wall, cpu, nfev, result = [], [], 0, None
     for _ in range(repeat):
-        _clear()
+        clear_caches()
         t0, c0 = time.perf_counter(), time.process_time()
         result = fit(data, **kwargs)
         wall.append(time.perf_counter() - t0)

@@ -20,14 +20,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 from tire2d_core import load_curve, preset, solve  # noqa: E402
-from tire2d_core import ring as _ring  # noqa: E402
-from tire2d_core import solver as _solver  # noqa: E402
-
-
-def _clear() -> None:
-    for f in (_solver._solve_cached, _solver._internal, _solver._curve_cached,
-              _ring.loaded_ring):
-        f.cache_clear()
+from tire2d_core.solver import clear_caches  # noqa: E402
 
 
 def _median_ms(fn, repeat: int) -> tuple[float, float]:
@@ -35,7 +28,7 @@ def _median_ms(fn, repeat: int) -> tuple[float, float]:
     spends on it, less sensitive to other load on a shared machine)."""
     wall, cpu = [], []
     for _ in range(repeat):
-        _clear()
+        clear_caches()
         t0, c0 = time.perf_counter(), time.process_time()
         fn()
         wall.append(time.perf_counter() - t0)
@@ -54,7 +47,7 @@ def main() -> None:
     p = preset("thesis-2bar")
     t_end = time.perf_counter() + 1.0    # warm-up: code paths, caches, CPU clock
     while time.perf_counter() < t_end:
-        _clear()
+        clear_caches()
         solve(p, 10.0)
         load_curve(p)
     rows = []
@@ -70,7 +63,7 @@ def main() -> None:
         rows.append((f"load_curve {name} 40 angles (uncached)", m2, b2, None))
     m3, b3 = _median_ms(lambda: solve(p, 10.0, m=12), max(5, args.repeat // 3))
     rows.append(("solve thesis-2bar θ_L=10° m=12 series (uncached)", m3, b3, None))
-    _clear()
+    clear_caches()
     solve(p, 10.0)
     t = []
     for _ in range(1000):

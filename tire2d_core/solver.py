@@ -22,7 +22,7 @@ from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
 from .ring import LoadedRing, inflation_displacement, loaded_ring
 from .support import SupportSolution
 
-__all__ = ["solve", "load_curve", "fields_at", "DEFAULT_CURVE_DEG", "M_CHOICES",
+__all__ = ["solve", "load_curve", "fields_at", "clear_caches", "DEFAULT_CURVE_DEG", "M_CHOICES",
            "SIDEWALL_LAWS"]
 
 #: Default sweep of :func:`load_curve`: 40 angles from 0.5° to 20°.
@@ -388,3 +388,12 @@ def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
                      load_structural=arrays[3], counter_deflection=arrays[4],
                      p_star=arrays[5], theta_s=arrays[6], contact_length=arrays[7],
                      corrected=corrected)
+
+
+def clear_caches() -> None:
+    """Empty the solver's memo caches (solutions, curves, loaded-ring models): for timing cold
+    solves, or to free memory after a long parameter study."""
+    from .ring import loaded_ring
+
+    for cached in (_solve_cached, _internal, _curve_cached, loaded_ring):
+        cached.cache_clear()

@@ -124,7 +124,11 @@ def test_chunk_that_keeps_killing_workers_stops_the_sweep_with_a_message_then_re
 
     out = tmp_path / "dask.parquet"
     designs = DesignTable.from_spec(SPEC)
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}), \
+    # worker-saturation 1.0: a worker holds only the task it runs, so the one killing its
+    # workers is the only task on them when they die (with the default 1.1 a queued second
+    # chunk could die with them twice and be the one reported)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1,
+                          "distributed.scheduler.worker-saturation": 1.0}), \
             distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                      dashboard_address=None, silence_logs=logging.CRITICAL
                                      ) as cluster, distributed.Client(cluster) as client:

@@ -12,7 +12,7 @@ from collections.abc import Callable
 
 import panel as pn
 
-from tire2d_core.params import ParamSpec
+from tire2d_core.model.params import ParamSpec
 
 __all__ = ["ParamControl", "round_sig", "fmt_display"]
 

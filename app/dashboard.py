@@ -22,14 +22,15 @@ import numpy as np
 import panel as pn
 
 from tire2d_core.errors import ConvergenceError
-from tire2d_core.params import (
+from tire2d_core.model.params import (
     PRESET_TITLES,
     PRESETS,
+    THETA_L_MAX_DEG,
     THETA_L_SPEC,
     TireParams,
     parameter_specs,
 )
-from tire2d_core.results import REGION_CODES
+from tire2d_core.model.results import REGION_CODES
 
 from .controls import ParamControl, round_sig
 from .fe_check import FECheck
@@ -41,7 +42,6 @@ __all__ = ["Dashboard", "THETA_L_MIN_DEG", "THETA_L_MAX_DEG", "DEFAULTS"]
 log = logging.getLogger("tire2d.app")
 
 THETA_L_MIN_DEG = 0.5
-THETA_L_MAX_DEG = THETA_L_SPEC.to_display(THETA_L_SPEC.maximum)
 SIDEWALL_LAWS = {"true bilinear law (default)": "bilinear",
                  "thesis three-region law": "three-region"}
 DEFAULT_PRESET = "thesis-2bar"
@@ -52,7 +52,7 @@ SIDEBAR_WIDTH = 330
 
 def _solver():
     """The core's solver module (imported lazily so the app module imports without it)."""
-    from tire2d_core import solver
+    from tire2d_core.model import solver
 
     return solver
 

@@ -22,7 +22,7 @@ from bokeh.models import ColorBar, ColumnDataSource, HoverTool, LinearColorMappe
 from bokeh.palettes import Viridis256
 from bokeh.plotting import figure
 
-from tire2d_core.params import TireParams, parameter_specs
+from tire2d_core.model.params import TireParams, parameter_specs
 
 __all__ = ["DesignSpace", "MAX_UPLOAD_BYTES", "MAX_POINTS", "column_info"]
 
@@ -55,7 +55,7 @@ def _at(text: str) -> str:
 
 def column_info(settings: Any, carried: list[str]) -> dict[str, ColumnInfo]:
     """Display information of every numeric column of an output written with ``settings``
-    (a :class:`tire2d_core.sweep.SweepSettings`)."""
+    (a :class:`tire2d_core.studies.sweep.SweepSettings`)."""
     out: dict[str, ColumnInfo] = {}
     for s in parameter_specs():
         out[s.name] = ColumnInfo(s.name, f"{s.label} {s.symbol}", s.display_unit,
@@ -80,7 +80,7 @@ def column_info(settings: Any, carried: list[str]) -> dict[str, ColumnInfo]:
 
 @functools.lru_cache(maxsize=64)
 def _current_outputs(params: TireParams, settings: Any) -> tuple[dict[str, float], str]:
-    from tire2d_core.sweep_outputs import evaluate_design
+    from tire2d_core.studies.sweep_outputs import evaluate_design
 
     try:
         values, _ = evaluate_design(params, settings)
@@ -197,7 +197,7 @@ class DesignSpace(pn.viewable.Viewer):
 
     def load_table(self, table: Any, name: str = "table") -> bool:
         """Load a sweep output already read as a ``pyarrow.Table``."""
-        from tire2d_core.sweep_outputs import SweepSettings
+        from tire2d_core.studies.sweep_outputs import SweepSettings
 
         raw = (table.schema.metadata or {}).get(_METADATA_KEY)
         if raw is None:

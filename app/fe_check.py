@@ -20,7 +20,8 @@ from typing import Any
 import panel as pn
 
 from tire2d_core import ConvergenceError, TireParams
-from tire2d_core.fe import DEFAULT_ELEMENTS, FECancelled, FECurve, fe_load_curve
+from tire2d_core.errors import Cancelled
+from tire2d_core.fe import DEFAULT_ELEMENTS, FECurve, fe_load_curve
 
 __all__ = ["FECheck", "FE_POINTS", "fe_elements"]
 
@@ -137,7 +138,7 @@ class FECheck(pn.viewable.Viewer):
             curve = fe_load_curve(
                 params, n_points=FE_POINTS, n_elements=fe_elements(), cancel=cancel,
                 progress=lambda i, n: self._post(doc, partial(self._on_progress, token, i)))
-        except FECancelled:
+        except Cancelled:
             self._post(doc, partial(self._on_stopped, token, "The FE check was cancelled."))
         except (ValueError, ConvergenceError) as e:
             self._post(doc, partial(self._on_stopped, token,

@@ -11,8 +11,8 @@ from bokeh.models import ColumnDataSource, HoverTool
 from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 
-from tire2d_core.fit import FitResult
-from tire2d_core.measurements import Measurements
+from tire2d_core.studies.fit import FitResult
+from tire2d_core.studies.measurements import Measurements
 
 __all__ = ["FitFigures", "pressure_colors"]
 

@@ -2,7 +2,7 @@
 
 Upload a CSV (``pressure_bar, deflection_mm, load_kN[, counter_deflection_mm]``, at most
 1 MB), choose the free parameters and their bounds (engineering units, from the ParamSpecs),
-run :func:`tire2d_core.fit.fit` — in a worker thread in a server session, with the number of
+run :func:`tire2d_core.studies.fit.fit` — in a worker thread in a server session, with the number of
 model evaluations shown as it goes and a Cancel button — then see the fitted curves over the
 data at each pressure, the values ± standard errors, the warnings, and apply the fitted set
 at a chosen pressure to the sidebar's sliders. Start values and every fixed parameter are the
@@ -25,18 +25,17 @@ import numpy as np
 import panel as pn
 
 from tire2d_core import preset
-from tire2d_core.errors import ConvergenceError
-from tire2d_core.fit import (
+from tire2d_core.errors import Cancelled, ConvergenceError
+from tire2d_core.studies.fit import (
     K_THETA_C,
     K_THETA_D,
     STIFFNESS_NAMES,
-    FitCancelled,
     FitResult,
     fit,
     synthetic_measurements,
 )
-from tire2d_core.measurements import MAX_BYTES, Measurements, read_measurements
-from tire2d_core.params import parameter_specs
+from tire2d_core.studies.measurements import MAX_BYTES, Measurements, read_measurements
+from tire2d_core.model.params import parameter_specs
 
 from .fit_plots import FitFigures
 
@@ -332,7 +331,7 @@ class FitTab(pn.viewable.Viewer):
 
         try:
             return "ok", fit(self._data, progress=progress, cancel=cancel, **options)
-        except FitCancelled:
+        except Cancelled:
             return "cancelled", "Fit cancelled; the plots show the data and the last result."
         except (ValueError, ConvergenceError) as e:
             return "error", f"The fit could not run: {e}"

@@ -13,7 +13,7 @@ from bokeh.layouts import column
 from bokeh.models import ColumnDataSource, DataRange1d, HoverTool, Legend, Range1d
 from bokeh.plotting import figure
 
-from tire2d_core.results import REGION_CODES
+from tire2d_core.model.results import REGION_CODES
 
 __all__ = ["REGION_STYLE", "PIN_COLORS", "MAX_PINS", "MAGNIFICATIONS", "Plots"]
 

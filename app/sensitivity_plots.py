@@ -12,8 +12,8 @@ from bokeh.palettes import Viridis256
 from bokeh.plotting import figure
 from bokeh.transform import dodge
 
-from tire2d_core.params import ParamSpec, parameter_specs
-from tire2d_core.sensitivity import ParameterSweep, Sensitivity
+from tire2d_core.model.params import ParamSpec, parameter_specs
+from tire2d_core.studies.sensitivity import ParameterSweep, Sensitivity
 
 __all__ = ["SweepFigures", "TornadoFigure", "level_colors", "level_label"]
 

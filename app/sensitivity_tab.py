@@ -19,8 +19,8 @@ import numpy as np
 import panel as pn
 
 from tire2d_core.errors import ConvergenceError
-from tire2d_core.params import parameter_specs
-from tire2d_core.sensitivity import (
+from tire2d_core.model.params import THETA_L_MAX_DEG, parameter_specs
+from tire2d_core.studies.sensitivity import (
     DEFAULT_FACTORS,
     SENSITIVITY_NAMES,
     normalized_sensitivities,
@@ -34,7 +34,6 @@ __all__ = ["SensitivityTab", "study_levels"]
 log = logging.getLogger(__name__)
 
 MAX_LEVELS = 9
-THETA_MAX_DEG = 30.0
 
 
 def study_levels(smallest: float | None, largest: float | None, n: int | None) -> np.ndarray:
@@ -180,12 +179,12 @@ class SensitivityTab(pn.viewable.Viewer):
                 d_mm = cached_solve(design.params, design.theta_L_deg, design.m,
                                     design.corrected, design.sidewall_law).deflection * 1e3
             else:
-                reach = cached_solve(design.params, THETA_MAX_DEG, design.m, design.corrected,
+                reach = cached_solve(design.params, THETA_L_MAX_DEG, design.m, design.corrected,
                                      design.sidewall_law).deflection * 1e3
                 if d_mm > reach:
                     raise ValueError(
                         f"Deflection D for the tornado = {d_mm:g} mm is beyond what this "
-                        f"design reaches at θ_L = {THETA_MAX_DEG:g}° ({reach:.4g} mm); give "
+                        f"design reaches at θ_L = {THETA_L_MAX_DEG:g}° ({reach:.4g} mm); give "
                         f"0 < D ≤ {reach:.4g} mm")
             sweep = parameter_sweep(design.params, name, levels, **opts)
             sens = normalized_sensitivities(design.params, d_mm * 1e-3, **opts)

@@ -5,7 +5,7 @@ Parameter names, units and descriptions come from the core's metadata.
 
 from __future__ import annotations
 
-from tire2d_core.params import THETA_L_SPEC, parameter_specs
+from tire2d_core.model.params import THETA_L_SPEC, parameter_specs
 
 __all__ = ["teaching_markdown"]
 

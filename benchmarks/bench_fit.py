@@ -22,8 +22,8 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from tire2d_core import preset  # noqa: E402
-from tire2d_core.fit import fit, synthetic_measurements  # noqa: E402
-from tire2d_core.solver import clear_caches  # noqa: E402
+from tire2d_core.studies.fit import fit, synthetic_measurements  # noqa: E402
+from tire2d_core.model.solver import clear_caches  # noqa: E402
 
 
 def _run(data, repeat: int, **kwargs) -> tuple[float, float, int, object]:

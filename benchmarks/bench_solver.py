@@ -20,7 +20,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
 from tire2d_core import load_curve, preset, solve  # noqa: E402
-from tire2d_core.solver import clear_caches  # noqa: E402
+from tire2d_core.model.solver import clear_caches  # noqa: E402
 
 
 def _median_ms(fn, repeat: int) -> tuple[float, float]:

@@ -3,7 +3,7 @@
     python benchmarks/bench_sweep.py [--n 120] [--repeat 3] [--chunk-size 10]
 
 Each design is one 20-point load–deflection curve and the outputs read off it (the default
-:class:`tire2d_core.sweep.SweepSettings`), over a Latin hypercube of the seven stiffnesses,
+:class:`tire2d_core.studies.sweep.SweepSettings`), over a Latin hypercube of the seven stiffnesses,
 the pressure and the size (every design distinct, so no solver cache helps). Serial runs in
 this process (``jobs=1``; its designs per CPU second are printed too, being less sensitive
 to other load on a shared machine); the cluster is a ``LocalCluster`` of 2 worker processes with one
@@ -26,7 +26,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
-from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep  # noqa: E402
+from tire2d_core.studies.sweep import DesignTable, SweepSettings, run_sweep  # noqa: E402
 
 SPEC = {"method": "lhs", "seed": 1, "base": "thesis-2bar",
         "ranges": {"EA": {"min": 2e6, "max": 5e7}, "EI": {"min": 2.0, "max": 60.0},

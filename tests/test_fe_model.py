@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from tire2d_core import TireParams, preset, solve
-from tire2d_core.fe import FECancelled, fe_load_curve, fe_solve
+from tire2d_core.errors import Cancelled
+from tire2d_core.fe import fe_load_curve, fe_solve
 from tire2d_core.fe import solve as fes
 from tire2d_core.fe.beam import BEAM_LAWS, beam_forces
 from tire2d_core.fe.foundation import pressure_forces, spring_forces
@@ -243,7 +244,7 @@ def test_curve_by_continuation_equals_direct_solves():
 def test_cancel_stops_the_computation():
     ev = threading.Event()
     ev.set()
-    with pytest.raises(FECancelled):
+    with pytest.raises(Cancelled):
         fe_load_curve(preset("thesis-2bar"), n_points=5, cancel=ev)
 
 

@@ -1,7 +1,7 @@
 """Fitting stiffnesses to load–deflection data: synthetic round trips, the model evaluation
 against exact solves, identifiability warnings, bad options, the CLI.
 
-Synthetic data come from exact solves at each deflection (tire2d_core.sensitivity's Brent
+Synthetic data come from exact solves at each deflection (tire2d_core.studies.sensitivity's Brent
 solve), so a round trip also checks the fit's splined model evaluation. Tolerances: noise-free
 data must be recovered to 1e-4 (the spline's 5e-5 load error allows that); with 1 % load noise
 (and counter-deflection noise of 1 % of its RMS) each value must lie within 3 standard errors
@@ -22,15 +22,14 @@ import pytest
 from scipy.optimize import brentq
 
 from tire2d_core import ConvergenceError, preset, solve
-from tire2d_core.fit import (
-    FitCancelled,
-    FitError,
+from tire2d_core.errors import Cancelled, FitError
+from tire2d_core.studies.fit import (
     _PressureModel,
     fit,
     synthetic_measurements,
 )
-from tire2d_core.measurements import Measurements
-from tire2d_core.sensitivity import solve_at_deflection
+from tire2d_core.studies.measurements import Measurements
+from tire2d_core.studies.sensitivity import solve_at_deflection
 
 TRUE = preset("thesis-2bar").replace(EI=9.0, GA=1100.0, K_rT=1.4e5)
 PRESSURES = (1e5, 2e5, 3e5)
@@ -179,7 +178,7 @@ def test_progress_and_cancel(noisy):
     assert calls[-1][0] == r.nfev
     stop = threading.Event()
     stop.set()
-    with pytest.raises(FitCancelled):
+    with pytest.raises(Cancelled):
         fit(noisy, ["GA"], start=TRUE, cancel=stop)
 
 

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from tire2d_core.measurements import (
+from tire2d_core.errors import MeasurementError
+from tire2d_core.studies.measurements import (
     MAX_BYTES,
     MAX_PRESSURES,
-    MeasurementError,
     Measurements,
     read_measurements,
 )

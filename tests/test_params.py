@@ -1,4 +1,4 @@
-"""Parameter metadata, presets and validation (tire2d_core.params)."""
+"""Parameter metadata, presets and validation (tire2d_core.model.params)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import pytest
 
 from tire2d_core import PRESETS, THETA_L_SPEC, TireParams, parameter_specs, preset
-from tire2d_core.params import validate_theta_L_deg
+from tire2d_core.model.params import validate_theta_L_deg
 
 NOTES_RANGES = {  # model notes §1, "sensible range"
     "EA": (1e5, 1e8), "EI": (0.1, 1e3), "GA": (10, 1e5), "K_theta": (0, 1e7),

@@ -318,11 +318,11 @@ def test_reference_is_independent_of_the_solver():
             continue
         for mod in mods:
             if mod.startswith("tire2d_core"):
-                assert mod == "tire2d_core.params", mod
+                assert mod == "tire2d_core.model.params", mod
 
 
 def test_inputs_match_project_presets():
-    params = pytest.importorskip("tire2d_core.params")
+    params = pytest.importorskip("tire2d_core.model.params")
     for name, values in PARAMS.items():
         assert params.preset(name).to_dict() == values, name
 

@@ -1,4 +1,4 @@
-"""Sensitivity API (tire2d_core.sensitivity): sweeps, solves at a deflection, sensitivities."""
+"""Sensitivity API (tire2d_core.studies.sensitivity): sweeps, solves at a deflection, sensitivities."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tire2d_core import load_curve, preset
-from tire2d_core.sensitivity import (
+from tire2d_core.studies.sensitivity import (
     DEFAULT_FACTORS,
     normalized_sensitivities,
     parameter_sweep,

@@ -127,8 +127,8 @@ def test_every_offered_m_solves():
 
 
 def test_finite_series_too_stiff_is_a_clear_error():
-    from tire2d_core.ring import RingCoefficients
-    from tire2d_core.series import series_contact_family
+    from tire2d_core.model.ring import RingCoefficients
+    from tire2d_core.model.series import series_contact_family
 
     stiff = RingCoefficients(R=1.0, F0=1.0, a=1e-6, s=1.0, e=1e12, k_theta=1e6, k_rT=1e6,
                              k_rC=1e6)

@@ -18,11 +18,10 @@ import pytest
 
 from tire2d_core import preset
 from tire2d_core.cli import main
-from tire2d_core.sweep import (
+from tire2d_core.errors import SpecError, SweepError
+from tire2d_core.studies.sweep import (
     PARAM_NAMES,
     DesignTable,
-    SpecError,
-    SweepError,
     SweepSettings,
     compute_chunk,
     parts_dir_for,
@@ -283,11 +282,11 @@ def test_cli_spec_file_and_flags_override(tmp_path, capsys):
 
 
 def test_two_runs_into_the_same_output_cannot_interleave(tmp_path):
-    from tire2d_core.sweep_store import ChunkStore
+    from tire2d_core.studies.sweep_store import ChunkStore
 
     designs = DesignTable.from_spec(SPEC)
     out = tmp_path / "s.parquet"
-    from tire2d_core.sweep import sweep_hash
+    from tire2d_core.studies.sweep import sweep_hash
 
     ident = {"sweep_hash": sweep_hash(designs, FAST), "n_designs": 12, "chunk_size": 4}
     holder = ChunkStore(out, ident)

@@ -10,7 +10,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
+from tire2d_core.studies.sweep import DesignTable, SweepSettings, run_sweep
 
 distributed = pytest.importorskip("distributed")
 
@@ -120,7 +120,8 @@ def test_chunk_that_keeps_killing_workers_stops_the_sweep_with_a_message_then_re
         tmp_path, serial):
     import dask
 
-    from tire2d_core.sweep import SweepError, parts_dir_for
+    from tire2d_core.errors import SweepError
+    from tire2d_core.studies.sweep import parts_dir_for
 
     out = tmp_path / "dask.parquet"
     designs = DesignTable.from_spec(SPEC)

@@ -16,9 +16,9 @@ import pytest
 from scipy.optimize import brentq
 
 from tire2d_core import ConvergenceError, TireParams, preset, solve
-from tire2d_core.sensitivity import solve_at_deflection
-from tire2d_core.sweep import PARAM_NAMES, DesignTable
-from tire2d_core.sweep_outputs import SweepSettings, evaluate_design, evaluate_rows
+from tire2d_core.studies.sensitivity import solve_at_deflection
+from tire2d_core.studies.sweep import PARAM_NAMES, DesignTable
+from tire2d_core.studies.sweep_outputs import SweepSettings, evaluate_design, evaluate_rows
 
 SETTINGS = SweepSettings(deflections_m=(0.004, 0.01, 0.02), load_N=2000.0)
 
@@ -106,7 +106,7 @@ def test_failing_designs_are_recorded_not_raised(monkeypatch):
     block = np.array([good, [bad_fp[n] for n in PARAM_NAMES], [nan_ei[n] for n in PARAM_NAMES],
                       [slow[n] for n in PARAM_NAMES]])
 
-    import tire2d_core.sweep_outputs as so
+    import tire2d_core.studies.sweep_outputs as so
 
     real = so.load_curve
 

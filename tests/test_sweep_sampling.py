@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from tire2d_core import parameter_specs, preset
-from tire2d_core.sampling import SpecError, parse_spec, sample_values
+from tire2d_core.errors import SpecError
+from tire2d_core.studies.sampling import parse_spec, sample_values
 
 NAMES = [s.name for s in parameter_specs()]
 col = NAMES.index

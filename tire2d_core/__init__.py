@@ -12,7 +12,7 @@ All quantities are SI inside the core. See ``README.md`` and ``docs/`` for the m
 """
 
 from .errors import ConvergenceError
-from .params import (
+from .model.params import (
     PRESET_TITLES,
     PRESETS,
     THETA_L_SPEC,
@@ -21,8 +21,8 @@ from .params import (
     parameter_specs,
     preset,
 )
-from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
-from .solver import DEFAULT_CURVE_DEG, M_CHOICES, SIDEWALL_LAWS, fields_at, load_curve, solve
+from .model.results import REGION_CODES, Fields, LoadCurve, Region, Solution
+from .model.solver import DEFAULT_CURVE_DEG, M_CHOICES, SIDEWALL_LAWS, fields_at, load_curve, solve
 
 __all__ = [
     "ConvergenceError",

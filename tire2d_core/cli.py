@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .errors import ConvergenceError
-from .params import PRESETS, TireParams, parameter_specs, preset
+from .model.params import PRESETS, TireParams, parameter_specs, preset
 
 __all__ = ["main", "build_parser", "params_from_args", "add_param_options", "print_table",
            "print_columns"]
@@ -92,7 +92,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _add_fit_parser(sub) -> None:
-    from .fit import STIFFNESS_NAMES
+    from .studies.fit import STIFFNESS_NAMES
 
     pf = sub.add_parser("fit", help="fit stiffnesses to measured load-deflection data (CSV)")
     pf.add_argument("data", metavar="DATA.csv",
@@ -185,7 +185,7 @@ def _json_default(x: object) -> object:
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
-    from .solver import solve
+    from .model.solver import solve
 
     params = params_from_args(args)
     sol = solve(params, args.theta_L_deg, n_theta=73, **_model_kwargs(args))
@@ -213,7 +213,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 
 
 def _cmd_curve(args: argparse.Namespace) -> int:
-    from .solver import load_curve
+    from .model.solver import load_curve
 
     params = params_from_args(args)
     curve = load_curve(params, args.theta_L_deg, **_model_kwargs(args))
@@ -267,8 +267,8 @@ def _parse_bounds(items: Sequence[str]) -> dict[str, tuple[float, float]]:
 
 
 def _cmd_fit(args: argparse.Namespace) -> int:
-    from .fit import fit
-    from .measurements import read_measurements
+    from .studies.fit import fit
+    from .studies.measurements import read_measurements
 
     start = params_from_args(args)
     bounds = _parse_bounds(args.bound)

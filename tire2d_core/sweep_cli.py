@@ -1,4 +1,4 @@
-"""``tire2d sweep``: the command-line face of :mod:`tire2d_core.sweep`.
+"""``tire2d sweep``: the command-line face of :mod:`tire2d_core.studies.sweep`.
 
 Designs from ``--designs FILE.csv`` (SI columns named as the parameters; the rest from
 ``--base``) or from a sampling spec (``--spec SPEC.json`` and/or ``--method``, ``--n``,
@@ -16,7 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .params import PRESETS
+from .model.params import PRESETS
 
 __all__ = ["add_sweep_parser", "run"]
 
@@ -122,7 +122,7 @@ def _spec_data(args: argparse.Namespace) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     """Run ``tire2d sweep`` from parsed arguments; return the exit code."""
     from .cli import UsageError, _model_kwargs
-    from .sweep import DEFAULT_CHUNK_SIZE, DesignTable, SweepError, SweepSettings, run_sweep
+    from .studies.sweep import DEFAULT_CHUNK_SIZE, DesignTable, SweepError, SweepSettings, run_sweep
 
     spec_given = bool(args.spec or args.ranges or args.method or args.n is not None
                       or args.seed is not None)

@@ -150,7 +150,7 @@ SMALL_SWEEP_SETTINGS_KW = dict(deflections_m=(0.01, 0.02), load_N=2000.0,
 def small_sweep(tmp_path_factory):
     """``(path, settings)`` of a 12-design sweep output over EI, P and F_p (some designs have
     F_p > P·b, so the file has error rows)."""
-    from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
+    from tire2d_core.studies.sweep import DesignTable, SweepSettings, run_sweep
 
     settings = SweepSettings(**SMALL_SWEEP_SETTINGS_KW)
     out = tmp_path_factory.mktemp("sweep") / "small_sweep.parquet"

@@ -8,7 +8,7 @@ import pytest
 from app.dashboard import Dashboard
 from app.fit_tab import EXAMPLE_TRUE, example_measurements
 from tire2d_core import preset
-from tire2d_core.fit import fit
+from tire2d_core.studies.fit import fit
 
 
 @pytest.fixture

@@ -9,7 +9,7 @@ import pytest
 from app.dashboard import Dashboard
 from app.sensitivity_tab import study_levels
 from tire2d_core import preset
-from tire2d_core.sensitivity import DEFAULT_FACTORS, parameter_sweep
+from tire2d_core.studies.sensitivity import DEFAULT_FACTORS, parameter_sweep
 
 
 def test_default_levels_are_the_issue_s_five_levels():

@@ -14,8 +14,8 @@ from app.dashboard import Dashboard, Design, diff_text
 from app.server import websocket_origins
 from tire2d_core import preset
 from tire2d_core.errors import ConvergenceError
-from tire2d_core.params import parameter_specs
-from tire2d_core.solver import solve
+from tire2d_core.model.params import parameter_specs
+from tire2d_core.model.solver import solve
 
 
 @pytest.fixture(scope="module")

@@ -16,8 +16,8 @@ from playwright.sync_api import expect
 from app.controls import round_sig
 from app.dashboard import _fmt
 from tire2d_core import preset
-from tire2d_core.params import PRESET_TITLES
-from tire2d_core.solver import solve
+from tire2d_core.model.params import PRESET_TITLES
+from tire2d_core.model.solver import solve
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(180)]
 

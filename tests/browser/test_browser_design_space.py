@@ -9,7 +9,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from tire2d_core import preset
-from tire2d_core.sweep_outputs import evaluate_design
+from tire2d_core.studies.sweep_outputs import evaluate_design
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(180)]
 

@@ -10,8 +10,8 @@ import pytest
 
 from app.fit_tab import example_measurements
 from tire2d_core import preset
-from tire2d_core.fit import fit
-from tire2d_core.measurements import read_measurements
+from tire2d_core.studies.fit import fit
+from tire2d_core.studies.measurements import read_measurements
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(240)]
 

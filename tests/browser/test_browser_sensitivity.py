@@ -9,7 +9,7 @@ import math
 import pytest
 
 from tire2d_core import preset, solve
-from tire2d_core.sensitivity import normalized_sensitivities
+from tire2d_core.studies.sensitivity import normalized_sensitivities
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(240)]
 

@@ -13,7 +13,7 @@ import pytest
 from app.dashboard import Dashboard
 from app.design_space import MAX_POINTS, DesignSpace
 from tire2d_core import preset
-from tire2d_core.sweep_outputs import evaluate_design
+from tire2d_core.studies.sweep_outputs import evaluate_design
 
 
 @pytest.fixture(scope="module")

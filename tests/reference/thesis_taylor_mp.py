@@ -74,7 +74,7 @@ def _param_values(params: Any) -> dict[str, float]:
     """Plain float values of the ten model inputs from a TireParams-like object, a mapping,
     or a preset name (the only use of ``tire2d_core``)."""
     if isinstance(params, str):
-        from tire2d_core.params import preset  # inputs only
+        from tire2d_core.model.params import preset  # inputs only
 
         params = preset(params)
     if isinstance(params, dict):

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from tire2d_core import preset, solve
-from tire2d_core.sensitivity import normalized_sensitivities
+from tire2d_core.studies.sensitivity import normalized_sensitivities
 
 SMALL, LARGE = 0.005, 0.045          # deflections [m]
 

@@ -10,12 +10,11 @@ geometric nonlinearity off (the thesis's linear model).  See ``docs/fe.md``.
 from .results import FECurve, FESolution
 from .solve import (
     DEFAULT_ELEMENTS,
-    FECancelled,
     default_deflections,
     fe_load_curve,
     fe_solve,
     max_deflection,
 )
 
-__all__ = ["DEFAULT_ELEMENTS", "FECancelled", "FECurve", "FESolution", "default_deflections",
+__all__ = ["DEFAULT_ELEMENTS", "FECurve", "FESolution", "default_deflections",
            "fe_load_curve", "fe_solve", "max_deflection"]

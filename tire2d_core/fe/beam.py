@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .mesh import RingMesh
 
 __all__ = ["BEAM_LAWS", "ElementState", "beam_forces"]
@@ -58,7 +59,7 @@ def beam_forces(mesh: RingMesh, u: np.ndarray, EA: float, GA: float, EI: float,
     dof order of :attr:`RingMesh.dofs`, K_e of shape (n, 6, 6) (None if not asked for).
     """
     if law not in BEAM_LAWS:
-        raise ValueError(f"law = {law!r}; choose one of {BEAM_LAWS}")
+        raise InputError(f"law = {law!r}; choose one of {BEAM_LAWS}")
     L0 = mesh.L0
     ue = u[mesh.dofs]                                    # (n, 6)
     X = mesh.X

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from ..errors import ConvergenceError
-from ..params import TireParams
-from ..solver import solve
+from ..errors import ConvergenceError, InputError
+from ..model.params import THETA_L_MAX_DEG, TireParams
+from ..model.solver import solve
 from .solve import DEFAULT_ELEMENTS, fe_load_curve
 
 __all__ = ["ComparisonRow", "compare_with_analytical", "linear_at_deflection"]
@@ -44,9 +44,9 @@ def linear_at_deflection(params: TireParams, D: float):
     """The analytical linear (uncorrected) solution whose deflection is D [m]."""
     def f(t: float) -> float:
         return solve(params, t, corrected=False, n_theta=3).deflection - D
-    lo, hi = 0.05, 30.0
+    lo, hi = 0.05, THETA_L_MAX_DEG
     if f(hi) < 0.0:
-        raise ValueError(f"D = {D:g} m is beyond the analytical model's θ_L ≤ 30°")
+        raise InputError(f"D = {D:g} m is beyond the analytical model's θ_L ≤ {THETA_L_MAX_DEG:g}°")
     t = scipy.optimize.brentq(f, lo, hi, xtol=1e-10)
     return solve(params, t, corrected=False, n_theta=3)
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..params import TireParams
+from ..model.params import TireParams
 
 __all__ = ["FESolution", "FECurve"]
 

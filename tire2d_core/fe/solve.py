@@ -21,15 +21,15 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from ..errors import ConvergenceError
-from ..params import TireParams
-from ..ring import inflation_displacement
+from ..errors import Cancelled, ConvergenceError, InputError
+from ..model.params import TireParams
+from ..model.ring import inflation_displacement
 from .beam import BEAM_LAWS, beam_forces
 from .foundation import pressure_forces, spring_forces
 from .mesh import RingMesh, ring_mesh
 from .results import FECurve, FESolution
 
-__all__ = ["fe_solve", "fe_load_curve", "FECancelled", "DEFAULT_ELEMENTS",
+__all__ = ["fe_solve", "fe_load_curve", "DEFAULT_ELEMENTS",
            "default_deflections", "max_deflection"]
 
 #: Elements on the half ring by default (0.5° each).
@@ -40,8 +40,6 @@ _MAX_HALVINGS = 12
 _MAX_STEP = 0.02
 
 
-class FECancelled(Exception):
-    """The computation was cancelled through its ``cancel`` event."""
 
 
 def max_deflection(params: TireParams) -> float:
@@ -54,10 +52,10 @@ def _check_deflection(params: TireParams, D: float, name: str = "deflection") ->
     try:
         D = float(D)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in m, got {D!r}") from None
+        raise InputError(f"{name} must be a number in m, got {D!r}") from None
     top = max_deflection(params)
     if not math.isfinite(D) or not 0.0 < D <= top:
-        raise ValueError(f"{name} = {D:g} m is out of range; allowed range (0, {top:g}] m "
+        raise InputError(f"{name} = {D:g} m is out of range; allowed range (0, {top:g}] m "
                          f"(0 < D ≤ R/4 for R = {params.R:g} m)")
     return D
 
@@ -65,14 +63,14 @@ def _check_deflection(params: TireParams, D: float, name: str = "deflection") ->
 def _check_elements(n_elements: int) -> int:
     if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) \
             or not 16 <= n_elements <= 20_000:
-        raise ValueError(f"n_elements = {n_elements!r} is out of range; allowed an integer "
+        raise InputError(f"n_elements = {n_elements!r} is out of range; allowed an integer "
                          "16…20000 (elements on the half ring)")
     return int(n_elements)
 
 
 def _check_law(beam_law: str) -> str:
     if beam_law not in BEAM_LAWS:
-        raise ValueError(f"beam_law = {beam_law!r}; choose one of {', '.join(BEAM_LAWS)}")
+        raise InputError(f"beam_law = {beam_law!r}; choose one of {', '.join(BEAM_LAWS)}")
     return beam_law
 
 
@@ -98,7 +96,7 @@ def _build(params: TireParams, linear: bool, n_elements: int,
            beam_law: str = "centre-line") -> _Model:
     p = params
     if p.K_rT == 0.0 and p.K_theta == 0.0:
-        raise ValueError(
+        raise InputError(
             "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
             "outward (tension side); make K_rT or K_theta positive")
     # linear: the thesis's loaded problem on the inflated ring R_i (notes §6); nonlinear:
@@ -112,7 +110,7 @@ def _build(params: TireParams, linear: bool, n_elements: int,
     else:           # EA(λ − 1) = λ r_ref q: the follower pressure on the expanded polygon
         c = r_ref * q / p.EA
         if c >= 0.5:
-            raise ValueError("P·b is too large for EA: the belt would stretch by more than "
+            raise InputError("P·b is too large for EA: the belt would stretch by more than "
                              "100 % under inflation; lower P or raise EA")
         r_inf = r_ref / (1.0 - c)
     u_inf = np.zeros(mesh.n_dofs)
@@ -176,7 +174,7 @@ def _assemble(m: _Model, u: np.ndarray, tangent: bool = True):
 
 def _check_cancel(cancel: threading.Event | None) -> None:
     if cancel is not None and cancel.is_set():
-        raise FECancelled("finite-element computation cancelled")
+        raise Cancelled("finite-element computation cancelled")
 
 
 class _NotConverged(Exception):
@@ -408,7 +406,7 @@ def fe_solve(params: TireParams, deflection: float, *, linear: bool = False,
         centre line, the cords) or ``"reissner"`` (along the section normal; unstable under
         an inflation tension above GA).  They differ only at finite shear (docs/fe.md).
     cancel : threading.Event or None
-        Set it to stop the computation (raises :class:`FECancelled`).
+        Set it to stop the computation (raises :class:`Cancelled`).
 
     Returns
     -------
@@ -422,7 +420,7 @@ def fe_solve(params: TireParams, deflection: float, *, linear: bool = False,
         Newton or the contact set did not converge.
     """
     if not isinstance(params, TireParams):
-        raise ValueError(f"params must be a TireParams, got {type(params).__name__}")
+        raise InputError(f"params must be a TireParams, got {type(params).__name__}")
     D = _check_deflection(params, deflection)
     m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law))
     first = D if linear else min(D, 0.02 * params.R)
@@ -433,7 +431,7 @@ def fe_solve(params: TireParams, deflection: float, *, linear: bool = False,
 def default_deflections(params: TireParams, n_points: int = 20) -> np.ndarray:
     """``n_points`` equal steps up to the analytical (P*-corrected) deflection at θ_L = 20°
     [m] (the range of the dashboard's load curves), capped at R/4."""
-    from ..solver import solve
+    from ..model.solver import solve
 
     top = min(solve(params, 20.0, n_theta=3).deflection, max_deflection(params))
     return top * np.arange(1, n_points + 1) / n_points
@@ -466,15 +464,15 @@ def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None
     FECurve
     """
     if not isinstance(params, TireParams):
-        raise ValueError(f"params must be a TireParams, got {type(params).__name__}")
+        raise InputError(f"params must be a TireParams, got {type(params).__name__}")
     if deflections is None:
         if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) \
                 or not 1 <= n_points <= 1000:
-            raise ValueError(f"n_points = {n_points!r} is out of range; allowed 1…1000")
+            raise InputError(f"n_points = {n_points!r} is out of range; allowed 1…1000")
         deflections = default_deflections(params, int(n_points))
     Ds = np.array([_check_deflection(params, d, "deflections") for d in deflections])
     if Ds.size == 0:
-        raise ValueError("deflections is empty; give at least one value in (0, R/4] m")
+        raise InputError("deflections is empty; give at least one value in (0, R/4] m")
     m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law))
     order = np.argsort(Ds)
     first = float(Ds[order[0]]) if linear else min(float(Ds[order[0]]), 0.02 * params.R)

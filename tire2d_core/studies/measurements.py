@@ -26,12 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import MeasurementError
 __all__ = [
     "COLUMNS",
     "MAX_BYTES",
     "MAX_ROWS",
     "MAX_PRESSURES",
-    "MeasurementError",
     "Measurements",
     "read_measurements",
 ]
@@ -59,8 +59,6 @@ _MAX_LOAD_KN = 500.0            # more than any tire: given in newtons
 _MAX_COUNTER_MM = 100.0
 
 
-class MeasurementError(ValueError):
-    """Bad measurement data; the message names the line and the problem."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -37,6 +37,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
+from ..errors import InputError
+
 __all__ = [
     "L_REFERENCE",
     "W_REFERENCE",
@@ -88,12 +90,12 @@ def _scalar(name: str, value: float, unit: str, *, minimum: float = -math.inf,
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number in {unit}, got {value!r}; "
+        raise InputError(f"{name} must be a number in {unit}, got {value!r}; "
                          f"allowed range: {allowed}") from None
     if not math.isfinite(x):
-        raise ValueError(f"{name} = {x} is not a finite number; allowed range: {allowed}")
+        raise InputError(f"{name} = {x} is not a finite number; allowed range: {allowed}")
     if (x <= minimum) if strict else (x < minimum):
-        raise ValueError(f"{name} = {x:g} {unit} is out of range; allowed range: {allowed}")
+        raise InputError(f"{name} = {x:g} {unit} is out of range; allowed range: {allowed}")
     return x
 
 
@@ -105,15 +107,15 @@ def _array(name: str, value: ArrayLike, unit: str, *, minimum: float = -math.inf
     try:
         x = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be numbers in {unit}, got {value!r}; "
+        raise InputError(f"{name} must be numbers in {unit}, got {value!r}; "
                          f"allowed range: {allowed}") from None
     bad = ~np.isfinite(x)
     if bad.any():
-        raise ValueError(f"{name} = {x[bad].flat[0]} is not a finite number; "
+        raise InputError(f"{name} = {x[bad].flat[0]} is not a finite number; "
                          f"allowed range: {allowed}")
     bad = (x <= minimum) if strict else (x < minimum)
     if bad.any():
-        raise ValueError(f"{name} = {x[bad].flat[0]:g} {unit} is out of range; "
+        raise InputError(f"{name} = {x[bad].flat[0]:g} {unit} is out of range; "
                          f"allowed range: {allowed}")
     return x
 
@@ -272,7 +274,7 @@ def _check_displacement(displacement: ArrayLike, L: float, W: float) -> np.ndarr
     lo, hi = membrane_displacement_range(L, W)
     bad = (d <= lo) | (d >= hi)
     if bad.any():
-        raise ValueError(
+        raise InputError(
             f"displacement = {d[bad].flat[0]:g} m is out of range: the membrane sidewall with "
             f"L = {L:g} m, W = {W:g} m has a shape only for -L < displacement < R·θ - L, i.e. "
             f"allowed range ({lo:g}, {hi:g}) m (open; at the upper end the cords are straight)"
@@ -470,11 +472,11 @@ def fit_bilinear(displacement: ArrayLike, load: ArrayLike,
     d = _array("displacement", displacement, "m")
     F = _array("load", load, "N/m")
     if d.ndim != 1 or F.shape != d.shape:
-        raise ValueError(f"displacement and load must be 1-D of equal length, got shapes "
+        raise InputError(f"displacement and load must be 1-D of equal length, got shapes "
                          f"{d.shape} and {F.shape}")
     n_pos, n_neg = int((d > 0).sum()), int((d < 0).sum())
     if n_pos < 1 or n_neg < 1 or (F_p is None and d.size < 3):
-        raise ValueError(
+        raise InputError(
             f"displacement must contain at least one value > 0 m and one < 0 m (and >= 3 "
             f"points when F_p is fitted); got {n_pos} positive, {n_neg} negative, "
             f"{d.size} points"
@@ -590,18 +592,18 @@ def characterize_sidewall(P: float, L: float = L_REFERENCE, W: float = W_REFEREN
     L = _scalar("L", L, "m", minimum=0.0, strict=True)
     W = _scalar("W", W, "m", minimum=0.0, strict=True)
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 3:
-        raise ValueError(f"n = {n!r} is out of range; allowed range: integer n >= 3")
+        raise InputError(f"n = {n!r} is out of range; allowed range: integer n >= 3")
     if displacement_range is None:
         lower, upper = default_displacement_range(L, W)
     else:
         try:
             lower, upper = (float(v) for v in displacement_range)
         except (TypeError, ValueError):
-            raise ValueError(f"displacement_range must be (lower, upper) in m, got "
+            raise InputError(f"displacement_range must be (lower, upper) in m, got "
                              f"{displacement_range!r}") from None
         lo, hi = membrane_displacement_range(L, W)
         if not (math.isfinite(lower) and math.isfinite(upper) and lo < lower < 0.0 < upper < hi):
-            raise ValueError(
+            raise InputError(
                 f"displacement_range = ({lower:g}, {upper:g}) m is out of range; allowed: "
                 f"{lo:g} < lower < 0 < upper < {hi:g} m"
             )
@@ -690,7 +692,7 @@ def fit_k_theta_vs_pressure(P: ArrayLike, K_theta: ArrayLike) -> tuple[float, fl
     P = _array("P", P, "Pa", minimum=0.0)
     K = _array("K_theta", K_theta, "Pa")
     if P.ndim != 1 or K.shape != P.shape or np.unique(P).size < 2:
-        raise ValueError(f"P and K_theta must be 1-D of equal length with at least two distinct "
+        raise InputError(f"P and K_theta must be 1-D of equal length with at least two distinct "
                          f"pressures, got shapes {P.shape}, {K.shape}")
     A = np.column_stack([P, np.ones_like(P)])
     (C, D), *_ = np.linalg.lstsq(A, K, rcond=None)
@@ -718,7 +720,7 @@ def k_theta_from_torque(torque: ArrayLike, R: float, u_theta0: ArrayLike) -> np.
     R = _scalar("R", R, "m", minimum=0.0, strict=True)
     u = _array("u_theta0", u_theta0, "m")
     if (u == 0.0).any():
-        raise ValueError("u_theta0 = 0 m is out of range; allowed range: u_theta0 != 0 m")
+        raise InputError("u_theta0 = 0 m is out of range; allowed range: u_theta0 != 0 m")
     return _out(T / (2.0 * np.pi * R**2 * u))  # (2.1.22)
 
 

@@ -34,8 +34,9 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from .params import TireParams
-from .solver import M_CHOICES, SIDEWALL_LAWS, load_curve
+from ..errors import InputError
+from ..model.params import THETA_L_MAX_DEG, TireParams
+from ..model.solver import M_CHOICES, SIDEWALL_LAWS, load_curve
 
 __all__ = ["SweepSettings", "DEFAULT_SWEEP_CURVE_DEG", "evaluate_design", "output_names"]
 
@@ -77,30 +78,32 @@ class SweepSettings:
     def __post_init__(self) -> None:
         d = tuple(float(x) for x in self.deflections_m)
         if not d or not all(math.isfinite(x) and x > 0.0 for x in d):
-            raise ValueError(f"deflections must be positive numbers [m], got {list(d)}")
+            raise InputError(f"deflections must be positive numbers [m], got {list(d)}")
         if len(set(map(_label, d))) != len(d):
-            raise ValueError(f"deflections must be distinct, got {list(d)}")
+            raise InputError(f"deflections must be distinct, got {list(d)}")
         object.__setattr__(self, "deflections_m", d)
         f = float(self.load_N)
         if not (math.isfinite(f) and f > 0.0):
-            raise ValueError(f"the reference load must be a positive number [N], got {f!r}")
+            raise InputError(f"the reference load must be a positive number [N], got {f!r}")
         object.__setattr__(self, "load_N", f)
         c = tuple(float(x) for x in self.curve_deg)
         if len(c) < 4:
-            raise ValueError(f"the curve needs at least 4 angles for the cubic interpolation, "
+            raise InputError(f"the curve needs at least 4 angles for the cubic interpolation, "
                              f"got {len(c)}")
-        if not all(math.isfinite(x) and 0.0 < x <= 30.0 for x in c):
-            raise ValueError(f"curve angles must be in (0, 30] deg, got {list(c)}")
+        if not all(math.isfinite(x) and 0.0 < x <= THETA_L_MAX_DEG for x in c):
+            raise InputError(
+                f"curve angles must be in (0, {THETA_L_MAX_DEG:g}] deg, got {list(c)}"
+            )
         if any(b <= a for a, b in zip(c[:-1], c[1:], strict=True)):
-            raise ValueError("curve angles must be strictly increasing")
+            raise InputError("curve angles must be strictly increasing")
         object.__setattr__(self, "curve_deg", c)
         if self.sidewall_law not in SIDEWALL_LAWS:
-            raise ValueError(f"sidewall_law = {self.sidewall_law!r}; choose one of "
+            raise InputError(f"sidewall_law = {self.sidewall_law!r}; choose one of "
                              f"{SIDEWALL_LAWS}")
         if self.m is not None:
             if isinstance(self.m, bool) or not isinstance(self.m, (int, np.integer)) or \
                     self.m not in M_CHOICES:
-                raise ValueError(f"m = {self.m!r} is out of range; allowed: None (converged) "
+                raise InputError(f"m = {self.m!r} is out of range; allowed: None (converged) "
                                  f"or an integer {M_CHOICES[0]}…{M_CHOICES[-1]}")
             object.__setattr__(self, "m", int(self.m))
         object.__setattr__(self, "corrected", bool(self.corrected))
@@ -196,7 +199,7 @@ def evaluate_rows(values: np.ndarray, names: Sequence[str], settings: SweepSetti
     """Outputs of a block of designs (rows of SI values in ``names`` order), never raising:
     a design that is invalid or does not converge gets status ``"error"``, its message in
     ``error`` and NaN outputs."""
-    from .errors import ConvergenceError
+    from ..errors import ConvergenceError
 
     cols = output_names(settings)
     out: dict[str, list] = {c: [] for c in (*cols, "status", "error", "warnings")}

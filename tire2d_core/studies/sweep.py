@@ -2,7 +2,7 @@
 
 ::
 
-    from tire2d_core.sweep import DesignTable, SweepSettings, run_sweep
+    from tire2d_core.studies.sweep import DesignTable, SweepSettings, run_sweep
 
     designs = DesignTable.from_spec({"method": "lhs", "n": 1000, "seed": 1,
                                      "ranges": {"EI": {"min": 1, "max": 50},
@@ -10,16 +10,16 @@
     report = run_sweep(designs, "study.parquet",
                        SweepSettings(deflections_m=(0.01, 0.02), load_N=3000.0))
 
-Designs come from a sampling spec (:mod:`tire2d_core.sampling`), a CSV file
+Designs come from a sampling spec (:mod:`tire2d_core.studies.sampling`), a CSV file
 (:meth:`DesignTable.from_csv`) or a list of :class:`TireParams`. What is computed per design is
-in :mod:`tire2d_core.sweep_outputs`; the output has one row per design, in input order:
+in :mod:`tire2d_core.studies.sweep_outputs`; the output has one row per design, in input order:
 ``design`` (0-based index), the carried CSV columns, the ten inputs (SI, under the
 :class:`TireParams` names), the outputs, ``status`` (``"ok"``/``"error"``), ``error`` (the
 message, empty when ok) and ``warnings``.
 
 Work goes in chunks of designs: in this process (``jobs=1``), over all cores with a process
 pool (default), or on a Dask cluster (``scheduler=``, ``workers=`` or ``client=``). Every
-finished chunk is on disk at once (:mod:`tire2d_core.sweep_store`), so a rerun skips it, a
+finished chunk is on disk at once (:mod:`tire2d_core.studies.sweep_store`), so a rerun skips it, a
 dead worker's chunk is simply computed again, and the output holds each design exactly once.
 """
 
@@ -41,12 +41,13 @@ from typing import Any, TextIO
 import numpy as np
 import pyarrow as pa
 
-from .params import PRESETS, TireParams, parameter_specs, preset
-from .sampling import SamplingSpec, SpecError, parse_spec, sample_values
+from ..model.params import PRESETS, TireParams, parameter_specs, preset
+from ..errors import InputError, SpecError, SweepError
+from .sampling import SamplingSpec, parse_spec, sample_values
 from .sweep_outputs import SweepSettings, evaluate_rows, output_names
-from .sweep_store import FORMAT, ChunkStore, SweepError, parts_dir_for, read_sweep_metadata
+from .sweep_store import FORMAT, ChunkStore, parts_dir_for, read_sweep_metadata
 
-__all__ = ["DesignTable", "SweepSettings", "SweepReport", "SweepError", "SpecError",
+__all__ = ["DesignTable", "SweepSettings", "SweepReport",
            "run_sweep", "compute_chunk", "PARAM_NAMES", "DEFAULT_CHUNK_SIZE",
            "read_sweep_metadata", "parts_dir_for"]
 
@@ -192,7 +193,7 @@ def compute_chunk(settings: SweepSettings, values: np.ndarray) -> dict[str, list
     """Outputs of one block of designs (rows of SI values in :data:`PARAM_NAMES` order).
 
     This is the task that runs in pool processes and on Dask workers; it never raises for a
-    bad design (see :func:`tire2d_core.sweep_outputs.evaluate_rows`).
+    bad design (see :func:`tire2d_core.studies.sweep_outputs.evaluate_rows`).
     """
     return evaluate_rows(values, PARAM_NAMES, settings)
 
@@ -543,20 +544,20 @@ def run_sweep(designs: DesignTable, out: str | os.PathLike[str],
     t0 = time.perf_counter()
     settings = settings if settings is not None else SweepSettings()
     if not isinstance(designs, DesignTable):
-        raise ValueError("designs must be a DesignTable (from_spec, from_csv, from_params)")
+        raise InputError("designs must be a DesignTable (from_spec, from_csv, from_params)")
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
-        raise ValueError(f"chunk_size = {chunk_size!r} must be a positive integer")
+        raise InputError(f"chunk_size = {chunk_size!r} must be a positive integer")
     chosen = [name for name, v in (("scheduler", scheduler), ("workers", workers),
                                    ("client", client)) if v is not None]
     if len(chosen) > 1:
-        raise ValueError(f"give one of scheduler, workers, client (got {', '.join(chosen)})")
+        raise InputError(f"give one of scheduler, workers, client (got {', '.join(chosen)})")
     if chosen and jobs is not None:
-        raise ValueError("jobs is for local processes; with a Dask cluster give its workers")
+        raise InputError("jobs is for local processes; with a Dask cluster give its workers")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
-        raise ValueError(f"workers = {workers!r} must be a positive integer")
+        raise InputError(f"workers = {workers!r} must be a positive integer")
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
-        raise ValueError(f"jobs = {jobs!r} must be a positive integer")
+        raise InputError(f"jobs = {jobs!r} must be a positive integer")
     out = Path(out)
     if not out.parent.is_dir():
         raise SweepError(f"{out.parent} is not a directory")

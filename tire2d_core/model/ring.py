@@ -22,6 +22,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.linalg
 
+from ..errors import InputError
 from .params import TireParams
 
 __all__ = [
@@ -245,7 +246,7 @@ class LoadedRing:
 def loaded_ring(params: TireParams) -> LoadedRing:
     """The :class:`LoadedRing` of a parameter set (cached)."""
     if params.K_rT == 0.0 and params.K_theta == 0.0:
-        raise ValueError(
+        raise InputError(
             "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
             "outward (tension side); make K_rT or K_theta positive")
     # Notes §6: the loaded problem is solved on the inflated ring R_i = R + u_r0(R, P).

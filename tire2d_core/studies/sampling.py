@@ -21,9 +21,10 @@ from typing import Any
 
 import numpy as np
 
-from .params import PRESETS, ParamSpec, TireParams, parameter_specs, preset
+from ..errors import SpecError
+from ..model.params import PRESETS, ParamSpec, TireParams, parameter_specs, preset
 
-__all__ = ["SpecError", "ParamRange", "SamplingSpec", "parse_spec", "sample_values",
+__all__ = ["ParamRange", "SamplingSpec", "parse_spec", "sample_values",
            "METHODS", "SCALES", "MAX_DESIGNS"]
 
 #: Sampling methods: Latin hypercube and full-factorial grid.
@@ -34,8 +35,6 @@ SCALES = ("linear", "log")
 MAX_DESIGNS = 10_000_000
 
 
-class SpecError(ValueError):
-    """A sampling spec or a designs file that cannot be used; the message names the problem."""
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..errors import InputError
+
 __all__ = [
     "ParamSpec",
     "TireParams",
@@ -20,6 +22,7 @@ __all__ = [
     "preset",
     "parameter_specs",
     "THETA_L_SPEC",
+    "THETA_L_MAX_DEG",
     "validate_theta_L_deg",
 ]
 
@@ -174,24 +177,24 @@ class TireParams:
                 try:
                     value = float(value)
                 except (TypeError, ValueError):
-                    raise ValueError(
+                    raise InputError(
                         f"{spec.name} must be a number in {spec.unit}, got {value!r}"
                     ) from None
             value = float(value)
             object.__setattr__(self, spec.name, value)
             if not math.isfinite(value):
-                raise ValueError(
+                raise InputError(
                     f"{spec.name} = {value} is not a finite number; allowed range "
                     f"{spec.range_text()}"
                 )
             if not spec.minimum <= value <= spec.maximum:
-                raise ValueError(
+                raise InputError(
                     f"{spec.name} = {value:g} {spec.unit} is out of range; allowed range "
                     f"{spec.range_text()}"
                 )
         limit = self.P * self.b
         if self.F_p > limit * (1 + 1e-12):
-            raise ValueError(
+            raise InputError(
                 f"F_p = {self.F_p:g} N/m is out of range; allowed range [0, P·b] = "
                 f"[0, {limit:g}] N/m for P = {self.P:g} Pa and b = {self.b:g} m "
                 "(the sidewall cannot pull harder than the air pushes)"
@@ -201,7 +204,7 @@ class TireParams:
         """A copy with some values changed (validated), e.g. ``p.replace(GA=1600.0)``."""
         unknown = set(changes) - {s.name for s in parameter_specs()}
         if unknown:
-            raise ValueError(
+            raise InputError(
                 f"unknown parameter(s) {sorted(unknown)}; known: "
                 f"{[s.name for s in parameter_specs()]}"
             )
@@ -228,9 +231,11 @@ _SPECS: tuple[ParamSpec, ...] = tuple(
     f.metadata["spec"] for f in dataclasses.fields(TireParams)
 )
 
+#: Largest contact half-angle the solver accepts [deg]; the maximum of :data:`THETA_L_SPEC`.
+THETA_L_MAX_DEG = 30.0
 THETA_L_SPEC = ParamSpec(
     name="theta_L", symbol="θ_L", label="Contact half-angle", unit="rad",
-    display_unit="deg", display_scale=180.0 / math.pi, minimum=0.0, maximum=math.radians(30.0),
+    display_unit="deg", display_scale=180.0 / math.pi, minimum=0.0, maximum=math.radians(THETA_L_MAX_DEG),
     log=False,
     description="Half of the angle the flat contact patch subtends at the wheel centre; "
                 "the solver's prescribed input (the load and deflection follow from it).",
@@ -240,15 +245,16 @@ THETA_L_SPEC = ParamSpec(
 def validate_theta_L_deg(theta_L_deg: float) -> float:
     """Check a contact half-angle in degrees; return it in radians.
 
-    Allowed: 0 < θ_L ≤ 30 deg.
+    Allowed: 0 < θ_L ≤ :data:`THETA_L_MAX_DEG` (30 deg).
     """
     try:
         value = float(theta_L_deg)
     except (TypeError, ValueError):
-        raise ValueError(f"theta_L_deg must be a number in degrees, got {theta_L_deg!r}") from None
-    if not math.isfinite(value) or not 0.0 < value <= 30.0:
-        raise ValueError(
-            f"theta_L_deg = {value:g} deg is out of range; allowed range (0, 30] deg"
+        raise InputError(f"theta_L_deg must be a number in degrees, got {theta_L_deg!r}") from None
+    if not math.isfinite(value) or not 0.0 < value <= THETA_L_MAX_DEG:
+        raise InputError(
+            f"theta_L_deg = {value:g} deg is out of range; allowed range "
+            f"(0, {THETA_L_MAX_DEG:g}] deg"
         )
     return math.radians(value)
 
@@ -277,6 +283,6 @@ def preset(name: str) -> TireParams:
     try:
         return PRESETS[name]
     except KeyError:
-        raise ValueError(
+        raise InputError(
             f"unknown preset {name!r}; choose one of {', '.join(PRESETS)}"
         ) from None

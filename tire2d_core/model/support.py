@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .contact import ContactFamily
-from .errors import ConvergenceError
+from ..errors import ConvergenceError
 from .ring import Propagator
 
 __all__ = ["SupportSolution", "solve_support"]

@@ -44,18 +44,16 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import least_squares
 from scipy.stats import t as student_t
 
-from .errors import ConvergenceError
+from ..errors import Cancelled, ConvergenceError, FitError
 from .measurements import Measurements
-from .params import TireParams, parameter_specs, preset
-from .results import LoadCurve
-from .solver import load_curve, solve
+from ..model.params import THETA_L_MAX_DEG, TireParams, parameter_specs, preset
+from ..model.results import LoadCurve
+from ..model.solver import load_curve, solve
 
 __all__ = [
     "STIFFNESS_NAMES",
     "K_THETA_C",
     "K_THETA_D",
-    "FitError",
-    "FitCancelled",
     "FitResult",
     "fit",
     "fitted_parameter_units",
@@ -69,7 +67,6 @@ K_THETA_C, K_THETA_D = "K_theta_C", "K_theta_D"
 
 _N_NODES = 16             # contact half-angles per load curve
 _NODE_POWER = 1.5         # θ_k = θ_max (k/N)^1.5: denser at small θ where F(D) bends most
-_THETA_CAP = 30.0         # largest θ_L the solver accepts [deg]
 _MARGIN = 1.15            # the curve reaches 15 % beyond the largest measured deflection
 _FD_STEP = 1e-5           # forward-difference step in the unknowns
 _PENALTY = 1e3            # residual of a failed trial point (scaled residuals are O(0.01))
@@ -78,12 +75,6 @@ _SENSITIVITY_LIMIT = 1e-3  # RMS of ∂(F/s_F)/∂ln p below which the data do n
 _CORRELATION_LIMIT = 0.98
 
 
-class FitError(ValueError):
-    """The fit cannot start or run (bad options, a start design the model cannot solve)."""
-
-
-class FitCancelled(RuntimeError):
-    """The fit was cancelled through its ``cancel`` event."""
 
 
 def fitted_parameter_units() -> dict[str, str]:
@@ -266,19 +257,19 @@ class _PressureModel:
             probe = solve(p, 10.0, n_theta=3, **self.options)
             grow = max(self.D_need * _MARGIN / probe.deflection if self.D_need else 0.0,
                        self.F_need * _MARGIN / probe.load if self.F_need else 0.0)
-            self.theta_max = min(_THETA_CAP, max(1.0, 10.0 * grow))
+            self.theta_max = min(THETA_L_MAX_DEG, max(1.0, 10.0 * grow))
         curve = load_curve(p, self._nodes(self.theta_max), **self.options)
         for _ in range(4):
             grow = self._covers(curve)
             if grow <= 1.0:
                 return curve
-            if self.theta_max >= _THETA_CAP:
+            if self.theta_max >= THETA_L_MAX_DEG:
                 what = (f"deflection {self.D_need * 1e3:.4g} mm" if self.D_need and
                         self.D_need * _MARGIN > curve.deflection[-1] else
                         f"load {self.F_need * 1e-3:.4g} kN")
-                raise _TrialFailed(f"at {_bar(self.P)} the {what} is beyond what θ_L ≤ 30° "
+                raise _TrialFailed(f"at {_bar(self.P)} the {what} is beyond what θ_L ≤ {THETA_L_MAX_DEG:g}° "
                                    "gives for this design")
-            self.theta_max = min(_THETA_CAP, self.theta_max * max(grow, 1.05))
+            self.theta_max = min(THETA_L_MAX_DEG, self.theta_max * max(grow, 1.05))
             self.version += 1
             curve = load_curve(p, self._nodes(self.theta_max), **self.options)
         raise _TrialFailed(f"at {_bar(self.P)} the load curve does not reach the data")
@@ -437,7 +428,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
     Parameters
     ----------
     measurements : Measurements
-        From :func:`tire2d_core.measurements.read_measurements` (SI units).
+        From :func:`tire2d_core.studies.measurements.read_measurements` (SI units).
     free : sequence of str
         Parameters to fit, from :data:`STIFFNESS_NAMES`; the others keep their start values.
     start : TireParams or None
@@ -458,7 +449,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
     progress : callable or None
         Called as ``progress(nfev, rms_load_N)`` after every model evaluation.
     cancel : threading.Event or None
-        When set, the fit stops with :class:`FitCancelled` at the next model evaluation.
+        When set, the fit stops with :class:`Cancelled` at the next model evaluation.
     max_nfev : int
         Most residual evaluations of least squares (Jacobians not counted).
     **options
@@ -473,7 +464,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
     FitError
         Bad options, fewer data than unknowns + 1, or a start design the model cannot solve
         at the data.
-    FitCancelled
+    Cancelled
         ``cancel`` was set.
 
     Notes
@@ -517,7 +508,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
 
     def model(x: np.ndarray, count: bool = True) -> tuple[np.ndarray, np.ndarray]:
         if cancel is not None and cancel.is_set():
-            raise FitCancelled("fit cancelled")
+            raise Cancelled("fit cancelled")
         state["nfev"] += count
         params = _params_at(start, pressures, unknowns, x)
         F = np.full(len(m), np.nan)
@@ -730,7 +721,7 @@ def synthetic_measurements(params: TireParams, pressures_Pa: Sequence[float],
     seed : int
         Of the random generator (reproducible noise).
     **options
-        Passed to :func:`tire2d_core.sensitivity.solve_at_deflection`.
+        Passed to :func:`tire2d_core.studies.sensitivity.solve_at_deflection`.
     """
     from .sensitivity import solve_at_deflection
 

@@ -15,8 +15,8 @@ from functools import lru_cache
 import numpy as np
 
 from .contact import ContactFamily, exact_contact_families, exact_contact_family
-from .errors import ConvergenceError
-from .params import TireParams, validate_theta_L_deg
+from ..errors import ConvergenceError, InputError
+from .params import THETA_L_MAX_DEG, TireParams, validate_theta_L_deg
 from .regions import check_regions, refine_roots, sidewall_regions
 from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
 from .ring import LoadedRing, inflation_displacement, loaded_ring
@@ -184,16 +184,16 @@ def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
 
 def _check_options(m: int | None, sidewall_law: str) -> None:
     if sidewall_law not in SIDEWALL_LAWS:
-        raise ValueError(f"sidewall_law = {sidewall_law!r}; choose one of {SIDEWALL_LAWS}")
+        raise InputError(f"sidewall_law = {sidewall_law!r}; choose one of {SIDEWALL_LAWS}")
     if m is not None and (isinstance(m, bool) or not isinstance(m, (int, np.integer))
                           or m not in M_CHOICES):
-        raise ValueError(f"m = {m!r} is out of range; allowed: None (converged) or an integer "
+        raise InputError(f"m = {m!r} is out of range; allowed: None (converged) or an integer "
                          f"{M_CHOICES[0]}…{M_CHOICES[-1]}")
 
 
 def _validate_params(params: TireParams) -> None:
     if not isinstance(params, TireParams):
-        raise ValueError(f"params must be a TireParams, got {type(params).__name__}")
+        raise InputError(f"params must be a TireParams, got {type(params).__name__}")
 
 
 def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None,
@@ -234,7 +234,7 @@ def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None
     theta_L = validate_theta_L_deg(theta_L_deg)
     _check_options(m, sidewall_law)
     if not isinstance(n_theta, (int, np.integer)) or not 3 <= n_theta <= 100_001:
-        raise ValueError(f"n_theta = {n_theta!r} is out of range; allowed 3…100001")
+        raise InputError(f"n_theta = {n_theta!r} is out of range; allowed 3…100001")
     return _solve_cached(params, theta_L, None if m is None else int(m), bool(corrected),
                          sidewall_law, int(n_theta))
 
@@ -265,7 +265,7 @@ def fields_at(solution: Solution, theta: np.ndarray | Sequence[float]) -> Fields
     """
     theta = np.asarray(theta, dtype=float).ravel()
     if not np.all(np.isfinite(theta)) or np.any(np.abs(theta) > np.pi):
-        raise ValueError("theta must be finite angles in [−π, π] rad")
+        raise InputError("theta must be finite angles in [−π, π] rad")
     model, family, sup, _, sc = _internal(solution.params, solution.theta_L, solution.m,
                                           solution.corrected, solution.sidewall_law)
     return _fields(model, family, sup, sc, theta)
@@ -327,7 +327,9 @@ def load_curve(params: TireParams, theta_L_deg: Sequence[float] | None = None, *
     _validate_params(params)
     angles = DEFAULT_CURVE_DEG if theta_L_deg is None else tuple(float(a) for a in theta_L_deg)
     if not angles:
-        raise ValueError("theta_L_deg is empty; give at least one angle in (0, 30] deg")
+        raise InputError(
+            f"theta_L_deg is empty; give at least one angle in (0, {THETA_L_MAX_DEG:g}] deg"
+        )
     theta = tuple(validate_theta_L_deg(a) for a in angles)
     _check_options(m, sidewall_law)
     return _curve_cached(params, theta, None if m is None else int(m), bool(corrected),

@@ -19,9 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .params import TireParams, parameter_specs
-from .results import LoadCurve, Solution
-from .solver import load_curve, solve
+from ..errors import InputError
+from ..model.params import THETA_L_MAX_DEG, TireParams, parameter_specs
+from ..model.results import LoadCurve, Solution
+from ..model.solver import load_curve, solve
 
 __all__ = [
     "SENSITIVITY_NAMES",
@@ -40,7 +41,7 @@ SENSITIVITY_NAMES: tuple[str, ...] = ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC
 #: Default levels of :func:`parameter_sweep`: ×0.5 … ×2 in equal ratios.
 DEFAULT_FACTORS: tuple[float, ...] = (0.5, 2 ** -0.5, 1.0, 2 ** 0.5, 2.0)
 
-_THETA_MIN, _THETA_MAX = 0.05, 30.0      # bracket of the contact half-angle [deg]
+_THETA_MIN, _THETA_MAX = 0.05, THETA_L_MAX_DEG  # bracket of the contact half-angle [deg]
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,7 +93,7 @@ class Sensitivity:
 def _spec(name: str):
     specs = {s.name: s for s in parameter_specs()}
     if name not in specs:
-        raise ValueError(f"unknown parameter {name!r}; choose one of {', '.join(specs)}")
+        raise InputError(f"unknown parameter {name!r}; choose one of {', '.join(specs)}")
     return specs[name]
 
 
@@ -123,18 +124,18 @@ def parameter_sweep(params: TireParams, name: str,
     spec = _spec(name)
     base = getattr(params, name)
     if base == 0.0:
-        raise ValueError(f"{name} is 0 in this design, so every level (a multiple of it) is 0; "
+        raise InputError(f"{name} is 0 in this design, so every level (a multiple of it) is 0; "
                          f"give {name} a positive value first (range {spec.range_text()})")
     f = np.asarray(factors, dtype=float)
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0.0):
-        raise ValueError("factors must be positive numbers, got "
+        raise InputError("factors must be positive numbers, got "
                          f"[{', '.join(f'{float(k):g}' for k in factors)}]")
     curves = []
     for k in f:
         try:
             level = params.replace(**{name: float(base * k)})
         except ValueError as e:
-            raise ValueError(f"level ×{k:g} of {name}: {e}") from None
+            raise InputError(f"level ×{k:g} of {name}: {e}") from None
         curves.append(load_curve(level, theta_L_deg, **options))
     values = base * f
     for a in (f, values):
@@ -150,7 +151,7 @@ def _solve_at(params: TireParams, target: float, attr: str, **options: object) -
     if not lo <= 0.0 <= hi:
         sol_lo = getattr(solve(params, _THETA_MIN, n_theta=3, **options), attr)
         sol_hi = getattr(solve(params, _THETA_MAX, n_theta=3, **options), attr)
-        raise ValueError(
+        raise InputError(
             f"{attr} = {target:g} m is outside what θ_L in [{_THETA_MIN}, {_THETA_MAX}] deg "
             f"gives for this design ([{sol_lo:g}, {sol_hi:g}] m)")
     theta = brentq(gap, _THETA_MIN, _THETA_MAX, xtol=1e-12, rtol=1e-13)
@@ -206,7 +207,7 @@ def normalized_sensitivities(params: TireParams, deflection_m: float,
         Passed to :func:`tire2d_core.solve`.
     """
     if not 0.0 < rel_step < 0.5:
-        raise ValueError(f"rel_step = {rel_step!r} is out of range; allowed (0, 0.5)")
+        raise InputError(f"rel_step = {rel_step!r} is out of range; allowed (0, 0.5)")
     base = solve_at_deflection(params, deflection_m, **options)
     counter = base.counter_deflection
     out = []

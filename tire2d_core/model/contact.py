@@ -30,7 +30,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import chebyshev as cheb
-from .errors import ConvergenceError
+from ..errors import ConvergenceError
 from .ring import RingCoefficients
 
 __all__ = ["ContactFamily", "exact_contact_family", "exact_contact_families", "contact_states"]

@@ -19,7 +19,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .contact import ContactFamily
-from .errors import ConvergenceError
+from ..errors import ConvergenceError
 from .ring import LoadedRing, RingCoefficients
 from .support import SupportSolution, solve_support
 

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as npcheb
 
 from . import chebyshev as cheb
-from .errors import ConvergenceError
+from ..errors import ConvergenceError
 from .ring import RingCoefficients, system_matrix
 
 __all__ = ["SeriesContactFamily", "series_contact_family"]
@@ -58,7 +58,7 @@ class SeriesContactFamily:
         Number of pressure terms minus one.
     edge_particular, edge_basis, deflection_particular, deflection_basis,
     load_particular, load_basis
-        As in :class:`tire2d_core.contact.ContactFamily`.
+        As in :class:`tire2d_core.model.contact.ContactFamily`.
     """
 
     theta_L: float

@@ -30,7 +30,8 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-__all__ = ["ChunkStore", "SweepError", "FORMAT", "METADATA_KEY", "parts_dir_for"]
+from ..errors import SweepError
+__all__ = ["ChunkStore", "FORMAT", "METADATA_KEY", "parts_dir_for"]
 
 #: Format tag of the manifest and of the output's metadata.
 FORMAT = "tire2d-sweep/1"
@@ -40,8 +41,6 @@ METADATA_KEY = b"tire2d.sweep"
 ROW_GROUP_ROWS = 65_536
 
 
-class SweepError(RuntimeError):
-    """A sweep cannot start or finish (the message says why and what to do)."""
 
 
 def parts_dir_for(out: Path) -> Path:

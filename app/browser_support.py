@@ -35,9 +35,17 @@ __all__ = [
 ]
 
 CHROMIUM = os.environ.get("TIRE2D_CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run",
-                 "--disable-quic", "--disable-dev-shm-usage"]
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+    "--disable-quic",
+    "--disable-dev-shm-usage",
+]
 REPO = Path(__file__).resolve().parent.parent
 
 #: JS predicate: the Bokeh document is up and the deformed-shape source holds data
@@ -78,13 +86,24 @@ def wait_for_http(url: str, timeout: float = 60.0, proc: subprocess.Popen | None
     raise TimeoutError(f"{url} did not answer within {timeout:.0f} s ({last})")
 
 
-def start_server(cmd: Sequence[str], port: int, env: dict[str, str] | None = None,
-                 log_path: Path | None = None, timeout: float = 60.0) -> subprocess.Popen:
+def start_server(
+    cmd: Sequence[str],
+    port: int,
+    env: dict[str, str] | None = None,
+    log_path: Path | None = None,
+    timeout: float = 60.0,
+) -> subprocess.Popen:
     """Start ``cmd`` (a server on ``port``) in its own process group; wait for /liveness."""
     full_env = {**os.environ, **(env or {})}
     out = open(log_path, "wb") if log_path else subprocess.DEVNULL  # noqa: SIM115
-    proc = subprocess.Popen(list(cmd), cwd=REPO, env=full_env, stdout=out,
-                            stderr=subprocess.STDOUT, start_new_session=True)
+    proc = subprocess.Popen(
+        list(cmd),
+        cwd=REPO,
+        env=full_env,
+        stdout=out,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
     try:
         wait_for_http(f"http://127.0.0.1:{port}/liveness", timeout=timeout, proc=proc)
     except Exception:
@@ -107,8 +126,9 @@ def stop_server(proc: subprocess.Popen) -> None:
 
 
 @contextlib.contextmanager
-def running_server(port: int | None = None, log_path: Path | None = None
-                   ) -> Iterator[tuple[str, subprocess.Popen]]:
+def running_server(
+    port: int | None = None, log_path: Path | None = None
+) -> Iterator[tuple[str, subprocess.Popen]]:
     """``with running_server() as (url, proc):`` — a dashboard for the duration."""
     port = port or free_port()
     proc = start_server(server_command(port), port, log_path=log_path)

@@ -36,9 +36,16 @@ class ParamControl:
     committed number); :meth:`set_si` updates both widgets without calling it.
     """
 
-    def __init__(self, spec: ParamSpec, si_value: float,
-                 on_change: Callable[[str, float], None], *, minimum_display: float | None = None,
-                 maximum_display: float | None = None, width: int = 300):
+    def __init__(
+        self,
+        spec: ParamSpec,
+        si_value: float,
+        on_change: Callable[[str, float], None],
+        *,
+        minimum_display: float | None = None,
+        maximum_display: float | None = None,
+        width: int = 300,
+    ):
         self.spec = spec
         self._on_change = on_change
         self._silent = False
@@ -51,33 +58,59 @@ class ParamControl:
         self.label = pn.pane.HTML(
             f"<span style='font-size:12.5px'>{spec.label}</span>"
             f"<span style='font-size:11px;color:#777'>{scale_note}</span>",
-            margin=(4, 5, 0, 5), width=width - 105, css_classes=[f"label-{spec.name}"])
-        common = dict(label="", show_value=False, width=width - 105, margin=(2, 8),
-                      css_classes=[f"slider-{spec.name}"])
+            margin=(4, 5, 0, 5),
+            width=width - 105,
+            css_classes=[f"label-{spec.name}"],
+        )
+        common = dict(
+            label="",
+            show_value=False,
+            width=width - 105,
+            margin=(2, 8),
+            css_classes=[f"slider-{spec.name}"],
+        )
         if self.log:
             floor = lo if lo > 0 else spec.to_display(spec.log_floor)
             self._log_lo, self._log_hi = math.log10(floor), math.log10(hi)
             self.slider = pn.widgets.FloatSlider(
-                start=self._log_lo, end=self._log_hi, step=0.01,
-                value=self._to_slider(spec.to_display(si_value)), **common)
+                start=self._log_lo,
+                end=self._log_hi,
+                step=0.01,
+                value=self._to_slider(spec.to_display(si_value)),
+                **common,
+            )
         else:
             span = hi - lo
             step = 10 ** math.floor(math.log10(span / 200)) if span > 0 else 1.0
             self.slider = pn.widgets.FloatSlider(
-                start=lo, end=hi, step=step, value=min(max(spec.to_display(si_value), lo), hi),
-                **common)
+                start=lo,
+                end=hi,
+                step=step,
+                value=min(max(spec.to_display(si_value), lo), hi),
+                **common,
+            )
         tip = f"{spec.label} ({spec.symbol}): {spec.description}"
-        tip += (f" Allowed: {lo:g} to {hi:g} {spec.display_unit}." if spec.display_unit else "")
+        tip += f" Allowed: {lo:g} to {hi:g} {spec.display_unit}." if spec.display_unit else ""
         if self.log:
             tip += " The slider is logarithmic; type an exact value (0 too, where allowed) here."
         self.input = pn.widgets.FloatInput(
             label=f"{spec.symbol} [{spec.display_unit}]" if spec.display_unit else spec.symbol,
-            value=spec.to_display(si_value), width=95, margin=(0, 5, 4, 0), description=tip,
-            css_classes=[f"input-{spec.name}"], format="0[.][000000]")
+            value=spec.to_display(si_value),
+            width=95,
+            margin=(0, 5, 4, 0),
+            description=tip,
+            css_classes=[f"input-{spec.name}"],
+            format="0[.][000000]",
+        )
         self.slider.param.watch(self._slider_released, "value_throttled")
         self.input.param.watch(self._input_committed, "value")
-        self.panel = pn.Row(pn.Column(self.label, self.slider, margin=0), self.input, margin=0,
-                            width=width, css_classes=[f"control-{spec.name}"])
+        self.panel = pn.Row(
+            pn.Column(self.label, self.slider, margin=0),
+            self.input,
+            margin=0,
+            width=width,
+            css_classes=[f"control-{spec.name}"],
+        )
 
     # --- conversions -------------------------------------------------------------------------
     def _to_slider(self, display: float) -> float:
@@ -88,7 +121,7 @@ class ParamControl:
         return min(max(math.log10(display), self._log_lo), self._log_hi)
 
     def _from_slider(self, pos: float) -> float:
-        return round_sig(10 ** pos if self.log else pos, 3 if self.log else 6)
+        return round_sig(10**pos if self.log else pos, 3 if self.log else 6)
 
     # --- events ------------------------------------------------------------------------------
     def _slider_released(self, event) -> None:

@@ -42,11 +42,19 @@ __all__ = ["Dashboard", "THETA_L_MIN_DEG", "THETA_L_MAX_DEG", "DEFAULTS"]
 log = logging.getLogger("tire2d.app")
 
 THETA_L_MIN_DEG = 0.5
-SIDEWALL_LAWS = {"true bilinear law (default)": "bilinear",
-                 "thesis three-region law": "three-region"}
+SIDEWALL_LAWS = {
+    "true bilinear law (default)": "bilinear",
+    "thesis three-region law": "three-region",
+}
 DEFAULT_PRESET = "thesis-2bar"
-DEFAULTS: dict[str, Any] = {"theta_L_deg": 10.0, "m": None, "corrected": True,
-                            "sidewall_law": "bilinear", "mag": 1, "preset": DEFAULT_PRESET}
+DEFAULTS: dict[str, Any] = {
+    "theta_L_deg": 10.0,
+    "m": None,
+    "corrected": True,
+    "sidewall_law": "bilinear",
+    "mag": 1,
+    "preset": DEFAULT_PRESET,
+}
 SIDEBAR_WIDTH = 330
 
 
@@ -62,16 +70,17 @@ def m_choices() -> tuple[int, ...]:
 
 
 @functools.lru_cache(maxsize=256)
-def cached_solve(params: TireParams, theta_L_deg: float, m: int | None, corrected: bool,
-                 sidewall_law: str):
-    return _solver().solve(params, theta_L_deg, m=m, corrected=corrected,
-                           sidewall_law=sidewall_law, n_theta=361)
+def cached_solve(
+    params: TireParams, theta_L_deg: float, m: int | None, corrected: bool, sidewall_law: str
+):
+    return _solver().solve(
+        params, theta_L_deg, m=m, corrected=corrected, sidewall_law=sidewall_law, n_theta=361
+    )
 
 
 @functools.lru_cache(maxsize=256)
 def cached_curve(params: TireParams, m: int | None, corrected: bool, sidewall_law: str):
-    return _solver().load_curve(params, None, m=m, corrected=corrected,
-                                sidewall_law=sidewall_law)
+    return _solver().load_curve(params, None, m=m, corrected=corrected, sidewall_law=sidewall_law)
 
 
 @dataclass(frozen=True)
@@ -121,8 +130,10 @@ def diff_text(pin: Design, current: Design) -> str:
     for spec in parameter_specs():
         a, b = getattr(pin.params, spec.name), getattr(current.params, spec.name)
         if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300):
-            parts.append(f"{spec.symbol} = {_fmt(spec.to_display(a), 3)} "
-                         f"(now {_fmt(spec.to_display(b), 3)}) {spec.display_unit}")
+            parts.append(
+                f"{spec.symbol} = {_fmt(spec.to_display(a), 3)} "
+                f"(now {_fmt(spec.to_display(b), 3)}) {spec.display_unit}"
+            )
     if pin.m != current.m:
         parts.append(f"m = {'conv.' if pin.m is None else pin.m}")
     if pin.corrected != current.corrected:
@@ -174,64 +185,108 @@ class Dashboard(pn.viewable.Viewer):
         self.preset_select = pn.widgets.Select(
             label="Preset (thesis parameter sets)",
             options={title: key for key, title in PRESET_TITLES.items()},
-            value=DEFAULT_PRESET, width=w, css_classes=["preset-select"],
-            description="Load one of the thesis's parameter sets (Tables 3.1 and 3.2).")
+            value=DEFAULT_PRESET,
+            width=w,
+            css_classes=["preset-select"],
+            description="Load one of the thesis's parameter sets (Tables 3.1 and 3.2).",
+        )
         self.preset_select.param.watch(self._on_preset, "value")
         self.reset_button = pn.widgets.Button(
-            label="Reset to preset", color="default", width=w // 2 - 5,
+            label="Reset to preset",
+            color="default",
+            width=w // 2 - 5,
             css_classes=["reset-button"],
-            description="Back to the selected preset, θ_L = 10°, converged series.")
+            description="Back to the selected preset, θ_L = 10°, converged series.",
+        )
         self.reset_button.on_click(self._on_reset)
         self.controls = {
             spec.name: ParamControl(spec, self._values[spec.name], self._on_param, width=w)
-            for spec in self._specs}
+            for spec in self._specs
+        }
         self.theta_control = ParamControl(
-            THETA_L_SPEC, math.radians(self._theta_L_deg), self._on_theta,
-            minimum_display=THETA_L_MIN_DEG, width=w)
+            THETA_L_SPEC,
+            math.radians(self._theta_L_deg),
+            self._on_theta,
+            minimum_display=THETA_L_MIN_DEG,
+            width=w,
+        )
         self.mag_select = pn.widgets.Select(
             label="Display magnification of the displacements",
             options={("×1 (true scale)" if k == 1 else f"×{k}"): k for k in MAGNIFICATIONS},
-            value=1, width=w, css_classes=["mag-select"],
-            description="Multiplies the belt displacements in the deformed-shape plot only.")
+            value=1,
+            width=w,
+            css_classes=["mag-select"],
+            description="Multiplies the belt displacements in the deformed-shape plot only.",
+        )
         self.mag_select.param.watch(self._on_model, "value")
         m_opts = {"converged (exact, m → ∞)": "converged"}
         m_opts.update({f"m = {k} ({k + 1} pressure terms)": str(k) for k in m_choices()})
         self.m_select = pn.widgets.Select(
-            label="Contact-pressure series terms m", options=m_opts, value="converged",
-            width=w, css_classes=["m-select"],
+            label="Contact-pressure series terms m",
+            options=m_opts,
+            value="converged",
+            width=w,
+            css_classes=["m-select"],
             description="The thesis writes the contact pressure as a cosine series with m + 1 "
-                        "terms; 'converged' is its exact limit.")
+            "terms; 'converged' is its exact limit.",
+        )
         self.m_select.param.watch(self._on_model, "value")
         self.corrected_box = pn.widgets.Checkbox(
-            label="P* correction (thesis §2.6)", value=True, css_classes=["corrected-box"])
+            label="P* correction (thesis §2.6)", value=True, css_classes=["corrected-box"]
+        )
         self.corrected_box.param.watch(self._on_model, "value")
         self.law_select = pn.widgets.Select(
-            label="Sidewall law", options=SIDEWALL_LAWS, value="bilinear", width=w,
+            label="Sidewall law",
+            options=SIDEWALL_LAWS,
+            value="bilinear",
+            width=w,
             css_classes=["law-select"],
             description="Bilinear: K_r^C or K_r^T wherever the belt is inside or outside its "
-                        "inflated radius. Three-region: the thesis's single switch at θ_S.")
+            "inflated radius. Three-region: the thesis's single switch at θ_S.",
+        )
         self.law_select.param.watch(self._on_model, "value")
 
-        self.status = pn.pane.Alert("", alert_type="info", visible=False, width=1060,
-                                    css_classes=["status"], margin=(5, 10))
+        self.status = pn.pane.Alert(
+            "", alert_type="info", visible=False, width=1060, css_classes=["status"], margin=(5, 10)
+        )
         self.card = pn.pane.HTML("", width=460, css_classes=["results-card"], margin=(5, 10))
 
         self.pin_button = pn.widgets.Button(
-            label="Pin this design", color="primary", width=w // 2 - 5,
+            label="Pin this design",
+            color="primary",
+            width=w // 2 - 5,
             css_classes=["pin-button"],
-            description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).")
+            description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).",
+        )
         self.pin_button.on_click(self._on_pin)
         self.pins_column = pn.Column(margin=0, css_classes=["pins"])
         self.download_fields = pn.widgets.FileDownload(
-            callback=self._fields_csv, filename="tire2d_fields.csv", label="Fields CSV",
-            color="default", width=150, css_classes=["download-fields"], embed=False)
+            callback=self._fields_csv,
+            filename="tire2d_fields.csv",
+            label="Fields CSV",
+            color="default",
+            width=150,
+            css_classes=["download-fields"],
+            embed=False,
+        )
         self.download_curve = pn.widgets.FileDownload(
-            callback=self._curve_csv, filename="tire2d_load_curve.csv", label="Load curve CSV",
-            color="default", width=150, css_classes=["download-curve"], embed=False)
+            callback=self._curve_csv,
+            filename="tire2d_load_curve.csv",
+            label="Load curve CSV",
+            color="default",
+            width=150,
+            css_classes=["download-curve"],
+            embed=False,
+        )
         self.download_json = pn.widgets.FileDownload(
-            callback=self._design_json, filename="tire2d_design.json",
-            label="Parameters + results JSON", color="default", width=200,
-            css_classes=["download-json"], embed=False)
+            callback=self._design_json,
+            filename="tire2d_design.json",
+            label="Parameters + results JSON",
+            color="default",
+            width=200,
+            css_classes=["download-json"],
+            embed=False,
+        )
         self.fe_check = FECheck(self, self.plots)
 
     # ------------------------------------------------------------------------------ layout
@@ -241,47 +296,80 @@ class Dashboard(pn.viewable.Viewer):
         w = SIDEBAR_WIDTH - 20
         head = lambda text: pn.pane.HTML(  # noqa: E731
             f"<div style='font-weight:600;font-size:13px;margin-top:6px;color:#333'>{text}</div>",
-            margin=(2, 5), width=w)
-        stiff = [self.controls[n].panel for n in
-                 ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p")]
+            margin=(2, 5),
+            width=w,
+        )
+        stiff = [
+            self.controls[n].panel for n in ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p")
+        ]
         rest = [self.controls[n].panel for n in ("P", "R", "b")]
         sidebar = pn.Column(
-            self.preset_select, pn.Row(self.reset_button, self.pin_button, margin=0),
-            head("Contact half-angle (the prescribed input)"), self.theta_control.panel,
-            head("Belt and sidewall stiffnesses"), *stiff,
-            head("Pressure and size"), *rest,
-            head("Model and display"), self.m_select, self.corrected_box, self.law_select,
+            self.preset_select,
+            pn.Row(self.reset_button, self.pin_button, margin=0),
+            head("Contact half-angle (the prescribed input)"),
+            self.theta_control.panel,
+            head("Belt and sidewall stiffnesses"),
+            *stiff,
+            head("Pressure and size"),
+            *rest,
+            head("Model and display"),
+            self.m_select,
+            self.corrected_box,
+            self.law_select,
             self.mag_select,
-            width=SIDEBAR_WIDTH, styles={"background": "#f6f7f9", "border-radius": "6px"},
-            margin=(5, 5), css_classes=["sidebar"])
+            width=SIDEBAR_WIDTH,
+            styles={"background": "#f6f7f9", "border-radius": "6px"},
+            margin=(5, 5),
+            css_classes=["sidebar"],
+        )
         header = pn.pane.HTML(
             "<div style='font-size:22px;font-weight:700'>tire2d — analytical 2-D tire model"
             "</div><div style='color:#444;font-size:13px'>A tire pressed on flat ground: the "
             "belt as a stretchable, bendable, shearable ring on sidewall springs, solved "
             "exactly (after T. R. Lewis's thesis). Change any input; everything redraws.</div>",
-            width=1060, margin=(5, 10))
+            width=1060,
+            margin=(5, 10),
+        )
         figs = self.plots.figures()
         bokeh = lambda fig: pn.pane.Bokeh(fig, margin=(5, 10))  # noqa: E731
         pins_box = pn.Column(
             pn.pane.HTML("<b>Pinned designs</b> (dashed on the load curves)", margin=(0, 5)),
-            self.pins_column, margin=(5, 10), width=460)
+            self.pins_column,
+            margin=(5, 10),
+            width=460,
+        )
         downloads = pn.Column(
             pn.pane.HTML("<b>Downloads</b> (SI units)", margin=(0, 5)),
             pn.Row(self.download_fields, self.download_curve, margin=0),
-            self.download_json, margin=(5, 10), width=460)
+            self.download_json,
+            margin=(5, 10),
+            width=460,
+        )
         teaching = pn.Card(
             pn.pane.Markdown(teaching_markdown(), width=1040, css_classes=["teaching"]),
-            title="About the model: inputs, regions, P* — read me first", collapsed=True,
-            width=1060, margin=(5, 10), css_classes=["teaching-card"])
+            title="About the model: inputs, regions, P* — read me first",
+            collapsed=True,
+            width=1060,
+            margin=(5, 10),
+            css_classes=["teaching-card"],
+        )
         design_tab = pn.Column(
             self.status,
             pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
             pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
-            pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])), self.fe_check,
-            teaching, margin=0)
+            pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
+            self.fe_check,
+            teaching,
+            margin=0,
+        )
         self._studies = self._study_tabs()
-        self.tabs = pn.Tabs(("Design", design_tab), *self._studies, dynamic=False,
-                            margin=0, css_classes=["main-tabs"])
+        self.tabs = pn.Tabs(
+            ("Design", design_tab),
+            *self._studies,
+            dynamic=False,
+            margin=0,
+            css_classes=["main-tabs"],
+        )
         self.tabs.param.watch(self._on_tab, "active")
         self._layout = pn.Row(sidebar, pn.Column(header, self.tabs, margin=0), margin=0)
         return self._layout
@@ -292,8 +380,11 @@ class Dashboard(pn.viewable.Viewer):
         from .fit_tab import FitTab
         from .sensitivity_tab import SensitivityTab
 
-        return [("Sensitivity", SensitivityTab(self)), ("Fit to data", FitTab(self)),
-                ("Design space", DesignSpace(self))]
+        return [
+            ("Sensitivity", SensitivityTab(self)),
+            ("Fit to data", FitTab(self)),
+            ("Design space", DesignSpace(self)),
+        ]
 
     def tab_index(self, title: str) -> int:
         """Position of the tab called ``title`` in :attr:`tabs`."""
@@ -337,12 +428,17 @@ class Dashboard(pn.viewable.Viewer):
         dist = doc._template_variables.get("dist_url", LOCAL_DIST)
         if dist.startswith(("http:", "https:")):
             dist = LOCAL_DIST
-        bad = {s for root in doc.roots for s in root.select({"type": ImportedStyleSheet})
-               if str(s.url).startswith(CDN_DIST)}
+        bad = {
+            s
+            for root in doc.roots
+            for s in root.select({"type": ImportedStyleSheet})
+            if str(s.url).startswith(CDN_DIST)
+        }
         if not bad:
             return
-        log.warning("session page referenced %d stylesheets on the CDN; served locally now",
-                    len(bad))
+        log.warning(
+            "session page referenced %d stylesheets on the CDN; served locally now", len(bad)
+        )
         with pn.io.hold():
             for sheet in bad:
                 sheet.url = str(sheet.url).replace(CDN_DIST, dist)
@@ -371,8 +467,10 @@ class Dashboard(pn.viewable.Viewer):
                 values = PRESETS[preset_key].to_dict()
                 self._set_silently(self.preset_select, preset_key)
             else:
-                notices.append(f"preset={preset_key!r} is not a preset "
-                               f"({', '.join(PRESETS)}); using {DEFAULT_PRESET}")
+                notices.append(
+                    f"preset={preset_key!r} is not a preset "
+                    f"({', '.join(PRESETS)}); using {DEFAULT_PRESET}"
+                )
         base = PRESETS[self.preset_select.value].to_dict()
         known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset"}
         for key, text in query.items():
@@ -386,8 +484,10 @@ class Dashboard(pn.viewable.Viewer):
                 except ValueError:
                     v = float("nan")
                 if not math.isfinite(v) or not spec.minimum <= v <= spec.maximum:
-                    notices.append(f"{key}={text!r} is not a number in {spec.range_text()}; "
-                                   f"using the default {base[key]:g} {spec.unit}")
+                    notices.append(
+                        f"{key}={text!r} is not a number in {spec.range_text()}; "
+                        f"using the default {base[key]:g} {spec.unit}"
+                    )
                     v = base[key]
                 values[key] = v
         try:
@@ -404,9 +504,11 @@ class Dashboard(pn.viewable.Viewer):
             if math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG:
                 self._theta_L_deg = t
             else:
-                notices.append(f"theta_L_deg={query['theta_L_deg']!r} is not in "
-                               f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg; using "
-                               f"{DEFAULTS['theta_L_deg']:g}")
+                notices.append(
+                    f"theta_L_deg={query['theta_L_deg']!r} is not in "
+                    f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg; using "
+                    f"{DEFAULTS['theta_L_deg']:g}"
+                )
         if "m" in query:
             text = query["m"]
             if text in ("converged", "none", "None", ""):
@@ -414,8 +516,9 @@ class Dashboard(pn.viewable.Viewer):
             elif text.isdigit() and int(text) in m_choices():
                 self._m = int(text)
             else:
-                notices.append(f"m={text!r} is not 'converged' or one of {m_choices()}; "
-                               "using converged")
+                notices.append(
+                    f"m={text!r} is not 'converged' or one of {m_choices()}; using converged"
+                )
         if "corrected" in query:
             text = query["corrected"].lower()
             if text in ("1", "true", "yes", "on"):
@@ -428,8 +531,10 @@ class Dashboard(pn.viewable.Viewer):
             if query["law"] in SIDEWALL_LAWS.values():
                 self._law = query["law"]
             else:
-                notices.append(f"law={query['law']!r} is not one of "
-                               f"{', '.join(SIDEWALL_LAWS.values())}; using bilinear")
+                notices.append(
+                    f"law={query['law']!r} is not one of "
+                    f"{', '.join(SIDEWALL_LAWS.values())}; using bilinear"
+                )
         if "mag" in query:
             try:
                 mag = int(float(query["mag"]))
@@ -546,8 +651,10 @@ class Dashboard(pn.viewable.Viewer):
         params = TireParams(**self._values)
         t = self._theta_L_deg
         if not (math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG):
-            raise ValueError(f"θ_L = {t:g}° is out of range; allowed range "
-                             f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg")
+            raise ValueError(
+                f"θ_L = {t:g}° is out of range; allowed range "
+                f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg"
+            )
         return Design(params, float(t), self._m, self._corrected, self._law)
 
     def _show(self, kind: str, text: str) -> None:
@@ -583,13 +690,17 @@ class Dashboard(pn.viewable.Viewer):
         t0 = time.perf_counter()
         try:
             design = self.current_design()
-            sol = cached_solve(design.params, design.theta_L_deg, design.m, design.corrected,
-                               design.sidewall_law)
-            curve = cached_curve(design.params, design.m, design.corrected,
-                                 design.sidewall_law)
-            pin_curves = [(cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
-                           f"pin {k + 1}: {diff_text(p, design)}")
-                          for k, p in enumerate(self._pins)]
+            sol = cached_solve(
+                design.params, design.theta_L_deg, design.m, design.corrected, design.sidewall_law
+            )
+            curve = cached_curve(design.params, design.m, design.corrected, design.sidewall_law)
+            pin_curves = [
+                (
+                    cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
+                    f"pin {k + 1}: {diff_text(p, design)}",
+                )
+                for k, p in enumerate(self._pins)
+            ]
             compute_ms = (time.perf_counter() - t0) * 1e3
         except (ValueError, ConvergenceError) as e:
             kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
@@ -603,11 +714,13 @@ class Dashboard(pn.viewable.Viewer):
             self._flush_controls()
             self.plots.update_solution(sol, self._mag)
             self.plots.update_curves(curve, sol, pin_curves)
-            self.card.object = self._card_html(design, sol, update=self.update_count + 1,
-                                               compute_ms=compute_ms)
+            self.card.object = self._card_html(
+                design, sol, update=self.update_count + 1, compute_ms=compute_ms
+            )
             self._update_pins_list(design)
-            cautions = [f"Outside the model's assumptions: {w}"
-                        for w in getattr(sol, "warnings", ())]
+            cautions = [
+                f"Outside the model's assumptions: {w}" for w in getattr(sol, "warnings", ())
+            ]
             if notices or cautions:
                 self._show("warning", "<br>".join([*(notices or []), *cautions]))
             else:
@@ -634,14 +747,18 @@ class Dashboard(pn.viewable.Viewer):
             self._flush_controls()
             self._show("danger", msg)
             if self._last is not None:
-                self.card.object = self._card_html(self._last[0], self._last[1], stale=True,
-                                                  update=self.update_count)
+                self.card.object = self._card_html(
+                    self._last[0], self._last[1], stale=True, update=self.update_count
+                )
 
     def _update_pins_list(self, current: Design) -> None:
         """Rows of the pinned designs. Rebuilt only when the pins change (new models re-lay
         out the page); otherwise only their labels' text is updated."""
-        labels = [f"<span style='color:{PIN_COLORS[k]};font-weight:700'>— — pin {k + 1}</span>"
-                  f": {diff_text(p, current)}" for k, p in enumerate(self._pins)]
+        labels = [
+            f"<span style='color:{PIN_COLORS[k]};font-weight:700'>— — pin {k + 1}</span>"
+            f": {diff_text(p, current)}"
+            for k, p in enumerate(self._pins)
+        ]
         if tuple(self._pins) == getattr(self, "_pins_shown", None):
             for pane, text in zip(self._pin_labels, labels, strict=True):
                 if pane.object != text:
@@ -650,26 +767,42 @@ class Dashboard(pn.viewable.Viewer):
         self._pins_shown = tuple(self._pins)
         rows, self._pin_labels = [], []
         for k, text in enumerate(labels):
-            btn = pn.widgets.Button(label="✕", width=34, height=30, margin=(0, 4),
-                                    css_classes=[f"unpin-{k + 1}"],
-                                    description=f"Remove pin {k + 1}")
+            btn = pn.widgets.Button(
+                label="✕",
+                width=34,
+                height=30,
+                margin=(0, 4),
+                css_classes=[f"unpin-{k + 1}"],
+                description=f"Remove pin {k + 1}",
+            )
             btn.on_click(lambda event, k=k: self._remove_pin(k))
-            label = pn.pane.HTML(text, width=400, margin=(4, 4),
-                                 css_classes=[f"pin-label-{k + 1}"])
+            label = pn.pane.HTML(text, width=400, margin=(4, 4), css_classes=[f"pin-label-{k + 1}"])
             self._pin_labels.append(label)
             rows.append(pn.Row(btn, label, margin=0))
         if not rows:
-            rows = [pn.pane.HTML("<i style='color:#666'>None yet: “Pin this design”, then change "
-                                 "an input to compare.</i>", margin=(0, 5))]
+            rows = [
+                pn.pane.HTML(
+                    "<i style='color:#666'>None yet: “Pin this design”, then change "
+                    "an input to compare.</i>",
+                    margin=(0, 5),
+                )
+            ]
         self.pins_column.objects = rows
 
     # ------------------------------------------------------------------------------ card
-    def _card_html(self, design: Design, sol, stale: bool = False, update: int = 0,
-                   compute_ms: float = float("nan")) -> str:
+    def _card_html(
+        self,
+        design: Design,
+        sol,
+        stale: bool = False,
+        update: int = 0,
+        compute_ms: float = float("nan"),
+    ) -> str:
         p = design.params
         kinds = [k for k in sol.region_kinds]
         region_text = ", ".join(
-            f"<span style='color:{REGION_STYLE[k][0]}'>{k}</span>" for k in kinds)
+            f"<span style='color:{REGION_STYLE[k][0]}'>{k}</span>" for k in kinds
+        )
         n_switch = len(sol.switch_angles)
         rows = [
             ("deflection", "Deflection D", _fmt(sol.deflection * 1e3), "mm"),
@@ -678,20 +811,31 @@ class Dashboard(pn.viewable.Viewer):
             ("p_star", "P* (N(θ_L) = 0)", _fmt(sol.p_star * 1e-5), "bar"),
             ("theta_s", "Bifurcation angle θ_S", _fmt(sol.theta_s_deg), "deg"),
             ("contact_length", "Contact length", _fmt(sol.contact_length * 1e3), "mm"),
-            ("counter_deflection", "Counter-deflection (top)",
-             _fmt(sol.counter_deflection * 1e3), "mm"),
+            (
+                "counter_deflection",
+                "Counter-deflection (top)",
+                _fmt(sol.counter_deflection * 1e3),
+                "mm",
+            ),
             ("mean_pressure", "Mean contact pressure", _fmt(sol.mean_pressure * 1e-5), "bar"),
             ("peak_pressure", "Peak contact pressure", _fmt(sol.peak_pressure * 1e-5), "bar"),
             ("N_edge", "Edge belt force N(θ_L)", _fmt(sol.N_edge * 1e-3), "kN"),
         ]
         body = "".join(
             f"<tr><td>{label}</td><td class='v' data-q='{key}'>{value}</td><td>{unit}</td></tr>"
-            for key, label, value, unit in rows)
-        body += (f"<tr><td>Sidewall regions</td><td class='v' data-q='regions' colspan=2>"
-                 f"{region_text}{f' ({n_switch} switches)' if n_switch > 1 else ''}"
-                 f"</td></tr>")
-        stale_note = ("<div data-q='stale' style='color:#a00;font-weight:600'>Last valid design "
-                      "(the current inputs have an error)</div>" if stale else "")
+            for key, label, value, unit in rows
+        )
+        body += (
+            f"<tr><td>Sidewall regions</td><td class='v' data-q='regions' colspan=2>"
+            f"{region_text}{f' ({n_switch} switches)' if n_switch > 1 else ''}"
+            f"</td></tr>"
+        )
+        stale_note = (
+            "<div data-q='stale' style='color:#a00;font-weight:600'>Last valid design "
+            "(the current inputs have an error)</div>"
+            if stale
+            else ""
+        )
         return (
             "<style>table.res{border-collapse:collapse;font-size:13px;width:100%}"
             "table.res td{padding:2px 6px;border-bottom:1px solid #eee}"
@@ -702,7 +846,8 @@ class Dashboard(pn.viewable.Viewer):
             f"<div style='color:#555;font-size:12px'>{design.model_text()}</div>{stale_note}"
             f"<table class='res'>{body}</table>"
             f"<span data-q='update' style='display:none'>{update}</span>"
-            f"<span data-q='compute_ms' style='display:none'>{compute_ms:.1f}</span>")
+            f"<span data-q='compute_ms' style='display:none'>{compute_ms:.1f}</span>"
+        )
 
     # ------------------------------------------------------------------------------ downloads
     def _fields_csv(self) -> io.StringIO:
@@ -711,10 +856,20 @@ class Dashboard(pn.viewable.Viewer):
         _design, sol, _curve = self._last
         f = sol.fields
         names = {v: k for k, v in REGION_CODES.items()}
-        cols = {"theta_rad": f.theta, "theta_deg": np.degrees(f.theta), "u_r_m": f.u_r,
-                "u_theta_m": f.u_theta, "phi_rad": f.phi, "N_N": f.N, "V_N": f.V, "M_Nm": f.M,
-                "pressure_Pa": f.pressure, "x_m": f.x, "y_m": f.y,
-                "curvature_1_per_m": f.curvature}
+        cols = {
+            "theta_rad": f.theta,
+            "theta_deg": np.degrees(f.theta),
+            "u_r_m": f.u_r,
+            "u_theta_m": f.u_theta,
+            "phi_rad": f.phi,
+            "N_N": f.N,
+            "V_N": f.V,
+            "M_Nm": f.M,
+            "pressure_Pa": f.pressure,
+            "x_m": f.x,
+            "y_m": f.y,
+            "curvature_1_per_m": f.curvature,
+        }
         out = io.StringIO()
         w = csv.writer(out, lineterminator="\n")
         w.writerow([*cols, "region"])
@@ -727,10 +882,16 @@ class Dashboard(pn.viewable.Viewer):
         if self._last is None:
             return io.StringIO("")
         c = self._last[2]
-        cols = {"theta_L_deg": c.theta_L_deg, "deflection_m": c.deflection, "load_N": c.load,
-                "load_structural_N": c.load_structural,
-                "counter_deflection_m": c.counter_deflection, "p_star_Pa": c.p_star,
-                "theta_s_deg": np.degrees(c.theta_s), "contact_length_m": c.contact_length}
+        cols = {
+            "theta_L_deg": c.theta_L_deg,
+            "deflection_m": c.deflection,
+            "load_N": c.load,
+            "load_structural_N": c.load_structural,
+            "counter_deflection_m": c.counter_deflection,
+            "p_star_Pa": c.p_star,
+            "theta_s_deg": np.degrees(c.theta_s),
+            "contact_length_m": c.contact_length,
+        }
         out = io.StringIO()
         w = csv.writer(out, lineterminator="\n")
         w.writerow(cols)
@@ -743,16 +904,18 @@ class Dashboard(pn.viewable.Viewer):
         if self._last is None:
             return {}
         design, sol, _ = self._last
-        return _json_safe({
-            "tire2d": "dashboard design",
-            "units": "SI",
-            "params": design.params.to_dict(),
-            "theta_L_deg": design.theta_L_deg,
-            "m": design.m,
-            "corrected": design.corrected,
-            "sidewall_law": design.sidewall_law,
-            "results": sol.scalars(),
-        })
+        return _json_safe(
+            {
+                "tire2d": "dashboard design",
+                "units": "SI",
+                "params": design.params.to_dict(),
+                "theta_L_deg": design.theta_L_deg,
+                "m": design.m,
+                "corrected": design.corrected,
+                "sidewall_law": design.sidewall_law,
+                "results": sol.scalars(),
+            }
+        )
 
     def _design_json(self) -> io.StringIO:
         return io.StringIO(json.dumps(self.design_dict(), indent=2, allow_nan=False))

@@ -42,7 +42,7 @@ class ColumnInfo:
     label: str
     unit: str
     scale: float
-    kind: str            # "input", "output" or "carried"
+    kind: str  # "input", "output" or "carried"
 
     def title(self, log10: bool = False) -> str:
         unit = f" [{self.unit}]" if self.unit else ""
@@ -58,20 +58,30 @@ def column_info(settings: Any, carried: list[str]) -> dict[str, ColumnInfo]:
     (a :class:`tire2d_core.studies.sweep.SweepSettings`)."""
     out: dict[str, ColumnInfo] = {}
     for s in parameter_specs():
-        out[s.name] = ColumnInfo(s.name, f"{s.label} {s.symbol}", s.display_unit,
-                                 s.display_scale, "input")
+        out[s.name] = ColumnInfo(
+            s.name, f"{s.label} {s.symbol}", s.display_unit, s.display_scale, "input"
+        )
     for d, name in zip(settings.deflections_m, settings.load_columns(), strict=True):
         out[name] = ColumnInfo(name, f"Load{_at(f'D = {d * 1e3:g} mm')}", "kN", 1e-3, "output")
     f = _at(f"F = {settings.load_N * 1e-3:g} kN")
     ref = settings.reference_columns()
-    for name, (label, unit, scale) in zip(ref, [
-            ("Vertical stiffness", "kN/mm", 1e-6), ("Contact half-angle θ_L", "deg", 1.0),
-            ("Deflection", "mm", 1e3), ("Counter-deflection", "mm", 1e3),
-            ("Contact length", "mm", 1e3), ("P*", "bar", 1e-5)], strict=True):
+    for name, (label, unit, scale) in zip(
+        ref,
+        [
+            ("Vertical stiffness", "kN/mm", 1e-6),
+            ("Contact half-angle θ_L", "deg", 1.0),
+            ("Deflection", "mm", 1e3),
+            ("Counter-deflection", "mm", 1e3),
+            ("Contact length", "mm", 1e3),
+            ("P*", "bar", 1e-5),
+        ],
+        strict=True,
+    ):
         out[name] = ColumnInfo(name, label + f, unit, scale, "output")
     last = f"θ_L = {settings.curve_deg[-1]:g}°"
-    out["max_deflection_m"] = ColumnInfo("max_deflection_m", f"Deflection{_at(last)}", "mm",
-                                         1e3, "output")
+    out["max_deflection_m"] = ColumnInfo(
+        "max_deflection_m", f"Deflection{_at(last)}", "mm", 1e3, "output"
+    )
     out["max_load_N"] = ColumnInfo("max_load_N", f"Load{_at(last)}", "kN", 1e-3, "output")
     for name in carried:
         out[name] = ColumnInfo(name, name, "", 1.0, "carried")
@@ -113,57 +123,100 @@ class DesignSpace(pn.viewable.Viewer):
 
     # ------------------------------------------------------------------------------ widgets
     def _build(self) -> None:
-        self.upload = pn.widgets.FileInput(accept=".parquet", multiple=False, width=330,
-                                           css_classes=["ds-upload"])
+        self.upload = pn.widgets.FileInput(
+            accept=".parquet", multiple=False, width=330, css_classes=["ds-upload"]
+        )
         self.upload.param.watch(self._on_upload, "value")
         common = dict(width=330, disabled=True)
-        self.x_select = pn.widgets.Select(label="x axis (an input)", css_classes=["ds-x"],
-                                          **common)
-        self.y_select = pn.widgets.Select(label="y axis (an output)", css_classes=["ds-y"],
-                                          **common)
+        self.x_select = pn.widgets.Select(label="x axis (an input)", css_classes=["ds-x"], **common)
+        self.y_select = pn.widgets.Select(
+            label="y axis (an output)", css_classes=["ds-y"], **common
+        )
         self.c_select = pn.widgets.Select(label="colour", css_classes=["ds-c"], **common)
         self.logx = pn.widgets.Checkbox(label="log x", css_classes=["ds-logx"], disabled=True)
         self.logy = pn.widgets.Checkbox(label="log y", css_classes=["ds-logy"], disabled=True)
         for w in (self.x_select, self.y_select, self.c_select, self.logx, self.logy):
             w.param.watch(self._on_axes, "value")
-        self.message = pn.pane.Alert("", alert_type="danger", visible=False, width=1040,
-                                     css_classes=["ds-message"])
+        self.message = pn.pane.Alert(
+            "", alert_type="danger", visible=False, width=1040, css_classes=["ds-message"]
+        )
         self.summary = pn.pane.HTML(
             "Load the Parquet output of <code>tire2d sweep</code> (at most "
-            f"{MAX_UPLOAD_BYTES // 2**20} MB).", width=1040, css_classes=["ds-summary"])
-        self.points = ColumnDataSource({"x": [], "y": [], "c": [], "design": []},
-                                       name="ds_points")
+            f"{MAX_UPLOAD_BYTES // 2**20} MB).",
+            width=1040,
+            css_classes=["ds-summary"],
+        )
+        self.points = ColumnDataSource({"x": [], "y": [], "c": [], "design": []}, name="ds_points")
         self.current = ColumnDataSource({"x": [], "y": []}, name="ds_current")
-        self.mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0,
-                                        nan_color="#bbbbbb")
-        f = figure(width=880, height=560, tools="pan,wheel_zoom,box_zoom,reset,save",
-                   output_backend="webgl", name="ds_figure", title="Design space")
-        r = f.scatter("x", "y", source=self.points, size=6, alpha=0.8, line_color=None,
-                      fill_color={"field": "c", "transform": self.mapper},
-                      legend_label="designs of the sweep")
-        f.scatter("x", "y", source=self.current, marker="star", size=22, fill_color="#d62728",
-                  line_color="black", line_width=1.5, legend_label="current design (sidebar)")
-        self.colorbar = ColorBar(color_mapper=self.mapper, title="", width=14,
-                                 title_text_font_size="11px")
+        self.mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0, nan_color="#bbbbbb")
+        f = figure(
+            width=880,
+            height=560,
+            tools="pan,wheel_zoom,box_zoom,reset,save",
+            output_backend="webgl",
+            name="ds_figure",
+            title="Design space",
+        )
+        r = f.scatter(
+            "x",
+            "y",
+            source=self.points,
+            size=6,
+            alpha=0.8,
+            line_color=None,
+            fill_color={"field": "c", "transform": self.mapper},
+            legend_label="designs of the sweep",
+        )
+        f.scatter(
+            "x",
+            "y",
+            source=self.current,
+            marker="star",
+            size=22,
+            fill_color="#d62728",
+            line_color="black",
+            line_width=1.5,
+            legend_label="current design (sidebar)",
+        )
+        self.colorbar = ColorBar(
+            color_mapper=self.mapper, title="", width=14, title_text_font_size="11px"
+        )
         f.add_layout(self.colorbar, "right")
-        f.add_tools(HoverTool(renderers=[r], tooltips=[("design", "@design"), ("x", "@x{0.[000]}"),
-                                                       ("y", "@y{0.[000]}"),
-                                                       ("colour", "@c{0.[000]}")]))
+        f.add_tools(
+            HoverTool(
+                renderers=[r],
+                tooltips=[
+                    ("design", "@design"),
+                    ("x", "@x{0.[000]}"),
+                    ("y", "@y{0.[000]}"),
+                    ("colour", "@c{0.[000]}"),
+                ],
+            )
+        )
         f.legend.location = "top_left"
         f.legend.background_fill_alpha = 0.7
         f.legend.label_text_font_size = "11px"
         self.figure = f
-        self.plot_pane = pn.pane.Bokeh(f, visible=False)     # shown once a sweep is loaded
+        self.plot_pane = pn.pane.Bokeh(f, visible=False)  # shown once a sweep is loaded
 
     def __panel__(self):
         if getattr(self, "_layout", None) is None:
             controls = pn.Column(
-                pn.pane.HTML("<b>Sweep output</b> (<code>tire2d sweep --out FILE.parquet</code>)",
-                             margin=(5, 5, 0, 5)),
-                self.upload, self.x_select, self.logx, self.y_select, self.logy,
-                self.c_select, width=340)
-            self._layout = pn.Column(self.message, self.summary,
-                                     pn.Row(controls, self.plot_pane), margin=0)
+                pn.pane.HTML(
+                    "<b>Sweep output</b> (<code>tire2d sweep --out FILE.parquet</code>)",
+                    margin=(5, 5, 0, 5),
+                ),
+                self.upload,
+                self.x_select,
+                self.logx,
+                self.y_select,
+                self.logy,
+                self.c_select,
+                width=340,
+            )
+            self._layout = pn.Column(
+                self.message, self.summary, pn.Row(controls, self.plot_pane), margin=0
+            )
         return self._layout
 
     # ------------------------------------------------------------------------------ loading
@@ -186,9 +239,11 @@ class DesignSpace(pn.viewable.Viewer):
         import pyarrow.parquet as pq
 
         if len(data) > MAX_UPLOAD_BYTES:
-            return self._fail(f"{name} is {len(data) / 2**20:.0f} MB; the limit is "
-                              f"{MAX_UPLOAD_BYTES // 2**20} MB. Load a sample of the sweep, "
-                              "or call DesignSpace.load_path from Python.")
+            return self._fail(
+                f"{name} is {len(data) / 2**20:.0f} MB; the limit is "
+                f"{MAX_UPLOAD_BYTES // 2**20} MB. Load a sample of the sweep, "
+                "or call DesignSpace.load_path from Python."
+            )
         try:
             table = pq.read_table(pa.BufferReader(data))
         except (pa.ArrowException, OSError) as e:
@@ -201,28 +256,36 @@ class DesignSpace(pn.viewable.Viewer):
 
         raw = (table.schema.metadata or {}).get(_METADATA_KEY)
         if raw is None:
-            return self._fail(f"{name} is not the output of tire2d sweep (its sweep metadata "
-                              "is missing); write one with: tire2d sweep … --out FILE.parquet")
+            return self._fail(
+                f"{name} is not the output of tire2d sweep (its sweep metadata "
+                "is missing); write one with: tire2d sweep … --out FILE.parquet"
+            )
         try:
             meta = json.loads(raw)
             settings = SweepSettings.from_dict(meta["settings"])
         except (ValueError, KeyError, TypeError) as e:
             return self._fail(f"{name}: the sweep metadata cannot be read ({e}).")
         inputs = [s.name for s in parameter_specs()]
-        numeric = {n for n, t in zip(table.column_names, table.schema.types, strict=True)
-                   if str(t) in ("double", "float", "int64", "int32")}
-        missing = [n for n in (*inputs, *settings.load_columns(), "status") if
-                   n not in table.column_names]
+        numeric = {
+            n
+            for n, t in zip(table.column_names, table.schema.types, strict=True)
+            if str(t) in ("double", "float", "int64", "int32")
+        }
+        missing = [
+            n for n in (*inputs, *settings.load_columns(), "status") if n not in table.column_names
+        ]
         if missing:
             return self._fail(f"{name} lacks column(s) {', '.join(missing)}.")
         if table.num_rows == 0:
             return self._fail(f"{name} holds no designs.")
         known = set(inputs) | {"design", "status", "error", "warnings"}
-        carried = [n for n in table.column_names if n in numeric and n not in known
-                   and n not in column_info(settings, []).keys()]
+        carried = [
+            n
+            for n in table.column_names
+            if n in numeric and n not in known and n not in column_info(settings, []).keys()
+        ]
         info = {k: v for k, v in column_info(settings, carried).items() if k in numeric}
-        data = {n: table.column(n).to_numpy(zero_copy_only=False).astype(float)
-                for n in info}
+        data = {n: table.column(n).to_numpy(zero_copy_only=False).astype(float) for n in info}
         data["design"] = table.column("design").to_numpy(zero_copy_only=False)
         status = np.asarray(table.column("status").to_pylist(), dtype=object)
         n_err = int(np.sum(status == "error"))
@@ -247,12 +310,17 @@ class DesignSpace(pn.viewable.Viewer):
         info, data = self._info, self._data
         assert data is not None
         spread = [n for n in inputs if np.unique(data[n]).size > 1]
-        xs = {info[n].title(): n for n in [*spread, *[i for i in inputs if i not in spread],
-                                           *carried] if n in info}
+        xs = {
+            info[n].title(): n
+            for n in [*spread, *[i for i in inputs if i not in spread], *carried]
+            if n in info
+        }
         outs = [n for n, c in info.items() if c.kind == "output"]
         ys = {info[n].title(): n for n in outs}
-        cs = {info[n].title(): n for n in [*spread, *outs, *carried,
-                                           *[i for i in inputs if i not in spread]]}
+        cs = {
+            info[n].title(): n
+            for n in [*spread, *outs, *carried, *[i for i in inputs if i not in spread]]
+        }
         x0 = spread[0] if spread else inputs[0]
         c0 = spread[1] if len(spread) > 1 else outs[0]
         with pn.io.hold():
@@ -261,8 +329,7 @@ class DesignSpace(pn.viewable.Viewer):
                 self.x_select.options, self.x_select.value = xs, x0
                 self.y_select.options, self.y_select.value = ys, outs[0]
                 self.c_select.options, self.c_select.value = cs, c0
-                self.logx.value = bool(_SPECS.get(x0) and _SPECS[x0].log
-                                       and np.all(data[x0] > 0))
+                self.logx.value = bool(_SPECS.get(x0) and _SPECS[x0].log and np.all(data[x0] > 0))
                 self.logy.value = False
                 for w in (self.x_select, self.y_select, self.c_select, self.logx, self.logy):
                     w.disabled = False
@@ -306,8 +373,7 @@ class DesignSpace(pn.viewable.Viewer):
             self.colorbar.title = self._info[cn].title()
             self.figure.xaxis.axis_label = self._info[xn].title(self.logx.value)
             self.figure.yaxis.axis_label = self._info[yn].title(self.logy.value)
-            self.figure.title.text = (f"{self._info[yn].label} against "
-                                      f"{self._info[xn].label}")
+            self.figure.title.text = f"{self._info[yn].label} against {self._info[xn].label}"
             note = self._update_marker()
             notes = [*self._notes, f"{shown} points on this plot"]
             if note:
@@ -329,7 +395,7 @@ class DesignSpace(pn.viewable.Viewer):
             return
         doc = pn.state.curdoc
         if doc is not None and doc.session_context is not None:
-            pn.state.execute(self._redraw, schedule=True)   # after the sidebar's message
+            pn.state.execute(self._redraw, schedule=True)  # after the sidebar's message
         else:
             self._redraw()
 
@@ -347,8 +413,10 @@ class DesignSpace(pn.viewable.Viewer):
         params = self._design.params
         values: dict[str, float] = {}
         coords = []
-        for name, log10 in ((self.x_select.value, self.logx.value),
-                            (self.y_select.value, self.logy.value)):
+        for name, log10 in (
+            (self.x_select.value, self.logx.value),
+            (self.y_select.value, self.logy.value),
+        ):
             kind = self._info[name].kind
             if kind == "carried":
                 return f"current design not marked: it has no {name}"
@@ -362,14 +430,21 @@ class DesignSpace(pn.viewable.Viewer):
                 v = values.get(name, math.nan)
             coords.append(float(self._axis(name, np.array([v]), log10)[0]))
         if not all(math.isfinite(v) for v in coords):
-            return ("current design not marked: its value is outside its curve or not "
-                    "positive on a log axis")
+            return (
+                "current design not marked: its value is outside its curve or not "
+                "positive on a log axis"
+            )
         self.current.data = {"x": [coords[0]], "y": [coords[1]]}
         return ""
 
     # ------------------------------------------------------------------------------ testing
     def state(self) -> dict[str, Any]:
         """What is shown (for tests): axes, number of points, marker."""
-        return {"x": self.x_select.value, "y": self.y_select.value, "c": self.c_select.value,
-                "n": len(self.points.data["x"]), "current": dict(self.current.data),
-                "message": self.message.object if self.message.visible else ""}
+        return {
+            "x": self.x_select.value,
+            "y": self.y_select.value,
+            "c": self.c_select.value,
+            "n": len(self.points.data["x"]),
+            "current": dict(self.current.data),
+            "message": self.message.object if self.message.visible else "",
+        }

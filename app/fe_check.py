@@ -1,4 +1,4 @@
-""""Check with nonlinear FE": the finite-element load curve of the current design, computed
+""" "Check with nonlinear FE": the finite-element load curve of the current design, computed
 in a background thread and overlaid on the load–deflection and counter-deflection plots.
 
 The worker thread never touches the page: progress, the result and errors go to the Bokeh
@@ -49,34 +49,52 @@ class FECheck(pn.viewable.Viewer):
         self._plots = plots
         self._cancel: threading.Event | None = None
         self._token = 0
-        self._params: TireParams | None = None      # parameters of the running/shown curve
+        self._params: TireParams | None = None  # parameters of the running/shown curve
         self._cache: dict[TireParams, tuple[FECurve, float]] = {}
         self._worker: threading.Thread | None = None
         self.button = pn.widgets.Button(
-            label="Check with nonlinear FE", color="primary", width=200,
+            label="Check with nonlinear FE",
+            color="primary",
+            width=200,
             css_classes=["fe-check-button"],
             description="Compute the geometrically nonlinear finite-element load curve of "
-                        "this design (docs/fe.md) and overlay it on the load curves.")
+            "this design (docs/fe.md) and overlay it on the load curves.",
+        )
         self.button.on_click(self._on_check)
         self.cancel_button = pn.widgets.Button(
-            label="Cancel", color="default", width=90, disabled=True,
-            css_classes=["fe-cancel-button"])
+            label="Cancel",
+            color="default",
+            width=90,
+            disabled=True,
+            css_classes=["fe-cancel-button"],
+        )
         self.cancel_button.on_click(self._on_cancel)
         self.progress = pn.indicators.Progress(
-            value=0, max=FE_POINTS, width=160, visible=False, css_classes=["fe-progress"],
-            margin=(12, 5))
+            value=0,
+            max=FE_POINTS,
+            width=160,
+            visible=False,
+            css_classes=["fe-progress"],
+            margin=(12, 5),
+        )
         self.message = pn.pane.HTML("", width=560, css_classes=["fe-message"], margin=(5, 5))
         doc = pn.state.curdoc
         if doc is not None and doc.session_context is not None:
             pn.state.on_session_destroyed(self._on_session_destroyed)
 
     def _on_session_destroyed(self, session_context) -> None:
-        if self._cancel is not None:      # the page was closed: stop the worker
+        if self._cancel is not None:  # the page was closed: stop the worker
             self._cancel.set()
 
     def __panel__(self):
-        return pn.Row(self.button, self.cancel_button, self.progress, self.message,
-                      margin=(5, 10), css_classes=["fe-check"])
+        return pn.Row(
+            self.button,
+            self.cancel_button,
+            self.progress,
+            self.message,
+            margin=(5, 10),
+            css_classes=["fe-check"],
+        )
 
     # ------------------------------------------------------------------------------ actions
     @property
@@ -104,11 +122,17 @@ class FECheck(pn.viewable.Viewer):
             self.cancel_button.disabled = False
             self.progress.value = 0
             self.progress.visible = True
-            self.message.object = ("Computing the nonlinear FE curve "
-                                   f"({FE_POINTS} deflections, {fe_elements()} elements)…")
+            self.message.object = (
+                "Computing the nonlinear FE curve "
+                f"({FE_POINTS} deflections, {fe_elements()} elements)…"
+            )
         doc = pn.state.curdoc
-        self._worker = threading.Thread(target=self._work, name="tire2d-fe-check", daemon=True,
-                                        args=(params, self._cancel, self._token, doc))
+        self._worker = threading.Thread(
+            target=self._work,
+            name="tire2d-fe-check",
+            daemon=True,
+            args=(params, self._cancel, self._token, doc),
+        )
         self._worker.start()
 
     def _on_cancel(self, event=None) -> None:
@@ -124,34 +148,49 @@ class FECheck(pn.viewable.Viewer):
             return
         if self._cancel is not None:
             self._cancel.set()
-            self._token += 1                  # its late messages are ignored
+            self._token += 1  # its late messages are ignored
             self._finish()
         self._params = None
         self._plots.set_fe_curve(None)
-        self.message.object = ("The FE curve was cleared: the design changed "
-                               "(press the button to check this one).")
+        self.message.object = (
+            "The FE curve was cleared: the design changed (press the button to check this one)."
+        )
 
     # ------------------------------------------------------------------------------ worker
     def _work(self, params: TireParams, cancel: threading.Event, token: int, doc) -> None:
         t0 = time.perf_counter()
         try:
             curve = fe_load_curve(
-                params, n_points=FE_POINTS, n_elements=fe_elements(), cancel=cancel,
-                progress=lambda i, n: self._post(doc, partial(self._on_progress, token, i)))
+                params,
+                n_points=FE_POINTS,
+                n_elements=fe_elements(),
+                cancel=cancel,
+                progress=lambda i, n: self._post(doc, partial(self._on_progress, token, i)),
+            )
         except Cancelled:
             self._post(doc, partial(self._on_stopped, token, "The FE check was cancelled."))
         except (ValueError, ConvergenceError) as e:
-            self._post(doc, partial(self._on_stopped, token,
-                                    f"<span style='color:#b00'>The FE did not finish: {e}"
-                                    "</span>"))
+            self._post(
+                doc,
+                partial(
+                    self._on_stopped,
+                    token,
+                    f"<span style='color:#b00'>The FE did not finish: {e}</span>",
+                ),
+            )
         except Exception as e:  # never a traceback in the page
             log.exception("unexpected error in the FE check")
-            self._post(doc, partial(self._on_stopped, token,
-                                    f"<span style='color:#b00'>Unexpected error in the FE "
-                                    f"({type(e).__name__}: {e})</span>"))
+            self._post(
+                doc,
+                partial(
+                    self._on_stopped,
+                    token,
+                    f"<span style='color:#b00'>Unexpected error in the FE "
+                    f"({type(e).__name__}: {e})</span>",
+                ),
+            )
         else:
-            self._post(doc, partial(self._on_done, token, params, curve,
-                                    time.perf_counter() - t0))
+            self._post(doc, partial(self._on_done, token, params, curve, time.perf_counter() - t0))
 
     @staticmethod
     def _post(doc, fn) -> None:
@@ -159,8 +198,8 @@ class FECheck(pn.viewable.Viewer):
             fn()
             return
         try:
-            doc.add_next_tick_callback(fn)    # thread-safe; runs with the document locked
-        except Exception:                     # the session has gone meanwhile
+            doc.add_next_tick_callback(fn)  # thread-safe; runs with the document locked
+        except Exception:  # the session has gone meanwhile
             log.debug("FE check: session closed before the result arrived", exc_info=True)
 
     # ------------------------------------------------------------------------------ on the loop
@@ -196,4 +235,5 @@ class FECheck(pn.viewable.Viewer):
                 f"Nonlinear FE ({curve.n_elements} elements on the half ring, {len(curve.load)}"
                 f" deflections, {seconds:.1f} s): squares on the load curves. At D = "
                 f"{curve.deflection[-1] * 1e3:.1f} mm the FE load is "
-                f"{curve.load[-1] * 1e-3:.3f} kN.")
+                f"{curve.load[-1] * 1e-3:.3f} kN."
+            )

@@ -32,20 +32,38 @@ class FitFigures:
         self.points: dict[str, ColumnDataSource] = {}
         self.curves: dict[str, ColumnDataSource] = {}
         for key, xlabel, title in (
-                ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
-                ("c", "counter-deflection at the top, u_r(π) − u_r0 [mm]",
-                 "Load vs counter-deflection")):
-            f = figure(title=title, width=520, height=380, tools=TOOLS, x_axis_label=xlabel,
-                       y_axis_label="vertical load F [kN]", name=f"fit_fig_{key}")
-            pts = ColumnDataSource({"x": [], "F": [], "color": [], "label": [], "line": []},
-                                   name=f"fit_points_{key}")
-            cur = ColumnDataSource({"xs": [], "ys": [], "color": [], "fit_label": []},
-                                   name=f"fit_curves_{key}")
+            ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
+            (
+                "c",
+                "counter-deflection at the top, u_r(π) − u_r0 [mm]",
+                "Load vs counter-deflection",
+            ),
+        ):
+            f = figure(
+                title=title,
+                width=520,
+                height=380,
+                tools=TOOLS,
+                x_axis_label=xlabel,
+                y_axis_label="vertical load F [kN]",
+                name=f"fit_fig_{key}",
+            )
+            pts = ColumnDataSource(
+                {"x": [], "F": [], "color": [], "label": [], "line": []}, name=f"fit_points_{key}"
+            )
+            cur = ColumnDataSource(
+                {"xs": [], "ys": [], "color": [], "fit_label": []}, name=f"fit_curves_{key}"
+            )
             r = f.scatter("x", "F", source=pts, color="color", size=7, legend_field="label")
-            f.multi_line("xs", "ys", source=cur, line_color="color", line_width=2,
-                         legend_field="fit_label")
-            f.add_tools(HoverTool(renderers=[r], tooltips=[("line", "@line"), ("x", "@x{0.000}"),
-                                                           ("F [kN]", "@F{0.000}")]))
+            f.multi_line(
+                "xs", "ys", source=cur, line_color="color", line_width=2, legend_field="fit_label"
+            )
+            f.add_tools(
+                HoverTool(
+                    renderers=[r],
+                    tooltips=[("line", "@line"), ("x", "@x{0.000}"), ("F [kN]", "@F{0.000}")],
+                )
+            )
             f.legend.location = "top_left"
             f.legend.label_text_font_size = "10px"
             self.figs.append(f)
@@ -60,9 +78,12 @@ class FitFigures:
             ok = np.isfinite(x)
             idx = [pressures.index(P) for P in m.pressure[ok]]
             self.points[key].data = {
-                "x": x[ok] * 1e3, "F": m.load[ok] * 1e-3, "color": [colors[i] for i in idx],
+                "x": x[ok] * 1e3,
+                "F": m.load[ok] * 1e-3,
+                "color": [colors[i] for i in idx],
                 "label": [f"{pressures[i] * 1e-5:g} bar data" for i in idx],
-                "line": m.line[ok].tolist()}
+                "line": m.line[ok].tolist(),
+            }
             self.curves[key].data = {"xs": [], "ys": [], "color": [], "fit_label": []}
         self.figs[1].visible = m.has_counter_deflection
 
@@ -75,7 +96,8 @@ class FitFigures:
                 "xs": [getattr(c, attr) * 1e3 for c in result.curves],
                 "ys": [c.load * 1e-3 for c in result.curves],
                 "color": colors,
-                "fit_label": [f"{P * 1e-5:g} bar fit" for P, _ in result.params_by_pressure]}
+                "fit_label": [f"{P * 1e-5:g} bar fit" for P, _ in result.params_by_pressure],
+            }
 
     def clear(self) -> None:
         for key in ("D", "c"):

@@ -26,6 +26,7 @@ import panel as pn
 
 from tire2d_core import preset
 from tire2d_core.errors import Cancelled, ConvergenceError
+from tire2d_core.model.params import parameter_specs
 from tire2d_core.studies.fit import (
     K_THETA_C,
     K_THETA_D,
@@ -35,7 +36,6 @@ from tire2d_core.studies.fit import (
     synthetic_measurements,
 )
 from tire2d_core.studies.measurements import MAX_BYTES, Measurements, read_measurements
-from tire2d_core.model.params import parameter_specs
 
 from .fit_plots import FitFigures
 
@@ -54,45 +54,91 @@ _PROGRESS_EVERY_S = 0.15
 def example_measurements() -> Measurements:
     """Synthetic data: :data:`EXAMPLE_TRUE` at 1, 2 and 3 bar, 10 deflections 4–40 mm, with
     counter-deflections, 1 % noise (seed 1)."""
-    m = synthetic_measurements(EXAMPLE_TRUE, [1e5, 2e5, 3e5], np.linspace(4e-3, 40e-3, 10),
-                               noise=0.01, counter_deflection=True, seed=1)
+    m = synthetic_measurements(
+        EXAMPLE_TRUE,
+        [1e5, 2e5, 3e5],
+        np.linspace(4e-3, 40e-3, 10),
+        noise=0.01,
+        counter_deflection=True,
+        seed=1,
+    )
     return dataclasses.replace(m, source="example data (synthetic)")
 
 
 class _ParamRow:
     """Free / per-pressure checkboxes and bounds of one parameter, in display units."""
 
-    def __init__(self, name: str, symbol: str, label: str, unit: str, scale: float,
-                 lo: float | None, hi: float | None, free: bool, per_pressure: bool = True):
+    def __init__(
+        self,
+        name: str,
+        symbol: str,
+        label: str,
+        unit: str,
+        scale: float,
+        lo: float | None,
+        hi: float | None,
+        free: bool,
+        per_pressure: bool = True,
+    ):
         self.name, self.scale, self.unit = name, scale, unit
         cls = name.replace("_", "-")
-        self.free = pn.widgets.Checkbox(label="", value=free, width=24, margin=(12, 2, 0, 8),
-                                        css_classes=[f"fit-free-{cls}"])
-        self.label = pn.pane.HTML(f"<span style='font-size:12.5px'>{symbol}</span> "
-                                  f"<span style='font-size:11px;color:#666'>{label}</span>",
-                                  width=270, margin=(10, 5, 0, 5))
+        self.free = pn.widgets.Checkbox(
+            label="", value=free, width=24, margin=(12, 2, 0, 8), css_classes=[f"fit-free-{cls}"]
+        )
+        self.label = pn.pane.HTML(
+            f"<span style='font-size:12.5px'>{symbol}</span> "
+            f"<span style='font-size:11px;color:#666'>{label}</span>",
+            width=270,
+            margin=(10, 5, 0, 5),
+        )
         self.per_pressure = pn.widgets.Checkbox(
-            label="per pressure", value=False, width=105, margin=(12, 5, 0, 5),
-            visible=per_pressure, css_classes=[f"fit-pp-{cls}"])
-        self.lo = pn.widgets.FloatInput(label=f"lower [{unit}]", value=lo, width=110,
-                                        placeholder="default", css_classes=[f"fit-lo-{cls}"],
-                                        format="0[.][000000]")
-        self.hi = pn.widgets.FloatInput(label=f"upper [{unit}]", value=hi, width=110,
-                                        placeholder="default", css_classes=[f"fit-hi-{cls}"],
-                                        format="0[.][000000]")
-        self.panel = pn.Row(self.free, self.label, self.lo, self.hi, self.per_pressure,
-                            margin=0, css_classes=[f"fit-row-{cls}"])
+            label="per pressure",
+            value=False,
+            width=105,
+            margin=(12, 5, 0, 5),
+            visible=per_pressure,
+            css_classes=[f"fit-pp-{cls}"],
+        )
+        self.lo = pn.widgets.FloatInput(
+            label=f"lower [{unit}]",
+            value=lo,
+            width=110,
+            placeholder="default",
+            css_classes=[f"fit-lo-{cls}"],
+            format="0[.][000000]",
+        )
+        self.hi = pn.widgets.FloatInput(
+            label=f"upper [{unit}]",
+            value=hi,
+            width=110,
+            placeholder="default",
+            css_classes=[f"fit-hi-{cls}"],
+            format="0[.][000000]",
+        )
+        self.panel = pn.Row(
+            self.free,
+            self.label,
+            self.lo,
+            self.hi,
+            self.per_pressure,
+            margin=0,
+            css_classes=[f"fit-row-{cls}"],
+        )
 
     def bounds_si(self) -> tuple[float, float] | None:
         lo, hi = self.lo.value, self.hi.value
         if lo is None and hi is None:
             return None
         if lo is None or hi is None or not (math.isfinite(lo) and math.isfinite(hi)):
-            raise ValueError(f"bounds of {self.name}: give both lower and upper "
-                             f"[{self.unit}] (or leave both empty for the default range)")
+            raise ValueError(
+                f"bounds of {self.name}: give both lower and upper "
+                f"[{self.unit}] (or leave both empty for the default range)"
+            )
         if not lo < hi:
-            raise ValueError(f"bounds of {self.name}: lower ({lo:g} {self.unit}) must be below "
-                             f"upper ({hi:g} {self.unit})")
+            raise ValueError(
+                f"bounds of {self.name}: lower ({lo:g} {self.unit}) must be below "
+                f"upper ({hi:g} {self.unit})"
+            )
         return lo / self.scale, hi / self.scale
 
 
@@ -120,25 +166,52 @@ class FitTab(pn.viewable.Viewer):
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
         self.upload = pn.widgets.FileDropper(
-            accepted_filetypes=[".csv", ".txt", "text/csv", "text/plain"], multiple=False,
-            max_file_size=f"{MAX_BYTES // 1000}KB", layout="compact", width=420,
-            css_classes=["fit-upload"], margin=(8, 10))
+            accepted_filetypes=[".csv", ".txt", "text/csv", "text/plain"],
+            multiple=False,
+            max_file_size=f"{MAX_BYTES // 1000}KB",
+            layout="compact",
+            width=420,
+            css_classes=["fit-upload"],
+            margin=(8, 10),
+        )
         self.upload.param.watch(self._on_upload, "value")
         self.example_button = pn.widgets.Button(
-            label="Use example data", color="default", width=150, css_classes=["fit-example"],
+            label="Use example data",
+            color="default",
+            width=150,
+            css_classes=["fit-example"],
             description="Synthetic data of the thesis's 2 bar tire with EI = 9 N·m², "
-                        "GA = 1.1 kN, K_r^T = 140 kPa, at 1, 2, 3 bar, 1 % noise.")
+            "GA = 1.1 kN, K_r^T = 140 kPa, at 1, 2, 3 bar, 1 % noise.",
+        )
         self.example_button.on_click(self._on_example)
         self.example_download = pn.widgets.FileDownload(
             callback=lambda: io.StringIO(example_measurements().to_csv()),
-            filename="tire2d_example_measurements.csv", label="Example CSV", width=130,
-            color="default", embed=False, css_classes=["fit-example-download"])
-        self.data_status = pn.pane.Alert("", alert_type="danger", visible=False, width=1060,
-                                         margin=(5, 10), css_classes=["fit-data-status"])
-        self.data_summary = pn.pane.HTML("", width=1060, margin=(0, 10),
-                                         css_classes=["fit-data-summary"])
-        self.table = pn.pane.HTML("", width=520, height=300, margin=(5, 10),
-                                  styles={"overflow-y": "auto"}, css_classes=["fit-table"])
+            filename="tire2d_example_measurements.csv",
+            label="Example CSV",
+            width=130,
+            color="default",
+            embed=False,
+            css_classes=["fit-example-download"],
+        )
+        self.data_status = pn.pane.Alert(
+            "",
+            alert_type="danger",
+            visible=False,
+            width=1060,
+            margin=(5, 10),
+            css_classes=["fit-data-status"],
+        )
+        self.data_summary = pn.pane.HTML(
+            "", width=1060, margin=(0, 10), css_classes=["fit-data-summary"]
+        )
+        self.table = pn.pane.HTML(
+            "",
+            width=520,
+            height=300,
+            margin=(5, 10),
+            styles={"overflow-y": "auto"},
+            css_classes=["fit-table"],
+        )
 
         specs = {s.name: s for s in parameter_specs()}
         self.rows: dict[str, _ParamRow] = {}
@@ -146,50 +219,107 @@ class FitTab(pn.viewable.Viewer):
             s = specs[name]
             lo = s.minimum if s.minimum > 0 or not s.log else s.log_floor
             self.rows[name] = _ParamRow(
-                name, s.symbol, s.label + (" (≤ P·b at each pressure)" if name == "F_p" else ""),
-                s.display_unit, s.display_scale, s.to_display(lo), s.to_display(s.maximum),
-                free=name in DEFAULT_FREE)
+                name,
+                s.symbol,
+                s.label + (" (≤ P·b at each pressure)" if name == "F_p" else ""),
+                s.display_unit,
+                s.display_scale,
+                s.to_display(lo),
+                s.to_display(s.maximum),
+                free=name in DEFAULT_FREE,
+            )
         self.k_linear = pn.widgets.Checkbox(
             label="K_θ = C·P + D (thesis 2.1.20): fit C and D instead of one K_θ "
-                 "(data at two or more pressures)", value=False,
-            css_classes=["fit-k-linear"], margin=(8, 10))
-        self.rows[K_THETA_C] = _ParamRow(K_THETA_C, "C", "pressure coefficient of K_θ", "-",
-                                         1.0, None, None, free=True, per_pressure=False)
-        self.rows[K_THETA_D] = _ParamRow(K_THETA_D, "D", "structural K_θ (at 0 bar)", "kPa",
-                                         1e-3, None, None, free=True, per_pressure=False)
+            "(data at two or more pressures)",
+            value=False,
+            css_classes=["fit-k-linear"],
+            margin=(8, 10),
+        )
+        self.rows[K_THETA_C] = _ParamRow(
+            K_THETA_C,
+            "C",
+            "pressure coefficient of K_θ",
+            "-",
+            1.0,
+            None,
+            None,
+            free=True,
+            per_pressure=False,
+        )
+        self.rows[K_THETA_D] = _ParamRow(
+            K_THETA_D,
+            "D",
+            "structural K_θ (at 0 bar)",
+            "kPa",
+            1e-3,
+            None,
+            None,
+            free=True,
+            per_pressure=False,
+        )
         for key in (K_THETA_C, K_THETA_D):
             self.rows[key].free.disabled = True
         self.k_linear.param.watch(self._on_k_linear, "value")
         self._on_k_linear()
 
-        self.run_button = pn.widgets.Button(label="Run fit", color="primary", width=120,
-                                            css_classes=["fit-run"], disabled=True)
+        self.run_button = pn.widgets.Button(
+            label="Run fit", color="primary", width=120, css_classes=["fit-run"], disabled=True
+        )
         self.run_button.on_click(self._on_run)
-        self.cancel_button = pn.widgets.Button(label="Cancel", color="default", width=90,
-                                               css_classes=["fit-cancel"], disabled=True)
+        self.cancel_button = pn.widgets.Button(
+            label="Cancel", color="default", width=90, css_classes=["fit-cancel"], disabled=True
+        )
         self.cancel_button.on_click(self._on_cancel)
-        self.progress = pn.indicators.Progress(value=0, max=100, width=260, visible=False,
-                                               margin=(14, 10), css_classes=["fit-progress"])
-        self.progress_text = pn.pane.HTML("", width=420, margin=(8, 10),
-                                          css_classes=["fit-progress-text"])
-        self.status = pn.pane.Alert("", alert_type="danger", visible=False, width=1060,
-                                    margin=(5, 10), css_classes=["fit-status"])
-        self.warnings = pn.pane.Alert("", alert_type="warning", visible=False, width=1060,
-                                      margin=(5, 10), css_classes=["fit-warnings"])
-        self.result_html = pn.pane.HTML("", width=1060, margin=(5, 10),
-                                        css_classes=["fit-result"])
+        self.progress = pn.indicators.Progress(
+            value=0,
+            max=100,
+            width=260,
+            visible=False,
+            margin=(14, 10),
+            css_classes=["fit-progress"],
+        )
+        self.progress_text = pn.pane.HTML(
+            "", width=420, margin=(8, 10), css_classes=["fit-progress-text"]
+        )
+        self.status = pn.pane.Alert(
+            "",
+            alert_type="danger",
+            visible=False,
+            width=1060,
+            margin=(5, 10),
+            css_classes=["fit-status"],
+        )
+        self.warnings = pn.pane.Alert(
+            "",
+            alert_type="warning",
+            visible=False,
+            width=1060,
+            margin=(5, 10),
+            css_classes=["fit-warnings"],
+        )
+        self.result_html = pn.pane.HTML("", width=1060, margin=(5, 10), css_classes=["fit-result"])
         self.apply_select = pn.widgets.Select(
-            label="Fitted set to apply (pressure)", options={}, width=240, disabled=True,
+            label="Fitted set to apply (pressure)",
+            options={},
+            width=240,
+            disabled=True,
             css_classes=["fit-apply-pressure"],
             description="Per-pressure parameters and K_θ = C·P + D differ between pressures; "
-                        "the sidebar takes the whole set at the pressure chosen here, P "
-                        "included.")
+            "the sidebar takes the whole set at the pressure chosen here, P "
+            "included.",
+        )
         self.apply_button = pn.widgets.Button(
-            label="Apply fitted values to the sliders", color="success", width=260,
-            disabled=True, css_classes=["fit-apply"], margin=(22, 10))
+            label="Apply fitted values to the sliders",
+            color="success",
+            width=260,
+            disabled=True,
+            css_classes=["fit-apply"],
+            margin=(22, 10),
+        )
         self.apply_button.on_click(self._on_apply)
-        self.apply_note = pn.pane.HTML("", width=500, margin=(24, 10),
-                                       css_classes=["fit-apply-note"])
+        self.apply_note = pn.pane.HTML(
+            "", width=500, margin=(24, 10), css_classes=["fit-apply-note"]
+        )
 
     def __panel__(self):
         intro = pn.pane.Markdown(
@@ -199,26 +329,50 @@ class FitTab(pn.viewable.Viewer):
             "means not measured). Tick the parameters to fit and their bounds; the others, "
             "and the start values, are the **sidebar's design**. Parameters are shared by all "
             "pressures unless *per pressure* is ticked.",
-            width=1060, margin=(5, 10))
-        head = pn.Row(pn.pane.HTML("<b>free</b>", width=34, margin=(0, 0, 0, 8)),
-                      pn.pane.HTML("<b>parameter</b>", width=270, margin=(0, 5)),
-                      pn.pane.HTML("<b>bounds</b> (engineering units)", width=240,
-                                   margin=(0, 5)), margin=0)
+            width=1060,
+            margin=(5, 10),
+        )
+        head = pn.Row(
+            pn.pane.HTML("<b>free</b>", width=34, margin=(0, 0, 0, 8)),
+            pn.pane.HTML("<b>parameter</b>", width=270, margin=(0, 5)),
+            pn.pane.HTML("<b>bounds</b> (engineering units)", width=240, margin=(0, 5)),
+            margin=0,
+        )
         rows = [self.rows[n].panel for n in STIFFNESS_NAMES]
         return pn.Column(
             intro,
             pn.Row(self.upload, self.example_button, self.example_download, margin=(0, 5)),
-            self.data_status, self.data_summary,
-            pn.Row(pn.Column(head, *rows, self.k_linear, self.rows[K_THETA_C].panel,
-                             self.rows[K_THETA_D].panel, margin=0, width=800),
-                   margin=(0, 5)),
-            pn.Row(self.run_button, self.cancel_button, self.progress, self.progress_text,
-                   margin=(0, 5)),
-            self.status, self.warnings, self.result_html,
+            self.data_status,
+            self.data_summary,
+            pn.Row(
+                pn.Column(
+                    head,
+                    *rows,
+                    self.k_linear,
+                    self.rows[K_THETA_C].panel,
+                    self.rows[K_THETA_D].panel,
+                    margin=0,
+                    width=800,
+                ),
+                margin=(0, 5),
+            ),
+            pn.Row(
+                self.run_button,
+                self.cancel_button,
+                self.progress,
+                self.progress_text,
+                margin=(0, 5),
+            ),
+            self.status,
+            self.warnings,
+            self.result_html,
             pn.Row(*(pn.pane.Bokeh(f, margin=(5, 10)) for f in self.figs.figs)),
             pn.Row(self.apply_select, self.apply_button, self.apply_note, margin=(0, 5)),
-            pn.pane.HTML("<b>Data</b> (first lines)", margin=(5, 10)), self.table,
-            margin=0, css_classes=["fit-tab"])
+            pn.pane.HTML("<b>Data</b> (first lines)", margin=(5, 10)),
+            self.table,
+            margin=0,
+            css_classes=["fit-tab"],
+        )
 
     # ------------------------------------------------------------------------------ data
     def _on_k_linear(self, event=None) -> None:
@@ -232,8 +386,9 @@ class FitTab(pn.viewable.Viewer):
             return
         name, value = next(iter(event.new.items()))
         try:
-            data = read_measurements(value if isinstance(value, bytes) else value.encode(),
-                                     name=name)
+            data = read_measurements(
+                value if isinstance(value, bytes) else value.encode(), name=name
+            )
         except ValueError as e:
             self._set_data(None, str(e))
             return
@@ -243,7 +398,7 @@ class FitTab(pn.viewable.Viewer):
         self._set_data(example_measurements())
 
     def _set_data(self, data: Measurements | None, error: str = "") -> None:
-        if self._cancel is not None:        # new data: a running fit is of the old data
+        if self._cancel is not None:  # new data: a running fit is of the old data
             self._cancel.set()
             self._generation += 1
         with pn.io.hold():
@@ -265,7 +420,9 @@ class FitTab(pn.viewable.Viewer):
             n_c = int(np.isfinite(data.counter_deflection).sum())
             self.data_summary.object = (
                 f"<b>{html.escape(data.source)}</b>: {len(data)} points at {pressures} bar"
-                + (f", {n_c} with counter-deflection" if n_c else "") + ".")
+                + (f", {n_c} with counter-deflection" if n_c else "")
+                + "."
+            )
             self.table.object = _table_html(data)
 
     # ------------------------------------------------------------------------------ fit
@@ -275,8 +432,11 @@ class FitTab(pn.viewable.Viewer):
             raise ValueError("no data: upload a CSV or use the example data first")
         design = self._dash.current_design()
         linear = self.k_linear.value
-        free = [n for n in STIFFNESS_NAMES if self.rows[n].free.value
-                and not (linear and n == "K_theta")]
+        free = [
+            n
+            for n in STIFFNESS_NAMES
+            if self.rows[n].free.value and not (linear and n == "K_theta")
+        ]
         if not free and not linear:
             raise ValueError("no free parameter: tick at least one")
         bounds = {}
@@ -285,9 +445,17 @@ class FitTab(pn.viewable.Viewer):
             if b is not None:
                 bounds[n] = b
         per_pressure = [n for n in free if self.rows[n].per_pressure.value]
-        return dict(free=free, start=design.params, bounds=bounds, per_pressure=per_pressure,
-                    k_theta_linear_in_pressure=linear, max_nfev=MAX_NFEV, m=design.m,
-                    corrected=design.corrected, sidewall_law=design.sidewall_law)
+        return dict(
+            free=free,
+            start=design.params,
+            bounds=bounds,
+            per_pressure=per_pressure,
+            k_theta_linear_in_pressure=linear,
+            max_nfev=MAX_NFEV,
+            m=design.m,
+            corrected=design.corrected,
+            sidewall_law=design.sidewall_law,
+        )
 
     def _on_run(self, event=None) -> None:
         try:
@@ -298,8 +466,10 @@ class FitTab(pn.viewable.Viewer):
         self._generation += 1
         generation = self._generation
         cancel = self._cancel = threading.Event()
-        k = (len(options["free"]) * (len(self._data.pressures) if options["per_pressure"] else 1)
-             + 2 * options["k_theta_linear_in_pressure"])
+        k = (
+            len(options["free"]) * (len(self._data.pressures) if options["per_pressure"] else 1)
+            + 2 * options["k_theta_linear_in_pressure"]
+        )
         with pn.io.hold():
             self.status.visible = False
             self.run_button.disabled = True
@@ -312,15 +482,20 @@ class FitTab(pn.viewable.Viewer):
         if doc is None or doc.session_context is None:
             self._finish(generation, self._compute(options, cancel, None, generation))
             return
-        threading.Thread(target=self._work, args=(doc, generation, options, cancel),
-                         daemon=True, name="tire2d-fit").start()
+        threading.Thread(
+            target=self._work,
+            args=(doc, generation, options, cancel),
+            daemon=True,
+            name="tire2d-fit",
+        ).start()
 
     def _work(self, doc, generation: int, options: dict[str, Any], cancel) -> None:
         result = self._compute(options, cancel, doc, generation)
         doc.add_next_tick_callback(partial(self._finish, generation, result))
 
-    def _compute(self, options: dict[str, Any], cancel: threading.Event, doc,
-                 generation: int) -> tuple[str, Any]:
+    def _compute(
+        self, options: dict[str, Any], cancel: threading.Event, doc, generation: int
+    ) -> tuple[str, Any]:
         last = [0.0]
 
         def progress(nfev: int, rms: float) -> None:
@@ -371,7 +546,9 @@ class FitTab(pn.viewable.Viewer):
         self.status.visible = False
         self.progress_text.object = (
             f"done: {r.nfev} model evaluations, "
-            + ("converged" if r.success else "<b>not converged</b>") + f" ({r.message})")
+            + ("converged" if r.success else "<b>not converged</b>")
+            + f" ({r.message})"
+        )
         self.figs.show_fit(r)
         self.result_html.object = _result_html(r)
         lines = [*r.warnings, *(f"note: {n}" for n in r.notes)]
@@ -408,8 +585,9 @@ class FitTab(pn.viewable.Viewer):
         P = self.apply_select.value
         params = dict(self._result.params_by_pressure)[P]
         self._dash.apply_params(params)
-        self.apply_note.object = (f"Applied the fitted set at {P * 1e-5:g} bar to the sidebar "
-                                  "(see the Design tab).")
+        self.apply_note.object = (
+            f"Applied the fitted set at {P * 1e-5:g} bar to the sidebar (see the Design tab)."
+        )
 
 
 def _fmt(x: float) -> str:
@@ -422,35 +600,56 @@ def _result_html(r: FitResult) -> str:
     for label in r.free:
         name = label.split("@")[0]
         spec = specs.get(name)
-        scale, unit = ((spec.display_scale, spec.display_unit) if spec else
-                       ((1e-3, "kPa") if name == K_THETA_D else (1.0, "-")))
+        scale, unit = (
+            (spec.display_scale, spec.display_unit)
+            if spec
+            else ((1e-3, "kPa") if name == K_THETA_D else (1.0, "-"))
+        )
         v, se = r.values[label] * scale, r.stderr[label] * scale
         lo, hi = (x * scale for x in r.ci95[label])
-        rows.append(f"<tr><td>{html.escape(label)}</td><td data-v='{label}'>{_fmt(v)}</td>"
-                    f"<td>± {_fmt(se)}</td><td>{html.escape(unit)}</td>"
-                    f"<td>[{_fmt(lo)}, {_fmt(hi)}]</td></tr>")
-    rms_c = (f", counter-deflection {r.rms_counter_deflection_m * 1e3:.4g} mm"
-             if math.isfinite(r.rms_counter_deflection_m) else "")
+        rows.append(
+            f"<tr><td>{html.escape(label)}</td><td data-v='{label}'>{_fmt(v)}</td>"
+            f"<td>± {_fmt(se)}</td><td>{html.escape(unit)}</td>"
+            f"<td>[{_fmt(lo)}, {_fmt(hi)}]</td></tr>"
+        )
+    rms_c = (
+        f", counter-deflection {r.rms_counter_deflection_m * 1e3:.4g} mm"
+        if math.isfinite(r.rms_counter_deflection_m)
+        else ""
+    )
     style = "border-collapse:collapse;font-size:13px"
-    return (f"<table style='{style}' cellpadding='4'><tr style='background:#eef'>"
-            "<th>parameter</th><th>fitted</th><th>standard error</th><th>unit</th>"
-            "<th>95 % interval</th></tr>" + "".join(rows) + "</table>"
-            f"<div style='font-size:13px;margin-top:4px'>RMS residual: load "
-            f"<b data-q='rms'>{r.rms_load_N * 1e-3:.4g}</b> kN{rms_c}; condition number "
-            f"{r.condition_number:.3g}.</div>")
+    return (
+        f"<table style='{style}' cellpadding='4'><tr style='background:#eef'>"
+        "<th>parameter</th><th>fitted</th><th>standard error</th><th>unit</th>"
+        "<th>95 % interval</th></tr>" + "".join(rows) + "</table>"
+        f"<div style='font-size:13px;margin-top:4px'>RMS residual: load "
+        f"<b data-q='rms'>{r.rms_load_N * 1e-3:.4g}</b> kN{rms_c}; condition number "
+        f"{r.condition_number:.3g}.</div>"
+    )
 
 
 def _table_html(m: Measurements, limit: int = 200) -> str:
     cells = []
     for i in range(min(len(m), limit)):
-        vals = (m.pressure[i] * 1e-5, m.deflection[i] * 1e3, m.load[i] * 1e-3,
-                m.counter_deflection[i] * 1e3)
-        cells.append(f"<tr><td>{int(m.line[i]) or i + 1}</td>"
-                     + "".join(f"<td>{'' if math.isnan(v) else f'{v:.5g}'}</td>" for v in vals)
-                     + "</tr>")
-    more = (f"<div style='color:#666'>… and {len(m) - limit} more lines</div>"
-            if len(m) > limit else "")
-    return ("<table style='border-collapse:collapse;font-size:12px' cellpadding='3'>"
-            "<tr style='background:#eef'><th>line</th><th>pressure [bar]</th>"
-            "<th>deflection [mm]</th><th>load [kN]</th><th>counter-defl. [mm]</th></tr>"
-            + "".join(cells) + "</table>" + more)
+        vals = (
+            m.pressure[i] * 1e-5,
+            m.deflection[i] * 1e3,
+            m.load[i] * 1e-3,
+            m.counter_deflection[i] * 1e3,
+        )
+        cells.append(
+            f"<tr><td>{int(m.line[i]) or i + 1}</td>"
+            + "".join(f"<td>{'' if math.isnan(v) else f'{v:.5g}'}</td>" for v in vals)
+            + "</tr>"
+        )
+    more = (
+        f"<div style='color:#666'>… and {len(m) - limit} more lines</div>" if len(m) > limit else ""
+    )
+    return (
+        "<table style='border-collapse:collapse;font-size:12px' cellpadding='3'>"
+        "<tr style='background:#eef'><th>line</th><th>pressure [bar]</th>"
+        "<th>deflection [mm]</th><th>load [kN]</th><th>counter-defl. [mm]</th></tr>"
+        + "".join(cells)
+        + "</table>"
+        + more
+    )

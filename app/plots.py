@@ -53,49 +53,120 @@ class Plots:
 
     # ------------------------------------------------------------------------------ building
     def _build_shape(self) -> None:
-        f = figure(title="Deformed belt", width=560, height=560, match_aspect=True,
-                   x_axis_label="horizontal position from the wheel centre x [mm]",
-                   y_axis_label="height above the wheel centre y [mm]", tools=TOOLS,
-                   name="fig_shape")
+        f = figure(
+            title="Deformed belt",
+            width=560,
+            height=560,
+            match_aspect=True,
+            x_axis_label="horizontal position from the wheel centre x [mm]",
+            y_axis_label="height above the wheel centre y [mm]",
+            tools=TOOLS,
+            name="fig_shape",
+        )
         self.ground = ColumnDataSource(_empty("left", "right", "top", "bottom"), name="ground")
-        f.quad(left="left", right="right", top="top", bottom="bottom", source=self.ground,
-               fill_color="#d9c7a7", fill_alpha=0.6, line_color="#7a6a4f",
-               legend_label="ground (rigid, flat)")
+        f.quad(
+            left="left",
+            right="right",
+            top="top",
+            bottom="bottom",
+            source=self.ground,
+            fill_color="#d9c7a7",
+            fill_alpha=0.6,
+            line_color="#7a6a4f",
+            legend_label="ground (rigid, flat)",
+        )
         self.circle = ColumnDataSource(_empty("x", "y"), name="circle")
-        f.line("x", "y", source=self.circle, line_dash="dashed", color="#888888", line_width=1.5,
-               legend_label="unloaded inflated belt")
+        f.line(
+            "x",
+            "y",
+            source=self.circle,
+            line_dash="dashed",
+            color="#888888",
+            line_width=1.5,
+            legend_label="unloaded inflated belt",
+        )
         self.shape = ColumnDataSource(_empty("x", *REGION_CODES), name="shape_source")
         for kind, (color, label) in REGION_STYLE.items():
             f.line("x", kind, source=self.shape, color=color, line_width=3.5, legend_label=label)
         self.marks = ColumnDataSource(_empty("x0", "y0", "x1", "y1"), name="marks")
-        f.segment("x0", "y0", "x1", "y1", source=self.marks, color="#444444", line_dash="dotted",
-                  line_width=1.2)
+        f.segment(
+            "x0",
+            "y0",
+            "x1",
+            "y1",
+            source=self.marks,
+            color="#444444",
+            line_dash="dotted",
+            line_width=1.2,
+        )
         self.mark_labels = ColumnDataSource(_empty("x", "y", "text", "align"), name="mark_labels")
-        f.text("x", "y", text="text", source=self.mark_labels, text_font_size="11px",
-               text_align="align", text_baseline="middle", text_color="#222222")
+        f.text(
+            "x",
+            "y",
+            text="text",
+            source=self.mark_labels,
+            text_font_size="11px",
+            text_align="align",
+            text_baseline="middle",
+            text_color="#222222",
+        )
         f.scatter([0], [0], marker="cross", size=12, color="black", legend_label="wheel centre")
         legend = f.legend[0]
         f.center = [r for r in f.center if r is not legend]
-        legend.update(ncols=2, label_text_font_size="10px", spacing=0, padding=2, margin=2,
-                      border_line_alpha=0, location="center")
+        legend.update(
+            ncols=2,
+            label_text_font_size="10px",
+            spacing=0,
+            padding=2,
+            margin=2,
+            border_line_alpha=0,
+            location="center",
+        )
         f.add_layout(legend, "below")
         self.fig_shape = f
 
     def _build_pressure(self) -> None:
-        f = figure(title="Contact pressure along the patch", width=520, height=300,
-                   x_axis_label="position along the ground from the patch centre x [mm]",
-                   y_axis_label="contact pressure [bar]", tools=TOOLS, name="fig_pressure")
+        f = figure(
+            title="Contact pressure along the patch",
+            width=520,
+            height=300,
+            x_axis_label="position along the ground from the patch centre x [mm]",
+            y_axis_label="contact pressure [bar]",
+            tools=TOOLS,
+            name="fig_pressure",
+        )
         self.pressure = ColumnDataSource(_empty("x", "p"), name="pressure_source")
-        r = f.line("x", "p", source=self.pressure, color=REGION_STYLE["contact"][0], line_width=3,
-                   legend_label="ground contact pressure")
+        r = f.line(
+            "x",
+            "p",
+            source=self.pressure,
+            color=REGION_STYLE["contact"][0],
+            line_width=3,
+            legend_label="ground contact pressure",
+        )
         self.p_ref = ColumnDataSource(_empty("x", "p"), name="p_ref")
-        f.line("x", "p", source=self.p_ref, color="black", line_dash="dashed", line_width=1.5,
-               legend_label="inflation pressure P")
+        f.line(
+            "x",
+            "p",
+            source=self.p_ref,
+            color="black",
+            line_dash="dashed",
+            line_width=1.5,
+            legend_label="inflation pressure P",
+        )
         self.p_mean = ColumnDataSource(_empty("x", "p"), name="p_mean")
-        f.line("x", "p", source=self.p_mean, color="#555555", line_dash="dotted", line_width=1.5,
-               legend_label="mean contact pressure")
-        f.add_tools(HoverTool(renderers=[r], tooltips=[("x", "@x{0.0} mm"),
-                                                       ("pressure", "@p{0.000} bar")]))
+        f.line(
+            "x",
+            "p",
+            source=self.p_mean,
+            color="#555555",
+            line_dash="dotted",
+            line_width=1.5,
+            legend_label="mean contact pressure",
+        )
+        f.add_tools(
+            HoverTool(renderers=[r], tooltips=[("x", "@x{0.0} mm"), ("pressure", "@p{0.000} bar")])
+        )
         f.y_range.start = 0
         f.legend.location = "bottom_center"
         f.legend.label_text_font_size = "10px"
@@ -104,26 +175,46 @@ class Plots:
 
     def _build_fields(self) -> None:
         self.fields = ColumnDataSource(_empty("theta", "N", "V", "M"), name="fields_source")
-        self.bands = {k: ColumnDataSource(_empty("x0", "x1"), name=f"band_{k}")
-                      for k in REGION_CODES}
+        self.bands = {
+            k: ColumnDataSource(_empty("x0", "x1"), name=f"band_{k}") for k in REGION_CODES
+        }
         x_range = Range1d(-180, 180, bounds=(-180, 180))
         figs = []
-        specs = [("N", "normal force N [kN]", "#000000"),
-                 ("V", "shear force V [kN]", "#000000"),
-                 ("M", "moment M [N·m]", "#000000")]
+        specs = [
+            ("N", "normal force N [kN]", "#000000"),
+            ("V", "shear force V [kN]", "#000000"),
+            ("M", "moment M [N·m]", "#000000"),
+        ]
         for i, (col, ylabel, color) in enumerate(specs):
-            f = figure(width=520, height=170 if i < 2 else 200, x_range=x_range, tools=TOOLS,
-                       y_axis_label=ylabel, name=f"fig_{col}",
-                       title=("Belt forces around the tire (θ = 0 at the contact centre)"
-                              if i == 0 else None))
+            f = figure(
+                width=520,
+                height=170 if i < 2 else 200,
+                x_range=x_range,
+                tools=TOOLS,
+                y_axis_label=ylabel,
+                name=f"fig_{col}",
+                title=(
+                    "Belt forces around the tire (θ = 0 at the contact centre)" if i == 0 else None
+                ),
+            )
             for kind, (bcolor, label) in REGION_STYLE.items():
                 kw = {"legend_label": label.split(" (")[0]} if i == 0 else {}
-                f.vstrip(x0="x0", x1="x1", source=self.bands[kind], fill_color=bcolor,
-                         fill_alpha=0.12, line_color=None, **kw)
+                f.vstrip(
+                    x0="x0",
+                    x1="x1",
+                    source=self.bands[kind],
+                    fill_color=bcolor,
+                    fill_alpha=0.12,
+                    line_color=None,
+                    **kw,
+                )
             r = f.line("theta", col, source=self.fields, color=color, line_width=2)
             f.y_range = DataRange1d(renderers=[r], range_padding=0.08)
-            f.add_tools(HoverTool(renderers=[r], tooltips=[("θ", "@theta{0.0}°"),
-                                                           (col, f"@{col}{{0.000}}")]))
+            f.add_tools(
+                HoverTool(
+                    renderers=[r], tooltips=[("θ", "@theta{0.0}°"), (col, f"@{col}{{0.000}}")]
+                )
+            )
             if i == 2:
                 f.xaxis.axis_label = "angle from the contact centre θ [deg]"
             f.xaxis.ticker = list(range(-180, 181, 30))
@@ -140,38 +231,86 @@ class Plots:
     def _build_curves(self) -> None:
         self.curve = ColumnDataSource(_empty("D", "c", "F", "t"), name="curve_source")
         self.point = ColumnDataSource(_empty("D", "c", "F", "t"), name="point_source")
-        self.pins = [ColumnDataSource(_empty("D", "c", "F", "t"), name=f"pin{k}_source")
-                     for k in range(MAX_PINS)]
+        self.pins = [
+            ColumnDataSource(_empty("D", "c", "F", "t"), name=f"pin{k}_source")
+            for k in range(MAX_PINS)
+        ]
         self.pin_items: list[list] = [[], []]
         self.fe_curve = ColumnDataSource(_empty("D", "c", "F"), name="fe_curve_source")
         self.fe_items: list = []
         figs = []
-        for j, (xcol, xlabel, title) in enumerate([
+        for j, (xcol, xlabel, title) in enumerate(
+            [
                 ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
-                ("c", "counter-deflection at the top, u_r(π) − u_r0 [mm]",
-                 "Load vs counter-deflection")]):
-            f = figure(title=title + " (θ_L from 0.5° to 20°)", width=520, height=340,
-                       x_axis_label=xlabel, y_axis_label="vertical load F [kN]", tools=TOOLS,
-                       name=f"fig_curve_{xcol}")
-            legend = Legend(location="top_left", label_text_font_size="10px",
-                            background_fill_alpha=0.75, spacing=0, padding=4,
-                            click_policy="hide")
+                (
+                    "c",
+                    "counter-deflection at the top, u_r(π) − u_r0 [mm]",
+                    "Load vs counter-deflection",
+                ),
+            ]
+        ):
+            f = figure(
+                title=title + " (θ_L from 0.5° to 20°)",
+                width=520,
+                height=340,
+                x_axis_label=xlabel,
+                y_axis_label="vertical load F [kN]",
+                tools=TOOLS,
+                name=f"fig_curve_{xcol}",
+            )
+            legend = Legend(
+                location="top_left",
+                label_text_font_size="10px",
+                background_fill_alpha=0.75,
+                spacing=0,
+                padding=4,
+                click_policy="hide",
+            )
             f.add_layout(legend)
-            r = f.line(xcol, "F", source=self.curve, color="#000000", line_width=2.5,
-                       legend_label="current design")
-            f.add_tools(HoverTool(renderers=[r], tooltips=[
-                ("θ_L", "@t{0.0}°"), ("D", "@D{0.00} mm"), ("counter", "@c{0.000} mm"),
-                ("F", "@F{0.000} kN")]))
-            f.scatter(xcol, "F", source=self.point, size=11, color="#d62728",
-                      legend_label="current θ_L")
+            r = f.line(
+                xcol,
+                "F",
+                source=self.curve,
+                color="#000000",
+                line_width=2.5,
+                legend_label="current design",
+            )
+            f.add_tools(
+                HoverTool(
+                    renderers=[r],
+                    tooltips=[
+                        ("θ_L", "@t{0.0}°"),
+                        ("D", "@D{0.00} mm"),
+                        ("counter", "@c{0.000} mm"),
+                        ("F", "@F{0.000} kN"),
+                    ],
+                )
+            )
+            f.scatter(
+                xcol, "F", source=self.point, size=11, color="#d62728", legend_label="current θ_L"
+            )
             for k, src in enumerate(self.pins):
-                pr = f.line(xcol, "F", source=src, color=PIN_COLORS[k], line_width=2,
-                            line_dash="dashed", legend_label=f"pin {k + 1}")
+                pr = f.line(
+                    xcol,
+                    "F",
+                    source=src,
+                    color=PIN_COLORS[k],
+                    line_width=2,
+                    line_dash="dashed",
+                    legend_label=f"pin {k + 1}",
+                )
                 item = next(it for it in f.legend[0].items if pr in it.renderers)
                 item.visible = False
                 self.pin_items[j].append(item)
-            fr = f.scatter(xcol, "F", source=self.fe_curve, marker="square", size=7,
-                           color="#e6550d", legend_label="nonlinear FE (check)")
+            fr = f.scatter(
+                xcol,
+                "F",
+                source=self.fe_curve,
+                marker="square",
+                size=7,
+                color="#e6550d",
+                legend_label="nonlinear FE (check)",
+            )
             f.line(xcol, "F", source=self.fe_curve, color="#e6550d", line_width=1.2)
             item = next(it for it in f.legend[0].items if fr in it.renderers)
             item.visible = False
@@ -205,8 +344,12 @@ class Plots:
         self.circle.data = {"x": R_i * np.sin(circ) * 1e3, "y": -R_i * np.cos(circ) * 1e3}
         yg = (-R_i + mag * (sol.ground_y + R_i)) * 1e3
         half = 1.15 * R_i * 1e3
-        self.ground.data = {"left": [-half], "right": [half], "top": [yg],
-                            "bottom": [yg - 0.06 * R_i * 1e3]}
+        self.ground.data = {
+            "left": [-half],
+            "right": [half],
+            "top": [yg],
+            "bottom": [yg - 0.06 * R_i * 1e3],
+        }
         # rays from the wheel centre to the belt at ±θ_L and ±θ_S
         x0, y0, x1, y1, lx, ly, lt, la = [], [], [], [], [], [], [], []
         marks = [("θ_L", sol.theta_L)]
@@ -228,8 +371,7 @@ class Plots:
         self.mark_labels.data = {"x": lx, "y": ly, "text": lt, "align": la}
         mag_text = "true scale (×1)" if mag == 1 else f"displacements ×{mag:g}"
         if mag != requested:
-            mag_text += (f" (×{requested:g} requested: reduced so the displacements stay below "
-                         "R/4)")
+            mag_text += f" (×{requested:g} requested: reduced so the displacements stay below R/4)"
         self.fig_shape.title.text = f"Deformed belt, θ_L = {sol.theta_L_deg:.2f}°, {mag_text}"
 
         # contact pressure along the patch (true scale)
@@ -241,13 +383,12 @@ class Plots:
         ext = [-1.15 * half_patch, 1.15 * half_patch]
         P = sol.params.P * 1e-5
         self.p_ref.data = {"x": ext, "p": [P, P]}
-        self.p_mean.data = {"x": [-half_patch, half_patch],
-                            "p": [sol.mean_pressure * 1e-5] * 2}
-        self.fig_pressure.title.text = (f"Contact pressure along the patch "
-                                        f"(length {sol.contact_length * 1e3:.1f} mm)")
+        self.p_mean.data = {"x": [-half_patch, half_patch], "p": [sol.mean_pressure * 1e-5] * 2}
+        self.fig_pressure.title.text = (
+            f"Contact pressure along the patch (length {sol.contact_length * 1e3:.1f} mm)"
+        )
 
-        self.fields.data = {"theta": np.degrees(th), "N": fl.N * 1e-3, "V": fl.V * 1e-3,
-                            "M": fl.M}
+        self.fields.data = {"theta": np.degrees(th), "N": fl.N * 1e-3, "V": fl.V * 1e-3, "M": fl.M}
         strips = {k: ([], []) for k in REGION_CODES}
         for r in sol.regions:
             a, b = math.degrees(r.start), math.degrees(r.end)
@@ -263,15 +404,27 @@ class Plots:
 
     def update_curves(self, curve, sol, pins: list[tuple[object, str]]) -> None:
         """Current load curve, the θ_L marker, and the pinned designs' curves."""
-        self.curve.data = {"D": curve.deflection * 1e3, "c": curve.counter_deflection * 1e3,
-                           "F": curve.load * 1e-3, "t": curve.theta_L_deg}
-        self.point.data = {"D": [sol.deflection * 1e3], "c": [sol.counter_deflection * 1e3],
-                           "F": [sol.load * 1e-3], "t": [sol.theta_L_deg]}
+        self.curve.data = {
+            "D": curve.deflection * 1e3,
+            "c": curve.counter_deflection * 1e3,
+            "F": curve.load * 1e-3,
+            "t": curve.theta_L_deg,
+        }
+        self.point.data = {
+            "D": [sol.deflection * 1e3],
+            "c": [sol.counter_deflection * 1e3],
+            "F": [sol.load * 1e-3],
+            "t": [sol.theta_L_deg],
+        }
         for k, src in enumerate(self.pins):
             if k < len(pins):
                 pc, label = pins[k]
-                src.data = {"D": pc.deflection * 1e3, "c": pc.counter_deflection * 1e3,
-                            "F": pc.load * 1e-3, "t": pc.theta_L_deg}
+                src.data = {
+                    "D": pc.deflection * 1e3,
+                    "c": pc.counter_deflection * 1e3,
+                    "F": pc.load * 1e-3,
+                    "t": pc.theta_L_deg,
+                }
             else:
                 src.data = _empty("D", "c", "F", "t")
             for items in self.pin_items:
@@ -284,17 +437,31 @@ class Plots:
         if curve is None:
             self.fe_curve.data = _empty("D", "c", "F")
         else:
-            self.fe_curve.data = {"D": curve.deflection * 1e3,
-                                  "c": curve.counter_deflection * 1e3, "F": curve.load * 1e-3}
+            self.fe_curve.data = {
+                "D": curve.deflection * 1e3,
+                "c": curve.counter_deflection * 1e3,
+                "F": curve.load * 1e-3,
+            }
         for item in self.fe_items:
             item.visible = curve is not None
 
     def _autohide(self) -> None:
-        for f in (self.fig_shape, self.fig_pressure, self.fig_N, self.fig_V, self.fig_M,
-                  self.fig_curve_D, self.fig_curve_c):
+        for f in (
+            self.fig_shape,
+            self.fig_pressure,
+            self.fig_N,
+            self.fig_V,
+            self.fig_M,
+            self.fig_curve_D,
+            self.fig_curve_c,
+        ):
             f.toolbar.autohide = True
 
     def figures(self) -> dict[str, object]:
-        return {"shape": self.fig_shape, "pressure": self.fig_pressure,
-                "fields": self.fields_column, "curve_D": self.fig_curve_D,
-                "curve_c": self.fig_curve_c}
+        return {
+            "shape": self.fig_shape,
+            "pressure": self.fig_pressure,
+            "fields": self.fields_column,
+            "curve_D": self.fig_curve_D,
+            "curve_c": self.fig_curve_c,
+        }

@@ -43,18 +43,36 @@ class SweepFigures:
     """Load vs deflection and load vs counter-deflection, one line per level (Figs. 4.1–4.13)."""
 
     def __init__(self) -> None:
-        self.lines = ColumnDataSource({"D": [], "c": [], "F": [], "color": [], "label": [],
-                                       "width": []}, name="sens_sweep_source")
+        self.lines = ColumnDataSource(
+            {"D": [], "c": [], "F": [], "color": [], "label": [], "width": []},
+            name="sens_sweep_source",
+        )
         self.figs = []
         for xcol, xlabel, title in (
-                ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
-                ("c", "counter-deflection at the top, u_r(π) − u_r0 [mm]",
-                 "Load vs counter-deflection")):
-            f = figure(title=title, width=520, height=360, tools=TOOLS,
-                       x_axis_label=xlabel, y_axis_label="vertical load F [kN]",
-                       name=f"fig_sens_{xcol}")
-            r = f.multi_line(xcol, "F", source=self.lines, line_color="color",
-                             line_width="width", legend_field="label")
+            ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
+            (
+                "c",
+                "counter-deflection at the top, u_r(π) − u_r0 [mm]",
+                "Load vs counter-deflection",
+            ),
+        ):
+            f = figure(
+                title=title,
+                width=520,
+                height=360,
+                tools=TOOLS,
+                x_axis_label=xlabel,
+                y_axis_label="vertical load F [kN]",
+                name=f"fig_sens_{xcol}",
+            )
+            r = f.multi_line(
+                xcol,
+                "F",
+                source=self.lines,
+                line_color="color",
+                line_width="width",
+                legend_field="label",
+            )
             f.add_tools(HoverTool(renderers=[r], tooltips=[("level", "@label")]))
             f.legend.location = "top_left"
             f.legend.label_text_font_size = "10px"
@@ -74,33 +92,58 @@ class SweepFigures:
             "c": [c.counter_deflection * 1e3 for c in sweep.curves],
             "F": [c.load * 1e-3 for c in sweep.curves],
             "color": colors,
-            "label": [level_label(spec, f, v)
-                      for f, v in zip(sweep.factors, sweep.values, strict=True)],
-            "width": [3.0 if k == base and np.isclose(sweep.factors[k], 1.0) else 2.0
-                      for k in range(len(sweep.factors))],
+            "label": [
+                level_label(spec, f, v) for f, v in zip(sweep.factors, sweep.values, strict=True)
+            ],
+            "width": [
+                3.0 if k == base and np.isclose(sweep.factors[k], 1.0) else 2.0
+                for k in range(len(sweep.factors))
+            ],
         }
         for f in self.figs:
-            f.title.text = (f"{f.title.text.split(':')[0]}: {spec.label} ({spec.symbol}) "
-                            f"varied ×{sweep.factors[0]:.3g} … ×{sweep.factors[-1]:.3g}")
+            f.title.text = (
+                f"{f.title.text.split(':')[0]}: {spec.label} ({spec.symbol}) "
+                f"varied ×{sweep.factors[0]:.3g} … ×{sweep.factors[-1]:.3g}"
+            )
 
 
 class TornadoFigure:
     """Normalized sensitivities ∂ln F/∂ln p, two bars per input, largest on top."""
 
     def __init__(self) -> None:
-        self.bars = ColumnDataSource({"name": [], "key": [], "at_D": [], "at_c": [], "note": []},
-                                     name="sens_tornado_source")
-        f = figure(y_range=FactorRange(factors=[]), width=1060, height=420, tools="save",
-                   title="Tornado: normalized sensitivity of the load, ∂ln F/∂ln p",
-                   x_axis_label="∂ln F/∂ln p [-]  (+1: 1 % more of the input carries 1 % "
-                                "more load at the same deflection)",
-                   name="fig_sens_tornado")
+        self.bars = ColumnDataSource(
+            {"name": [], "key": [], "at_D": [], "at_c": [], "note": []}, name="sens_tornado_source"
+        )
+        f = figure(
+            y_range=FactorRange(factors=[]),
+            width=1060,
+            height=420,
+            tools="save",
+            title="Tornado: normalized sensitivity of the load, ∂ln F/∂ln p",
+            x_axis_label="∂ln F/∂ln p [-]  (+1: 1 % more of the input carries 1 % "
+            "more load at the same deflection)",
+            name="fig_sens_tornado",
+        )
         f.add_layout(Legend(location="bottom_right", label_text_font_size="11px"))
         for (col, text, color), offset in zip(TORNADO_BARS, (0.18, -0.18), strict=True):
-            r = f.hbar(y=dodge("name", offset, range=f.y_range), right=col, height=0.34,
-                       source=self.bars, color=color, legend_label=text)
-            f.add_tools(HoverTool(renderers=[r], tooltips=[
-                ("input", "@name"), ("∂ln F/∂ln p", f"@{col}{{0.000}}"), ("", "@note")]))
+            r = f.hbar(
+                y=dodge("name", offset, range=f.y_range),
+                right=col,
+                height=0.34,
+                source=self.bars,
+                color=color,
+                legend_label=text,
+            )
+            f.add_tools(
+                HoverTool(
+                    renderers=[r],
+                    tooltips=[
+                        ("input", "@name"),
+                        ("∂ln F/∂ln p", f"@{col}{{0.000}}"),
+                        ("", "@note"),
+                    ],
+                )
+            )
         f.add_layout(Span(location=0, dimension="height", line_color="#444", line_width=1))
         f.ygrid.grid_line_color = None
         f.toolbar.autohide = True
@@ -108,18 +151,23 @@ class TornadoFigure:
 
     def update(self, sens: tuple[Sensitivity, ...], deflection_mm: float) -> None:
         """Show the sensitivities, sorted so the largest |bar| is on top (call in hold())."""
-        order = sorted(sens, key=lambda s: max(abs(s.load_at_deflection),
-                                               abs(s.load_at_counter_deflection)))
-        names = [f"{_SPECS[s.name].label} ({_SPECS[s.name].symbol})"
-                 + (" — 0 in this design" if s.base_value == 0.0 else "") for s in order]
+        order = sorted(
+            sens, key=lambda s: max(abs(s.load_at_deflection), abs(s.load_at_counter_deflection))
+        )
+        names = [
+            f"{_SPECS[s.name].label} ({_SPECS[s.name].symbol})"
+            + (" — 0 in this design" if s.base_value == 0.0 else "")
+            for s in order
+        ]
         self.fig.y_range.factors = names
         self.bars.data = {
             "name": names,
             "key": [s.name for s in order],
             "at_D": [s.load_at_deflection for s in order],
             "at_c": [s.load_at_counter_deflection for s in order],
-            "note": ["" if s.base_value != 0.0 else "base value 0: not varied"
-                     for s in order],
+            "note": ["" if s.base_value != 0.0 else "base value 0: not varied" for s in order],
         }
-        self.fig.title.text = ("Tornado: normalized sensitivity of the load, ∂ln F/∂ln p, "
-                               f"at D = {deflection_mm:.3g} mm")
+        self.fig.title.text = (
+            "Tornado: normalized sensitivity of the load, ∂ln F/∂ln p, "
+            f"at D = {deflection_mm:.3g} mm"
+        )

@@ -41,11 +41,9 @@ def study_levels(smallest: float | None, largest: float | None, n: int | None) -
     the bad input otherwise."""
     for label, x in (("Smallest level", smallest), ("Largest level", largest)):
         if x is None or not math.isfinite(x) or x <= 0.0:
-            raise ValueError(f"{label} = {x} is not allowed; give a factor > 0 (× the base "
-                             f"value)")
+            raise ValueError(f"{label} = {x} is not allowed; give a factor > 0 (× the base value)")
     if not largest > smallest:
-        raise ValueError(f"Largest level (×{largest:g}) must exceed the smallest "
-                         f"(×{smallest:g})")
+        raise ValueError(f"Largest level (×{largest:g}) must exceed the smallest (×{smallest:g})")
     if n is None or not 2 <= n <= MAX_LEVELS:
         raise ValueError(f"Number of levels = {n} is out of range; allowed 2 … {MAX_LEVELS}")
     levels = np.geomspace(smallest, largest, n)
@@ -72,32 +70,61 @@ class SensitivityTab(pn.viewable.Viewer):
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
-        opts = {f"{self._specs[n].label} ({self._specs[n].symbol}) "
-                f"[{self._specs[n].display_unit}]": n for n in SENSITIVITY_NAMES}
+        opts = {
+            f"{self._specs[n].label} ({self._specs[n].symbol}) [{self._specs[n].display_unit}]": n
+            for n in SENSITIVITY_NAMES
+        }
         self.name_select = pn.widgets.Select(
-            label="Input to vary", options=opts, value="GA", width=260,
+            label="Input to vary",
+            options=opts,
+            value="GA",
+            width=260,
             css_classes=["sens-name"],
-            description="The curves show the sidebar design with this one input scaled.")
+            description="The curves show the sidebar design with this one input scaled.",
+        )
         self.lo_input = pn.widgets.FloatInput(
-            label="Smallest level [× base]", value=DEFAULT_FACTORS[0], step=0.1, width=150,
-            css_classes=["sens-lo"])
+            label="Smallest level [× base]",
+            value=DEFAULT_FACTORS[0],
+            step=0.1,
+            width=150,
+            css_classes=["sens-lo"],
+        )
         self.hi_input = pn.widgets.FloatInput(
-            label="Largest level [× base]", value=DEFAULT_FACTORS[-1], step=0.1, width=150,
-            css_classes=["sens-hi"])
+            label="Largest level [× base]",
+            value=DEFAULT_FACTORS[-1],
+            step=0.1,
+            width=150,
+            css_classes=["sens-hi"],
+        )
         self.n_input = pn.widgets.IntInput(
-            label=f"Levels (2 … {MAX_LEVELS})", value=len(DEFAULT_FACTORS), start=2,
-            end=MAX_LEVELS, width=120, css_classes=["sens-n"])
+            label=f"Levels (2 … {MAX_LEVELS})",
+            value=len(DEFAULT_FACTORS),
+            start=2,
+            end=MAX_LEVELS,
+            width=120,
+            css_classes=["sens-n"],
+        )
         self.d_input = pn.widgets.FloatInput(
-            label="Deflection D for the tornado [mm]", value=None, width=230,
-            placeholder="empty: the sidebar design's D", css_classes=["sens-d"])
+            label="Deflection D for the tornado [mm]",
+            value=None,
+            width=230,
+            placeholder="empty: the sidebar design's D",
+            css_classes=["sens-d"],
+        )
         for w in (self.name_select, self.lo_input, self.hi_input, self.n_input, self.d_input):
             w.param.watch(self._on_widget, "value")
-        self.spinner = pn.indicators.LoadingSpinner(value=False, size=28, margin=(22, 10),
-                                                    visible=False, css_classes=["sens-busy"])
-        self.status = pn.pane.Alert("", alert_type="danger", visible=False, width=1060,
-                                    margin=(5, 10), css_classes=["sens-status"])
-        self.caption = pn.pane.HTML("", width=1060, margin=(0, 10),
-                                    css_classes=["sens-caption"])
+        self.spinner = pn.indicators.LoadingSpinner(
+            value=False, size=28, margin=(22, 10), visible=False, css_classes=["sens-busy"]
+        )
+        self.status = pn.pane.Alert(
+            "",
+            alert_type="danger",
+            visible=False,
+            width=1060,
+            margin=(5, 10),
+            css_classes=["sens-status"],
+        )
+        self.caption = pn.pane.HTML("", width=1060, margin=(0, 10), css_classes=["sens-caption"])
 
     def __panel__(self):
         intro = pn.pane.Markdown(
@@ -106,15 +133,27 @@ class SensitivityTab(pn.viewable.Viewer):
             "in black. Bottom: the normalized sensitivity ∂ln F/∂ln p of every input, at a "
             "deflection D (blue) and at the counter-deflection the base design has at that "
             "D (orange). An input whose base value is 0 (often K_r^C or F_p) has no bar.",
-            width=1060, margin=(5, 10))
+            width=1060,
+            margin=(5, 10),
+        )
         return pn.Column(
             intro,
-            pn.Row(self.name_select, self.lo_input, self.hi_input, self.n_input,
-                   self.d_input, self.spinner, margin=(0, 5)),
-            self.status, self.caption,
+            pn.Row(
+                self.name_select,
+                self.lo_input,
+                self.hi_input,
+                self.n_input,
+                self.d_input,
+                self.spinner,
+                margin=(0, 5),
+            ),
+            self.status,
+            self.caption,
             pn.Row(*(pn.pane.Bokeh(f, margin=(5, 10)) for f in self.sweep_figs.figs)),
             pn.pane.Bokeh(self.tornado.fig, margin=(5, 10)),
-            margin=0, css_classes=["sensitivity-tab"])
+            margin=0,
+            css_classes=["sensitivity-tab"],
+        )
 
     # ------------------------------------------------------------------------------ events
     def _is_shown(self) -> bool:
@@ -138,8 +177,10 @@ class SensitivityTab(pn.viewable.Viewer):
         levels = study_levels(self.lo_input.value, self.hi_input.value, self.n_input.value)
         d_mm = self.d_input.value
         if d_mm is not None and (not math.isfinite(d_mm) or d_mm <= 0.0):
-            raise ValueError(f"Deflection D for the tornado = {d_mm} mm is not allowed; give "
-                             f"D > 0 mm, or leave it empty for the sidebar design's D")
+            raise ValueError(
+                f"Deflection D for the tornado = {d_mm} mm is not allowed; give "
+                f"D > 0 mm, or leave it empty for the sidebar design's D"
+            )
         return design, levels, d_mm
 
     def request(self) -> None:
@@ -160,8 +201,12 @@ class SensitivityTab(pn.viewable.Viewer):
             self._apply(generation, key, self._compute(design, levels, d_mm))
             return
         self.spinner.value = self.spinner.visible = True
-        threading.Thread(target=self._work, args=(doc, generation, key, design, levels, d_mm),
-                         daemon=True, name="tire2d-sensitivity").start()
+        threading.Thread(
+            target=self._work,
+            args=(doc, generation, key, design, levels, d_mm),
+            daemon=True,
+            name="tire2d-sensitivity",
+        ).start()
 
     def _work(self, doc, generation: int, key: tuple, design, levels, d_mm) -> None:
         result = self._compute(design, levels, d_mm)
@@ -169,23 +214,39 @@ class SensitivityTab(pn.viewable.Viewer):
 
     def _compute(self, design, levels: np.ndarray, d_mm: float | None) -> tuple[str, Any]:
         """(``"ok"``, (sweep, sensitivities, D [mm])) or (``"error"``, message)."""
-        opts = {"m": design.m, "corrected": design.corrected,
-                "sidewall_law": design.sidewall_law}
+        opts = {"m": design.m, "corrected": design.corrected, "sidewall_law": design.sidewall_law}
         name = self.name_select.value
         try:
             from .dashboard import cached_solve
 
             if d_mm is None:
-                d_mm = cached_solve(design.params, design.theta_L_deg, design.m,
-                                    design.corrected, design.sidewall_law).deflection * 1e3
+                d_mm = (
+                    cached_solve(
+                        design.params,
+                        design.theta_L_deg,
+                        design.m,
+                        design.corrected,
+                        design.sidewall_law,
+                    ).deflection
+                    * 1e3
+                )
             else:
-                reach = cached_solve(design.params, THETA_L_MAX_DEG, design.m, design.corrected,
-                                     design.sidewall_law).deflection * 1e3
+                reach = (
+                    cached_solve(
+                        design.params,
+                        THETA_L_MAX_DEG,
+                        design.m,
+                        design.corrected,
+                        design.sidewall_law,
+                    ).deflection
+                    * 1e3
+                )
                 if d_mm > reach:
                     raise ValueError(
                         f"Deflection D for the tornado = {d_mm:g} mm is beyond what this "
                         f"design reaches at θ_L = {THETA_L_MAX_DEG:g}° ({reach:.4g} mm); give "
-                        f"0 < D ≤ {reach:.4g} mm")
+                        f"0 < D ≤ {reach:.4g} mm"
+                    )
             sweep = parameter_sweep(design.params, name, levels, **opts)
             sens = normalized_sensitivities(design.params, d_mm * 1e-3, **opts)
         except (ValueError, ConvergenceError) as e:
@@ -212,7 +273,8 @@ class SensitivityTab(pn.viewable.Viewer):
             design = key[0]
             self.caption.object = (
                 f"<span style='color:#444'>Base design: the sidebar ({design.model_text()}); "
-                f"tornado at D = {d_mm:.4g} mm.</span>")
+                f"tornado at D = {d_mm:.4g} mm.</span>"
+            )
             self._shown_key = key
             self.compute_count += 1
 

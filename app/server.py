@@ -34,8 +34,12 @@ def _session():
     return Dashboard()
 
 
-def serve(port: int = 5006, address: str | None = None,
-          allow_websocket_origin: Sequence[str] | None = None, show: bool = False) -> int:
+def serve(
+    port: int = 5006,
+    address: str | None = None,
+    allow_websocket_origin: Sequence[str] | None = None,
+    show: bool = False,
+) -> int:
     """Serve the dashboard at http://ADDRESS:PORT/ until interrupted; returns the exit code."""
     import panel as pn
 
@@ -43,12 +47,24 @@ def serve(port: int = 5006, address: str | None = None,
     logging.getLogger("tornado.access").setLevel(logging.WARNING)
     origins = websocket_origins(port, allow_websocket_origin)
     pn.extension(notifications=False)
-    print(f"tire2d dashboard: http://{address or 'localhost'}:{port}/  "
-          f"(liveness: /liveness; websocket origins: {', '.join(origins)})", flush=True)
+    print(
+        f"tire2d dashboard: http://{address or 'localhost'}:{port}/  "
+        f"(liveness: /liveness; websocket origins: {', '.join(origins)})",
+        flush=True,
+    )
     try:
-        pn.serve({"/": _session}, port=port, address=address, websocket_origin=origins,
-                 show=show, title=TITLE, liveness=True, verbose=False, threaded=False,
-                 websocket_max_message_size=WEBSOCKET_MAX_MESSAGE_BYTES)
+        pn.serve(
+            {"/": _session},
+            port=port,
+            address=address,
+            websocket_origin=origins,
+            show=show,
+            title=TITLE,
+            liveness=True,
+            verbose=False,
+            threaded=False,
+            websocket_max_message_size=WEBSOCKET_MAX_MESSAGE_BYTES,
+        )
     except KeyboardInterrupt:
         pass
     except OSError as e:

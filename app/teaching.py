@@ -90,9 +90,13 @@ def teaching_markdown() -> str:
         hi = spec.to_display(spec.maximum)
         if spec is THETA_L_SPEC:
             lo = 0.5
-        rows.append(f"| **{spec.symbol}** {spec.label.lower()} | {spec.display_unit} | "
-                    f"{lo:g} – {hi:g} | {spec.description} |")
-    params = ("### The inputs\n\n" + "\n".join(rows) + "\n\nF_p cannot exceed P·b. The "
-              "sliders of inputs spanning several decades are logarithmic; type an exact value "
-              "(0 included where allowed) in the box next to a slider.\n")
+        rows.append(
+            f"| **{spec.symbol}** {spec.label.lower()} | {spec.display_unit} | "
+            f"{lo:g} – {hi:g} | {spec.description} |"
+        )
+    params = (
+        "### The inputs\n\n" + "\n".join(rows) + "\n\nF_p cannot exceed P·b. The "
+        "sliders of inputs spanning several decades are logarithmic; type an exact value "
+        "(0 included where allowed) in the box next to a slider.\n"
+    )
     return _INTRO + "\n" + params + "\n" + _REGIONS + "\n" + _PSTAR + "\n" + _UNITS

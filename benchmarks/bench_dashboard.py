@@ -62,17 +62,24 @@ def run(url: str, n: int) -> dict[str, float]:
             handle.focus()
             page.evaluate("() => { window.__bench.t0 = 0; }")
             handle.press("ArrowRight")
-            ms = page.wait_for_function(DONE_JS, arg=name != "theta_L", polling="raf",
-                                        timeout=30_000).json_value()
+            ms = page.wait_for_function(
+                DONE_JS, arg=name != "theta_L", polling="raf", timeout=30_000
+            ).json_value()
             if i >= 2:  # the first two warm up the session
                 times.append(float(ms))
-                computes.append(float(page.locator(".results-card [data-q=compute_ms]")
-                                      .text_content()))
+                computes.append(
+                    float(page.locator(".results-card [data-q=compute_ms]").text_content())
+                )
         browser.close()
     times.sort()
-    return {"n": len(times), "median_ms": statistics.median(times),
-            "p90_ms": times[int(0.9 * (len(times) - 1))], "min_ms": times[0],
-            "max_ms": times[-1], "server_compute_median_ms": statistics.median(computes)}
+    return {
+        "n": len(times),
+        "median_ms": statistics.median(times),
+        "p90_ms": times[int(0.9 * (len(times) - 1))],
+        "min_ms": times[0],
+        "max_ms": times[-1],
+        "server_compute_median_ms": statistics.median(computes),
+    }
 
 
 def main() -> int:
@@ -84,8 +91,10 @@ def main() -> int:
     with ctx as (url, _proc):
         r = run(url, args.n)
     print(f"slider change -> updated plots and numbers, headless Chromium, n = {r['n']}")
-    print(f"  median {r['median_ms']:.0f} ms   p90 {r['p90_ms']:.0f} ms   "
-          f"min {r['min_ms']:.0f} ms   max {r['max_ms']:.0f} ms")
+    print(
+        f"  median {r['median_ms']:.0f} ms   p90 {r['p90_ms']:.0f} ms   "
+        f"min {r['min_ms']:.0f} ms   max {r['max_ms']:.0f} ms"
+    )
     print(f"  server solve + load curve (median): {r['server_compute_median_ms']:.0f} ms")
     print(f"  target median <= 250 ms: {'met' if r['median_ms'] <= 250 else 'NOT met'}")
     return 0

@@ -34,20 +34,27 @@ def main() -> None:
     except (AttributeError, OSError):
         pass
     angles = np.linspace(1.0, 20.0, 20)
-    print(f"{'preset':<15} {'FE 20 pts wall':>15} {'FE cpu':>9} {'analytical 20':>14} "
-          f"{'ratio an./FE':>13}")
+    print(
+        f"{'preset':<15} {'FE 20 pts wall':>15} {'FE cpu':>9} {'analytical 20':>14} "
+        f"{'ratio an./FE':>13}"
+    )
     warm = preset("thesis-2bar")
     fe_load_curve(warm, default_deflections(warm, 20), n_elements=args.elements)
     for name in ("thesis-2bar", "thesis-0bar", "non-pneumatic"):
         p = preset(name)
         Ds = default_deflections(p, 20)
         fe_w, fe_c = _median_ms(
-            lambda p=p, Ds=Ds: fe_load_curve(p, Ds, n_elements=args.elements), args.repeat)
+            lambda p=p, Ds=Ds: fe_load_curve(p, Ds, n_elements=args.elements), args.repeat
+        )
         an_w, _ = _median_ms(lambda p=p: load_curve(p, angles), max(5, args.repeat))
-        print(f"{name:<15} {fe_w * 1e-3:>13.3f} s {fe_c * 1e-3:>7.3f} s {an_w:>11.2f} ms "
-              f"{an_w / fe_w:>13.2e}")
-    print(f"({args.elements} elements on the half ring; medians of {args.repeat} runs; "
-          f"load average {os.getloadavg()[0]:.2f})")
+        print(
+            f"{name:<15} {fe_w * 1e-3:>13.3f} s {fe_c * 1e-3:>7.3f} s {an_w:>11.2f} ms "
+            f"{an_w / fe_w:>13.2e}"
+        )
+    print(
+        f"({args.elements} elements on the half ring; medians of {args.repeat} runs; "
+        f"load average {os.getloadavg()[0]:.2f})"
+    )
 
 
 if __name__ == "__main__":

@@ -41,11 +41,11 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=31)
     args = parser.parse_args()
     try:
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})   # one core
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
     except (AttributeError, OSError):
         pass
     p = preset("thesis-2bar")
-    t_end = time.perf_counter() + 1.0    # warm-up: code paths, caches, CPU clock
+    t_end = time.perf_counter() + 1.0  # warm-up: code paths, caches, CPU clock
     while time.perf_counter() < t_end:
         clear_caches()
         solve(p, 10.0)
@@ -70,8 +70,14 @@ def main() -> None:
         t0 = time.perf_counter()
         solve(p, 10.0)
         t.append(time.perf_counter() - t0)
-    rows.append(("solve thesis-2bar θ_L=10° (cached)", statistics.median(t) * 1e3,
-                 statistics.median(t) * 1e3, None))
+    rows.append(
+        (
+            "solve thesis-2bar θ_L=10° (cached)",
+            statistics.median(t) * 1e3,
+            statistics.median(t) * 1e3,
+            None,
+        )
+    )
     width = max(len(r[0]) for r in rows)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"load average while measuring: {load:.2f} (2 cores)")

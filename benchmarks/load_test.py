@@ -54,8 +54,7 @@ async def _session(browser, url: str, seconds: float, seed: int) -> dict:
     errors: list[str] = []
     page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
     page.on("requestfailed", lambda r: errors.append(f"request failed: {r.url} ({r.failure})"))
-    page.on("console", lambda m: errors.append(f"console: {m.text}") if m.type == "error"
-            else None)
+    page.on("console", lambda m: errors.append(f"console: {m.text}") if m.type == "error" else None)
     presses = 0
     stage = "loading"
     try:
@@ -85,14 +84,18 @@ async def _session(browser, url: str, seconds: float, seed: int) -> dict:
         await page.wait_for_function(f"() => ({UPDATE_JS})() > {before}", timeout=60_000)
         updates = await page.evaluate(UPDATE_JS) - first
         status = await page.locator(".status").evaluate_all(
-            "els => els.filter(e => e.checkVisibility())"
-            ".map(e => (e.shadowRoot || e).textContent)")
+            "els => els.filter(e => e.checkVisibility()).map(e => (e.shadowRoot || e).textContent)"
+        )
         # a failure of the app is an error; a model message (invalid combination, no
         # convergence, outside the model's assumptions) is the app working, reported apart
         notes = [s.strip() for s in status if s.strip()]
         errors += [f"status: {s}" for s in notes if "Unexpected" in s or "Traceback" in s]
-        return {"presses": presses, "updates": updates, "errors": errors,
-                "messages": [s for s in notes if "Unexpected" not in s]}
+        return {
+            "presses": presses,
+            "updates": updates,
+            "errors": errors,
+            "messages": [s for s in notes if "Unexpected" not in s],
+        }
     except Exception as e:
         errors.append(f"{stage}: {type(e).__name__}: {e}")
         return {"presses": presses, "updates": 0, "errors": errors, "messages": []}
@@ -106,8 +109,9 @@ async def _run(url: str, sessions: int, seconds: float) -> list[dict]:
     async with async_playwright() as pw:
         browser = await pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         try:
-            return await asyncio.gather(*(_session(browser, url, seconds, k)
-                                          for k in range(sessions)))
+            return await asyncio.gather(
+                *(_session(browser, url, seconds, k) for k in range(sessions))
+            )
         finally:
             await browser.close()
 
@@ -118,28 +122,43 @@ def run(url: str, pid: int | None, sessions: int, seconds: float) -> dict:
     results = asyncio.run(_run(url, sessions, seconds))
     wall = time.monotonic() - t0
     mem1 = rss_kib(pid) if pid else 0
-    return {"results": results, "wall_s": wall, "rss_before_kib": mem0, "rss_after_kib": mem1,
-            "errors": [e for r in results for e in r["errors"]]}
+    return {
+        "results": results,
+        "wall_s": wall,
+        "rss_before_kib": mem0,
+        "rss_after_kib": mem1,
+        "errors": [e for r in results for e in r["errors"]],
+    }
 
 
 def report(r: dict, sessions: int, seconds: float) -> None:
     presses = sum(x["presses"] for x in r["results"])
     updates = sum(x["updates"] for x in r["results"])
-    print(f"load test: {sessions} concurrent sessions x {seconds:g} s of slider moves "
-          f"(wall {r['wall_s']:.1f} s)")
-    print(f"  slider changes sent: {presses}; page updates seen: {updates} "
-          f"(fast changes are merged; the latest wins)")
+    print(
+        f"load test: {sessions} concurrent sessions x {seconds:g} s of slider moves "
+        f"(wall {r['wall_s']:.1f} s)"
+    )
+    print(
+        f"  slider changes sent: {presses}; page updates seen: {updates} "
+        f"(fast changes are merged; the latest wins)"
+    )
     for k, x in enumerate(r["results"]):
-        print(f"  session {k + 1}: {x['presses']} changes, {x['updates']} updates, "
-              f"{len(x['errors'])} errors")
+        print(
+            f"  session {k + 1}: {x['presses']} changes, {x['updates']} updates, "
+            f"{len(x['errors'])} errors"
+        )
     if r["rss_before_kib"]:
-        print(f"  server memory (RSS): before {r['rss_before_kib'] / 1024:.1f} MiB, after "
-              f"{r['rss_after_kib'] / 1024:.1f} MiB "
-              f"({(r['rss_after_kib'] - r['rss_before_kib']) / 1024:+.1f} MiB)")
+        print(
+            f"  server memory (RSS): before {r['rss_before_kib'] / 1024:.1f} MiB, after "
+            f"{r['rss_after_kib'] / 1024:.1f} MiB "
+            f"({(r['rss_after_kib'] - r['rss_before_kib']) / 1024:+.1f} MiB)"
+        )
     messages = [m for x in r["results"] for m in x["messages"]]
     if messages:
-        print(f"  model messages shown at the end (not errors): {len(messages)}, e.g. "
-              f"{messages[0][:160]}")
+        print(
+            f"  model messages shown at the end (not errors): {len(messages)}, e.g. "
+            f"{messages[0][:160]}"
+        )
     print(f"  errors: {len(r['errors'])}")
     for e in r["errors"][:20]:
         print(f"    {e}")
@@ -150,10 +169,18 @@ def main() -> int:
     ap.add_argument("--sessions", type=int, default=10)
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--url", help="a running dashboard (default: start one)")
-    ap.add_argument("--rounds", type=int, default=1,
-                    help="repeat the run against the same server (memory should level off)")
-    ap.add_argument("--idle", type=float, default=40.0,
-                    help="seconds to wait after the run before measuring memory again")
+    ap.add_argument(
+        "--rounds",
+        type=int,
+        default=1,
+        help="repeat the run against the same server (memory should level off)",
+    )
+    ap.add_argument(
+        "--idle",
+        type=float,
+        default=40.0,
+        help="seconds to wait after the run before measuring memory again",
+    )
     ap.add_argument("--pid", type=int, help="process id of the server at --url (for memory)")
     args = ap.parse_args()
     log = Path(tempfile.mkdtemp(prefix="tire2d-load-")) / "server.log"
@@ -172,17 +199,22 @@ def main() -> int:
             errors += r["errors"]
             if pid and args.idle > 0:  # closed sessions are discarded after ~15-30 s
                 time.sleep(args.idle)
-                print(f"  server memory (RSS) {args.idle:g} s after the sessions closed: "
-                      f"{rss_kib(pid) / 1024:.1f} MiB")
+                print(
+                    f"  server memory (RSS) {args.idle:g} s after the sessions closed: "
+                    f"{rss_kib(pid) / 1024:.1f} MiB"
+                )
         r["errors"] = errors
     text = log.read_text(errors="replace") if log.exists() else ""
     # Bokeh logs an AssertionError when a browser's last range patch arrives after its
     # websocket closed (test teardown); only tracebacks through tire2d's code count
-    app_errors = [block for block in text.split("Traceback")[1:]
-                  if "/app/" in block or "tire2d_core" in block]
+    app_errors = [
+        block for block in text.split("Traceback")[1:] if "/app/" in block or "tire2d_core" in block
+    ]
     if app_errors:
-        print(f"  server log ({log}) has {len(app_errors)} tracebacks from tire2d:\n"
-              + app_errors[0][-3000:])
+        print(
+            f"  server log ({log}) has {len(app_errors)} tracebacks from tire2d:\n"
+            + app_errors[0][-3000:]
+        )
         r["errors"].append("server log has tracebacks from tire2d")
     return 1 if r["errors"] else 0
 

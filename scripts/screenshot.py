@@ -1,7 +1,7 @@
 """Make docs/screenshot.png of the running dashboard (for the README's first screen).
 
-    python scripts/screenshot.py                 # starts `tire2d serve` on a free port
-    python scripts/screenshot.py --url http://localhost:5006/ --out docs/screenshot.png
+python scripts/screenshot.py                 # starts `tire2d serve` on a free port
+python scripts/screenshot.py --url http://localhost:5006/ --out docs/screenshot.png
 """
 
 from __future__ import annotations
@@ -22,8 +22,7 @@ def shoot(url: str, out: Path, width: int, height: int, full_page: bool, demo: b
 
     with sync_playwright() as pw:
         browser = launch_chromium(pw)
-        page = browser.new_page(viewport={"width": width, "height": height},
-                                device_scale_factor=1)
+        page = browser.new_page(viewport={"width": width, "height": height}, device_scale_factor=1)
         page.goto(url)
         wait_for_dashboard(page)
         if demo:  # two pinned pressures around the thesis's 2 bar design
@@ -31,8 +30,9 @@ def shoot(url: str, out: Path, width: int, height: int, full_page: bool, demo: b
                 box = page.locator(".input-P input")
                 box.fill(value)
                 box.press("Enter")
-                page.locator(".results-card").filter(has_text=f"P = {float(value):.2f} bar"
-                                                     ).wait_for()
+                page.locator(".results-card").filter(
+                    has_text=f"P = {float(value):.2f} bar"
+                ).wait_for()
                 if pin:
                     n = page.locator("[class*=pin-label-]").count()
                     page.locator(".pin-button button").click()
@@ -52,8 +52,11 @@ def main() -> int:
     ap.add_argument("--width", type=int, default=1420)
     ap.add_argument("--height", type=int, default=1180)
     ap.add_argument("--viewport-only", action="store_true", help="not the whole page")
-    ap.add_argument("--no-demo", action="store_true",
-                    help="the default design only (no pinned comparison designs)")
+    ap.add_argument(
+        "--no-demo",
+        action="store_true",
+        help="the default design only (no pinned comparison designs)",
+    )
     args = ap.parse_args()
     ctx = contextlib.nullcontext((args.url, None)) if args.url else running_server()
     with ctx as (url, _proc):

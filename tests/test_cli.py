@@ -13,8 +13,15 @@ import pytest
 from tire2d_core import preset, solve
 from tire2d_core.cli import main
 
-REQUIRED = {"theta_s_deg", "deflection_m", "load_N", "load_structural_N",
-            "counter_deflection_m", "p_star_Pa", "contact_length_m"}
+REQUIRED = {
+    "theta_s_deg",
+    "deflection_m",
+    "load_N",
+    "load_structural_N",
+    "counter_deflection_m",
+    "p_star_Pa",
+    "contact_length_m",
+}
 
 
 def _run(args, capsys):
@@ -24,8 +31,9 @@ def _run(args, capsys):
 
 
 def test_solve_json_has_the_documented_keys_and_matches_the_api(capsys):
-    code, out, _ = _run(["solve", "--preset", "thesis-2bar", "--theta-L-deg", "10", "--json"],
-                        capsys)
+    code, out, _ = _run(
+        ["solve", "--preset", "thesis-2bar", "--theta-L-deg", "10", "--json"], capsys
+    )
     assert code == 0
     data = json.loads(out)
     assert REQUIRED <= set(data)
@@ -44,8 +52,9 @@ def test_solve_table_is_labelled_in_engineering_units(capsys):
 def test_params_file_and_set_overrides(tmp_path, capsys):
     f = tmp_path / "p.json"
     f.write_text(json.dumps({"GA": 1600.0, "P": 1e5}))
-    code, out, _ = _run(["solve", "--params", str(f), "--set", "EI=12", "--theta-L-deg", "5",
-                         "--json"], capsys)
+    code, out, _ = _run(
+        ["solve", "--params", str(f), "--set", "EI=12", "--theta-L-deg", "5", "--json"], capsys
+    )
     assert code == 0
     data = json.loads(out)
     p = preset("thesis-2bar").replace(GA=1600.0, P=1e5, EI=12.0)
@@ -55,8 +64,10 @@ def test_params_file_and_set_overrides(tmp_path, capsys):
 def test_model_options(capsys):
     _, out, _ = _run(["solve", "--linear", "--theta-L-deg", "10", "--json"], capsys)
     assert json.loads(out)["deflection_m"] == pytest.approx(0.02417447, abs=5e-9)
-    _, out, _ = _run(["solve", "--preset", "thesis-0bar", "--three-region", "--theta-L-deg",
-                      "10", "--json"], capsys)
+    _, out, _ = _run(
+        ["solve", "--preset", "thesis-0bar", "--three-region", "--theta-L-deg", "10", "--json"],
+        capsys,
+    )
     assert json.loads(out)["counter_deflection_m"] * 1e3 == pytest.approx(0.00907, abs=5e-6)
     _, out, _ = _run(["solve", "--m", "0", "--linear", "--theta-L-deg", "10", "--json"], capsys)
     assert json.loads(out)["m"] == 0
@@ -81,16 +92,19 @@ def test_curve_given_angles_json(capsys):
     assert data["load_N"][1] == pytest.approx(solve(preset("thesis-2bar"), 10.0).load)
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["solve", "--theta-L-deg", "45"], "theta_L_deg = 45 deg is out of range"),
-    (["solve", "--theta-L-deg", "10", "--set", "EA=5"], "EA = 5 N is out of range"),
-    (["solve", "--theta-L-deg", "10", "--set", "EA=soft"], "must be a number"),
-    (["solve", "--theta-L-deg", "10", "--set", "XX=1"], "unknown parameter 'XX'"),
-    (["solve", "--theta-L-deg", "10", "--set", "EA"], "expected NAME=VALUE"),
-    (["solve", "--theta-L-deg", "10", "--params", "/nonexistent.json"], "cannot read"),
-    (["solve", "--theta-L-deg", "10", "--m", "99"], "m = 99 is out of range"),
-    (["solve", "--theta-L-deg", "10", "--set", "K_theta=nan"], "not a finite number"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["solve", "--theta-L-deg", "45"], "theta_L_deg = 45 deg is out of range"),
+        (["solve", "--theta-L-deg", "10", "--set", "EA=5"], "EA = 5 N is out of range"),
+        (["solve", "--theta-L-deg", "10", "--set", "EA=soft"], "must be a number"),
+        (["solve", "--theta-L-deg", "10", "--set", "XX=1"], "unknown parameter 'XX'"),
+        (["solve", "--theta-L-deg", "10", "--set", "EA"], "expected NAME=VALUE"),
+        (["solve", "--theta-L-deg", "10", "--params", "/nonexistent.json"], "cannot read"),
+        (["solve", "--theta-L-deg", "10", "--m", "99"], "m = 99 is out of range"),
+        (["solve", "--theta-L-deg", "10", "--set", "K_theta=nan"], "not a finite number"),
+    ],
+)
 def test_bad_input_exit_2_one_line_no_traceback(args, needle, capsys):
     code, out, err = _run(args, capsys)
     assert code == 2
@@ -109,10 +123,18 @@ def test_bad_json_file(tmp_path, capsys):
 
 
 def test_python_m_and_console_script_entry():
-    out = subprocess.run([sys.executable, "-m", "tire2d_core", "solve", "--theta-L-deg", "10",
-                          "--json"], capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [sys.executable, "-m", "tire2d_core", "solve", "--theta-L-deg", "10", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert out.returncode == 0
     assert REQUIRED <= set(json.loads(out.stdout))
-    bad = subprocess.run([sys.executable, "-m", "tire2d_core", "solve", "--theta-L-deg", "0"],
-                         capture_output=True, text=True, timeout=120)
+    bad = subprocess.run(
+        [sys.executable, "-m", "tire2d_core", "solve", "--theta-L-deg", "0"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr

@@ -68,7 +68,7 @@ def test_linear_fe_converges_with_the_mesh_at_second_order(name):
         errs.append(abs(fe.load / ana.load_structural - 1.0))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert errs[0] > errs[1] > errs[2]
-    assert np.all(orders > 1.7), orders          # observed ≈ 2 (polygon of chords)
+    assert np.all(orders > 1.7), orders  # observed ≈ 2 (polygon of chords)
 
 
 # ------------------------------------------------------------------ element and tangent
@@ -140,7 +140,7 @@ def test_inflated_state_is_in_equilibrium_at_the_thesis_radius():
     # round-off of EA(|x′| − 1): positions to 1e-16 R over an element 1e-2 R long
     assert np.max(np.abs(res[free])) < 1e-8 * p.R * p.b * p.P
     # (2.4.3) u_r0 = R²(P b − F_p)/EA, up to the geometric terms O(u_r0/R) and the mesh
-    u_r0 = p.R ** 2 * p.P * p.b / p.EA
+    u_r0 = p.R**2 * p.P * p.b / p.EA
     assert m.r_inf - p.R == pytest.approx(u_r0, rel=3e-3)
 
 
@@ -154,7 +154,7 @@ def test_ring_under_external_follower_pressure_buckles_at_3EI_over_R3():
     free[mesh.fixed] = False
 
     def min_eig(q: float) -> float:
-        lam = 1.0 / (1.0 + R * q / EA)               # uniform contraction
+        lam = 1.0 / (1.0 + R * q / EA)  # uniform contraction
         u = np.zeros(mesh.n_dofs)
         u[0::3], u[1::3] = (lam - 1) * mesh.X[:, 0], (lam - 1) * mesh.X[:, 1]
         _, Ke, _ = beam_forces(mesh, u, EA, GA, EI)
@@ -165,15 +165,16 @@ def test_ring_under_external_follower_pressure_buckles_at_3EI_over_R3():
         for e in range(n):
             idx = mesh.dofs[e][[0, 1, 3, 4]]
             K[np.ix_(idx, idx)] -= dfp[e]
-        _, dfs, _ = spring_forces(mesh, u, r_inf=lam * R, F_p=0.0, K_rT=1e-3, K_rC=1e-3,
-                                  K_theta=0.0, linear=False)
+        _, dfs, _ = spring_forces(
+            mesh, u, r_inf=lam * R, F_p=0.0, K_rT=1e-3, K_rC=1e-3, K_theta=0.0, linear=False
+        )
         for k in range(mesh.n_nodes):
             idx = [3 * k, 3 * k + 1]
             K[np.ix_(idx, idx)] -= dfs[k]
         Kf = K[np.ix_(free, free)]
         return float(np.min(np.linalg.eigvalsh(0.5 * (Kf + Kf.T))))
 
-    q_cr = 3 * EI / R ** 3
+    q_cr = 3 * EI / R**3
     assert min_eig(0.97 * q_cr) > 0.0
     assert min_eig(1.03 * q_cr) < 0.0
 
@@ -188,8 +189,16 @@ def test_nonlinear_solution_is_in_global_vertical_equilibrium(name):
     m = fes._build(p, False, 180)
     u = np.zeros(m.mesh.n_dofs)
     u[0::3], u[1::3] = fe.x - m.mesh.X[:, 0], fe.y - m.mesh.X[:, 1]
-    fs, _, _ = spring_forces(m.mesh, u, r_inf=m.r_inf, F_p=p.F_p, K_rT=p.K_rT, K_rC=p.K_rC,
-                             K_theta=p.K_theta, linear=False)
+    fs, _, _ = spring_forces(
+        m.mesh,
+        u,
+        r_inf=m.r_inf,
+        F_p=p.F_p,
+        K_rT=p.K_rT,
+        K_rC=p.K_rC,
+        K_theta=p.K_theta,
+        linear=False,
+    )
     fp, _ = pressure_forces(m.mesh, u, P=p.P, b=p.b, linear=False)
     assert abs(2 * fp[:, [1, 3]].sum()) < 1e-9 * p.P * p.b * p.R + 1e-9
     assert -2 * fs[:, 1].sum() == pytest.approx(fe.load, rel=1e-8)
@@ -207,7 +216,7 @@ def test_nonlinear_tends_to_linear_at_small_deflection(name):
         lin = fe_solve(p, D, linear=True, n_elements=180)
         diffs.append(abs(nl.load / lin.load - 1.0))
     assert diffs[0] < 1e-3
-    assert 5.0 < diffs[1] / diffs[0] < 20.0          # ∝ D
+    assert 5.0 < diffs[1] / diffs[0] < 20.0  # ∝ D
 
 
 def test_nonlinear_converges_with_the_mesh():
@@ -232,8 +241,9 @@ def test_symmetry_sections_carry_no_shear():
 def test_curve_by_continuation_equals_direct_solves():
     p = preset("thesis-0bar")
     calls = []
-    curve = fe_load_curve(p, [0.004, 0.008, 0.012], n_elements=180,
-                          progress=lambda i, n: calls.append((i, n)))
+    curve = fe_load_curve(
+        p, [0.004, 0.008, 0.012], n_elements=180, progress=lambda i, n: calls.append((i, n))
+    )
     assert calls == [(1, 3), (2, 3), (3, 3)]
     direct = fe_solve(p, 0.012, n_elements=180)
     assert curve.load[-1] == pytest.approx(direct.load, rel=1e-7)
@@ -256,11 +266,14 @@ def test_contact_pressure_integrates_to_the_load():
     assert 2 * np.sum(fe.pressure * p.b * fe.r_inf * w) == pytest.approx(fe.load, rel=1e-12)
 
 
-@pytest.mark.parametrize("bad, text", [
-    (dict(deflection=-0.01), "deflection = -0.01 m is out of range; allowed range (0, "),
-    (dict(deflection=0.2), "deflection = 0.2 m is out of range"),
-    (dict(deflection=0.01, n_elements=3), "n_elements = 3 is out of range"),
-])
+@pytest.mark.parametrize(
+    "bad, text",
+    [
+        (dict(deflection=-0.01), "deflection = -0.01 m is out of range; allowed range (0, "),
+        (dict(deflection=0.2), "deflection = 0.2 m is out of range"),
+        (dict(deflection=0.01, n_elements=3), "n_elements = 3 is out of range"),
+    ],
+)
 def test_bad_input_names_the_parameter_and_range(bad, text):
     with pytest.raises(ValueError, match=None) as e:
         fe_solve(preset("thesis-2bar"), **bad)

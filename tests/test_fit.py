@@ -38,19 +38,24 @@ DEFLECTIONS = np.linspace(4e-3, 40e-3, 10)
 
 @pytest.fixture(scope="module")
 def noisy():
-    return synthetic_measurements(TRUE, PRESSURES, DEFLECTIONS, noise=0.01,
-                                  counter_deflection=True, seed=1)
+    return synthetic_measurements(
+        TRUE, PRESSURES, DEFLECTIONS, noise=0.01, counter_deflection=True, seed=1
+    )
 
 
 def _concat(parts: list[Measurements]) -> Measurements:
     def cat(a):
         return np.concatenate([getattr(p, a) for p in parts])
-    return Measurements.from_arrays(cat("pressure"), cat("deflection"), cat("load"),
-                                    cat("counter_deflection"))
+
+    return Measurements.from_arrays(
+        cat("pressure"), cat("deflection"), cat("load"), cat("counter_deflection")
+    )
 
 
-@pytest.mark.parametrize("name, P", [("thesis-2bar", 1e5), ("thesis-2bar", 3e5),
-                                     ("thesis-0bar", 0.0), ("non-pneumatic", 0.0)])
+@pytest.mark.parametrize(
+    "name, P",
+    [("thesis-2bar", 1e5), ("thesis-2bar", 3e5), ("thesis-0bar", 0.0), ("non-pneumatic", 0.0)],
+)
 def test_splined_model_matches_exact_solves(name, P):
     """Load at a measured deflection and counter-deflection at a measured load, from the
     16-angle spline, against Brent solves of the model at that deflection / load."""
@@ -78,9 +83,10 @@ def test_noise_free_round_trip_recovers_the_parameters():
     assert r.success and not r.warnings
     for name in ("EI", "GA", "K_rT"):
         assert r.values[name] == pytest.approx(getattr(TRUE, name), rel=1e-4)
-    assert r.rms_load_N < 0.01                   # N, against loads of 0.3–9 kN
-    assert r.params == TRUE.replace(P=1e5, EI=r.values["EI"], GA=r.values["GA"],
-                                    K_rT=r.values["K_rT"])
+    assert r.rms_load_N < 0.01  # N, against loads of 0.3–9 kN
+    assert r.params == TRUE.replace(
+        P=1e5, EI=r.values["EI"], GA=r.values["GA"], K_rT=r.values["K_rT"]
+    )
 
 
 def test_lines_with_only_a_deflection_or_only_a_counter_deflection():
@@ -109,7 +115,7 @@ def test_noisy_round_trip_three_pressures(noisy):
         lo, hi = r.ci95[name]
         assert lo < got < hi and lo < true < hi
     # the residuals are the noise: RMS about 1 % of the RMS load, times sqrt((n - k)/n)
-    rms_noise = 0.01 * math.sqrt(np.mean(noisy.load ** 2))
+    rms_noise = 0.01 * math.sqrt(np.mean(noisy.load**2))
     assert 0.6 < r.rms_load_N / rms_noise < 1.4
     assert r.correlation.shape == (3, 3)
     np.testing.assert_allclose(np.diag(r.correlation), 1.0)
@@ -123,9 +129,19 @@ def test_k_theta_linear_in_pressure_round_trip():
     """K_θ = C·P + D (2.1.20) with C = 0.15, D = 30 kPa (half structural, half membrane at
     2 bar, thesis 2.1.2), 1 % noise: C, D, K_rT within 3 standard errors and 6 %."""
     C, D = 0.15, 3e4
-    data = _concat([synthetic_measurements(TRUE.replace(K_theta=C * P + D), [P], DEFLECTIONS,
-                                           noise=0.01, counter_deflection=True, seed=i)
-                    for i, P in enumerate(PRESSURES)])
+    data = _concat(
+        [
+            synthetic_measurements(
+                TRUE.replace(K_theta=C * P + D),
+                [P],
+                DEFLECTIONS,
+                noise=0.01,
+                counter_deflection=True,
+                seed=i,
+            )
+            for i, P in enumerate(PRESSURES)
+        ]
+    )
     r = fit(data, ["K_rT"], k_theta_linear_in_pressure=True, start=TRUE.replace(K_rT=1e5))
     assert r.success and r.free == ("K_rT", "K_theta_C", "K_theta_D")
     for label, true in (("K_theta_C", C), ("K_theta_D", D), ("K_rT", 1.4e5)):
@@ -139,11 +155,26 @@ def test_per_pressure_pre_tension_round_trip():
     """F_p = 0.3·P·b at each pressure (with K_r^C = 20 kPa so F_p shows, thesis 5.3), fitted
     per pressure with K_rT shared: within 3 standard errors and 4 %."""
     t = TRUE.replace(K_rC=2e4)
-    data = _concat([synthetic_measurements(t.replace(F_p=0.3 * P * t.b), [P], DEFLECTIONS,
-                                           noise=0.01, counter_deflection=True, seed=10 + i)
-                    for i, P in enumerate(PRESSURES)])
-    r = fit(data, ["F_p", "K_rT"], per_pressure=["F_p"], start=t.replace(K_rT=1e5),
-            bounds={"F_p": (0.0, 1e6)})          # cut to [0, P·b] at each pressure
+    data = _concat(
+        [
+            synthetic_measurements(
+                t.replace(F_p=0.3 * P * t.b),
+                [P],
+                DEFLECTIONS,
+                noise=0.01,
+                counter_deflection=True,
+                seed=10 + i,
+            )
+            for i, P in enumerate(PRESSURES)
+        ]
+    )
+    r = fit(
+        data,
+        ["F_p", "K_rT"],
+        per_pressure=["F_p"],
+        start=t.replace(K_rT=1e5),
+        bounds={"F_p": (0.0, 1e6)},
+    )  # cut to [0, P·b] at each pressure
     assert r.success
     assert r.free == ("F_p@1 bar", "F_p@2 bar", "F_p@3 bar", "K_rT")
     for P in PRESSURES:
@@ -192,7 +223,7 @@ def test_failed_trial_points_are_rejected_not_fatal(noisy, monkeypatch):
 
     def flaky(self, p):
         calls["n"] += 1
-        if calls["n"] in (4, 8):   # 3 pressures: start 1–3, forward 4, backward 5–7, step 8–
+        if calls["n"] in (4, 8):  # 3 pressures: start 1–3, forward 4, backward 5–7, step 8–
             raise ConvergenceError("test: no convergence here")
         return evaluate(self, p)
 
@@ -200,20 +231,30 @@ def test_failed_trial_points_are_rejected_not_fatal(noisy, monkeypatch):
     r = fit(noisy, ["GA"], start=TRUE.replace(GA=700.0))
     assert r.success
     assert r.values["GA"] == pytest.approx(clean.values["GA"], rel=1e-6)
-    assert any(n.startswith("2 trial point(s) could not be solved and were rejected (first: "
-                            "test: no convergence here)") for n in r.notes), r.notes
+    assert any(
+        n.startswith(
+            "2 trial point(s) could not be solved and were rejected (first: "
+            "test: no convergence here)"
+        )
+        for n in r.notes
+    ), r.notes
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(free=["XX"]), "cannot fit XX"),
-    (dict(free=[]), "no free parameters"),
-    (dict(free=["EI"], per_pressure=["GA"]), "per-pressure parameter(s) GA must also be free"),
-    (dict(free=["EI"], bounds={"EI": (10.0, 1.0)}), "need lower < upper"),
-    (dict(free=["EI"], bounds={"EI": (0.01, 10.0)}), "leave its allowed range"),
-    (dict(free=["EI"], bounds={"GA": (10.0, 100.0)}), "bounds given for GA"),
-    (dict(free=["K_theta"], per_pressure=["K_theta"], k_theta_linear_in_pressure=True),
-     "cannot be both per-pressure and C·P + D"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(free=["XX"]), "cannot fit XX"),
+        (dict(free=[]), "no free parameters"),
+        (dict(free=["EI"], per_pressure=["GA"]), "per-pressure parameter(s) GA must also be free"),
+        (dict(free=["EI"], bounds={"EI": (10.0, 1.0)}), "need lower < upper"),
+        (dict(free=["EI"], bounds={"EI": (0.01, 10.0)}), "leave its allowed range"),
+        (dict(free=["EI"], bounds={"GA": (10.0, 100.0)}), "bounds given for GA"),
+        (
+            dict(free=["K_theta"], per_pressure=["K_theta"], k_theta_linear_in_pressure=True),
+            "cannot be both per-pressure and C·P + D",
+        ),
+    ],
+)
 def test_bad_options(noisy, kwargs, message):
     with pytest.raises(FitError) as e:
         fit(noisy, **kwargs)
@@ -226,20 +267,27 @@ def test_bad_options_for_the_data():
         fit(one, ["EI"], k_theta_linear_in_pressure=True)
     with pytest.raises(FitError, match="3 measured value.* cannot determine 3 unknown"):
         fit(one, ["EI", "GA", "K_rT"])
-    zero = Measurements.from_arrays([0.0, 0.0, 2e5, 2e5], [0.01, 0.02, 0.01, 0.02],
-                                    [1000.0, 2000.0, 1800.0, 3600.0])
+    zero = Measurements.from_arrays(
+        [0.0, 0.0, 2e5, 2e5], [0.01, 0.02, 0.01, 0.02], [1000.0, 2000.0, 1800.0, 3600.0]
+    )
     with pytest.raises(FitError, match="F_p cannot be shared across pressures"):
         fit(zero, ["F_p"])
     far = Measurements.from_arrays([2e5, 2e5], [0.02, 0.12], [3600.0, 20000.0])
-    with pytest.raises(FitError, match=r"start design cannot be solved .* at 2 bar the "
-                                       r"deflection 120 mm is beyond"):
+    with pytest.raises(
+        FitError,
+        match=r"start design cannot be solved .* at 2 bar the "
+        r"deflection 120 mm is beyond",
+    ):
         fit(far, ["GA"])
 
 
 def test_per_pressure_f_p_stays_zero_at_zero_pressure():
-    data = _concat([synthetic_measurements(TRUE.replace(P=0.0, F_p=0.0), [0.0],
-                                           DEFLECTIONS[:5]),
-                    synthetic_measurements(TRUE, [2e5], DEFLECTIONS[:5])])
+    data = _concat(
+        [
+            synthetic_measurements(TRUE.replace(P=0.0, F_p=0.0), [0.0], DEFLECTIONS[:5]),
+            synthetic_measurements(TRUE, [2e5], DEFLECTIONS[:5]),
+        ]
+    )
     r = fit(data, ["F_p", "GA"], per_pressure=["F_p"], start=TRUE)
     assert r.free == ("F_p@2 bar", "GA")
     assert any("F_p@0 bar stays 0" in n for n in r.notes)
@@ -251,8 +299,12 @@ def _write_csv(path, m: Measurements) -> None:
 
 
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "tire2d_core", "fit", *args],
-                          capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "tire2d_core", "fit", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
 
 
 def test_cli_json(tmp_path, noisy):
@@ -261,8 +313,7 @@ def test_cli_json(tmp_path, noisy):
     out = _cli(str(f), "--free", "EI", "GA", "K_rT", "--start", "thesis-2bar", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert {"params", "stderr", "rms_load_N", "params_by_pressure", "ci95", "warnings"} <= set(
-        data)
+    assert {"params", "stderr", "rms_load_N", "params_by_pressure", "ci95", "warnings"} <= set(data)
     assert set(data["stderr"]) == {"EI", "GA", "K_rT"}
     assert data["params"]["P"] == 1e5 and data["params"]["EA"] == 1e7
     api = fit(noisy, ["EI", "GA", "K_rT"])

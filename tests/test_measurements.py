@@ -33,8 +33,8 @@ def test_good_file_in_si_with_lines_and_empty_cells():
     assert m.deflection[0] == pytest.approx(0.010) and math.isnan(m.deflection[2])
     assert m.counter_deflection[0] == pytest.approx(0.55e-3)
     assert math.isnan(m.counter_deflection[1])
-    assert list(m.line) == [3, 5, 6]              # comment and blank lines keep their numbers
-    assert list(m.pressures) == [2e5, 1e5]        # order of first appearance
+    assert list(m.line) == [3, 5, 6]  # comment and blank lines keep their numbers
+    assert list(m.pressures) == [2e5, 1e5]  # order of first appearance
     assert m.has_counter_deflection
 
 
@@ -49,32 +49,43 @@ def test_file_path_bytes_and_semicolons(tmp_path):
 HEADER = "pressure_bar,deflection_mm,load_kN,counter_deflection_mm\n"
 
 
-@pytest.mark.parametrize("text, expected", [
-    ("pressure_bar,load_kN\n2,1.8\n", "line 1 (header): missing column(s) deflection_mm"),
-    ("pressure_bar,deflection_mm,load_N\n2,10,1800\n", "unknown column 'load_N'; give it as "
-                                                       "'load_kN'"),
-    ("pressure_bar,deflection_m,load_kN\n2,0.01,1.8\n", "give it as 'deflection_mm'"),
-    ("pressure_bar,deflection_mm,load_kN,load_kN\n2,10,1.8,1.8\n", "appears twice"),
-    (HEADER + "2,10,1.8,0.5\n2,abc,3.6,0.9\n", "line 3: deflection_mm = 'abc' is not a number"),
-    (HEADER + "2,10,nan,0.5\n", "line 2: load_kN = 'nan' is not a finite number"),
-    (HEADER + "2,10,1.8,0.5\n2,20,inf,0.9\n", "line 3: load_kN = 'inf' is not a finite"),
-    (HEADER + "2,10,-1.8,0.5\n", "line 2: load_kN = -1.8 must be positive"),
-    (HEADER + "2,10,0,0.5\n", "line 2: load_kN = 0 must be positive"),
-    (HEADER + "2,-10,1.8,0.5\n", "line 2: deflection_mm = -10 must be positive"),
-    (HEADER + "2,10,1.8\n", "line 2: 3 values for 4 columns"),
-    (HEADER + "2,,1.8,\n", "line 2: neither deflection_mm nor counter_deflection_mm"),
-    (HEADER + ",10,1.8,0.5\n", "line 2: pressure_bar is empty"),
-    (HEADER + "200,10,1.8,0.5\n", "line 2: pressure_bar = 200 is out of range [0, 10] bar "
-                                  "(it looks like kPa"),
-    (HEADER + "2,10,1800,0.5\n", "line 2: load_kN = 1800 kN is implausibly large"),
-    (HEADER + "2,0.010,1.8,0.0005\n2,0.020,3.6,0.0009\n",
-     "line 3: the largest deflection_mm is 0.02; that looks like metres"),
-    (HEADER + "2,10,1.8,0.5\n2,20,3.6,500\n", "line 3: counter_deflection_mm = 500 is "
-                                               "implausibly large"),
-    ("", "the file is empty"),
-    ("# only a comment\n\n", "the file is empty"),
-    (HEADER, "no measurements (only a header)"),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("pressure_bar,load_kN\n2,1.8\n", "line 1 (header): missing column(s) deflection_mm"),
+        (
+            "pressure_bar,deflection_mm,load_N\n2,10,1800\n",
+            "unknown column 'load_N'; give it as 'load_kN'",
+        ),
+        ("pressure_bar,deflection_m,load_kN\n2,0.01,1.8\n", "give it as 'deflection_mm'"),
+        ("pressure_bar,deflection_mm,load_kN,load_kN\n2,10,1.8,1.8\n", "appears twice"),
+        (HEADER + "2,10,1.8,0.5\n2,abc,3.6,0.9\n", "line 3: deflection_mm = 'abc' is not a number"),
+        (HEADER + "2,10,nan,0.5\n", "line 2: load_kN = 'nan' is not a finite number"),
+        (HEADER + "2,10,1.8,0.5\n2,20,inf,0.9\n", "line 3: load_kN = 'inf' is not a finite"),
+        (HEADER + "2,10,-1.8,0.5\n", "line 2: load_kN = -1.8 must be positive"),
+        (HEADER + "2,10,0,0.5\n", "line 2: load_kN = 0 must be positive"),
+        (HEADER + "2,-10,1.8,0.5\n", "line 2: deflection_mm = -10 must be positive"),
+        (HEADER + "2,10,1.8\n", "line 2: 3 values for 4 columns"),
+        (HEADER + "2,,1.8,\n", "line 2: neither deflection_mm nor counter_deflection_mm"),
+        (HEADER + ",10,1.8,0.5\n", "line 2: pressure_bar is empty"),
+        (
+            HEADER + "200,10,1.8,0.5\n",
+            "line 2: pressure_bar = 200 is out of range [0, 10] bar (it looks like kPa",
+        ),
+        (HEADER + "2,10,1800,0.5\n", "line 2: load_kN = 1800 kN is implausibly large"),
+        (
+            HEADER + "2,0.010,1.8,0.0005\n2,0.020,3.6,0.0009\n",
+            "line 3: the largest deflection_mm is 0.02; that looks like metres",
+        ),
+        (
+            HEADER + "2,10,1.8,0.5\n2,20,3.6,500\n",
+            "line 3: counter_deflection_mm = 500 is implausibly large",
+        ),
+        ("", "the file is empty"),
+        ("# only a comment\n\n", "the file is empty"),
+        (HEADER, "no measurements (only a header)"),
+    ],
+)
 def test_bad_input_names_the_line_and_the_problem(text, expected):
     with pytest.raises(MeasurementError, match=None) as e:
         read_measurements(text if text else b"")
@@ -83,8 +94,11 @@ def test_bad_input_names_the_line_and_the_problem(text, expected):
 
 def test_several_bad_lines_report_the_first_and_count_the_rest():
     text = HEADER + "2,10,-1,0.5\n2,20,-2,0.9\n2,30,-3,1.2\n"
-    with pytest.raises(MeasurementError, match=r"line 2: .* \(and 2 more line\(s\) with "
-                                               r"problems\)"):
+    with pytest.raises(
+        MeasurementError,
+        match=r"line 2: .* \(and 2 more line\(s\) with "
+        r"problems\)",
+    ):
         read_measurements(text)
 
 

@@ -10,8 +10,15 @@ from tire2d_core import PRESETS, THETA_L_SPEC, TireParams, parameter_specs, pres
 from tire2d_core.model.params import validate_theta_L_deg
 
 NOTES_RANGES = {  # model notes §1, "sensible range"
-    "EA": (1e5, 1e8), "EI": (0.1, 1e3), "GA": (10, 1e5), "K_theta": (0, 1e7),
-    "K_rT": (0, 1e7), "K_rC": (0, 1e7), "P": (0, 1e6), "R": (0.1, 1.5), "b": (0.02, 1.0),
+    "EA": (1e5, 1e8),
+    "EI": (0.1, 1e3),
+    "GA": (10, 1e5),
+    "K_theta": (0, 1e7),
+    "K_rT": (0, 1e7),
+    "K_rC": (0, 1e7),
+    "P": (0, 1e6),
+    "R": (0.1, 1.5),
+    "b": (0.02, 1.0),
 }
 
 
@@ -39,12 +46,21 @@ def test_display_units_are_engineering_units():
 def test_presets_are_the_thesis_tables():
     p = preset("thesis-2bar")
     assert (p.EA, p.EI, p.GA, p.K_theta, p.K_rT, p.K_rC, p.F_p, p.P, p.R, p.b) == (
-        1e7, 6, 800, 6e4, 1e5, 0, 0, 2e5, 0.3263, 0.1829)
+        1e7,
+        6,
+        800,
+        6e4,
+        1e5,
+        0,
+        0,
+        2e5,
+        0.3263,
+        0.1829,
+    )
     q = preset("thesis-0bar")
     assert (q.EA, q.EI, q.GA, q.K_theta, q.P) == (8e5, 15, 923.45, 6.82e5, 0)
     n = preset("non-pneumatic")
-    assert (n.EA, n.EI, n.GA, n.K_theta, n.K_rT, n.R, n.b) == (9e6, 168.75, 3600, 0, 1e6,
-                                                               0.2, 0.06)
+    assert (n.EA, n.EI, n.GA, n.K_theta, n.K_rT, n.R, n.b) == (9e6, 168.75, 3600, 0, 1e6, 0.2, 0.06)
     assert set(PRESETS) == {"thesis-2bar", "thesis-0bar", "non-pneumatic"}
     assert TireParams() == p
 
@@ -56,9 +72,19 @@ def test_params_are_hashable_and_frozen():
         p.EA = 1.0  # type: ignore[misc]
 
 
-@pytest.mark.parametrize("name,value", [("EA", 1e4), ("EI", 2e3), ("GA", 5.0),
-                                        ("K_theta", -1.0), ("R", 2.0), ("b", 0.0),
-                                        ("P", 2e6), ("K_rC", 1e8)])
+@pytest.mark.parametrize(
+    "name,value",
+    [
+        ("EA", 1e4),
+        ("EI", 2e3),
+        ("GA", 5.0),
+        ("K_theta", -1.0),
+        ("R", 2.0),
+        ("b", 0.0),
+        ("P", 2e6),
+        ("K_rC", 1e8),
+    ],
+)
 def test_out_of_range_value_names_parameter_value_and_range(name, value):
     with pytest.raises(ValueError) as e:
         preset("thesis-2bar").replace(**{name: value})

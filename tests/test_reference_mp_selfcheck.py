@@ -39,28 +39,67 @@ ref = _load_reference()
 
 # Notes §1 (thesis Tables 3.1 and 3.2), SI units.
 PARAMS = {
-    "thesis-2bar": dict(EA=1e7, EI=6.0, GA=800.0, K_theta=6e4, K_rT=1e5, K_rC=0.0, F_p=0.0,
-                        P=2e5, R=0.3263, b=0.1829),
-    "thesis-0bar": dict(EA=8e5, EI=15.0, GA=923.45, K_theta=6.82e5, K_rT=1e5, K_rC=0.0,
-                        F_p=0.0, P=0.0, R=0.3263, b=0.1829),
-    "non-pneumatic": dict(EA=9e6, EI=168.75, GA=3600.0, K_theta=0.0, K_rT=1e6, K_rC=0.0,
-                          F_p=0.0, P=0.0, R=0.200, b=0.060),
+    "thesis-2bar": dict(
+        EA=1e7,
+        EI=6.0,
+        GA=800.0,
+        K_theta=6e4,
+        K_rT=1e5,
+        K_rC=0.0,
+        F_p=0.0,
+        P=2e5,
+        R=0.3263,
+        b=0.1829,
+    ),
+    "thesis-0bar": dict(
+        EA=8e5,
+        EI=15.0,
+        GA=923.45,
+        K_theta=6.82e5,
+        K_rT=1e5,
+        K_rC=0.0,
+        F_p=0.0,
+        P=0.0,
+        R=0.3263,
+        b=0.1829,
+    ),
+    "non-pneumatic": dict(
+        EA=9e6,
+        EI=168.75,
+        GA=3600.0,
+        K_theta=0.0,
+        K_rT=1e6,
+        K_rC=0.0,
+        F_p=0.0,
+        P=0.0,
+        R=0.200,
+        b=0.060,
+    ),
 }
 
 # Notes §7 (converged, with the P* correction, three-region law):
 # θ_S [deg], D [mm], F [N], F_s [N], counter-deflection [mm], P* [Pa]
 REFERENCE = {
     ("thesis-2bar", 1.0): ("30.95035", "2.90738", "443.607", "27.2296", "0.154876", "377.962"),
-    ("thesis-2bar", 10.0): ("31.67615", "24.14616", "4383.563", "271.1005", "1.522508",
-                            "3831.565"),
-    ("thesis-2bar", 20.0): ("34.10341", "49.07667", "8841.733", "721.8531", "3.903861",
-                            "9340.700"),
-    ("thesis-0bar", 10.0): ("22.09454", "14.63636", "281.591", "452.4576", "0.00907",
-                            "8160.345"),
-    ("non-pneumatic", 10.0): ("46.65608", "22.62306", "1192.597", "1420.7304", "4.124545",
-                              "54185.274"),
-    ("non-pneumatic", 20.0): ("47.96221", "47.62891", "2234.503", "3496.2180", "10.008813",
-                              "147510.059"),
+    ("thesis-2bar", 10.0): ("31.67615", "24.14616", "4383.563", "271.1005", "1.522508", "3831.565"),
+    ("thesis-2bar", 20.0): ("34.10341", "49.07667", "8841.733", "721.8531", "3.903861", "9340.700"),
+    ("thesis-0bar", 10.0): ("22.09454", "14.63636", "281.591", "452.4576", "0.00907", "8160.345"),
+    ("non-pneumatic", 10.0): (
+        "46.65608",
+        "22.62306",
+        "1192.597",
+        "1420.7304",
+        "4.124545",
+        "54185.274",
+    ),
+    ("non-pneumatic", 20.0): (
+        "47.96221",
+        "47.62891",
+        "2234.503",
+        "3496.2180",
+        "10.008813",
+        "147510.059",
+    ),
 }
 
 
@@ -85,11 +124,14 @@ def _check_reference(name: str, theta_L: float, m: int = 12) -> None:
     th_S, D, F, F_s, counter, P_star = REFERENCE[(name, theta_L)]
     s = _corrected(name, theta_L, m)
     got = {
-        "theta_S": s["theta_S_deg"], "D": s["D"] * 1000, "F": s["F"], "F_s": s["F_s"],
-        "counter": s["counter"] * 1000, "P_star": s["P_star"],
+        "theta_S": s["theta_S_deg"],
+        "D": s["D"] * 1000,
+        "F": s["F"],
+        "F_s": s["F_s"],
+        "counter": s["counter"] * 1000,
+        "P_star": s["P_star"],
     }
-    want = {"theta_S": th_S, "D": D, "F": F, "F_s": F_s, "counter": counter,
-            "P_star": P_star}
+    want = {"theta_S": th_S, "D": D, "F": F, "F_s": F_s, "counter": counter, "P_star": P_star}
     bad = {k: (mpmath.nstr(got[k], 12), want[k]) for k in want if not _agrees(got[k], want[k])}
     assert not bad, f"{name} at {theta_L} deg differs from notes §7: {bad}"
     # the P* solution has N_total(θ_L) = 0 (to the working precision)
@@ -99,6 +141,7 @@ def _check_reference(name: str, theta_L: float, m: int = 12) -> None:
 # ---------------------------------------------------------------------------------------
 # reference values (notes §7)
 # ---------------------------------------------------------------------------------------
+
 
 def test_thesis_2bar_10deg_corrected():
     _check_reference("thesis-2bar", 10.0)
@@ -123,8 +166,9 @@ def test_thesis_0bar_10deg_three_region():
     _check_reference("thesis-0bar", 10.0)
 
 
-@pytest.mark.parametrize("case", [("thesis-2bar", 1.0), ("thesis-2bar", 20.0),
-                                  ("non-pneumatic", 20.0)])
+@pytest.mark.parametrize(
+    "case", [("thesis-2bar", 1.0), ("thesis-2bar", 20.0), ("non-pneumatic", 20.0)]
+)
 def test_other_reference_rows(case):
     _check_reference(*case)
 
@@ -141,10 +185,14 @@ def test_m10_agrees_with_reference_to_1e9():
 # convergence with m (notes §4)
 # ---------------------------------------------------------------------------------------
 
+
 def _rel_err_D(name: str, theta_L: float, m: int, m_ref: int) -> float:
     a = _linear(name, theta_L, m)["D"]
-    b = _linear(name, theta_L, m_ref)["D"] if m_ref != 12 or theta_L != 10.0 else \
-        _corrected(name, theta_L, 12)["linear"]["D"]
+    b = (
+        _linear(name, theta_L, m_ref)["D"]
+        if m_ref != 12 or theta_L != 10.0
+        else _corrected(name, theta_L, 12)["linear"]["D"]
+    )
     return float(abs(a / b - 1))
 
 
@@ -175,6 +223,7 @@ def test_precision_is_as_claimed():
 # ---------------------------------------------------------------------------------------
 # governing equations, continuity, symmetry, equilibrium
 # ---------------------------------------------------------------------------------------
+
 
 def _rhs_terms(c, Kr, y, p, th):
     """Terms of each right-hand side of notes §2 (typed in again, independently)."""
@@ -217,7 +266,8 @@ def test_governing_equations_hold_in_every_region(name):
                 rhs = ref.ode_rhs_mp(c, Kr, y, p, th)
                 for k, terms in enumerate(_rhs_terms(c, Kr, y, p, th)):
                     assert abs(rhs[k] - mpmath.fsum(terms)) <= mpmath.mpf(10) ** -60 * max(
-                        abs(t) for t in terms)
+                        abs(t) for t in terms
+                    )
         # finite-difference truncation ~h^4, round-off ~10^-work / h
         assert worst < mpmath.mpf(10) ** -40, mpmath.nstr(worst, 5)
 
@@ -277,9 +327,17 @@ def test_contact_condition_and_vertical_equilibrium():
         assert abs(F_quad / sol["F_s"] - 1) < mpmath.mpf(10) ** -40
         # vertical equilibrium of the contact region (structural part):
         # F_s + 2R ∫₀^θL (K_rC w cosθ − K_θ u sinθ) dθ + 2 (N_s sinθ_L − V cosθ_L) = 0
-        side = 2 * c["R_i"] * mp.quad(
-            lambda t: (c["K_rC"] * sol["states"](t)[0] * mp.cos(t)
-                       - c["K_theta"] * sol["states"](t)[1] * mp.sin(t)), [0, th_L])
+        side = (
+            2
+            * c["R_i"]
+            * mp.quad(
+                lambda t: (
+                    c["K_rC"] * sol["states"](t)[0] * mp.cos(t)
+                    - c["K_theta"] * sol["states"](t)[1] * mp.sin(t)
+                ),
+                [0, th_L],
+            )
+        )
         y = sol["states"](th_L)
         ends = 2 * (y[3] * mp.sin(th_L) - y[4] * mp.cos(th_L))
         assert abs(sol["F_s"] + side + ends) < mpmath.mpf(10) ** -40 * sol["F_s"]
@@ -346,8 +404,13 @@ def test_thesis_0bar_true_bilinear_law():
         assert 1e-8 < rel < 3e-7, (key, rel)
     # every region obeys the law: w < 0 where K_r^C is used, w > 0 where K_r^T is
     st = bil["star"]
-    assert [r[2] for r in st["regions"]] == ["contact", "compression", "tension",
-                                             "compression", "tension"]
+    assert [r[2] for r in st["regions"]] == [
+        "contact",
+        "compression",
+        "tension",
+        "compression",
+        "tension",
+    ]
     for i, (a, b, label, _Kr) in enumerate(st["regions"][1:], start=1):
         w_mid = st["states_in"](i, (a + b) / 2)[0]
         assert (w_mid < 0) if label == "compression" else (w_mid > 0)

@@ -1,4 +1,5 @@
-"""Sensitivity API (tire2d_core.studies.sensitivity): sweeps, solves at a deflection, sensitivities."""
+"""Sensitivity API (tire2d_core.studies.sensitivity): sweeps, solves at a deflection,
+sensitivities."""
 
 from __future__ import annotations
 
@@ -29,7 +30,7 @@ def test_sweep_default_five_levels_half_to_double():
     # at equal deflection through interpolation of each curve
     D = 0.02
     loads = [np.interp(D, c.deflection, c.load) for c in sw.curves]
-    assert loads == sorted(loads, reverse=True)          # S(GA) < 0 at 2 bar (4.2.1)
+    assert loads == sorted(loads, reverse=True)  # S(GA) < 0 at 2 bar (4.2.1)
 
 
 def test_sweep_errors_name_the_parameter():
@@ -68,15 +69,15 @@ def test_sensitivities_agree_with_finite_differences(name):
     c0 = solve_at_deflection(p, D).counter_deflection
     g1 = solve_at_counter_deflection(q, c0).load
     g0 = solve_at_counter_deflection(p, c0).load
-    assert s.load_at_counter_deflection == pytest.approx(math.log(g1 / g0) / math.log(1.02),
-                                                         rel=2e-2, abs=2e-3)
+    assert s.load_at_counter_deflection == pytest.approx(
+        math.log(g1 / g0) / math.log(1.02), rel=2e-2, abs=2e-3
+    )
 
 
 def test_zero_base_value_has_zero_sensitivity_and_bounds_use_one_sided_steps():
     p = preset("thesis-2bar")
-    s = {x.name: x for x in normalized_sensitivities(p.replace(EA=1e8), 0.02,
-                                                      names=("K_rC", "EA"))}
+    s = {x.name: x for x in normalized_sensitivities(p.replace(EA=1e8), 0.02, names=("K_rC", "EA"))}
     assert s["K_rC"].load_at_deflection == 0.0
-    assert math.isfinite(s["EA"].load_at_deflection)        # EA at its maximum
+    assert math.isfinite(s["EA"].load_at_deflection)  # EA at its maximum
     with pytest.raises(ValueError, match="rel_step"):
         normalized_sensitivities(p, 0.02, rel_step=0.0)

@@ -97,8 +97,10 @@ def test_load_is_zero_exactly_at_half_circle(L, W):
     F = sw.membrane_radial_load(d_half, P2, L, W)
     assert abs(F) < 1e-10 * P2 * L  # ≈ 0 to round-off relative to the scale P·L
     # sign change across it: compression beyond the half circle pushes the belt outward
-    assert sw.membrane_radial_load(d_half - 1e-4, P2, L, W) < 0 < sw.membrane_radial_load(
-        d_half + 1e-4, P2, L, W
+    assert (
+        sw.membrane_radial_load(d_half - 1e-4, P2, L, W)
+        < 0
+        < sw.membrane_radial_load(d_half + 1e-4, P2, L, W)
     )
 
 
@@ -139,8 +141,9 @@ def test_load_grows_without_bound_as_cords_straighten():
 
 def test_normalized_load_is_load_over_pressure():
     d = np.linspace(-0.03, 0.005, 7)
-    np.testing.assert_allclose(sw.membrane_radial_load(d, P2) / P2,
-                               sw.membrane_normalized_load(d), rtol=1e-15)
+    np.testing.assert_allclose(
+        sw.membrane_radial_load(d, P2) / P2, sw.membrane_normalized_load(d), rtol=1e-15
+    )
     assert np.all(sw.membrane_radial_load(d, 0.0) == 0.0)
 
 
@@ -181,8 +184,9 @@ def test_displacement_error_gives_the_allowed_interval():
 # ------------------------------------------------------------------------------ bilinear fit
 
 
-@pytest.mark.parametrize("K_rT, K_rC, F_p", [(1e6, 3e5, 8125.0), (1e5, 0.0, 0.0),
-                                             (2e6, 5e4, -300.0)])
+@pytest.mark.parametrize(
+    "K_rT, K_rC, F_p", [(1e6, 3e5, 8125.0), (1e5, 0.0, 0.0), (2e6, 5e4, -300.0)]
+)
 def test_fit_bilinear_recovers_synthetic_coefficients(K_rT, K_rC, F_p):
     d = np.linspace(-0.03, 0.006, 37)
     F = F_p + K_rT * np.maximum(d, 0) + K_rC * np.minimum(d, 0)

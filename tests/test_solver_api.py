@@ -44,8 +44,12 @@ def test_fields_at_matches_grid_fields():
     sol = solve(preset("thesis-0bar"), 12.0)
     f = fields_at(sol, sol.fields.theta)
     for name in ("u_r", "u_theta", "phi", "N", "V", "M", "pressure", "x", "y"):
-        np.testing.assert_allclose(getattr(f, name), getattr(sol.fields, name), rtol=1e-13,
-                                   atol=1e-13 * np.abs(getattr(f, name)).max())
+        np.testing.assert_allclose(
+            getattr(f, name),
+            getattr(sol.fields, name),
+            rtol=1e-13,
+            atol=1e-13 * np.abs(getattr(f, name)).max(),
+        )
     with pytest.raises(ValueError):
         fields_at(sol, [4.0])
 
@@ -61,7 +65,8 @@ def test_deformed_shape_circle_ground_and_curvature():
     away = np.abs(f.theta) > 2.5
     np.testing.assert_allclose(f.curvature[away], 1 / sol.R_i, rtol=0.02)
     assert sol.contact_length == pytest.approx(
-        2 * (f.x[np.argmin(np.abs(f.theta - sol.theta_L))]), rel=1e-12)
+        2 * (f.x[np.argmin(np.abs(f.theta - sol.theta_L))]), rel=1e-12
+    )
 
 
 def test_linear_and_corrected_share_displacement_shape():
@@ -93,15 +98,18 @@ def test_load_curve_any_order_of_angles():
     assert c.load[1] < c.load[2] < c.load[0]
 
 
-@pytest.mark.parametrize("kwargs,needle", [
-    (dict(theta_L_deg=0.0), "theta_L_deg"),
-    (dict(theta_L_deg=31.0), "theta_L_deg"),
-    (dict(m=13), "m = 13"),
-    (dict(m=-1), "m = -1"),
-    (dict(m=2.5), "m = 2.5"),
-    (dict(sidewall_law="quadratic"), "sidewall_law"),
-    (dict(n_theta=2), "n_theta"),
-])
+@pytest.mark.parametrize(
+    "kwargs,needle",
+    [
+        (dict(theta_L_deg=0.0), "theta_L_deg"),
+        (dict(theta_L_deg=31.0), "theta_L_deg"),
+        (dict(m=13), "m = 13"),
+        (dict(m=-1), "m = -1"),
+        (dict(m=2.5), "m = 2.5"),
+        (dict(sidewall_law="quadratic"), "sidewall_law"),
+        (dict(n_theta=2), "n_theta"),
+    ],
+)
 def test_invalid_options_raise_value_error(kwargs, needle):
     with pytest.raises(ValueError, match=needle):
         solve(preset("thesis-2bar"), **kwargs)
@@ -118,7 +126,7 @@ def test_no_support_is_a_clear_error():
     p = preset("non-pneumatic").replace(K_rT=0.0)
     with pytest.raises(ValueError, match="no sidewall support.*K_rT or K_theta"):
         solve(p, 10.0)
-    assert solve(preset("thesis-2bar").replace(K_rT=0.0), 10.0).load > 0   # K_θ supports
+    assert solve(preset("thesis-2bar").replace(K_rT=0.0), 10.0).load > 0  # K_θ supports
 
 
 def test_every_offered_m_solves():
@@ -130,8 +138,7 @@ def test_finite_series_too_stiff_is_a_clear_error():
     from tire2d_core.model.ring import RingCoefficients
     from tire2d_core.model.series import series_contact_family
 
-    stiff = RingCoefficients(R=1.0, F0=1.0, a=1e-6, s=1.0, e=1e12, k_theta=1e6, k_rT=1e6,
-                             k_rC=1e6)
+    stiff = RingCoefficients(R=1.0, F0=1.0, a=1e-6, s=1.0, e=1e12, k_theta=1e6, k_rT=1e6, k_rC=1e6)
     with pytest.raises(ConvergenceError, match="finite series"):
         series_contact_family(stiff, 0.5, 12)
 

@@ -30,8 +30,17 @@ from tire2d_core import (
 
 def _check_solution(sol):
     p = sol.params
-    for name in ("deflection", "load", "load_structural", "p_star", "counter_deflection",
-                 "contact_length", "mean_pressure", "peak_pressure", "N_edge"):
+    for name in (
+        "deflection",
+        "load",
+        "load_structural",
+        "p_star",
+        "counter_deflection",
+        "contact_length",
+        "mean_pressure",
+        "peak_pressure",
+        "N_edge",
+    ):
         assert math.isfinite(getattr(sol, name)), name
     for name in ("u_r", "u_theta", "phi", "N", "V", "M", "pressure", "x", "y", "curvature"):
         assert np.all(np.isfinite(getattr(sol.fields, name))), name
@@ -58,7 +67,7 @@ def _check_solution(sol):
             assert np.all(dev >= -tol), (r, dev.min())
     # vertical equilibrium of the structural (uncorrected) contact region is closed by
     # F_s = 2 R_i b ∫ p: check the load against the pressure integral
-    x, w = np.polynomial.legendre.leggauss(150)     # resolves edge layers of stiff belts
+    x, w = np.polynomial.legendre.leggauss(150)  # resolves edge layers of stiff belts
     tq = sol.theta_L * (x + 1) / 2
     pq = fields_at(sol, tq).pressure - (p.P - sol.p_star if sol.corrected else 0.0)
     F_s = 2 * sol.R_i * p.b * np.sum(w * sol.theta_L / 2 * pq)
@@ -73,8 +82,7 @@ def _extremes():
             for value in (spec.minimum, spec.maximum):
                 if spec.name == "F_p":
                     value = min(value, base.P * base.b)
-                out.append(pytest.param(name, spec.name, value,
-                                        id=f"{name}-{spec.name}={value:g}"))
+                out.append(pytest.param(name, spec.name, value, id=f"{name}-{spec.name}={value:g}"))
     return out
 
 
@@ -97,7 +105,7 @@ def _value(name):
     s = _LOG[name]
     if s.log:
         lo = math.log10(max(s.minimum, s.log_floor))
-        strat = st.floats(lo, math.log10(s.maximum)).map(lambda e: 10.0 ** e)
+        strat = st.floats(lo, math.log10(s.maximum)).map(lambda e: 10.0**e)
         if s.minimum == 0.0:
             strat = st.one_of(st.just(0.0), strat)
         return strat
@@ -106,10 +114,11 @@ def _value(name):
 
 @st.composite
 def tire_params(draw):
-    values = {n: draw(_value(n)) for n in ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC",
-                                            "P", "R", "b")}
+    values = {
+        n: draw(_value(n)) for n in ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "P", "R", "b")
+    }
     values["F_p"] = draw(st.floats(0.0, 1.0)) * values["P"] * values["b"]
-    if values["K_rT"] == values["K_theta"] == 0.0:      # rejected with a clear message
+    if values["K_rT"] == values["K_theta"] == 0.0:  # rejected with a clear message
         values["K_rT"] = 1e5
     return TireParams(**values)
 
@@ -119,7 +128,7 @@ def tire_params(draw):
 def test_property_finite_and_equations_satisfied(params, theta_L):
     try:
         sol = solve(params, theta_L, n_theta=73)
-    except ConvergenceError as e:          # allowed, but it must say what failed
+    except ConvergenceError as e:  # allowed, but it must say what failed
         assert "θ_L" in str(e) or "contact region" in str(e)
         return
     _check_solution(sol)

@@ -31,10 +31,15 @@ from tire2d_core.studies.sweep import (
 
 pytestmark = pytest.mark.timeout(300)
 
-FAST = SweepSettings(deflections_m=(0.01, 0.02), load_N=2000.0,
-                     curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0))
-SPEC = {"method": "lhs", "n": 12, "seed": 2,
-        "ranges": {"EI": {"min": 2.0, "max": 30.0}, "P": {"min": 1e5, "max": 3e5}}}
+FAST = SweepSettings(
+    deflections_m=(0.01, 0.02), load_N=2000.0, curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0)
+)
+SPEC = {
+    "method": "lhs",
+    "n": 12,
+    "seed": 2,
+    "ranges": {"EI": {"min": 2.0, "max": 30.0}, "P": {"min": 1e5, "max": 3e5}},
+}
 
 
 def table(path) -> dict[str, list]:
@@ -49,8 +54,10 @@ def same_rows(a: dict[str, list], b: dict[str, list]) -> bool:
         x, y = a[k], b[k]
         if len(x) != len(y):
             return False
-        if any(not (u == v or (isinstance(u, float) and math.isnan(u) and math.isnan(v)))
-               for u, v in zip(x, y, strict=True)):
+        if any(
+            not (u == v or (isinstance(u, float) and math.isnan(u) and math.isnan(v)))
+            for u, v in zip(x, y, strict=True)
+        ):
             return False
     return True
 
@@ -60,11 +67,19 @@ def test_spec_sweep_output_schema_and_order(tmp_path):
     out = tmp_path / "s.parquet"
     rep = run_sweep(designs, out, FAST, chunk_size=5, jobs=1, progress=False)
     assert rep.n_chunks == 3 and rep.computed_chunks == (0, 1, 2) and rep.skipped_chunks == 0
-    assert not parts_dir_for(out).exists()            # removed after the output is written
+    assert not parts_dir_for(out).exists()  # removed after the output is written
     t = table(out)
-    assert list(t) == ["design", *PARAM_NAMES, *FAST.load_columns(),
-                       *FAST.reference_columns(), "max_deflection_m", "max_load_N",
-                       "status", "error", "warnings"]
+    assert list(t) == [
+        "design",
+        *PARAM_NAMES,
+        *FAST.load_columns(),
+        *FAST.reference_columns(),
+        "max_deflection_m",
+        "max_load_N",
+        "status",
+        "error",
+        "warnings",
+    ]
     assert t["design"] == list(range(12))
     assert np.array_equal(np.array([t[n] for n in PARAM_NAMES]).T, designs.values)
     assert set(t["status"]) == {"ok"}
@@ -87,24 +102,27 @@ def test_csv_designs_base_carry_and_bad_rows(tmp_path):
     t = table(out)
     assert t["name"] == ["soft", "stiff", "bad", "empty"]
     assert t["EI"][:2] == [3.0, 30.0]
-    assert t["GA"] == [preset("thesis-0bar").GA] * 4          # absent columns from --base
+    assert t["GA"] == [preset("thesis-0bar").GA] * 4  # absent columns from --base
     assert t["status"] == ["ok", "ok", "error", "error"]
     assert "F_p = 100000 N/m is out of range" in t["error"][2]
     assert "EI = nan is not a finite number" in t["error"][3]
-    assert t["load_N_at_D_0.01m"][1] > t["load_N_at_D_0.01m"][0]   # stiffer belt, more load
+    assert t["load_N_at_D_0.01m"][1] > t["load_N_at_D_0.01m"][0]  # stiffer belt, more load
 
 
-@pytest.mark.parametrize("text,kw,needle", [
-    ("Ea,P\n1e7,2e5\n", {}, "unknown column(s) ['Ea']; parameter columns are EA, EI"),
-    ("id,EI\n1,2\n", {}, "use --carry NAME"),
-    ("EI,P\n6,2e5\n7,high\n", {}, "column P, data row 2: 'high' is not a number"),
-    ("EI,P\n", {}, "no designs"),
-    ("id\nx\n", {"carry": ["id"]}, "no parameter columns"),
-    ("EI,EI\n1,2\n", {}, "duplicate column"),
-    ("EI\n1\n", {"carry": ["name"]}, "no column 'name' to carry"),
-    ("EI,status\n1,x\n", {"carry": ["status"]}, "cannot be carried"),
-    ("EI\n1\n", {"base": "truck"}, "base = 'truck' is not a preset"),
-])
+@pytest.mark.parametrize(
+    "text,kw,needle",
+    [
+        ("Ea,P\n1e7,2e5\n", {}, "unknown column(s) ['Ea']; parameter columns are EA, EI"),
+        ("id,EI\n1,2\n", {}, "use --carry NAME"),
+        ("EI,P\n6,2e5\n7,high\n", {}, "column P, data row 2: 'high' is not a number"),
+        ("EI,P\n", {}, "no designs"),
+        ("id\nx\n", {"carry": ["id"]}, "no parameter columns"),
+        ("EI,EI\n1,2\n", {}, "duplicate column"),
+        ("EI\n1\n", {"carry": ["name"]}, "no column 'name' to carry"),
+        ("EI,status\n1,x\n", {"carry": ["status"]}, "cannot be carried"),
+        ("EI\n1\n", {"base": "truck"}, "base = 'truck' is not a preset"),
+    ],
+)
 def test_bad_csv_files(tmp_path, text, kw, needle):
     f = tmp_path / "d.csv"
     f.write_text(text)
@@ -130,8 +148,7 @@ def test_rerun_of_a_finished_sweep_computes_nothing_and_a_different_one_is_refus
     with pytest.raises(SweepError, match="holds results of a different sweep"):
         run_sweep(designs, out, other, chunk_size=6, jobs=1, progress=False)
     with pytest.raises(SweepError, match="different sweep"):
-        run_sweep(DesignTable.from_spec({**SPEC, "seed": 3}), out, FAST, jobs=1,
-                  progress=False)
+        run_sweep(DesignTable.from_spec({**SPEC, "seed": 3}), out, FAST, jobs=1, progress=False)
     rep = run_sweep(designs, out, other, chunk_size=6, jobs=1, progress=False, restart=True)
     assert rep.computed_chunks == (0, 1)
     assert "load_N_at_D_0.02m" not in table(out)
@@ -149,12 +166,12 @@ def test_resume_skips_finished_chunks_and_recomputes_damaged_ones(tmp_path):
     run_sweep(designs, out, FAST, chunk_size=3, jobs=1, progress=False, keep_parts=True)
     parts = parts_dir_for(out)
     out.unlink()
-    (parts / "chunk-000001.parquet").unlink()                       # never finished
-    (parts / "chunk-000002.parquet").write_bytes(b"half a file")    # damaged
-    (parts / ".chunk-000003.parquet.tmp-1-abc").write_bytes(b"x")   # a killed write
+    (parts / "chunk-000001.parquet").unlink()  # never finished
+    (parts / "chunk-000002.parquet").write_bytes(b"half a file")  # damaged
+    (parts / ".chunk-000003.parquet.tmp-1-abc").write_bytes(b"x")  # a killed write
     kept = (parts / "chunk-000000.parquet").stat().st_mtime_ns
     rep = run_sweep(designs, out, FAST, chunk_size=3, jobs=1, progress=False, keep_parts=True)
-    assert (parts / "chunk-000000.parquet").stat().st_mtime_ns == kept     # not rewritten
+    assert (parts / "chunk-000000.parquet").stat().st_mtime_ns == kept  # not rewritten
     assert not list(parts.glob(".*.tmp-*"))
     assert sorted(rep.computed_chunks) == [1, 2] and rep.skipped_chunks == 2
     assert same_rows(table(out), table(ref))
@@ -170,10 +187,38 @@ def test_chunk_size_must_match_to_resume(tmp_path):
 
 
 def _sweep_cmd(out: Path, n: int, chunk: int) -> list[str]:
-    return [sys.executable, "-m", "tire2d_core", "sweep", "--n", str(n), "--seed", "4",
-            "--range", "EI=2:30", "--range", "P=1e5:3e5", "--deflection-mm", "10", "20",
-            "--load-kN", "2", "--curve-deg", "1", "4", "8", "12", "16", "20",
-            "--chunk-size", str(chunk), "--jobs", "1", "--out", str(out)]
+    return [
+        sys.executable,
+        "-m",
+        "tire2d_core",
+        "sweep",
+        "--n",
+        str(n),
+        "--seed",
+        "4",
+        "--range",
+        "EI=2:30",
+        "--range",
+        "P=1e5:3e5",
+        "--deflection-mm",
+        "10",
+        "20",
+        "--load-kN",
+        "2",
+        "--curve-deg",
+        "1",
+        "4",
+        "8",
+        "12",
+        "16",
+        "20",
+        "--chunk-size",
+        str(chunk),
+        "--jobs",
+        "1",
+        "--out",
+        str(out),
+    ]
 
 
 def _wait_for_chunks(parts: Path, proc: subprocess.Popen, count: int) -> list[Path]:
@@ -194,8 +239,9 @@ def test_interrupted_run_resumes_computing_only_the_missing_chunks(tmp_path, sig
     out = tmp_path / "s.parquet"
     parts = parts_dir_for(out)
     n, chunk = 40, 2
-    proc = subprocess.Popen(_sweep_cmd(out, n, chunk), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        _sweep_cmd(out, n, chunk), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     try:
         _wait_for_chunks(parts, proc, 3)
     finally:
@@ -207,11 +253,9 @@ def test_interrupted_run_resumes_computing_only_the_missing_chunks(tmp_path, sig
     else:
         assert proc.returncode == -signal.SIGKILL
     assert not out.exists()
-    done = {int(p.stem.split("-")[1]): p.stat().st_mtime_ns
-            for p in parts.glob("chunk-*.parquet")}
+    done = {int(p.stem.split("-")[1]): p.stat().st_mtime_ns for p in parts.glob("chunk-*.parquet")}
     assert 3 <= len(done) < n // chunk
-    again = subprocess.run(_sweep_cmd(out, n, chunk), capture_output=True, text=True,
-                           timeout=240)
+    again = subprocess.run(_sweep_cmd(out, n, chunk), capture_output=True, text=True, timeout=240)
     assert again.returncode == 0, again.stderr
     assert f"{len(done)} already done" in again.stdout
     assert f"resuming, {len(done)} of {n // chunk} chunks already done" in again.stderr
@@ -226,8 +270,24 @@ def test_cli_csv_sweep(tmp_path, capsys):
     csv = tmp_path / "d.csv"
     csv.write_text("id,EI,GA\nA,6,800\nB,12,800\n")
     out = tmp_path / "o.parquet"
-    code = main(["sweep", "--designs", str(csv), "--carry", "id", "--out", str(out),
-                 "--deflection-mm", "15", "--load-kN", "3", "--no-progress", "--jobs", "1"])
+    code = main(
+        [
+            "sweep",
+            "--designs",
+            str(csv),
+            "--carry",
+            "id",
+            "--out",
+            str(out),
+            "--deflection-mm",
+            "15",
+            "--load-kN",
+            "3",
+            "--no-progress",
+            "--jobs",
+            "1",
+        ]
+    )
     captured = capsys.readouterr()
     assert code == 0, captured.err
     assert "wrote" in captured.out and "2 designs (0 with errors)" in captured.out
@@ -236,25 +296,33 @@ def test_cli_csv_sweep(tmp_path, capsys):
     assert "stiffness_N_per_m_at_F_3000N" in t
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["--n", "5"], "ranges: give at least one parameter range"),
-    (["--n", "5", "--range", "EI=5:1"], "min = 5 must be less than max = 1"),
-    (["--n", "5", "--range", "EI=0.01:1"], "outside the allowed range of EI"),
-    (["--n", "5", "--range", "EI=1"], "expected NAME=MIN:MAX"),
-    (["--n", "5", "--range", "EI=a:2"], "min 'a' must be a number"),
-    (["--n", "5", "--range", "K_rC=0:1e5:log"], "a log scale needs min > 0"),
-    (["--method", "grid", "--n", "10", "--range", "EI=1:5", "--range", "P=1e5:2e5"],
-     "grid: n = 10 is not L**2"),
-    ([], "no designs: give --designs FILE.csv"),
-    (["--designs", "x.csv", "--n", "4"], "give either --designs FILE.csv or a sampling spec"),
-    (["--n", "4", "--range", "EI=1:5", "--carry", "id"], "--carry copies columns"),
-    (["--n", "4", "--range", "EI=1:5", "--deflection-mm", "-3"], "deflections must be positive"),
-    (["--n", "4", "--range", "EI=1:5", "--load-kN", "0"], "reference load must be positive"),
-    (["--n", "4", "--range", "EI=1:5", "--curve-deg", "1", "2"], "at least 4 angles"),
-    (["--n", "4", "--range", "EI=1:5", "--chunk-size", "0"], "--chunk-size 0: must be at"),
-    (["--designs", "/nonexistent.csv"], "no such file"),
-    (["--spec", "/nonexistent.json"], "--spec /nonexistent.json: cannot read"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--n", "5"], "ranges: give at least one parameter range"),
+        (["--n", "5", "--range", "EI=5:1"], "min = 5 must be less than max = 1"),
+        (["--n", "5", "--range", "EI=0.01:1"], "outside the allowed range of EI"),
+        (["--n", "5", "--range", "EI=1"], "expected NAME=MIN:MAX"),
+        (["--n", "5", "--range", "EI=a:2"], "min 'a' must be a number"),
+        (["--n", "5", "--range", "K_rC=0:1e5:log"], "a log scale needs min > 0"),
+        (
+            ["--method", "grid", "--n", "10", "--range", "EI=1:5", "--range", "P=1e5:2e5"],
+            "grid: n = 10 is not L**2",
+        ),
+        ([], "no designs: give --designs FILE.csv"),
+        (["--designs", "x.csv", "--n", "4"], "give either --designs FILE.csv or a sampling spec"),
+        (["--n", "4", "--range", "EI=1:5", "--carry", "id"], "--carry copies columns"),
+        (
+            ["--n", "4", "--range", "EI=1:5", "--deflection-mm", "-3"],
+            "deflections must be positive",
+        ),
+        (["--n", "4", "--range", "EI=1:5", "--load-kN", "0"], "reference load must be positive"),
+        (["--n", "4", "--range", "EI=1:5", "--curve-deg", "1", "2"], "at least 4 angles"),
+        (["--n", "4", "--range", "EI=1:5", "--chunk-size", "0"], "--chunk-size 0: must be at"),
+        (["--designs", "/nonexistent.csv"], "no such file"),
+        (["--spec", "/nonexistent.json"], "--spec /nonexistent.json: cannot read"),
+    ],
+)
 def test_cli_bad_input_exit_2_one_line(tmp_path, capsys, args, needle):
     code = main(["sweep", *args, "--out", str(tmp_path / "o.parquet")])
     err = capsys.readouterr().err
@@ -265,13 +333,38 @@ def test_cli_bad_input_exit_2_one_line(tmp_path, capsys, args, needle):
 
 def test_cli_spec_file_and_flags_override(tmp_path, capsys):
     spec = tmp_path / "spec.json"
-    spec.write_text(json.dumps({"method": "grid", "n": 4, "base": "non-pneumatic",
-                                "ranges": {"EI": {"min": 100, "max": 200},
-                                           "GA": {"min": 2000, "max": 5000}}}))
+    spec.write_text(
+        json.dumps(
+            {
+                "method": "grid",
+                "n": 4,
+                "base": "non-pneumatic",
+                "ranges": {"EI": {"min": 100, "max": 200}, "GA": {"min": 2000, "max": 5000}},
+            }
+        )
+    )
     out = tmp_path / "o.parquet"
-    code = main(["sweep", "--spec", str(spec), "--range", "GA=3000:4000:linear", "--out",
-                 str(out), "--no-progress", "--jobs", "1", "--curve-deg", "2", "6", "10", "14",
-                 "--deflection-mm", "10"])
+    code = main(
+        [
+            "sweep",
+            "--spec",
+            str(spec),
+            "--range",
+            "GA=3000:4000:linear",
+            "--out",
+            str(out),
+            "--no-progress",
+            "--jobs",
+            "1",
+            "--curve-deg",
+            "2",
+            "6",
+            "10",
+            "14",
+            "--deflection-mm",
+            "10",
+        ]
+    )
     assert code == 0, capsys.readouterr().err
     t = table(out)
     assert sorted(set(t["GA"])) == [3000.0, 4000.0]
@@ -321,20 +414,24 @@ def test_local_pool_survives_a_killed_worker_process(tmp_path):
     ref, out = tmp_path / "ref.parquet", tmp_path / "pool.parquet"
     run_sweep(designs, ref, SweepSettings(), chunk_size=2, jobs=1, progress=False)
     result: dict = {}
-    worker = threading.Thread(target=lambda: result.update(rep=run_sweep(
-        designs, out, SweepSettings(), chunk_size=2, jobs=2, progress=False)))
+    worker = threading.Thread(
+        target=lambda: result.update(
+            rep=run_sweep(designs, out, SweepSettings(), chunk_size=2, jobs=2, progress=False)
+        )
+    )
     worker.start()
     parts = parts_dir_for(out)
     deadline = time.monotonic() + 120
     while not list(parts.glob("chunk-*.parquet")) and time.monotonic() < deadline:
         time.sleep(0.01)
-    children = [c for c in psutil.Process().children() if "spawn_main" in
-                " ".join(c.cmdline())]                     # the pool's workers, not its tracker
+    children = [
+        c for c in psutil.Process().children() if "spawn_main" in " ".join(c.cmdline())
+    ]  # the pool's workers, not its tracker
     assert worker.is_alive() and children
     os.kill(children[0].pid, signal.SIGKILL)
     worker.join(timeout=180)
     assert not worker.is_alive()
     rep = result["rep"]
     assert rep.executor == "processes:2" and rep.pool_restarts == 1
-    assert sorted(rep.computed_chunks) == list(range(12))      # each chunk written once
+    assert sorted(rep.computed_chunks) == list(range(12))  # each chunk written once
     assert same_rows(table(out), table(ref))

@@ -23,13 +23,27 @@ from tire2d_core.studies.sweep_outputs import SweepSettings, evaluate_design, ev
 SETTINGS = SweepSettings(deflections_m=(0.004, 0.01, 0.02), load_N=2000.0)
 
 # the three presets and designs spread over wide ranges of the stiffnesses and pressure
-WIDE = DesignTable.from_spec({
-    "method": "lhs", "n": 6, "seed": 5,
-    "ranges": {"EA": {"min": 1e6, "max": 1e8}, "EI": {"min": 1, "max": 100},
-               "GA": {"min": 200, "max": 1e4}, "K_theta": {"min": 1e4, "max": 1e6},
-               "K_rT": {"min": 1e4, "max": 1e6}, "P": {"min": 5e4, "max": 4e5}}})
-DESIGNS = [preset("thesis-2bar"), preset("thesis-0bar"), preset("non-pneumatic"),
-           *(WIDE.params(i) for i in range(len(WIDE)))]
+WIDE = DesignTable.from_spec(
+    {
+        "method": "lhs",
+        "n": 6,
+        "seed": 5,
+        "ranges": {
+            "EA": {"min": 1e6, "max": 1e8},
+            "EI": {"min": 1, "max": 100},
+            "GA": {"min": 200, "max": 1e4},
+            "K_theta": {"min": 1e4, "max": 1e6},
+            "K_rT": {"min": 1e4, "max": 1e6},
+            "P": {"min": 5e4, "max": 4e5},
+        },
+    }
+)
+DESIGNS = [
+    preset("thesis-2bar"),
+    preset("thesis-0bar"),
+    preset("non-pneumatic"),
+    *(WIDE.params(i) for i in range(len(WIDE))),
+]
 
 
 def _theta_at_load(p: TireParams, load: float) -> float:
@@ -63,7 +77,8 @@ def test_interpolated_outputs_match_exact_solves(p):
         assert out["theta_L_deg_at_F_2000N"] == pytest.approx(t, rel=1e-4)
         assert out["deflection_m_at_F_2000N"] == pytest.approx(s.deflection, rel=1e-4)
         assert out["counter_deflection_m_at_F_2000N"] == pytest.approx(
-            s.counter_deflection, rel=1e-4)
+            s.counter_deflection, rel=1e-4
+        )
         assert out["contact_length_m_at_F_2000N"] == pytest.approx(s.contact_length, rel=1e-4)
         assert out["p_star_Pa_at_F_2000N"] == pytest.approx(s.p_star, rel=1e-4)
         checked += 1
@@ -76,9 +91,9 @@ def test_interpolated_outputs_match_exact_solves(p):
 def test_thesis_design_reference_values():
     """The thesis 2 bar tire at F = 4.38356 kN, the load at θ_L = 10° (README): D = 24.146 mm."""
     s10 = solve(preset("thesis-2bar"), 10.0)
-    out, notes = evaluate_design(preset("thesis-2bar"),
-                                 SweepSettings(deflections_m=(s10.deflection,),
-                                               load_N=s10.load))
+    out, notes = evaluate_design(
+        preset("thesis-2bar"), SweepSettings(deflections_m=(s10.deflection,), load_N=s10.load)
+    )
     assert notes == []
     f = f"{s10.load:g}"
     assert out[f"theta_L_deg_at_F_{f}N"] == pytest.approx(10.0, abs=1e-4)
@@ -88,8 +103,9 @@ def test_thesis_design_reference_values():
 
 def test_outside_the_curve_is_nan_with_a_warning_and_status_ok():
     settings = SweepSettings(deflections_m=(0.5,), load_N=1e6)
-    rows = evaluate_rows(np.array([[getattr(preset("thesis-2bar"), n) for n in PARAM_NAMES]]),
-                         PARAM_NAMES, settings)
+    rows = evaluate_rows(
+        np.array([[getattr(preset("thesis-2bar"), n) for n in PARAM_NAMES]]), PARAM_NAMES, settings
+    )
     assert rows["status"] == ["ok"] and rows["error"] == [""]
     assert math.isnan(rows["load_N_at_D_0.5m"][0])
     assert math.isnan(rows["stiffness_N_per_m_at_F_1e+06N"][0])
@@ -100,11 +116,17 @@ def test_outside_the_curve_is_nan_with_a_warning_and_status_ok():
 
 def test_failing_designs_are_recorded_not_raised(monkeypatch):
     good = [getattr(preset("thesis-2bar"), n) for n in PARAM_NAMES]
-    bad_fp = dict(zip(PARAM_NAMES, good, strict=True)) | {"F_p": 1e5}     # F_p > P·b
+    bad_fp = dict(zip(PARAM_NAMES, good, strict=True)) | {"F_p": 1e5}  # F_p > P·b
     nan_ei = dict(zip(PARAM_NAMES, good, strict=True)) | {"EI": math.nan}
     slow = dict(zip(PARAM_NAMES, good, strict=True)) | {"GA": 1234.0}
-    block = np.array([good, [bad_fp[n] for n in PARAM_NAMES], [nan_ei[n] for n in PARAM_NAMES],
-                      [slow[n] for n in PARAM_NAMES]])
+    block = np.array(
+        [
+            good,
+            [bad_fp[n] for n in PARAM_NAMES],
+            [nan_ei[n] for n in PARAM_NAMES],
+            [slow[n] for n in PARAM_NAMES],
+        ]
+    )
 
     import tire2d_core.studies.sweep_outputs as so
 
@@ -127,18 +149,21 @@ def test_failing_designs_are_recorded_not_raised(monkeypatch):
         assert all(math.isnan(v) for v in rows[name][1:])
 
 
-@pytest.mark.parametrize("kw,needle", [
-    ({"deflections_m": ()}, "deflections must be positive"),
-    ({"deflections_m": (0.01, -0.01)}, "deflections must be positive"),
-    ({"deflections_m": (0.01, 0.01)}, "deflections must be distinct"),
-    ({"load_N": 0.0}, "reference load must be a positive number"),
-    ({"curve_deg": (1.0, 2.0, 3.0)}, "at least 4 angles"),
-    ({"curve_deg": (1.0, 3.0, 2.0, 4.0)}, "strictly increasing"),
-    ({"curve_deg": (1.0, 2.0, 3.0, 40.0)}, "in (0, 30] deg"),
-    ({"sidewall_law": "linear"}, "sidewall_law = 'linear'"),
-    ({"m": 99}, "m = 99 is out of range"),
-    ({"m": 4.0}, "m = 4.0 is out of range"),
-])
+@pytest.mark.parametrize(
+    "kw,needle",
+    [
+        ({"deflections_m": ()}, "deflections must be positive"),
+        ({"deflections_m": (0.01, -0.01)}, "deflections must be positive"),
+        ({"deflections_m": (0.01, 0.01)}, "deflections must be distinct"),
+        ({"load_N": 0.0}, "reference load must be a positive number"),
+        ({"curve_deg": (1.0, 2.0, 3.0)}, "at least 4 angles"),
+        ({"curve_deg": (1.0, 3.0, 2.0, 4.0)}, "strictly increasing"),
+        ({"curve_deg": (1.0, 2.0, 3.0, 40.0)}, "in (0, 30] deg"),
+        ({"sidewall_law": "linear"}, "sidewall_law = 'linear'"),
+        ({"m": 99}, "m = 99 is out of range"),
+        ({"m": 4.0}, "m = 4.0 is out of range"),
+    ],
+)
 def test_bad_settings(kw, needle):
     with pytest.raises(ValueError) as e:
         SweepSettings(**kw)
@@ -146,8 +171,9 @@ def test_bad_settings(kw, needle):
 
 
 def test_settings_round_trip_and_column_names():
-    s = SweepSettings(deflections_m=(0.015,), load_N=3500.0, m=4, corrected=False,
-                      sidewall_law="three-region")
+    s = SweepSettings(
+        deflections_m=(0.015,), load_N=3500.0, m=4, corrected=False, sidewall_law="three-region"
+    )
     assert SweepSettings.from_dict(s.to_dict()) == s
     assert s.load_columns() == ["load_N_at_D_0.015m"]
     assert s.reference_columns()[0] == "stiffness_N_per_m_at_F_3500N"

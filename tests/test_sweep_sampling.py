@@ -21,8 +21,11 @@ def lhs(n=50, seed=3, **ranges):
 
 
 def test_latin_hypercube_one_sample_per_stratum_within_bounds():
-    spec = lhs(n=40, EI={"min": 1.0, "max": 100.0, "scale": "log"},
-               P={"min": 1e5, "max": 3e5, "scale": "linear"})
+    spec = lhs(
+        n=40,
+        EI={"min": 1.0, "max": 100.0, "scale": "log"},
+        P={"min": 1e5, "max": 3e5, "scale": "linear"},
+    )
     v = sample_values(spec)
     assert v.shape == (40, 10)
     ei, p = v[:, col("EI")], v[:, col("P")]
@@ -50,30 +53,47 @@ def test_scale_defaults_to_the_parameters_log_flag():
     spec = lhs(EA={"min": 1e6, "max": 1e8}, R={"min": 0.2, "max": 0.4})
     scales = {r.name: r.scale for r in spec.ranges}
     specs = {s.name: s for s in parameter_specs()}
-    assert scales == {"EA": "log" if specs["EA"].log else "linear",
-                      "R": "log" if specs["R"].log else "linear"}
+    assert scales == {
+        "EA": "log" if specs["EA"].log else "linear",
+        "R": "log" if specs["R"].log else "linear",
+    }
     assert scales == {"EA": "log", "R": "linear"}
 
 
 def test_grid_full_factorial_first_range_slowest():
-    spec = parse_spec({"method": "grid", "n": 9,
-                       "ranges": {"EI": {"min": 1.0, "max": 100.0, "scale": "log"},
-                                  "P": {"min": 1e5, "max": 3e5}}})
+    spec = parse_spec(
+        {
+            "method": "grid",
+            "n": 9,
+            "ranges": {
+                "EI": {"min": 1.0, "max": 100.0, "scale": "log"},
+                "P": {"min": 1e5, "max": 3e5},
+            },
+        }
+    )
     v = sample_values(spec)
-    assert v[:, col("EI")].tolist() == pytest.approx([1, 1, 1, 10, 10, 10, 100, 100, 100],
-                                                      rel=1e-15)
-    assert v[0, col("EI")] == 1.0 and v[-1, col("EI")] == 100.0      # the bounds exactly
+    assert v[:, col("EI")].tolist() == pytest.approx(
+        [1, 1, 1, 10, 10, 10, 100, 100, 100], rel=1e-15
+    )
+    assert v[0, col("EI")] == 1.0 and v[-1, col("EI")] == 100.0  # the bounds exactly
     assert v[:, col("P")].tolist() == pytest.approx([1e5, 2e5, 3e5] * 3)
 
 
 def test_grid_levels_per_range():
-    spec = parse_spec({"method": "grid", "ranges": {
-        "EI": {"min": 1, "max": 2, "levels": 2},
-        "GA": {"min": 100, "max": 300, "levels": 3, "scale": "linear"}}})
+    spec = parse_spec(
+        {
+            "method": "grid",
+            "ranges": {
+                "EI": {"min": 1, "max": 2, "levels": 2},
+                "GA": {"min": 100, "max": 300, "levels": 3, "scale": "linear"},
+            },
+        }
+    )
     assert spec.n == 6
     v = sample_values(spec)
     assert {(a, b) for a, b in v[:, [col("EI"), col("GA")]]} == {
-        (a, b) for a in (1.0, 2.0) for b in (100.0, 200.0, 300.0)}
+        (a, b) for a in (1.0, 2.0) for b in (100.0, 200.0, 300.0)
+    }
 
 
 def test_to_dict_round_trips():
@@ -81,46 +101,68 @@ def test_to_dict_round_trips():
     assert parse_spec(spec.to_dict()) == spec
 
 
-@pytest.mark.parametrize("data,needle", [
-    ({"n": 5, "ranges": {"XX": {"min": 1, "max": 2}}}, "unknown parameter 'XX'"),
-    ({"n": 5, "ranges": {"EI": {"min": 5, "max": 1}}}, "min = 5 must be less than max = 1"),
-    ({"n": 5, "ranges": {"EI": {"min": 1, "max": 1}}}, "must be less than max"),
-    ({"n": 5, "ranges": {"EI": {"min": 0.01, "max": 1}}},
-     "ranges.EI.min = 0.01 N·m² is outside the allowed range of EI, [0.1, 1000] N·m²"),
-    ({"n": 5, "ranges": {"P": {"min": 0, "max": 2e6}}}, "ranges.P.max = 2e+06 Pa is outside"),
-    ({"n": 5, "ranges": {"K_rC": {"min": 0, "max": 1e5, "scale": "log"}}},
-     "a log scale needs min > 0"),
-    ({"n": 5, "ranges": {"K_rC": {"min": 0, "max": 1e5}}}, "a log scale needs min > 0"),
-    ({"n": 5, "ranges": {"EI": {"min": 1, "max": 2, "scale": "cubic"}}},
-     "scale = 'cubic'; choose one of linear, log"),
-    ({"n": 5, "ranges": {"EI": {"min": 1}}}, "ranges.EI: missing 'max'"),
-    ({"n": 5, "ranges": {"EI": {"min": "one", "max": 2}}}, "ranges.EI.min must be a number"),
-    ({"n": 5, "ranges": {"EI": {"min": float("nan"), "max": 2}}}, "not a finite number"),
-    ({"n": 5, "ranges": {"EI": {"min": 1, "max": 2, "step": 1}}}, "unknown key(s) ['step']"),
-    ({"n": 5, "ranges": {}}, "give at least one parameter range"),
-    ({"n": 5}, "give at least one parameter range"),
-    ({"ranges": {"EI": {"min": 1, "max": 2}}}, "n: give the number of designs"),
-    ({"n": 0, "ranges": {"EI": {"min": 1, "max": 2}}}, "n = 0 must be at least 1"),
-    ({"n": 2.5, "ranges": {"EI": {"min": 1, "max": 2}}}, "n must be an integer"),
-    ({"n": 5, "seed": -1, "ranges": {"EI": {"min": 1, "max": 2}}}, "seed = -1"),
-    ({"n": 20_000_000, "ranges": {"EI": {"min": 1, "max": 2}}}, "more than the 1e+07"),
-    ({"method": "sobol", "n": 5, "ranges": {"EI": {"min": 1, "max": 2}}},
-     "method = 'sobol'; choose one of lhs, grid"),
-    ({"base": "car", "n": 5, "ranges": {"EI": {"min": 1, "max": 2}}}, "base = 'car'"),
-    ({"n": 5, "samples": 3, "ranges": {"EI": {"min": 1, "max": 2}}}, "unknown key(s)"),
-    ({"method": "grid", "n": 10, "ranges": {"EI": {"min": 1, "max": 2},
-                                            "P": {"min": 1e5, "max": 2e5}}},
-     "grid: n = 10 is not L**2 for an integer L ≥ 2 (L levels for each of the 2 ranges); "
-     "use n = 9 or 16"),
-    ({"method": "grid", "ranges": {"EI": {"min": 1, "max": 2}}}, "grid: give n"),
-    ({"method": "grid", "n": 7, "ranges": {"EI": {"min": 1, "max": 2, "levels": 3}}},
-     "grid: n = 7 but the levels given multiply to 3"),
-    ({"method": "grid", "ranges": {"EI": {"min": 1, "max": 2, "levels": 3},
-                                   "P": {"min": 1e5, "max": 2e5}}},
-     "give 'levels' for every range or for none (missing for P)"),
-    ({"n": 5, "ranges": {"EI": {"min": 1, "max": 2, "levels": 3}}}, "'levels' is for method"),
-    ([1, 2], "must be a JSON object"),
-])
+@pytest.mark.parametrize(
+    "data,needle",
+    [
+        ({"n": 5, "ranges": {"XX": {"min": 1, "max": 2}}}, "unknown parameter 'XX'"),
+        ({"n": 5, "ranges": {"EI": {"min": 5, "max": 1}}}, "min = 5 must be less than max = 1"),
+        ({"n": 5, "ranges": {"EI": {"min": 1, "max": 1}}}, "must be less than max"),
+        (
+            {"n": 5, "ranges": {"EI": {"min": 0.01, "max": 1}}},
+            "ranges.EI.min = 0.01 N·m² is outside the allowed range of EI, [0.1, 1000] N·m²",
+        ),
+        ({"n": 5, "ranges": {"P": {"min": 0, "max": 2e6}}}, "ranges.P.max = 2e+06 Pa is outside"),
+        (
+            {"n": 5, "ranges": {"K_rC": {"min": 0, "max": 1e5, "scale": "log"}}},
+            "a log scale needs min > 0",
+        ),
+        ({"n": 5, "ranges": {"K_rC": {"min": 0, "max": 1e5}}}, "a log scale needs min > 0"),
+        (
+            {"n": 5, "ranges": {"EI": {"min": 1, "max": 2, "scale": "cubic"}}},
+            "scale = 'cubic'; choose one of linear, log",
+        ),
+        ({"n": 5, "ranges": {"EI": {"min": 1}}}, "ranges.EI: missing 'max'"),
+        ({"n": 5, "ranges": {"EI": {"min": "one", "max": 2}}}, "ranges.EI.min must be a number"),
+        ({"n": 5, "ranges": {"EI": {"min": float("nan"), "max": 2}}}, "not a finite number"),
+        ({"n": 5, "ranges": {"EI": {"min": 1, "max": 2, "step": 1}}}, "unknown key(s) ['step']"),
+        ({"n": 5, "ranges": {}}, "give at least one parameter range"),
+        ({"n": 5}, "give at least one parameter range"),
+        ({"ranges": {"EI": {"min": 1, "max": 2}}}, "n: give the number of designs"),
+        ({"n": 0, "ranges": {"EI": {"min": 1, "max": 2}}}, "n = 0 must be at least 1"),
+        ({"n": 2.5, "ranges": {"EI": {"min": 1, "max": 2}}}, "n must be an integer"),
+        ({"n": 5, "seed": -1, "ranges": {"EI": {"min": 1, "max": 2}}}, "seed = -1"),
+        ({"n": 20_000_000, "ranges": {"EI": {"min": 1, "max": 2}}}, "more than the 1e+07"),
+        (
+            {"method": "sobol", "n": 5, "ranges": {"EI": {"min": 1, "max": 2}}},
+            "method = 'sobol'; choose one of lhs, grid",
+        ),
+        ({"base": "car", "n": 5, "ranges": {"EI": {"min": 1, "max": 2}}}, "base = 'car'"),
+        ({"n": 5, "samples": 3, "ranges": {"EI": {"min": 1, "max": 2}}}, "unknown key(s)"),
+        (
+            {
+                "method": "grid",
+                "n": 10,
+                "ranges": {"EI": {"min": 1, "max": 2}, "P": {"min": 1e5, "max": 2e5}},
+            },
+            "grid: n = 10 is not L**2 for an integer L ≥ 2 (L levels for each of the 2 ranges); "
+            "use n = 9 or 16",
+        ),
+        ({"method": "grid", "ranges": {"EI": {"min": 1, "max": 2}}}, "grid: give n"),
+        (
+            {"method": "grid", "n": 7, "ranges": {"EI": {"min": 1, "max": 2, "levels": 3}}},
+            "grid: n = 7 but the levels given multiply to 3",
+        ),
+        (
+            {
+                "method": "grid",
+                "ranges": {"EI": {"min": 1, "max": 2, "levels": 3}, "P": {"min": 1e5, "max": 2e5}},
+            },
+            "give 'levels' for every range or for none (missing for P)",
+        ),
+        ({"n": 5, "ranges": {"EI": {"min": 1, "max": 2, "levels": 3}}}, "'levels' is for method"),
+        ([1, 2], "must be a JSON object"),
+    ],
+)
 def test_bad_specs_name_the_problem(data, needle):
     with pytest.raises(SpecError) as e:
         parse_spec(data)

@@ -21,60 +21,132 @@ from .model.params import PRESETS
 __all__ = ["add_sweep_parser", "run"]
 
 
-def add_sweep_parser(sub: Any, add_model_options: Callable[[argparse.ArgumentParser], None]
-                     ) -> None:
+def add_sweep_parser(
+    sub: Any, add_model_options: Callable[[argparse.ArgumentParser], None]
+) -> None:
     """Add the ``sweep`` subcommand to the ``tire2d`` parser."""
     p = sub.add_parser(
-        "sweep", help="many designs, one load–deflection curve each, to a Parquet file",
+        "sweep",
+        help="many designs, one load–deflection curve each, to a Parquet file",
         description="Sweep a design space: designs from a CSV file or a sampling spec; one "
-                    "row per design, in input order, in a Parquet file. Rerunning the same "
-                    "command resumes an interrupted sweep.")
+        "row per design, in input order, in a Parquet file. Rerunning the same "
+        "command resumes an interrupted sweep.",
+    )
     src = p.add_argument_group("designs (a CSV file, or a sampling spec)")
-    src.add_argument("--designs", metavar="FILE.csv",
-                     help="CSV of designs: columns named as the parameters, SI units")
-    src.add_argument("--carry", action="append", default=[], metavar="COLUMN",
-                     help="copy this non-parameter CSV column (e.g. an ID) to the output; "
-                          "repeatable")
-    src.add_argument("--spec", metavar="SPEC.json",
-                     help='sampling spec: {"method": "lhs"|"grid", "n": N, "seed": S, '
-                          '"ranges": {"EI": {"min": 1, "max": 50, "scale": "log"}, ...}}')
-    src.add_argument("--method", choices=("lhs", "grid"), default=None,
-                     help="Latin hypercube (default) or full-factorial grid")
+    src.add_argument(
+        "--designs",
+        metavar="FILE.csv",
+        help="CSV of designs: columns named as the parameters, SI units",
+    )
+    src.add_argument(
+        "--carry",
+        action="append",
+        default=[],
+        metavar="COLUMN",
+        help="copy this non-parameter CSV column (e.g. an ID) to the output; repeatable",
+    )
+    src.add_argument(
+        "--spec",
+        metavar="SPEC.json",
+        help='sampling spec: {"method": "lhs"|"grid", "n": N, "seed": S, '
+        '"ranges": {"EI": {"min": 1, "max": 50, "scale": "log"}, ...}}',
+    )
+    src.add_argument(
+        "--method",
+        choices=("lhs", "grid"),
+        default=None,
+        help="Latin hypercube (default) or full-factorial grid",
+    )
     src.add_argument("--n", type=int, default=None, metavar="N", help="number of designs")
-    src.add_argument("--seed", type=int, default=None, metavar="S",
-                     help="seed of the Latin hypercube (default 0)")
-    src.add_argument("--range", dest="ranges", action="append", default=[],
-                     metavar="NAME=MIN:MAX[:SCALE[:LEVELS]]",
-                     help="sample NAME (SI) between MIN and MAX; SCALE log or linear (default: "
-                          "the parameter's own); LEVELS for a grid; repeatable")
-    src.add_argument("--base", default=None, choices=sorted(PRESETS),
-                     help="preset the parameters not given come from (default thesis-2bar)")
+    src.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        metavar="S",
+        help="seed of the Latin hypercube (default 0)",
+    )
+    src.add_argument(
+        "--range",
+        dest="ranges",
+        action="append",
+        default=[],
+        metavar="NAME=MIN:MAX[:SCALE[:LEVELS]]",
+        help="sample NAME (SI) between MIN and MAX; SCALE log or linear (default: "
+        "the parameter's own); LEVELS for a grid; repeatable",
+    )
+    src.add_argument(
+        "--base",
+        default=None,
+        choices=sorted(PRESETS),
+        help="preset the parameters not given come from (default thesis-2bar)",
+    )
     out = p.add_argument_group("outputs")
     out.add_argument("--out", required=True, metavar="FILE.parquet", help="output file")
-    out.add_argument("--deflection-mm", type=float, nargs="+", default=[10.0, 20.0],
-                     metavar="D", help="deflections at which the load is reported [mm] "
-                                       "(default 10 20)")
-    out.add_argument("--load-kN", type=float, default=1.0, metavar="F",
-                     help="reference load for the vertical stiffness, counter-deflection, "
-                          "contact length and P* [kN] (default 1)")
-    out.add_argument("--curve-deg", type=float, nargs="+", default=None, metavar="A",
-                     help="contact half-angles of each design's curve [deg] (default: 20 "
-                          "angles 20·(k/20)^1.5, 0.22°–20°)")
+    out.add_argument(
+        "--deflection-mm",
+        type=float,
+        nargs="+",
+        default=[10.0, 20.0],
+        metavar="D",
+        help="deflections at which the load is reported [mm] (default 10 20)",
+    )
+    out.add_argument(
+        "--load-kN",
+        type=float,
+        default=1.0,
+        metavar="F",
+        help="reference load for the vertical stiffness, counter-deflection, "
+        "contact length and P* [kN] (default 1)",
+    )
+    out.add_argument(
+        "--curve-deg",
+        type=float,
+        nargs="+",
+        default=None,
+        metavar="A",
+        help="contact half-angles of each design's curve [deg] (default: 20 "
+        "angles 20·(k/20)^1.5, 0.22°–20°)",
+    )
     add_model_options(p)
     run_g = p.add_argument_group("running")
-    run_g.add_argument("--chunk-size", type=int, default=None, metavar="K",
-                       help="designs per chunk (default 500): the unit of work and of resuming")
+    run_g.add_argument(
+        "--chunk-size",
+        type=int,
+        default=None,
+        metavar="K",
+        help="designs per chunk (default 500): the unit of work and of resuming",
+    )
     where = run_g.add_mutually_exclusive_group()
-    where.add_argument("--jobs", type=int, default=None, metavar="N",
-                       help="local processes (default: all cores; 1 = this process)")
-    where.add_argument("--workers", type=int, default=None, metavar="N",
-                       help="start a local Dask cluster with N worker processes")
-    where.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                       help="run on an existing Dask cluster (its workers need tire2d)")
-    run_g.add_argument("--restart", action="store_true",
-                       help="discard finished chunks and output of a previous sweep at --out")
-    run_g.add_argument("--keep-parts", action="store_true",
-                       help="keep FILE.parquet.parts/ (the finished chunks) after writing")
+    where.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="local processes (default: all cores; 1 = this process)",
+    )
+    where.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="start a local Dask cluster with N worker processes",
+    )
+    where.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="tcp://HOST:PORT",
+        help="run on an existing Dask cluster (its workers need tire2d)",
+    )
+    run_g.add_argument(
+        "--restart",
+        action="store_true",
+        help="discard finished chunks and output of a previous sweep at --out",
+    )
+    run_g.add_argument(
+        "--keep-parts",
+        action="store_true",
+        help="keep FILE.parquet.parts/ (the finished chunks) after writing",
+    )
     run_g.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
 
 
@@ -124,23 +196,33 @@ def run(args: argparse.Namespace) -> int:
     from .cli import UsageError, _model_kwargs
     from .studies.sweep import DEFAULT_CHUNK_SIZE, DesignTable, SweepError, SweepSettings, run_sweep
 
-    spec_given = bool(args.spec or args.ranges or args.method or args.n is not None
-                      or args.seed is not None)
+    spec_given = bool(
+        args.spec or args.ranges or args.method or args.n is not None or args.seed is not None
+    )
     if args.designs and spec_given:
-        raise UsageError("give either --designs FILE.csv or a sampling spec (--spec, --range, "
-                         "--method, --n, --seed), not both")
+        raise UsageError(
+            "give either --designs FILE.csv or a sampling spec (--spec, --range, "
+            "--method, --n, --seed), not both"
+        )
     if not args.designs and not spec_given:
-        raise UsageError("no designs: give --designs FILE.csv, or --spec SPEC.json, or "
-                         "--n N with --range NAME=MIN:MAX")
+        raise UsageError(
+            "no designs: give --designs FILE.csv, or --spec SPEC.json, or "
+            "--n N with --range NAME=MIN:MAX"
+        )
     if args.carry and not args.designs:
         raise UsageError("--carry copies columns of --designs FILE.csv; there is none")
-    for flag, v in (("--jobs", args.jobs), ("--workers", args.workers),
-                    ("--chunk-size", args.chunk_size)):
+    for flag, v in (
+        ("--jobs", args.jobs),
+        ("--workers", args.workers),
+        ("--chunk-size", args.chunk_size),
+    ):
         if v is not None and v < 1:
             raise UsageError(f"{flag} {v}: must be at least 1")
     if not all(math.isfinite(d) and d > 0 for d in args.deflection_mm):
-        raise UsageError(f"--deflection-mm {' '.join(f'{d:g}' for d in args.deflection_mm)}: "
-                         "deflections must be positive [mm]")
+        raise UsageError(
+            f"--deflection-mm {' '.join(f'{d:g}' for d in args.deflection_mm)}: "
+            "deflections must be positive [mm]"
+        )
     if not (math.isfinite(args.load_kN) and args.load_kN > 0):
         raise UsageError(f"--load-kN {args.load_kN:g}: the reference load must be positive [kN]")
     try:
@@ -148,32 +230,49 @@ def run(args: argparse.Namespace) -> int:
             deflections_m=tuple(d * 1e-3 for d in args.deflection_mm),
             load_N=args.load_kN * 1e3,
             **({} if args.curve_deg is None else {"curve_deg": tuple(args.curve_deg)}),
-            **_model_kwargs(args))
+            **_model_kwargs(args),
+        )
     except ValueError as e:
         raise UsageError(str(e)) from None
     if args.designs:
-        designs = DesignTable.from_csv(args.designs, base=args.base or "thesis-2bar",
-                                       carry=args.carry)
+        designs = DesignTable.from_csv(
+            args.designs, base=args.base or "thesis-2bar", carry=args.carry
+        )
     else:
         designs = DesignTable.from_spec(_spec_data(args))
     out = Path(args.out)
     try:
-        report = run_sweep(designs, out, settings,
-                           chunk_size=args.chunk_size or DEFAULT_CHUNK_SIZE, jobs=args.jobs,
-                           workers=args.workers, scheduler=args.scheduler,
-                           restart=args.restart, keep_parts=args.keep_parts,
-                           progress=not args.no_progress)
+        report = run_sweep(
+            designs,
+            out,
+            settings,
+            chunk_size=args.chunk_size or DEFAULT_CHUNK_SIZE,
+            jobs=args.jobs,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            restart=args.restart,
+            keep_parts=args.keep_parts,
+            progress=not args.no_progress,
+        )
     except SweepError as e:
         raise UsageError(str(e)) from None
     except KeyboardInterrupt:
-        print(f"\ntire2d sweep: interrupted; finished chunks are kept in {out}.parts — rerun "
-              "the same command to resume", file=sys.stderr)
+        print(
+            f"\ntire2d sweep: interrupted; finished chunks are kept in {out}.parts — rerun "
+            "the same command to resume",
+            file=sys.stderr,
+        )
         return 130
     rate = report.designs_per_s
     speed = f", {rate:.1f} designs/s" if rate == rate else ""
-    print(f"wrote {out}: {report.n_designs} designs ({report.n_errors} with errors); computed "
-          f"{len(report.computed_chunks)} of {report.n_chunks} chunks ({report.skipped_chunks} "
-          f"already done) in {report.elapsed_s:.1f} s{speed} [{report.executor}]"
-          + (f"; worker processes died, pool replaced {report.pool_restarts}×"
-             if report.pool_restarts else ""))
+    print(
+        f"wrote {out}: {report.n_designs} designs ({report.n_errors} with errors); computed "
+        f"{len(report.computed_chunks)} of {report.n_chunks} chunks ({report.skipped_chunks} "
+        f"already done) in {report.elapsed_s:.1f} s{speed} [{report.executor}]"
+        + (
+            f"; worker processes died, pool replaced {report.pool_restarts}×"
+            if report.pool_restarts
+            else ""
+        )
+    )
     return 0

@@ -79,7 +79,9 @@ class App:
             """([name, col]) => {
                 const s = Bokeh.documents[0].get_model_by_name(name);
                 return Array.from(s.data[col] || [], v => (v === null ? NaN : Number(v)));
-            }""", [name, column])
+            }""",
+            [name, column],
+        )
 
     def widget_value(self, css_class: str, prop: str = "value"):
         """A property of the Bokeh widget model carrying ``css_class`` (client-side state)."""
@@ -89,13 +91,20 @@ class App:
                 const models = doc.all_models ? [...doc.all_models] : [...doc._all_models.values()];
                 const m = models.find(m => m.css_classes && m.css_classes.includes(cls));
                 return m ? m[prop] : null;
-            }""", [css_class, prop])
+            }""",
+            [css_class, prop],
+        )
 
     def legend(self, name: str) -> list[tuple[str, bool]]:
-        return [tuple(x) for x in self.page.evaluate(
-            """(name) => Bokeh.documents[0].get_model_by_name(name).items.map(it => {
+        return [
+            tuple(x)
+            for x in self.page.evaluate(
+                """(name) => Bokeh.documents[0].get_model_by_name(name).items.map(it => {
                  const l = it.label; const t = (l && typeof l === 'object') ? l.value : l;
-                 return [String(t), it.visible]; })""", name)]
+                 return [String(t), it.visible]; })""",
+                name,
+            )
+        ]
 
     def text(self) -> str:
         """All text of the page, shadow DOMs included (Panel renders into shadow roots)."""
@@ -110,7 +119,8 @@ class App:
         """Text of the visible status alert, "" when hidden (its text is in a shadow root)."""
         texts = self.page.locator(".status").evaluate_all(
             """els => els.filter(e => e.checkVisibility())
-                        .map(e => (e.shadowRoot || e).textContent)""")
+                        .map(e => (e.shadowRoot || e).textContent)"""
+        )
         return max((t.strip() for t in texts), key=len, default="")
 
     # --- acting ------------------------------------------------------------------------------
@@ -120,8 +130,9 @@ class App:
         box.press("Enter")
 
     def wait_card_change(self, key: str, old: str, timeout: float = 30_000) -> str:
-        self.page.locator(f".results-card [data-q={key}]").filter(
-            has_not_text=old).wait_for(timeout=timeout)
+        self.page.locator(f".results-card [data-q={key}]").filter(has_not_text=old).wait_for(
+            timeout=timeout
+        )
         return self.card(key)
 
     def wait_status(self, text: str, timeout: float = 30_000) -> str:
@@ -142,8 +153,9 @@ def app(server, browser):
 
 
 #: Settings of :func:`small_sweep` (a short curve: the tests need points, not 20 angles).
-SMALL_SWEEP_SETTINGS_KW = dict(deflections_m=(0.01, 0.02), load_N=2000.0,
-                               curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0))
+SMALL_SWEEP_SETTINGS_KW = dict(
+    deflections_m=(0.01, 0.02), load_N=2000.0, curve_deg=(1.0, 4.0, 8.0, 12.0, 16.0, 20.0)
+)
 
 
 @pytest.fixture(scope="session")
@@ -154,9 +166,17 @@ def small_sweep(tmp_path_factory):
 
     settings = SweepSettings(**SMALL_SWEEP_SETTINGS_KW)
     out = tmp_path_factory.mktemp("sweep") / "small_sweep.parquet"
-    designs = DesignTable.from_spec({
-        "method": "lhs", "n": 12, "seed": 3,
-        "ranges": {"EI": {"min": 2.0, "max": 40.0}, "P": {"min": 1e5, "max": 3e5},
-                   "F_p": {"min": 0.0, "max": 4e4, "scale": "linear"}}})
+    designs = DesignTable.from_spec(
+        {
+            "method": "lhs",
+            "n": 12,
+            "seed": 3,
+            "ranges": {
+                "EI": {"min": 2.0, "max": 40.0},
+                "P": {"min": 1e5, "max": 3e5},
+                "F_p": {"min": 0.0, "max": 4e4, "scale": "linear"},
+            },
+        }
+    )
     run_sweep(designs, out, settings, jobs=1, progress=False)
     return out, settings

@@ -27,7 +27,7 @@ def test_example_fit_shows_the_core_result_and_applies(tab):
     assert tab._result.values == pytest.approx(api.values, rel=1e-9)
     assert f"data-v='EI'>{api.values['EI']:.4g}<" in tab.result_html.object
     assert len(tab.figs.curves["D"].data["xs"]) == 3
-    assert tab.apply_select.value == 2e5                  # nearest to the sidebar's 2 bar
+    assert tab.apply_select.value == 2e5  # nearest to the sidebar's 2 bar
     tab._on_apply()
     values = tab._dash._values
     assert values["EI"] == api.values["EI"] and values["P"] == 2e5

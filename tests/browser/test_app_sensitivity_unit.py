@@ -17,13 +17,16 @@ def test_default_levels_are_the_issue_s_five_levels():
     assert study_levels(0.5, 2.0, 5)[2] == 1.0
 
 
-@pytest.mark.parametrize(("lo", "hi", "n", "text"), [
-    (0.0, 2.0, 5, "Smallest level = 0.0 is not allowed"),
-    (0.5, None, 5, "Largest level = None is not allowed"),
-    (2.0, 0.5, 5, "must exceed the smallest"),
-    (0.5, 2.0, 1, "allowed 2 … 9"),
-    (0.5, 2.0, 12, "allowed 2 … 9"),
-])
+@pytest.mark.parametrize(
+    ("lo", "hi", "n", "text"),
+    [
+        (0.0, 2.0, 5, "Smallest level = 0.0 is not allowed"),
+        (0.5, None, 5, "Largest level = None is not allowed"),
+        (2.0, 0.5, 5, "must exceed the smallest"),
+        (0.5, 2.0, 1, "allowed 2 … 9"),
+        (0.5, 2.0, 12, "allowed 2 … 9"),
+    ],
+)
 def test_bad_levels_name_the_input(lo, hi, n, text):
     with pytest.raises(ValueError, match=text):
         study_levels(lo, hi, n)
@@ -45,11 +48,11 @@ def test_curves_shown_are_the_core_sweep(tab):
     for k, curve in enumerate(sweep.curves):
         assert np.allclose(data["F"][k], curve.load * 1e-3, rtol=1e-12)
         assert np.allclose(data["c"][k], curve.counter_deflection * 1e3, rtol=1e-12)
-    assert data["color"][2] == "#000000"         # the base design in black
+    assert data["color"][2] == "#000000"  # the base design in black
 
 
 def test_zero_base_value_and_unreachable_deflection_are_messages(tab):
-    tab.name_select.value = "K_rC"                # 0 in the thesis 2-bar design
+    tab.name_select.value = "K_rC"  # 0 in the thesis 2-bar design
     assert tab.status.visible and "K_rC is 0 in this design" in tab.status.object
     tab.name_select.value = "EI"
     assert not tab.status.visible

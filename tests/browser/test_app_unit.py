@@ -34,19 +34,30 @@ def test_controls_come_from_metadata(dash):
 
 
 def test_query_round_trip():
-    d = Dashboard(query={"EA": "2e7", "P": "150000", "theta_L_deg": "12.5", "m": "converged",
-                         "corrected": "false", "law": "three-region", "mag": "5"})
+    d = Dashboard(
+        query={
+            "EA": "2e7",
+            "P": "150000",
+            "theta_L_deg": "12.5",
+            "m": "converged",
+            "corrected": "false",
+            "law": "three-region",
+            "mag": "5",
+        }
+    )
     assert d.status.visible is False
     q = d.query()
     d2 = Dashboard(query=q)
     assert d2.current_design() == d.current_design()
-    assert d2.current_design() == Design(preset("thesis-2bar").replace(EA=2e7, P=1.5e5), 12.5,
-                                         None, False, "three-region")
+    assert d2.current_design() == Design(
+        preset("thesis-2bar").replace(EA=2e7, P=1.5e5), 12.5, None, False, "three-region"
+    )
 
 
 def test_bad_query_reported_and_defaults_used():
-    d = Dashboard(query={"EA": "nan", "K_rT": "-1", "theta_L_deg": "0.1", "bogus": "3",
-                         "F_p": "1e5"})
+    d = Dashboard(
+        query={"EA": "nan", "K_rT": "-1", "theta_L_deg": "0.1", "bogus": "3", "F_p": "1e5"}
+    )
     text = d.status.object
     assert d.status.visible and d.status.alert_type == "warning"
     for part in ("EA='nan'", "K_rT='-1'", "theta_L_deg='0.1'", "'bogus'", "F_p"):

@@ -79,9 +79,8 @@ def test_dockerfile_cmd_serves_the_dashboard(browser):
     try:
         # the HEALTHCHECK command itself passes
         health = last("HEALTHCHECK")
-        health_cmd = argv(health[health.index("CMD") + 3:])
-        r = subprocess.run(health_cmd, env={**os.environ, **env}, timeout=30,
-                           capture_output=True)
+        health_cmd = argv(health[health.index("CMD") + 3 :])
+        r = subprocess.run(health_cmd, env={**os.environ, **env}, timeout=30, capture_output=True)
         assert r.returncode == 0, r.stderr.decode()
         # and the page works through the websocket origins the image allows
         ctx = browser.new_context(viewport={"width": 1420, "height": 1000})
@@ -103,9 +102,20 @@ def test_dockerfile_cmd_serves_the_dashboard(browser):
 def test_panel_serve_script(browser):
     """``panel serve app/main.py`` works as well as ``tire2d serve``."""
     port = free_port()
-    cmd = [sys.executable, "-m", "panel", "serve", "app/main.py", "--port", str(port),
-           "--address", "127.0.0.1", "--liveness", "--allow-websocket-origin",
-           f"127.0.0.1:{port}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "panel",
+        "serve",
+        "app/main.py",
+        "--port",
+        str(port),
+        "--address",
+        "127.0.0.1",
+        "--liveness",
+        "--allow-websocket-origin",
+        f"127.0.0.1:{port}",
+    ]
     proc = start_server(cmd, port)
     try:
         ctx = browser.new_context(viewport={"width": 1420, "height": 1000})

@@ -91,18 +91,22 @@ def test_theta_L_typed_value_moves_marker(app):
     assert app.card("load") == _fmt(sol.load * 1e-3)
     app.page.wait_for_function(
         "(t) => Math.abs(Bokeh.documents[0].get_model_by_name('point_source').data.t[0] - t)"
-        " < 1e-9", arg=15.0)
+        " < 1e-9",
+        arg=15.0,
+    )
     # display magnification is stated in the shape plot's title
     app.page.locator(".mag-select select").select_option(label="×10")
     app.page.wait_for_function(
-        "() => Bokeh.documents[0].get_model_by_name('fig_shape').title.text.includes('×10')")
+        "() => Bokeh.documents[0].get_model_by_name('fig_shape').title.text.includes('×10')"
+    )
 
 
 def test_preset_switch(app):
     app.open()
     app.page.locator(".preset-select select").select_option(label=PRESET_TITLES["non-pneumatic"])
     app.page.locator(".results-card [data-q=load]").filter(
-        has_text=expected_load_kN(preset("non-pneumatic"))).wait_for()
+        has_text=expected_load_kN(preset("non-pneumatic"))
+    ).wait_for()
     assert float(app.input_value("R")) == pytest.approx(200.0)
     assert float(app.input_value("K_theta")) == 0.0
     assert float(app.input_value("P")) == 0.0
@@ -111,7 +115,8 @@ def test_preset_switch(app):
     app.wait_card_change("load", expected_load_kN(preset("non-pneumatic")))
     app.page.locator(".reset-button button").click()
     app.page.locator(".results-card [data-q=load]").filter(
-        has_text=expected_load_kN(preset("non-pneumatic"))).wait_for()
+        has_text=expected_load_kN(preset("non-pneumatic"))
+    ).wait_for()
     assert float(app.input_value("GA")) == pytest.approx(3.6)
     assert app.errors == []
 
@@ -177,7 +182,8 @@ def test_url_round_trip(app, browser):
         assert page2.locator(".input-K_rT input").input_value() == "250"
         assert page2.locator(".input-EA input").input_value() == "20000"
         page2.wait_for_function(
-            "() => Bokeh.documents[0].get_model_by_name('fig_shape').title.text.includes('×5')")
+            "() => Bokeh.documents[0].get_model_by_name('fig_shape').title.text.includes('×5')"
+        )
     finally:
         ctx.close()
 
@@ -204,8 +210,17 @@ def test_downloads(app, tmp_path):
         page.locator(".download-fields button, .download-fields a").first.click()
     rows = list(csv.DictReader(io.StringIO(open(d.value.path()).read())))
     assert len(rows) == len(solve(preset("thesis-2bar"), 10.0).fields.theta) >= 361
-    assert {"theta_deg", "u_r_m", "N_N", "V_N", "M_Nm", "pressure_Pa", "x_m", "y_m",
-            "region"} <= set(rows[0])
+    assert {
+        "theta_deg",
+        "u_r_m",
+        "N_N",
+        "V_N",
+        "M_Nm",
+        "pressure_Pa",
+        "x_m",
+        "y_m",
+        "region",
+    } <= set(rows[0])
     assert {r["region"] for r in rows} >= {"contact", "compression", "tension"}
 
     with page.expect_download() as d:
@@ -263,8 +278,14 @@ def test_one_message_per_update(app):
     headers: list[str] = []
 
     def on_ws(ws):
-        ws.on("framereceived", lambda p: headers.append(p) if isinstance(p, str)
-              and '"msgtype"' in p and "PATCH-DOC" in p else None)
+        ws.on(
+            "framereceived",
+            lambda p: (
+                headers.append(p)
+                if isinstance(p, str) and '"msgtype"' in p and "PATCH-DOC" in p
+                else None
+            ),
+        )
 
     app.page.on("websocket", on_ws)
     app.open()
@@ -274,7 +295,8 @@ def test_one_message_per_update(app):
     headers.clear()
     app.type_value("GA", "1.3")
     app.page.locator(".results-card [data-q=update]").filter(has_text=str(n0 + 1)).wait_for(
-        state="attached")
+        state="attached"
+    )
     app.page.wait_for_timeout(500)  # anything trailing would arrive by now
     assert len(headers) == 1, headers
     # the slider followed the typed value in that same message

@@ -13,6 +13,7 @@ from tire2d_core.studies.sweep_outputs import evaluate_design
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(180)]
 
+
 def _open_tab(app):
     app.open()
     app.page.get_by_text("Design space", exact=True).click()
@@ -23,7 +24,9 @@ def _axis_label(app, which: str) -> str:
     return app.page.evaluate(
         """(which) => { const f = Bokeh.documents[0].get_model_by_name('ds_figure');
                         const ax = which === 'x' ? f.below[0] : f.left[0];
-                        return ax.axis_label; }""", which)
+                        return ax.axis_label; }""",
+        which,
+    )
 
 
 def finite(values):
@@ -57,13 +60,15 @@ def test_upload_change_axes_current_design_marked(app, small_sweep, tmp_path):
         .left[0].axis_label.startsWith('Vertical stiffness')""")
     ks = app.source("ds_points", "y")
     assert finite(ks) == pytest.approx(
-        finite(v * 1e-6 for v in table["stiffness_N_per_m_at_F_2000N"]))
+        finite(v * 1e-6 for v in table["stiffness_N_per_m_at_F_2000N"])
+    )
     page.locator(".ds-x select").select_option(label="Inflation pressure P [bar]")
     page.locator(".ds-logx input").uncheck()
     page.wait_for_function("""() => Bokeh.documents[0].get_model_by_name('ds_figure')
         .below[0].axis_label === 'Inflation pressure P [bar]'""")
     assert sorted(app.source("ds_points", "x")) == pytest.approx(
-        sorted(v * 1e-5 for v in table["P"]))
+        sorted(v * 1e-5 for v in table["P"])
+    )
     assert app.source("ds_current", "x") == [pytest.approx(2.0)]
     expect_k = expect["stiffness_N_per_m_at_F_2000N"] * 1e-6
     assert app.source("ds_current", "y") == [pytest.approx(expect_k)]
@@ -84,6 +89,7 @@ def test_bad_file_gives_a_message(app, tmp_path):
     bad.write_text("this is not a parquet file")
     app.page.locator(".ds-upload input[type=file]").set_input_files(str(bad))
     app.page.locator(".ds-message").filter(
-        has_text="notes.parquet is not a readable Parquet file").wait_for()
+        has_text="notes.parquet is not a readable Parquet file"
+    ).wait_for()
     assert "Traceback" not in app.text()
     assert app.errors == []

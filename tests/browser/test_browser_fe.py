@@ -25,8 +25,9 @@ def server(tmp_path_factory):
     """Overrides the suite's server for this module: the FE check made slow on purpose."""
     port = free_port()
     log = tmp_path_factory.mktemp("fe_server") / "server.log"
-    proc = start_server(server_command(port), port, log_path=log,
-                        env={"TIRE2D_FE_ELEMENTS": str(ELEMENTS)})
+    proc = start_server(
+        server_command(port), port, log_path=log, env={"TIRE2D_FE_ELEMENTS": str(ELEMENTS)}
+    )
     try:
         yield f"http://127.0.0.1:{port}"
     finally:
@@ -50,21 +51,22 @@ def test_fe_check_progress_overlay_responsive(app, tmp_path):
         """() => { const d = Bokeh.documents[0];
                    const ms = d.all_models ? [...d.all_models] : [...d._all_models.values()];
                    const m = ms.find(m => m.css_classes && m.css_classes.includes('fe-progress'));
-                   return m && m.visible && m.value >= 1; }""", timeout=60_000)
-    page.mouse.move(5, 5)                           # no tooltip over the progress bar
+                   return m && m.visible && m.value >= 1; }""",
+        timeout=60_000,
+    )
+    page.mouse.move(5, 5)  # no tooltip over the progress bar
     page.screenshot(path=str(tmp_path / "fe_running.png"), full_page=True)
     # the page stays responsive: a θ_L change redraws the card while the FE runs
     old = app.card("load")
     app.type_value("theta_L", "12")
     app.wait_card_change("load", old, timeout=15_000)
-    assert 1 <= _progress(app) < 20                 # still running
+    assert 1 <= _progress(app) < 20  # still running
     # the overlay appears when it finishes
     page.locator(".fe-message").filter(has_text="on the half ring").wait_for(timeout=120_000)
     F = app.source("fe_curve_source", "F")
     ref = fe_load_curve(preset("thesis-2bar"), n_points=20, n_elements=ELEMENTS)
     assert np.allclose(F, ref.load * 1e-3, rtol=1e-9)
-    assert np.allclose(app.source("fe_curve_source", "c"), ref.counter_deflection * 1e3,
-                       rtol=1e-9)
+    assert np.allclose(app.source("fe_curve_source", "c"), ref.counter_deflection * 1e3, rtol=1e-9)
     shown = [label for label, visible in app.legend("legend_curve_D") if visible]
     assert "nonlinear FE (check)" in shown
     page.locator(".fe-check").scroll_into_view_if_needed()

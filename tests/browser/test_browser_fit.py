@@ -24,7 +24,8 @@ def open_tab(app):
 
 def shadow_text(app, css: str) -> str:
     return app.page.locator(css).evaluate_all(
-        "els => els.map(e => (e.shadowRoot || e).textContent).join(' ')")
+        "els => els.map(e => (e.shadowRoot || e).textContent).join(' ')"
+    )
 
 
 def upload(app, path) -> None:
@@ -62,7 +63,8 @@ def test_upload_run_see_curves_and_apply(app, csv_file):
     # apply: the fitted set at the sidebar's pressure (2 bar) goes into the sliders
     app.page.locator(".fit-apply button").click()
     app.page.locator(".fit-apply-note").filter(
-        has_text="Applied the fitted set at 2 bar").wait_for()
+        has_text="Applied the fitted set at 2 bar"
+    ).wait_for()
     app.page.wait_for_function("""() => { const doc = Bokeh.documents[0];
         const models = doc.all_models ? [...doc.all_models] : [...doc._all_models.values()];
         const m = models.find(m => m.css_classes && m.css_classes.includes('input-EI'));
@@ -88,7 +90,7 @@ def test_sidebar_stays_responsive_and_cancel(app, csv_file):
     old = app.card("load")
     app.type_value("GA", "1.2")
     app.wait_card_change("load", old, timeout=10_000)
-    assert "done:" not in shadow_text(app, ".fit-progress-text")   # still fitting
+    assert "done:" not in shadow_text(app, ".fit-progress-text")  # still fitting
     app.page.locator(".fit-cancel button").click()
     app.page.locator(".fit-status").filter(has_text="Fit cancelled").wait_for(timeout=30_000)
     assert app.errors == []
@@ -101,8 +103,7 @@ def test_bad_csv_names_the_line(app, tmp_path):
     upload(app, bad)
     msg = app.page.locator(".fit-data-status").filter(has_text="line 3")
     msg.wait_for()
-    assert "bad.csv line 3: load_kN = -3.6 must be positive" in shadow_text(
-        app, ".fit-data-status")
+    assert "bad.csv line 3: load_kN = -3.6 must be positive" in shadow_text(app, ".fit-data-status")
     assert app.page.locator(".fit-run button").is_disabled()
     # a huge upload is refused in the browser, before it is sent (the server checks too)
     big = tmp_path / "big.csv"

@@ -29,8 +29,10 @@ def test_concurrent_sessions_moving_sliders():
     with running_server() as (url, proc), ThreadPoolExecutor(1) as pool:
         # its own event loop in a thread: the sync Playwright fixtures own this thread's loop
         r = pool.submit(load_test.run, url, proc.pid, 10, 30.0).result(timeout=540)
-    print(f"load test: {len(r['results'])} sessions x 30 s, server memory (RSS) "
-          f"{r['rss_before_kib'] / 1024:.1f} -> {r['rss_after_kib'] / 1024:.1f} MiB")
+    print(
+        f"load test: {len(r['results'])} sessions x 30 s, server memory (RSS) "
+        f"{r['rss_before_kib'] / 1024:.1f} -> {r['rss_after_kib'] / 1024:.1f} MiB"
+    )
     assert r["rss_before_kib"] > 0 and r["rss_after_kib"] > 0
     assert r["errors"] == []
     assert len(r["results"]) == 10

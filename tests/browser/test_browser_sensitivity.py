@@ -33,9 +33,12 @@ def sweep_labels(app) -> list[str]:
 
 
 def wait_labels(app, prefix: str, n: int) -> list[str]:
-    app.page.wait_for_function("""([p, n]) => { const s = Bokeh.documents[0]
+    app.page.wait_for_function(
+        """([p, n]) => { const s = Bokeh.documents[0]
         .get_model_by_name('sens_sweep_source'); const l = Array.from(s.data.label);
-        return l.length === n && l.every(x => x.startsWith(p)); }""", arg=[prefix, n])
+        return l.length === n && l.every(x => x.startsWith(p)); }""",
+        arg=[prefix, n],
+    )
     return sweep_labels(app)
 
 
@@ -70,10 +73,12 @@ def test_varied_input_and_sidebar_change_recompute(app):
     wait_labels(app, "EI ×", 5)
     # a sidebar change while the tab is shown recomputes the study for the new design
     app.type_value("K_theta", "120")
-    app.page.wait_for_function("""(old) => { const s = Bokeh.documents[0]
+    app.page.wait_for_function(
+        """(old) => { const s = Bokeh.documents[0]
         .get_model_by_name('sens_tornado_source');
         return s.data.at_D.length === 10 && Math.abs(s.data.at_D[9] - old) > 1e-6; }""",
-                               arg=list(before.values())[-1][0])
+        arg=list(before.values())[-1][0],
+    )
     assert app.errors == []
 
 
@@ -86,5 +91,6 @@ def test_bad_levels_give_a_message_in_the_tab(app):
     msg = app.page.locator(".sens-status").filter(has_text="must exceed")
     msg.wait_for()
     assert "Largest level (×0.2) must exceed the smallest (×0.5)" in msg.evaluate(
-        "e => (e.shadowRoot || e).textContent")
+        "e => (e.shadowRoot || e).textContent"
+    )
     assert "Traceback" not in app.text()

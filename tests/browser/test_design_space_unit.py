@@ -31,10 +31,9 @@ def dash():
     return Dashboard(query={})
 
 
-def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, settings,
-                                                                   dash):
+def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, settings, dash):
     view = DesignSpace(dash)
-    assert not view.plot_pane.visible                      # nothing to plot yet
+    assert not view.plot_pane.visible  # nothing to plot yet
     assert view.load_path(sweep_file)
     assert view.plot_pane.visible
     st = view.state()
@@ -45,7 +44,7 @@ def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, s
     # the y values are the file's loads in kN, x the inputs in their display units
     view.x_select.value, view.logx.value = "P", False
     xs = np.array(view.points.data["x"])
-    assert np.allclose(xs, np.array(table["P"]) * 1e-5)            # Pa → bar
+    assert np.allclose(xs, np.array(table["P"]) * 1e-5)  # Pa → bar
     ys = np.array(view.points.data["y"])
     assert np.allclose(ys, np.array(table["load_N_at_D_0.01m"]) * 1e-3, equal_nan=True)
     assert view.figure.xaxis[0].axis_label == "Inflation pressure P [bar]"
@@ -85,7 +84,7 @@ def test_marker_follows_the_sidebar(sweep_file):
     d.tabs.active = d.tab_index("Design space")
     d.apply_params(preset("thesis-2bar").replace(EI=12.0))
     assert view.current.data["x"] == [pytest.approx(12.0)]
-    d._on_param("F_p", 1e6)              # invalid: the last valid design stays marked
+    d._on_param("F_p", 1e6)  # invalid: the last valid design stays marked
     assert d.status.alert_type == "danger"
     assert view.current.data["x"] == [pytest.approx(12.0)]
     # while another tab is shown the marker waits, and catches up when the tab is selected

@@ -70,6 +70,7 @@ _PARAM_NAMES = ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p", "P", "R", "b
 # inputs
 # ---------------------------------------------------------------------------------------
 
+
 def _param_values(params: Any) -> dict[str, float]:
     """Plain float values of the ten model inputs from a TireParams-like object, a mapping,
     or a preset name (the only use of ``tire2d_core``)."""
@@ -80,8 +81,10 @@ def _param_values(params: Any) -> dict[str, float]:
     if isinstance(params, dict):
         get = params.__getitem__
     else:
+
         def get(name: str) -> Any:
             return getattr(params, name)
+
     out = {}
     for name in _PARAM_NAMES:
         out[name] = float(get(name))
@@ -104,6 +107,7 @@ def _theta_L_rad(theta_L_deg: Any) -> mpf:
 # ---------------------------------------------------------------------------------------
 # the first-order system
 # ---------------------------------------------------------------------------------------
+
 
 def _system_matrix(R: mpf, EA: mpf, EI: mpf, GA: mpf, Kt: mpf, Kr: mpf) -> mpmath.matrix:
     """A of y′ = A y (+ forcing) for y = (w, u, φ, N_s, V, M)."""
@@ -143,6 +147,7 @@ def ode_rhs_mp(c: dict[str, mpf], Kr: mpf, y: Sequence[mpf], p: mpf, theta: mpf)
 # contact-region power series
 # ---------------------------------------------------------------------------------------
 
+
 def _sin_coef(a: int, k: int) -> mpf:
     """Taylor coefficient of θ^k in sin(aθ)."""
     if k % 2 == 0 or a == 0:
@@ -167,18 +172,32 @@ class _ContactSeries:
     forcing of ``p = cos(nθ)``.  ``coef[k][j]`` is the 6-vector of θ^k coefficients.
     """
 
-    def __init__(self, c: dict[str, mpf], m: int, theta_L: mpf, tol: mpf,
-                 min_terms: int, max_terms: int = 5000) -> None:
-        R, EA, EI, GA, Kt, Kr, b = (c["R_i"], c["EA"], c["EI"], c["GA"], c["K_theta"],
-                                    c["K_rC"], c["b"])
+    def __init__(
+        self,
+        c: dict[str, mpf],
+        m: int,
+        theta_L: mpf,
+        tol: mpf,
+        min_terms: int,
+        max_terms: int = 5000,
+    ) -> None:
+        R, EA, EI, GA, Kt, Kr, b = (
+            c["R_i"],
+            c["EA"],
+            c["EI"],
+            c["GA"],
+            c["K_theta"],
+            c["K_rC"],
+            c["b"],
+        )
         ncol = 3 + m + 1
         self.m = m
         self.ncol = ncol
         Rb = R * b
         y0: list[list[mpf]] = [[mpf(0)] * 6 for _ in range(ncol)]
-        y0[0][0] = mpf(1)   # w(0)
-        y0[1][3] = mpf(1)   # N_s(0)
-        y0[2][5] = mpf(1)   # M(0)
+        y0[0][0] = mpf(1)  # w(0)
+        y0[1][3] = mpf(1)  # N_s(0)
+        y0[2][5] = mpf(1)  # M(0)
         coef = [y0]
         scale = [[abs(y0[j][i]) for i in range(6)] for j in range(ncol)]
         r_GA, r_EA, r_EI, RKt, RKr = R / GA, R / EA, R / EI, R * Kt, R * Kr
@@ -193,20 +212,29 @@ class _ContactSeries:
                 w, u, ph, N, V, M = yk[j]
                 if j >= 3:
                     n = j - 3
-                    fN = -Rb * (_sin_coef(n + 1, k) - _sin_coef(n - 1, k)
-                                if n >= 1 else _sin_coef(1, k) * 2) / 2
+                    fN = (
+                        -Rb
+                        * (
+                            _sin_coef(n + 1, k) - _sin_coef(n - 1, k)
+                            if n >= 1
+                            else _sin_coef(1, k) * 2
+                        )
+                        / 2
+                    )
                     fV = Rb * (_cos_coef(n + 1, k) + _cos_coef(abs(n - 1), k)) / 2
                 else:
                     fN = fV = 0
                 kp1 = k + 1
-                nxt.append([
-                    (u - R * ph + r_GA * V) / kp1,
-                    (r_EA * N - w) / kp1,
-                    (r_EI * M) / kp1,
-                    (-V + RKt * u + fN) / kp1,
-                    (N + RKr * w + fV) / kp1,
-                    (R * V) / kp1,
-                ])
+                nxt.append(
+                    [
+                        (u - R * ph + r_GA * V) / kp1,
+                        (r_EA * N - w) / kp1,
+                        (r_EI * M) / kp1,
+                        (-V + RKt * u + fN) / kp1,
+                        (N + RKr * w + fV) / kp1,
+                        (R * V) / kp1,
+                    ]
+                )
             coef.append(nxt)
             k += 1
             tk *= theta_L
@@ -223,8 +251,7 @@ class _ContactSeries:
             if k >= min_terms and small_run >= 6:
                 break
             if k >= max_terms:
-                raise RuntimeError(
-                    f"contact power series did not converge in {max_terms} terms")
+                raise RuntimeError(f"contact power series did not converge in {max_terms} terms")
         self.coef = coef
         self.n_terms = len(coef)
         # largest relative size of the last retained term at θ_L (a tail estimate)
@@ -249,8 +276,10 @@ class _ContactSeries:
 
     def combine(self, x: Sequence[mpf]) -> list[list[mpf]]:
         """Series coefficients (K × 6) of the solution Σ_j x_j column_j."""
-        return [[mpmath.fsum(ck[j][i] * x[j] for j in range(self.ncol)) for i in range(6)]
-                for ck in self.coef]
+        return [
+            [mpmath.fsum(ck[j][i] * x[j] for j in range(self.ncol)) for i in range(6)]
+            for ck in self.coef
+        ]
 
     def taylor_rows(self, s: mpf) -> tuple[list[list[mpf]], list[mpf]]:
         """Matching equations: rows over the ncol series unknowns (D handled by caller),
@@ -274,6 +303,7 @@ class _ContactSeries:
 # ---------------------------------------------------------------------------------------
 # linear algebra helpers
 # ---------------------------------------------------------------------------------------
+
 
 def _solve_equilibrated(Mrows: list[list[mpf]], rhs: list[mpf]) -> list[mpf]:
     """Solve a dense square system with column then row equilibration (LU, partial pivots)."""
@@ -309,6 +339,7 @@ _SYM_IDX = (0, 3, 5)  # (w, N_s, M): the states that may be non-zero at θ = 0 a
 # the structural solution
 # ---------------------------------------------------------------------------------------
 
+
 class _Problem:
     """Everything for one (params, θ_L, m, P_s) that does not depend on θ_S."""
 
@@ -334,7 +365,7 @@ class _Problem:
         # Condensed form: the Taylor equations give D and q in terms of z = (w0, N0, M0):
         # i = 0 row is -w0 - D = 0; rows i >= 1 involve only w0, N0, M0 and q.
         ncol = self.series.ncol
-        sub = [r[3:] for r in trows[1:]]            # (m+1) × (m+1) in q
+        sub = [r[3:] for r in trows[1:]]  # (m+1) × (m+1) in q
         rhs_cols = [[trhs[i] for i in range(1, m + 2)]]
         for j in range(3):
             rhs_cols.append([-trows[i][j] for i in range(1, m + 2)])
@@ -347,10 +378,13 @@ class _Problem:
             col[j] = mpf(1)
             self.Nz.append(col + sols[1 + j])
         # states at θ_L: g_p + H z
-        self.g_p = [mpmath.fsum(self.G_L[i][jj] * self.xp[jj] for jj in range(ncol))
-                    for i in range(6)]
-        self.H = [[mpmath.fsum(self.G_L[i][jj] * self.Nz[j][jj] for jj in range(ncol))
-                   for j in range(3)] for i in range(6)]
+        self.g_p = [
+            mpmath.fsum(self.G_L[i][jj] * self.xp[jj] for jj in range(ncol)) for i in range(6)
+        ]
+        self.H = [
+            [mpmath.fsum(self.G_L[i][jj] * self.Nz[j][jj] for jj in range(ncol)) for j in range(3)]
+            for i in range(6)
+        ]
 
     # -- outer regions ----------------------------------------------------------------------
     def outer_matrices(self, bounds: Sequence[mpf]) -> list[mpmath.matrix]:
@@ -380,10 +414,8 @@ class _Problem:
             rhs.append(-PCg[i])
         x = _solve_equilibrated(rows, rhs)
         z = x[:3]
-        yL = [self.g_p[i] + mpmath.fsum(self.H[i][j] * z[j] for j in range(3))
-              for i in range(6)]
-        w_b = [mpmath.fsum(partial[i][0, k] * yL[k] for k in range(6))
-               for i in range(len(bounds))]
+        yL = [self.g_p[i] + mpmath.fsum(self.H[i][j] * z[j] for j in range(3)) for i in range(6)]
+        w_b = [mpmath.fsum(partial[i][0, k] * yL[k] for k in range(6)) for i in range(len(bounds))]
         ypi = [mpf(0)] * 6
         for jj, k in enumerate(_SYM_IDX):
             ypi[k] = x[3 + jj]
@@ -504,19 +536,25 @@ class _Problem:
         outer = []
         for i in range(k + 1):
             if i < k:
-                outer.append((edges[i], edges[i + 1], mats[i], edges[i],
-                              list(x[iCs[i]:iCs[i] + 6])))
+                outer.append(
+                    (edges[i], edges[i + 1], mats[i], edges[i], list(x[iCs[i] : iCs[i] + 6]))
+                )
             else:
                 outer.append((edges[i], edges[i + 1], mats[i], +mp.pi, ypi))
         return {
-            "n_unknowns": nunk, "y_pi": ypi, "outer": outer,
-            "x_series": x[iG:iG + 3] + x[iq:iq + m + 1], "D": x[iD],
-            "q": x[iq:iq + m + 1], "system_residual": res,
+            "n_unknowns": nunk,
+            "y_pi": ypi,
+            "outer": outer,
+            "x_series": x[iG : iG + 3] + x[iq : iq + m + 1],
+            "D": x[iD],
+            "q": x[iq : iq + m + 1],
+            "system_residual": res,
         }
 
 
-def _illinois(f: Callable[[mpf], mpf], a: mpf, fa: mpf, b: mpf, fb: mpf, xtol: mpf,
-              maxit: int = 200) -> tuple[mpf, int]:
+def _illinois(
+    f: Callable[[mpf], mpf], a: mpf, fa: mpf, b: mpf, fb: mpf, xtol: mpf, maxit: int = 200
+) -> tuple[mpf, int]:
     """Bracketing Illinois (modified regula falsi) root finder."""
     if fa == 0:
         return a, 0
@@ -547,9 +585,9 @@ def _illinois(f: Callable[[mpf], mpf], a: mpf, fa: mpf, b: mpf, fb: mpf, xtol: m
     raise RuntimeError("θ_S root finding did not converge")
 
 
-def _three_region_theta_S(prob: _Problem, dps: int,
-                          bracket_deg: tuple[float, float] | None,
-                          n_scan: int) -> tuple[mpf, int]:
+def _three_region_theta_S(
+    prob: _Problem, dps: int, bracket_deg: tuple[float, float] | None, n_scan: int
+) -> tuple[mpf, int]:
     theta_L = prob.theta_L
     xtol = mpf(10) ** (-(dps + 2))
     bracket = None
@@ -597,8 +635,9 @@ def _sign_changes(prob: _Problem, full: dict[str, Any], step: mpf) -> list[mpf]:
     return found
 
 
-def _bilinear_bounds(prob: _Problem, theta_S: mpf, dps: int, max_rounds: int = 10
-                     ) -> tuple[list[mpf], int]:
+def _bilinear_bounds(
+    prob: _Problem, theta_S: mpf, dps: int, max_rounds: int = 10
+) -> tuple[list[mpf], int]:
     """Boundaries of the true bilinear law: all sign changes of w on (θ_L, π).
 
     Starts from the three-region θ_S; Newton (finite-difference Jacobian) on
@@ -646,10 +685,18 @@ def _bilinear_bounds(prob: _Problem, theta_S: mpf, dps: int, max_rounds: int = 1
     raise RuntimeError("bilinear law: region pattern did not settle")
 
 
-def solve_taylor_mp(params: Any, theta_L_deg: float, m: int, *, P_struct: Any = None,
-                    dps: int = 50, guard: int | None = None, law: str = "three-region",
-                    theta_S_bracket_deg: tuple[float, float] | None = None,
-                    n_scan: int = 64) -> dict[str, Any]:
+def solve_taylor_mp(
+    params: Any,
+    theta_L_deg: float,
+    m: int,
+    *,
+    P_struct: Any = None,
+    dps: int = 50,
+    guard: int | None = None,
+    law: str = "three-region",
+    theta_S_bracket_deg: tuple[float, float] | None = None,
+    n_scan: int = 64,
+) -> dict[str, Any]:
     """The thesis's finite-series structural solution at high precision.
 
     Parameters
@@ -717,14 +764,16 @@ def solve_taylor_mp(params: Any, theta_L_deg: float, m: int, *, P_struct: Any = 
         out["law"] = law
         # zeros of w outside the contact other than the region boundaries (the three-region
         # law ignores them; e.g. thesis-0bar near 135° and 152°, notes §5)
-        out["extra_sign_changes_deg"] = [t * 180 / mp.pi for t in
-                                         _sign_changes(prob, full, mp.pi / 720)]
+        out["extra_sign_changes_deg"] = [
+            t * 180 / mp.pi for t in _sign_changes(prob, full, mp.pi / 720)
+        ]
         out["root_iterations"] = n_it
         return out
 
 
-def _package(prob: _Problem, bounds: list[mpf], full: dict[str, Any], dps: int,
-             guard: int) -> dict[str, Any]:
+def _package(
+    prob: _Problem, bounds: list[mpf], full: dict[str, Any], dps: int, guard: int
+) -> dict[str, Any]:
     c = prob.c
     m = prob.m
     theta_L = prob.theta_L
@@ -796,8 +845,15 @@ def _package(prob: _Problem, bounds: list[mpf], full: dict[str, Any], dps: int,
             return y
 
     with mp.workdps(work):
-        F_s = 2 * c["R_i"] * c["b"] * (q[0] * theta_L + mpmath.fsum(
-            q[n] * mp.sin(n * theta_L) / n for n in range(1, m + 1)))
+        F_s = (
+            2
+            * c["R_i"]
+            * c["b"]
+            * (
+                q[0] * theta_L
+                + mpmath.fsum(q[n] * mp.sin(n * theta_L) / n for n in range(1, m + 1))
+            )
+        )
         y_L = states_in(0, theta_L)
         N_s_L = y_L[3]
         X = c["P_s"] * c["b"] - c["F_p"]
@@ -843,8 +899,16 @@ def _package(prob: _Problem, bounds: list[mpf], full: dict[str, Any], dps: int,
 # nonlinear-geometry correction (thesis 2.6, notes §6)
 # ---------------------------------------------------------------------------------------
 
-def p_star_mp(params: Any, theta_L_deg: float, m: int, *, dps: int = 50,
-              guard: int | None = None, law: str = "three-region") -> dict[str, Any]:
+
+def p_star_mp(
+    params: Any,
+    theta_L_deg: float,
+    m: int,
+    *,
+    dps: int = 50,
+    guard: int | None = None,
+    law: str = "three-region",
+) -> dict[str, Any]:
     """The corrected (P*) solution.
 
     With R_i fixed the structural solution scales with ``s = R_i + u_r0(P_s)`` (the only
@@ -872,9 +936,16 @@ def p_star_mp(params: Any, theta_L_deg: float, m: int, *, dps: int = 50,
         P_star = (X + c["F_p"]) / c["b"]
         th_S_deg = float(lin["theta_S_deg"])
         eps = 1e-6
-        star = solve_taylor_mp(pv, theta_L_deg, m, P_struct=mpmath.nstr(P_star, dps + guard),
-                               dps=dps, guard=guard, law=law,
-                               theta_S_bracket_deg=(th_S_deg - eps, th_S_deg + eps))
+        star = solve_taylor_mp(
+            pv,
+            theta_L_deg,
+            m,
+            P_struct=mpmath.nstr(P_star, dps + guard),
+            dps=dps,
+            guard=guard,
+            law=law,
+            theta_S_bracket_deg=(th_S_deg - eps, th_S_deg + eps),
+        )
         cs = star["constants"]
         theta_L = star["theta_L"]
         yL = star["y_theta_L"]
@@ -916,6 +987,7 @@ def p_star_mp(params: Any, theta_L_deg: float, m: int, *, dps: int = 50,
 
 # ---------------------------------------------------------------------------------------
 
+
 def _main() -> None:  # pragma: no cover - manual use
     import sys
     import time
@@ -926,21 +998,24 @@ def _main() -> None:  # pragma: no cover - manual use
     thL = float(sys.argv[2]) if len(sys.argv) > 2 else 10.0
     mmax = int(sys.argv[3]) if len(sys.argv) > 3 else 12
     print(f"{name}, theta_L = {thL} deg, linear (P_s = P)")
-    print(f"{'m':>3} {'D [mm]':>22} {'F_s [N]':>22} {'theta_S [deg]':>22} {'terms':>6} "
-          f"{'s':>6}")
+    print(f"{'m':>3} {'D [mm]':>22} {'F_s [N]':>22} {'theta_S [deg]':>22} {'terms':>6} {'s':>6}")
     for mm in range(mmax + 1):
         t0 = time.perf_counter()
         r = solve_taylor_mp(name, thL, mm)
         dt = time.perf_counter() - t0
-        print(f"{mm:3d} {mpmath.nstr(r['D'] * 1000, 16):>22} {mpmath.nstr(r['F_s'], 16):>22} "
-              f"{mpmath.nstr(r['theta_S_deg'], 16):>22} {r['n_terms']:6d} {dt:6.2f}")
+        print(
+            f"{mm:3d} {mpmath.nstr(r['D'] * 1000, 16):>22} {mpmath.nstr(r['F_s'], 16):>22} "
+            f"{mpmath.nstr(r['theta_S_deg'], 16):>22} {r['n_terms']:6d} {dt:6.2f}"
+        )
     t0 = time.perf_counter()
     s = p_star_mp(name, thL, mmax)
-    print(f"P* = {mpmath.nstr(s['P_star'], 12)} Pa, F = {mpmath.nstr(s['F'], 12)} N, "
-          f"F_s = {mpmath.nstr(s['F_s'], 12)} N, D = {mpmath.nstr(s['D'] * 1000, 12)} mm, "
-          f"theta_S = {mpmath.nstr(s['theta_S_deg'], 12)} deg, "
-          f"counter = {mpmath.nstr(s['counter'] * 1000, 10)} mm "
-          f"({time.perf_counter() - t0:.2f} s)")
+    print(
+        f"P* = {mpmath.nstr(s['P_star'], 12)} Pa, F = {mpmath.nstr(s['F'], 12)} N, "
+        f"F_s = {mpmath.nstr(s['F_s'], 12)} N, D = {mpmath.nstr(s['D'] * 1000, 12)} mm, "
+        f"theta_S = {mpmath.nstr(s['theta_S_deg'], 12)} deg, "
+        f"counter = {mpmath.nstr(s['counter'] * 1000, 10)} mm "
+        f"({time.perf_counter() - t0:.2f} s)"
+    )
 
 
 if __name__ == "__main__":  # pragma: no cover

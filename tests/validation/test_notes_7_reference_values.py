@@ -23,18 +23,72 @@ def _digits(text: str) -> tuple[float, float]:
 
 # case, θ_L [deg], law, θ_S [deg], D [mm], F [N], F_s [N], counter [mm], P* [Pa]
 TABLE = [
-    ("thesis-2bar", 1.0, "bilinear", "30.95035", "2.90738", "443.607", "27.2296", "0.154876",
-     "377.962"),
-    ("thesis-2bar", 10.0, "bilinear", "31.67615", "24.14616", "4383.563", "271.1005",
-     "1.522508", "3831.565"),
-    ("thesis-2bar", 20.0, "bilinear", "34.10341", "49.07667", "8841.733", "721.8531",
-     "3.903861", "9340.700"),
-    ("thesis-0bar", 10.0, "three-region", "22.09454", "14.63636", "281.591", "452.4576",
-     "0.00907", "8160.345"),
-    ("non-pneumatic", 10.0, "bilinear", "46.65608", "22.62306", "1192.597", "1420.7304",
-     "4.124545", "54185.274"),
-    ("non-pneumatic", 20.0, "bilinear", "47.96221", "47.62891", "2234.503", "3496.2180",
-     "10.008813", "147510.059"),
+    (
+        "thesis-2bar",
+        1.0,
+        "bilinear",
+        "30.95035",
+        "2.90738",
+        "443.607",
+        "27.2296",
+        "0.154876",
+        "377.962",
+    ),
+    (
+        "thesis-2bar",
+        10.0,
+        "bilinear",
+        "31.67615",
+        "24.14616",
+        "4383.563",
+        "271.1005",
+        "1.522508",
+        "3831.565",
+    ),
+    (
+        "thesis-2bar",
+        20.0,
+        "bilinear",
+        "34.10341",
+        "49.07667",
+        "8841.733",
+        "721.8531",
+        "3.903861",
+        "9340.700",
+    ),
+    (
+        "thesis-0bar",
+        10.0,
+        "three-region",
+        "22.09454",
+        "14.63636",
+        "281.591",
+        "452.4576",
+        "0.00907",
+        "8160.345",
+    ),
+    (
+        "non-pneumatic",
+        10.0,
+        "bilinear",
+        "46.65608",
+        "22.62306",
+        "1192.597",
+        "1420.7304",
+        "4.124545",
+        "54185.274",
+    ),
+    (
+        "non-pneumatic",
+        20.0,
+        "bilinear",
+        "47.96221",
+        "47.62891",
+        "2234.503",
+        "3496.2180",
+        "10.008813",
+        "147510.059",
+    ),
 ]
 
 
@@ -67,16 +121,24 @@ def test_notes_5_thesis_0bar_bilinear_counter_deflection():
     assert abs(bil.deflection / three.deflection - 1) < 1e-6
     assert abs(bil.load / three.load - 1) < 1e-6
     assert bil.region_kinds == ("contact", "compression", "tension")
-    assert [r.kind for r in bil.regions] == ["contact", "compression", "tension",
-                                             "compression", "tension"]
+    assert [r.kind for r in bil.regions] == [
+        "contact",
+        "compression",
+        "tension",
+        "compression",
+        "tension",
+    ]
 
 
 def test_notes_7_linear_solution_thesis_2bar():
     """Without the correction (linear, at P): D = 24.17447 mm, F_s = 271.4182 N,
     N(θ_L) = 11721.09 N."""
     sol = solve(preset("thesis-2bar"), 10.0, corrected=False)
-    for got, text in [(sol.deflection * 1e3, "24.17447"), (sol.load_structural, "271.4182"),
-                      (sol.N_edge, "11721.09")]:
+    for got, text in [
+        (sol.deflection * 1e3, "24.17447"),
+        (sol.load_structural, "271.4182"),
+        (sol.N_edge, "11721.09"),
+    ]:
         want, tol = _digits(text)
         assert abs(got - want) <= tol
 
@@ -141,7 +203,7 @@ def test_notes_6_theta_s_independent_of_P_b_Fp():
     linear = solve(preset("thesis-2bar"), 10.0, corrected=False)
     assert linear.theta_s == pytest.approx(base.theta_s, abs=1e-12)
     p = preset("thesis-2bar")
-    load = p.P * p.b - p.F_p                   # keeps R_i
+    load = p.P * p.b - p.F_p  # keeps R_i
     for b, F_p in [(0.25, 0.0), (0.5, 1e4), (0.1829, 2e4)]:
         other = solve(p.replace(b=b, F_p=F_p, P=(load + F_p) / b), 10.0)
         assert other.R_i == pytest.approx(base.R_i, rel=1e-15)

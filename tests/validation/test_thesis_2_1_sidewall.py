@@ -27,8 +27,9 @@ def _mp_solve_2_1_5(delta: float) -> mp.mpf:
             return (L_**2 + 4 * W_**2) / W_ * mp.acos((L_**2 - 4 * W_**2) / (L_**2 + 4 * W_**2))
 
         lhs = side(L, W)
-        return mp.findroot(lambda dW: side(L + d, W + dW) - lhs, (-0.019, 0.05),
-                           solver="anderson") + W
+        return (
+            mp.findroot(lambda dW: side(L + d, W + dW) - lhs, (-0.019, 0.05), solver="anderson") + W
+        )
 
 
 def test_fig_2_1_reference_sidewall_L90_W20_geometry_2_1_2():
@@ -61,8 +62,8 @@ def test_fig_2_2_reference_sidewall_L90_W20_crosses_zero_at_half_circle():
     assert sw.half_circle_displacement() == pytest.approx(d_half, rel=1e-15)
     assert d_half == pytest.approx(-0.0254344, abs=1e-7)
     assert abs(sw.membrane_normalized_load(d_half)) < 1e-14
-    assert sw.membrane_normalized_load(d_half - 1e-3) < 0 < sw.membrane_normalized_load(
-        d_half + 1e-3
+    assert (
+        sw.membrane_normalized_load(d_half - 1e-3) < 0 < sw.membrane_normalized_load(d_half + 1e-3)
     )
 
 
@@ -82,6 +83,7 @@ def test_fig_2_2_reference_sidewall_L90_W20_monotone_and_unbounded_in_tension():
 def test_fig_2_2_reference_sidewall_L90_W20_tension_much_stiffer_than_compression():
     # "the sidewall being significantly stiffer in tension than in compression"
     h = 1e-6
+
     def slope(d):
         return (sw.membrane_radial_load(d + h, P_2BAR) - sw.membrane_radial_load(d - h, P_2BAR)) / (
             2 * h

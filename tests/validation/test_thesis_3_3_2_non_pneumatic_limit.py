@@ -21,8 +21,10 @@ def test_fig_3_4_k_theta_to_zero_converges_linearly_to_the_tweel_model():
     tweel = solve(p, 10.0, corrected=False)
     # first-order sensitivity from the smallest well-resolved step
     ref = solve(p.replace(K_theta=1.0), 10.0, corrected=False)
-    slope = {k: _rel(getattr(ref, k), getattr(tweel, k)) for k in
-             ("deflection", "load_structural", "counter_deflection")}
+    slope = {
+        k: _rel(getattr(ref, k), getattr(tweel, k))
+        for k in ("deflection", "load_structural", "counter_deflection")
+    }
     for kt in K_THETA:
         sol = solve(p.replace(K_theta=kt), 10.0, corrected=False)
         for k, s1 in slope.items():
@@ -44,7 +46,7 @@ def test_fig_3_4_radial_deformation_and_pressure_profiles_converge():
         if prev is not None:
             assert du < 0.2 * prev[0] and dp < 0.2 * prev[1]
         prev = (du, dp)
-    assert prev[0] < 1e-4 * tweel.deflection          # at K_θ = 10 Pa
+    assert prev[0] < 1e-4 * tweel.deflection  # at K_θ = 10 Pa
 
 
 def test_k_theta_zero_is_solved_directly_and_satisfies_equilibrium():

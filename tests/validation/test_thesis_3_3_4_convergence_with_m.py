@@ -46,12 +46,15 @@ def test_every_offered_m_matches_the_thesis_method_at_50_digits(m):
     np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-10 * np.abs(want).max())
 
 
-@pytest.mark.parametrize("case,theta_L,m,bracket", [
-    ("non-pneumatic", 10.0, 3, (45.0, 48.0)),      # K_θ = 0: resonant for (2.4.25)
-    ("non-pneumatic", 20.0, 9, (46.0, 50.0)),
-    ("thesis-0bar", 10.0, 6, (21.0, 23.0)),
-    ("thesis-2bar", 20.0, 12, (33.0, 35.0)),
-])
+@pytest.mark.parametrize(
+    "case,theta_L,m,bracket",
+    [
+        ("non-pneumatic", 10.0, 3, (45.0, 48.0)),  # K_θ = 0: resonant for (2.4.25)
+        ("non-pneumatic", 20.0, 9, (46.0, 50.0)),
+        ("thesis-0bar", 10.0, 6, (21.0, 23.0)),
+        ("thesis-2bar", 20.0, 12, (33.0, 35.0)),
+    ],
+)
 def test_other_cases_match_the_thesis_method_at_50_digits(case, theta_L, m, bracket):
     p = preset(case)
     hp = ref.solve_taylor_mp(p, theta_L, m, dps=30, theta_S_bracket_deg=bracket)
@@ -67,8 +70,7 @@ def _rel_D(case, theta_L, m):
     return abs(fin.deflection / exact.deflection - 1)
 
 
-@pytest.mark.parametrize("theta_L,m,rate", [(10.0, 0, 6e-2), (10.0, 4, 2e-8),
-                                            (10.0, 6, 4e-12)])
+@pytest.mark.parametrize("theta_L,m,rate", [(10.0, 0, 6e-2), (10.0, 4, 2e-8), (10.0, 6, 4e-12)])
 def test_notes_4_convergence_rate_of_D(theta_L, m, rate):
     assert _one_digit(_rel_D("thesis-2bar", theta_L, m)) == pytest.approx(rate, rel=1e-9)
 
@@ -80,13 +82,13 @@ def test_notes_4_convergence_rate_of_D_at_20_deg_m8():
 def _contact_error(sol):
     t = np.linspace(0.0, sol.theta_L, 201)
     f = fields_at(sol, t)
-    v = f.u_theta * np.sin(t) - f.u_r * np.cos(t)                 # (3.5.1)
+    v = f.u_theta * np.sin(t) - f.u_r * np.cos(t)  # (3.5.1)
     return np.abs(v - (sol.delta - sol.R_i * (1 - np.cos(t)))).max() / sol.deflection
 
 
 def _curvature(sol):
     t = np.linspace(0.0, sol.theta_L, 201)
-    return np.abs(fields_at(sol, t).curvature).max() * sol.R_i   # relative to 1/R
+    return np.abs(fields_at(sol, t).curvature).max() * sol.R_i  # relative to 1/R
 
 
 @pytest.mark.parametrize("case", ["thesis-2bar", "non-pneumatic"])
@@ -107,8 +109,9 @@ def test_fig_3_8_contact_error_largest_at_the_edge():
     sol = solve(preset("thesis-2bar"), 10.0, m=3, corrected=False)
     t = np.linspace(0.0, sol.theta_L, 101)
     f = fields_at(sol, t)
-    err = np.abs(f.u_theta * np.sin(t) - f.u_r * np.cos(t)
-                 - (sol.delta - sol.R_i * (1 - np.cos(t))))
+    err = np.abs(
+        f.u_theta * np.sin(t) - f.u_r * np.cos(t) - (sol.delta - sol.R_i * (1 - np.cos(t)))
+    )
     assert np.argmax(err) == len(t) - 1
 
 
@@ -125,11 +128,11 @@ def test_fig_3_12_3_13_pressure_and_load_converge():
         load_err.append(abs(sol.load / exact.load - 1))
         if m >= 7:
             assert np.abs(fields_at(sol, t).pressure - p_exact).max() < 1e-6 * p.P
-    floor = 1e-14                      # round-off level of the float64 solution
+    floor = 1e-14  # round-off level of the float64 solution
     above = [e for e in load_err if e > floor]
     assert len(above) >= 6
     assert all(b < 0.1 * a for a, b in zip(above[:-1], above[1:], strict=True)), load_err
-    assert all(e < floor for e in load_err[len(above):]), load_err
+    assert all(e < floor for e in load_err[len(above) :]), load_err
 
 
 def test_series_with_m_reports_m_and_none_for_converged():

@@ -17,17 +17,25 @@ import pytest
 
 from tire2d_core import fields_at, preset, solve
 
-H = 1e-4          # finite-difference step [rad]
-CASES = [("thesis-2bar", 10.0), ("thesis-2bar", 20.0), ("thesis-0bar", 10.0),
-         ("non-pneumatic", 10.0), ("thesis-2bar", 1.0)]
+H = 1e-4  # finite-difference step [rad]
+CASES = [
+    ("thesis-2bar", 10.0),
+    ("thesis-2bar", 20.0),
+    ("thesis-0bar", 10.0),
+    ("non-pneumatic", 10.0),
+    ("thesis-2bar", 1.0),
+]
 
 
 def _derivatives(sol, theta):
     f = [fields_at(sol, theta + k * H) for k in (-2, -1, 0, 1, 2)]
     names = ("u_r", "u_theta", "phi", "N", "V", "M")
     val = {n: getattr(f[2], n) for n in names}
-    der = {n: (getattr(f[0], n) - 8 * getattr(f[1], n) + 8 * getattr(f[3], n)
-               - getattr(f[4], n)) / (12 * H) for n in names}
+    der = {
+        n: (getattr(f[0], n) - 8 * getattr(f[1], n) + 8 * getattr(f[3], n) - getattr(f[4], n))
+        / (12 * H)
+        for n in names
+    }
     return f[2], val, der
 
 
@@ -47,11 +55,11 @@ def _residuals(sol, theta, kind):
         "N - V' = R b q_r": (y["N"] - d["V"] - R * b * q_r, np.abs(y["N"]).max()),
         "M' = R V": (d["M"] - R * y["V"], R * np.abs(y["V"]).max()),
         # (2.2.20) resultants in terms of displacements
-        "N = EA(u_t' + u_r)/R": (y["N"] - EA * (d["u_theta"] + y["u_r"]) / R,
-                                 np.abs(y["N"]).max()),
-        "V = GA(u_r' - u_t + R phi)/R": (y["V"] - GA * (d["u_r"] - y["u_theta"]
-                                                        + R * y["phi"]) / R,
-                                         np.abs(y["V"]).max()),
+        "N = EA(u_t' + u_r)/R": (y["N"] - EA * (d["u_theta"] + y["u_r"]) / R, np.abs(y["N"]).max()),
+        "V = GA(u_r' - u_t + R phi)/R": (
+            y["V"] - GA * (d["u_r"] - y["u_theta"] + R * y["phi"]) / R,
+            np.abs(y["V"]).max(),
+        ),
         "M = EI phi'/R": (y["M"] - EI * d["phi"] / R, np.abs(y["M"]).max()),
     }
     return eqs
@@ -118,10 +126,21 @@ def test_eq_2_5_4_symmetry_at_0_and_pi(case, theta_L):
         assert np.abs(getattr(f, name)).max() <= 1e-10 * scale[name], name
     t = np.linspace(0.01, 3.1, 37)
     plus, minus = fields_at(sol, t), fields_at(sol, -t)
-    for name, parity in [("u_r", 1), ("u_theta", -1), ("phi", -1), ("N", 1), ("V", -1),
-                         ("M", 1), ("pressure", 1)]:
-        np.testing.assert_allclose(getattr(minus, name), parity * getattr(plus, name),
-                                   rtol=0, atol=1e-12 * (1 + np.abs(getattr(plus, name)).max()))
+    for name, parity in [
+        ("u_r", 1),
+        ("u_theta", -1),
+        ("phi", -1),
+        ("N", 1),
+        ("V", -1),
+        ("M", 1),
+        ("pressure", 1),
+    ]:
+        np.testing.assert_allclose(
+            getattr(minus, name),
+            parity * getattr(plus, name),
+            rtol=0,
+            atol=1e-12 * (1 + np.abs(getattr(plus, name)).max()),
+        )
 
 
 @pytest.mark.parametrize("case,theta_L", CASES)
@@ -159,11 +178,10 @@ def test_eq_2_5_12_vertical_equilibrium_of_the_contact_region(case, theta_L):
     f = fields_at(sol, t)
     q_r = p.P - p.F_p / b - p.K_rC * (f.u_r - sol.u_r0) / b - f.pressure * np.cos(t)
     q_t = -p.K_theta * f.u_theta / b + f.pressure * np.sin(t)
-    F_r = 2 * np.sum(w * R * b * q_r * np.cos(t))            # (2.5.13)
+    F_r = 2 * np.sum(w * R * b * q_r * np.cos(t))  # (2.5.13)
     F_t = 2 * np.sum(w * R * b * q_t * np.sin(t))
     e = fields_at(sol, [sol.theta_L])
-    total = (-F_r + F_t + 2 * e.N[0] * np.sin(sol.theta_L)
-             - 2 * e.V[0] * np.cos(sol.theta_L))
+    total = -F_r + F_t + 2 * e.N[0] * np.sin(sol.theta_L) - 2 * e.V[0] * np.cos(sol.theta_L)
     assert abs(total) <= 1e-9 * (abs(F_r) + abs(e.N[0]))
     # F_s is the integral of the ground pressure (notes §4)
     assert sol.load_structural == pytest.approx(2 * R * b * np.sum(w * f.pressure), rel=1e-12)

@@ -20,8 +20,10 @@ ANGLES = (5.0, 10.0, 15.0, 20.0)
 
 @pytest.fixture(scope="module")
 def rows():
-    return {name: compare_with_analytical(preset(name), ANGLES, n_elements=180)
-            for name in ("non-pneumatic", "thesis-0bar", "thesis-2bar")}
+    return {
+        name: compare_with_analytical(preset(name), ANGLES, n_elements=180)
+        for name in ("non-pneumatic", "thesis-0bar", "thesis-2bar")
+    }
 
 
 def _rel(a: float, ref: float) -> float:
@@ -53,10 +55,15 @@ def test_counter_deflection_is_overestimated_by_both_analytical_forms(rows):
     than the FE's: +9 % at 5° to +42 % at 20° for the non-pneumatic tire."""
     for r in rows["non-pneumatic"]:
         assert r.counter_corrected == pytest.approx(r.counter_linear, rel=2e-3)
-    assert 0.05 < _rel(rows["non-pneumatic"][0].counter_corrected,
-                       rows["non-pneumatic"][0].counter_fe) < 0.15
-    assert _rel(rows["non-pneumatic"][-1].counter_corrected,
-                rows["non-pneumatic"][-1].counter_fe) > 0.3
+    assert (
+        0.05
+        < _rel(rows["non-pneumatic"][0].counter_corrected, rows["non-pneumatic"][0].counter_fe)
+        < 0.15
+    )
+    assert (
+        _rel(rows["non-pneumatic"][-1].counter_corrected, rows["non-pneumatic"][-1].counter_fe)
+        > 0.3
+    )
 
 
 def test_deflated_tire_correction_good_at_small_angles_only(rows):

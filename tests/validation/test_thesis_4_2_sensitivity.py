@@ -9,7 +9,7 @@ import pytest
 from tire2d_core import preset, solve
 from tire2d_core.studies.sensitivity import normalized_sensitivities
 
-SMALL, LARGE = 0.005, 0.045          # deflections [m]
+SMALL, LARGE = 0.005, 0.045  # deflections [m]
 
 
 @pytest.fixture(scope="module")
@@ -58,8 +58,10 @@ def test_fig_4_6_K_rC_stiffens_initially_less_later():
     # 4.2.1: K_r^C "stiffen[s] the initial stiffness ... as the bifurcation angle becomes
     # larger, the change ... has less of an effect" (base K_r^C = 0 has S = 0, so from 20 kPa)
     p = preset("thesis-2bar").replace(K_rC=2e4)
-    s = {D: normalized_sensitivities(p, D, names=("K_rC",))[0].load_at_deflection
-         for D in (SMALL, LARGE)}
+    s = {
+        D: normalized_sensitivities(p, D, names=("K_rC",))[0].load_at_deflection
+        for D in (SMALL, LARGE)
+    }
     assert s[SMALL] > 0 and s[SMALL] > 2 * abs(s[LARGE])
 
 

@@ -16,5 +16,12 @@ from .solve import (
     max_deflection,
 )
 
-__all__ = ["DEFAULT_ELEMENTS", "FECurve", "FESolution", "default_deflections",
-           "fe_load_curve", "fe_solve", "max_deflection"]
+__all__ = [
+    "DEFAULT_ELEMENTS",
+    "FECurve",
+    "FESolution",
+    "default_deflections",
+    "fe_load_curve",
+    "fe_solve",
+    "max_deflection",
+]

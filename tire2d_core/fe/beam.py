@@ -46,9 +46,16 @@ class ElementState:
 BEAM_LAWS = ("centre-line", "reissner")
 
 
-def beam_forces(mesh: RingMesh, u: np.ndarray, EA: float, GA: float, EI: float,
-                *, tangent: bool = True, law: str = "centre-line"
-                ) -> tuple[np.ndarray, np.ndarray | None, ElementState]:
+def beam_forces(
+    mesh: RingMesh,
+    u: np.ndarray,
+    EA: float,
+    GA: float,
+    EI: float,
+    *,
+    tangent: bool = True,
+    law: str = "centre-line",
+) -> tuple[np.ndarray, np.ndarray | None, ElementState]:
     """Internal nodal forces of the elements (and their 6×6 tangents) at displacement ``u``.
 
     ``law="centre-line"`` (default): N along the centre line, as above.  ``law="reissner"``:
@@ -61,12 +68,12 @@ def beam_forces(mesh: RingMesh, u: np.ndarray, EA: float, GA: float, EI: float,
     if law not in BEAM_LAWS:
         raise InputError(f"law = {law!r}; choose one of {BEAM_LAWS}")
     L0 = mesh.L0
-    ue = u[mesh.dofs]                                    # (n, 6)
+    ue = u[mesh.dofs]  # (n, 6)
     X = mesh.X
     th = mesh.theta
     xi = X[:-1] + ue[:, 0:2]
     xj = X[1:] + ue[:, 3:5]
-    a = (xj - xi) / L0                                   # x′
+    a = (xj - xi) / L0  # x′
     pm = 0.5 * (th[:-1] + ue[:, 2] + th[1:] + ue[:, 5])
     c, s = np.cos(pm), np.sin(pm)
     kap = (ue[:, 5] - ue[:, 2]) / L0
@@ -109,8 +116,10 @@ def beam_forces(mesh: RingMesh, u: np.ndarray, EA: float, GA: float, EI: float,
             # geometric part: N ∂²|a|/∂a² + Q ∂²β/∂a², with δa = δ(x_j − x_i)/L0
             nn2 = np.einsum("ei,ej->eij", nu, nu)
             tn = np.einsum("ei,ej->eij", tau, nu)
-            G = ((N / la)[:, None, None] * nn2
-                 - (Q / la ** 2)[:, None, None] * (tn + tn.transpose(0, 2, 1))) / L0
+            G = (
+                (N / la)[:, None, None] * nn2
+                - (Q / la**2)[:, None, None] * (tn + tn.transpose(0, 2, 1))
+            ) / L0
             K[:, 0:2, 0:2] += G
             K[:, 3:5, 3:5] += G
             K[:, 0:2, 3:5] -= G

@@ -26,7 +26,7 @@ __all__ = ["ComparisonRow", "compare_with_analytical", "linear_at_deflection"]
 class ComparisonRow:
     """One deflection: FE (nonlinear) vs analytical corrected and linear [SI]."""
 
-    theta_L_deg: float              # of the corrected analytical solution
+    theta_L_deg: float  # of the corrected analytical solution
     deflection: float
     load_fe: float
     load_corrected: float
@@ -37,13 +37,15 @@ class ComparisonRow:
     length_fe: float
     length_corrected: float
     theta_L_fe_deg: float
-    load_fe_reissner: float         # nan where that law has no solution (inflated belt)
+    load_fe_reissner: float  # nan where that law has no solution (inflated belt)
 
 
 def linear_at_deflection(params: TireParams, D: float):
     """The analytical linear (uncorrected) solution whose deflection is D [m]."""
+
     def f(t: float) -> float:
         return solve(params, t, corrected=False, n_theta=3).deflection - D
+
     lo, hi = 0.05, THETA_L_MAX_DEG
     if f(hi) < 0.0:
         raise InputError(f"D = {D:g} m is beyond the analytical model's θ_L ≤ {THETA_L_MAX_DEG:g}°")
@@ -51,9 +53,13 @@ def linear_at_deflection(params: TireParams, D: float):
     return solve(params, t, corrected=False, n_theta=3)
 
 
-def compare_with_analytical(params: TireParams, theta_L_deg: Sequence[float] = (5, 10, 15, 20),
-                            *, n_elements: int = DEFAULT_ELEMENTS,
-                            with_reissner: bool = False) -> list[ComparisonRow]:
+def compare_with_analytical(
+    params: TireParams,
+    theta_L_deg: Sequence[float] = (5, 10, 15, 20),
+    *,
+    n_elements: int = DEFAULT_ELEMENTS,
+    with_reissner: bool = False,
+) -> list[ComparisonRow]:
     """FE vs analytical at the corrected deflections of the given θ_L [deg]; with
     ``with_reissner`` also the FE load with Reissner's finite-strain law."""
     cor = [solve(params, t, n_theta=3) for t in theta_L_deg]
@@ -62,19 +68,26 @@ def compare_with_analytical(params: TireParams, theta_L_deg: Sequence[float] = (
     reissner = np.full(len(Ds), np.nan)
     if with_reissner:
         try:
-            reissner = fe_load_curve(params, Ds, n_elements=n_elements,
-                                     beam_law="reissner").load
-        except ConvergenceError:      # unstable under an inflation tension above GA
+            reissner = fe_load_curve(params, Ds, n_elements=n_elements, beam_law="reissner").load
+        except ConvergenceError:  # unstable under an inflation tension above GA
             pass
     rows = []
     for i, s in enumerate(cor):
         lin = linear_at_deflection(params, s.deflection)
-        rows.append(ComparisonRow(
-            theta_L_deg=float(theta_L_deg[i]), deflection=s.deflection,
-            load_fe=float(curve.load[i]), load_corrected=s.load, load_linear=lin.load,
-            counter_fe=float(curve.counter_deflection[i]),
-            counter_corrected=s.counter_deflection, counter_linear=lin.counter_deflection,
-            length_fe=float(curve.contact_length[i]), length_corrected=s.contact_length,
-            theta_L_fe_deg=float(np.degrees(curve.theta_L[i])),
-            load_fe_reissner=float(reissner[i])))
+        rows.append(
+            ComparisonRow(
+                theta_L_deg=float(theta_L_deg[i]),
+                deflection=s.deflection,
+                load_fe=float(curve.load[i]),
+                load_corrected=s.load,
+                load_linear=lin.load,
+                counter_fe=float(curve.counter_deflection[i]),
+                counter_corrected=s.counter_deflection,
+                counter_linear=lin.counter_deflection,
+                length_fe=float(curve.contact_length[i]),
+                length_corrected=s.contact_length,
+                theta_L_fe_deg=float(np.degrees(curve.theta_L[i])),
+                load_fe_reissner=float(reissner[i]),
+            )
+        )
     return rows

@@ -31,7 +31,7 @@ from .mesh import RingMesh
 
 __all__ = ["spring_forces", "pressure_forces", "radial_stiffness"]
 
-_J = np.array([[0.0, 1.0], [-1.0, 0.0]])               # d ↦ outward normal (d_y, −d_x)
+_J = np.array([[0.0, 1.0], [-1.0, 0.0]])  # d ↦ outward normal (d_y, −d_x)
 
 
 def radial_stiffness(stretch: np.ndarray, K_rT: float, K_rC: float) -> np.ndarray:
@@ -40,9 +40,17 @@ def radial_stiffness(stretch: np.ndarray, K_rT: float, K_rC: float) -> np.ndarra
     return np.where(stretch > 0.0, K_rT, np.where(stretch < 0.0, K_rC, 0.5 * (K_rT + K_rC)))
 
 
-def spring_forces(mesh: RingMesh, u: np.ndarray, *, r_inf: float, F_p: float,
-                  K_rT: float, K_rC: float, K_theta: float, linear: bool
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def spring_forces(
+    mesh: RingMesh,
+    u: np.ndarray,
+    *,
+    r_inf: float,
+    F_p: float,
+    K_rT: float,
+    K_rC: float,
+    K_theta: float,
+    linear: bool,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """External sidewall forces on the nodes and d(force)/d(position).
 
     Returns ``(f, dfdx, stretch)``: f of shape (n + 1, 2) [N], dfdx of shape (n + 1, 2, 2)
@@ -61,15 +69,17 @@ def spring_forces(mesh: RingMesh, u: np.ndarray, *, r_inf: float, F_p: float,
         s = np.einsum("ij,ij->i", disp, et)
         K_r = radial_stiffness(stretch, K_rT, K_rC)
         f = -wgt[:, None] * ((F_p + K_r * stretch)[:, None] * er + (K_theta * s)[:, None] * et)
-        dfdx = -wgt[:, None, None] * (K_r[:, None, None] * np.einsum("ni,nj->nij", er, er)
-                                      + K_theta * np.einsum("ni,nj->nij", et, et))
+        dfdx = -wgt[:, None, None] * (
+            K_r[:, None, None] * np.einsum("ni,nj->nij", er, er)
+            + K_theta * np.einsum("ni,nj->nij", et, et)
+        )
         return f, dfdx, stretch
     x = mesh.X + np.column_stack([ux, uy])
     r = np.hypot(x[:, 0], x[:, 1])
     er = x / r[:, None]
-    et = np.column_stack([-er[:, 1], er[:, 0]])          # e_θ = (cos ϑ, sin ϑ)
+    et = np.column_stack([-er[:, 1], er[:, 0]])  # e_θ = (cos ϑ, sin ϑ)
     vartheta = np.arctan2(x[:, 0], -x[:, 1])
-    dth = np.angle(np.exp(1j * (vartheta - th)))         # ϑ − Θ wrapped to (−π, π]
+    dth = np.angle(np.exp(1j * (vartheta - th)))  # ϑ − Θ wrapped to (−π, π]
     stretch = r - r_inf
     K_r = radial_stiffness(stretch, K_rT, K_rC)
     fr = F_p + K_r * stretch
@@ -79,13 +89,17 @@ def spring_forces(mesh: RingMesh, u: np.ndarray, *, r_inf: float, F_p: float,
     ere = np.einsum("ni,nj->nij", er, er)
     ret = np.einsum("ni,nj->nij", er, et)
     dfdx = -wgt[:, None, None] * (
-        K_r[:, None, None] * ere + (fr / r)[:, None, None] * eet
-        + (K_theta * r_inf / r)[:, None, None] * eet - (ft / r)[:, None, None] * ret)
+        K_r[:, None, None] * ere
+        + (fr / r)[:, None, None] * eet
+        + (K_theta * r_inf / r)[:, None, None] * eet
+        - (ft / r)[:, None, None] * ret
+    )
     return f, dfdx, stretch
 
 
-def pressure_forces(mesh: RingMesh, u: np.ndarray, *, P: float, b: float, linear: bool
-                    ) -> tuple[np.ndarray, np.ndarray | None]:
+def pressure_forces(
+    mesh: RingMesh, u: np.ndarray, *, P: float, b: float, linear: bool
+) -> tuple[np.ndarray, np.ndarray | None]:
     """Pressure forces per element on (x_i, y_i, x_j, y_j) [N], shape (n, 4), and their
     derivative with respect to those positions, shape (n, 4, 4) (None when linear: dead)."""
     X = mesh.X
@@ -94,10 +108,10 @@ def pressure_forces(mesh: RingMesh, u: np.ndarray, *, P: float, b: float, linear
     else:
         x = X + np.column_stack([u[0::3], u[1::3]])
         d = x[1:] - x[:-1]
-    half = 0.5 * P * b * d @ _J.T                        # (n, 2): force on each end node
+    half = 0.5 * P * b * d @ _J.T  # (n, 2): force on each end node
     f = np.concatenate([half, half], axis=1)
     if linear:
         return f, None
     Jh = 0.5 * P * b * _J
-    blk = np.block([[-Jh, Jh], [-Jh, Jh]])               # d f/d(x_i, x_j) for both nodes
+    blk = np.block([[-Jh, Jh], [-Jh, Jh]])  # d f/d(x_i, x_j) for both nodes
     return f, np.broadcast_to(blk, (len(d), 4, 4))

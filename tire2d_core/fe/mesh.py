@@ -73,7 +73,7 @@ def ring_mesh(r_ref: float, n_elements: int) -> RingMesh:
     n = int(n_elements)
     theta = np.linspace(0.0, np.pi, n + 1)
     X = np.column_stack([r_ref * np.sin(theta), -r_ref * np.cos(theta)])
-    X[0, 0] = X[-1, 0] = 0.0                        # exactly on the symmetry line
+    X[0, 0] = X[-1, 0] = 0.0  # exactly on the symmetry line
     delta = np.pi / n
     weight = np.full(n + 1, delta)
     weight[[0, -1]] = 0.5 * delta
@@ -82,5 +82,13 @@ def ring_mesh(r_ref: float, n_elements: int) -> RingMesh:
     fixed = np.array([0, 2, last, last + 2])
     for a in (theta, X, weight, dofs, fixed):
         a.flags.writeable = False
-    return RingMesh(n_elements=n, r_ref=float(r_ref), theta=theta, X=X,
-                    L0=2.0 * r_ref * np.sin(0.5 * delta), weight=weight, dofs=dofs, fixed=fixed)
+    return RingMesh(
+        n_elements=n,
+        r_ref=float(r_ref),
+        theta=theta,
+        X=X,
+        L0=2.0 * r_ref * np.sin(0.5 * delta),
+        weight=weight,
+        dofs=dofs,
+        fixed=fixed,
+    )

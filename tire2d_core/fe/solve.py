@@ -29,8 +29,7 @@ from .foundation import pressure_forces, spring_forces
 from .mesh import RingMesh, ring_mesh
 from .results import FECurve, FESolution
 
-__all__ = ["fe_solve", "fe_load_curve", "DEFAULT_ELEMENTS",
-           "default_deflections", "max_deflection"]
+__all__ = ["fe_solve", "fe_load_curve", "DEFAULT_ELEMENTS", "default_deflections", "max_deflection"]
 
 #: Elements on the half ring by default (0.5° each).
 DEFAULT_ELEMENTS = 360
@@ -38,8 +37,6 @@ _MAX_NEWTON = 40
 _MAX_CONTACT_PASSES = 60
 _MAX_HALVINGS = 12
 _MAX_STEP = 0.02
-
-
 
 
 def max_deflection(params: TireParams) -> float:
@@ -55,16 +52,23 @@ def _check_deflection(params: TireParams, D: float, name: str = "deflection") ->
         raise InputError(f"{name} must be a number in m, got {D!r}") from None
     top = max_deflection(params)
     if not math.isfinite(D) or not 0.0 < D <= top:
-        raise InputError(f"{name} = {D:g} m is out of range; allowed range (0, {top:g}] m "
-                         f"(0 < D ≤ R/4 for R = {params.R:g} m)")
+        raise InputError(
+            f"{name} = {D:g} m is out of range; allowed range (0, {top:g}] m "
+            f"(0 < D ≤ R/4 for R = {params.R:g} m)"
+        )
     return D
 
 
 def _check_elements(n_elements: int) -> int:
-    if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) \
-            or not 16 <= n_elements <= 20_000:
-        raise InputError(f"n_elements = {n_elements!r} is out of range; allowed an integer "
-                         "16…20000 (elements on the half ring)")
+    if (
+        isinstance(n_elements, bool)
+        or not isinstance(n_elements, (int, np.integer))
+        or not 16 <= n_elements <= 20_000
+    ):
+        raise InputError(
+            f"n_elements = {n_elements!r} is out of range; allowed an integer "
+            "16…20000 (elements on the half ring)"
+        )
     return int(n_elements)
 
 
@@ -81,7 +85,7 @@ class _Model:
     beam_law: str
     mesh: RingMesh
     r_inf: float
-    u_inf: np.ndarray                  # inflated state
+    u_inf: np.ndarray  # inflated state
     K0: scipy.sparse.csr_matrix | None
     rows: np.ndarray
     cols: np.ndarray
@@ -92,26 +96,30 @@ class _Model:
         return self.params
 
 
-def _build(params: TireParams, linear: bool, n_elements: int,
-           beam_law: str = "centre-line") -> _Model:
+def _build(
+    params: TireParams, linear: bool, n_elements: int, beam_law: str = "centre-line"
+) -> _Model:
     p = params
     if p.K_rT == 0.0 and p.K_theta == 0.0:
         raise InputError(
             "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
-            "outward (tension side); make K_rT or K_theta positive")
+            "outward (tension side); make K_rT or K_theta positive"
+        )
     # linear: the thesis's loaded problem on the inflated ring R_i (notes §6); nonlinear:
     # the stress-free uninflated ring R, inflated by the follower pressure.
     r_ref = p.R + inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) if linear else p.R
     mesh = ring_mesh(r_ref, n_elements)
     h = 0.5 * mesh.delta
     q = p.P * p.b * math.cos(h) - p.F_p * h / math.sin(h)
-    if linear:      # uniform expansion of the polygon under the dead pressure (2.4.3)
+    if linear:  # uniform expansion of the polygon under the dead pressure (2.4.3)
         r_inf = r_ref + r_ref * r_ref * q / p.EA
-    else:           # EA(λ − 1) = λ r_ref q: the follower pressure on the expanded polygon
+    else:  # EA(λ − 1) = λ r_ref q: the follower pressure on the expanded polygon
         c = r_ref * q / p.EA
         if c >= 0.5:
-            raise InputError("P·b is too large for EA: the belt would stretch by more than "
-                             "100 % under inflation; lower P or raise EA")
+            raise InputError(
+                "P·b is too large for EA: the belt would stretch by more than "
+                "100 % under inflation; lower P or raise EA"
+            )
         r_inf = r_ref / (1.0 - c)
     u_inf = np.zeros(mesh.n_dofs)
     u_inf[0::3] = (r_inf / r_ref - 1.0) * mesh.X[:, 0]
@@ -131,12 +139,25 @@ def _build(params: TireParams, linear: bool, n_elements: int,
     K0 = None
     if linear:
         _, Ke, _ = beam_forces(mesh, np.zeros(mesh.n_dofs), p.EA, p.GA, p.EI)
-        K0 = scipy.sparse.coo_matrix((Ke.ravel(), (beam_r, beam_c)),
-                                     shape=(mesh.n_dofs,) * 2).tocsr()
-    scale = max(p.GA, p.EI / r_ref ** 2, p.P * p.b * r_ref, p.K_rT * r_ref ** 2,
-                p.K_theta * r_ref ** 2, 1.0) * mesh.delta
-    return _Model(params=p, linear=linear, beam_law=beam_law, mesh=mesh, r_inf=r_inf,
-                  u_inf=u_inf, K0=K0, rows=rows, cols=cols, force_scale=scale)
+        K0 = scipy.sparse.coo_matrix(
+            (Ke.ravel(), (beam_r, beam_c)), shape=(mesh.n_dofs,) * 2
+        ).tocsr()
+    scale = (
+        max(p.GA, p.EI / r_ref**2, p.P * p.b * r_ref, p.K_rT * r_ref**2, p.K_theta * r_ref**2, 1.0)
+        * mesh.delta
+    )
+    return _Model(
+        params=p,
+        linear=linear,
+        beam_law=beam_law,
+        mesh=mesh,
+        r_inf=r_inf,
+        u_inf=u_inf,
+        K0=K0,
+        rows=rows,
+        cols=cols,
+        force_scale=scale,
+    )
 
 
 def _assemble(m: _Model, u: np.ndarray, tangent: bool = True):
@@ -148,12 +169,19 @@ def _assemble(m: _Model, u: np.ndarray, tangent: bool = True):
         state = None
         Ke = None
     else:
-        fe, Ke, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=tangent,
-                                    law=m.beam_law)
+        fe, Ke, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=tangent, law=m.beam_law)
         res = np.zeros(n)
         np.add.at(res, mesh.dofs, fe)
-    fs, dfs, stretch = spring_forces(mesh, u, r_inf=m.r_inf, F_p=p.F_p, K_rT=p.K_rT,
-                                     K_rC=p.K_rC, K_theta=p.K_theta, linear=m.linear)
+    fs, dfs, stretch = spring_forces(
+        mesh,
+        u,
+        r_inf=m.r_inf,
+        F_p=p.F_p,
+        K_rT=p.K_rT,
+        K_rC=p.K_rC,
+        K_theta=p.K_theta,
+        linear=m.linear,
+    )
     res[0::3] -= fs[:, 0]
     res[1::3] -= fs[:, 1]
     fp, dfp = pressure_forces(mesh, u, P=p.P, b=p.b, linear=m.linear)
@@ -163,12 +191,20 @@ def _assemble(m: _Model, u: np.ndarray, tangent: bool = True):
     parts = [-dfs.ravel()]
     parts.append(-dfp.ravel() if dfp is not None else np.zeros(16 * mesh.n_elements))
     if m.linear:
-        K = m.K0 + scipy.sparse.coo_matrix(
-            (np.concatenate(parts), (m.rows[36 * mesh.n_elements:],
-                                     m.cols[36 * mesh.n_elements:])), shape=(n, n)).tocsr()
+        K = (
+            m.K0
+            + scipy.sparse.coo_matrix(
+                (
+                    np.concatenate(parts),
+                    (m.rows[36 * mesh.n_elements :], m.cols[36 * mesh.n_elements :]),
+                ),
+                shape=(n, n),
+            ).tocsr()
+        )
     else:
-        K = scipy.sparse.coo_matrix((np.concatenate([Ke.ravel(), *parts]), (m.rows, m.cols)),
-                                    shape=(n, n)).tocsr()
+        K = scipy.sparse.coo_matrix(
+            (np.concatenate([Ke.ravel(), *parts]), (m.rows, m.cols)), shape=(n, n)
+        ).tocsr()
     return res, K
 
 
@@ -186,29 +222,30 @@ def _newton(m: _Model, u: np.ndarray, fixed: np.ndarray, cancel) -> tuple[np.nda
     n = m.mesh.n_dofs
     free = np.ones(n, dtype=bool)
     free[fixed] = False
-    tol = 1e-10 * m.mesh.r_ref          # about 1e3 × round-off of the positions
+    tol = 1e-10 * m.mesh.r_ref  # about 1e3 × round-off of the positions
     for it in range(1, _MAX_NEWTON + 1):
         _check_cancel(cancel)
         res, K = _assemble(m, u)
         Kff = K[free][:, free].tocsc()
         try:
             du = scipy.sparse.linalg.splu(Kff).solve(-res[free])
-        except RuntimeError as e:            # singular factor
+        except RuntimeError as e:  # singular factor
             raise _NotConverged(str(e)) from None
         if not np.all(np.isfinite(du)):
             raise _NotConverged("non-finite Newton step")
         u = u.copy()
         step = np.max(np.abs(du)) if du.size else 0.0
         if not m.linear and step > _MAX_STEP * m.mesh.r_ref:
-            du *= _MAX_STEP * m.mesh.r_ref / step     # damped: a step moves < 2 % of R
+            du *= _MAX_STEP * m.mesh.r_ref / step  # damped: a step moves < 2 % of R
         u[free] += du
         if step <= tol:
             return u, it
     raise _NotConverged(f"Newton did not converge in {_MAX_NEWTON} iterations")
 
 
-def _equilibrium(m: _Model, u: np.ndarray, D: float, active: np.ndarray, cancel
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+def _equilibrium(
+    m: _Model, u: np.ndarray, D: float, active: np.ndarray, cancel
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """Contact by active set at ground displacement D: returns (u, active, reactions, its)."""
     mesh = m.mesh
     y_g = -m.r_inf + D
@@ -263,12 +300,12 @@ class _State:
     lam: np.ndarray
 
 
-def _march(m: _Model, targets: Sequence[float], cancel, progress, first_step: float
-           ) -> tuple[list[_State], int]:
+def _march(
+    m: _Model, targets: Sequence[float], cancel, progress, first_step: float
+) -> tuple[list[_State], int]:
     """Continuation through increasing ground displacements; one state per target."""
     mesh = m.mesh
-    start = _State(0.0, m.u_inf.copy(), np.zeros(mesh.n_nodes, dtype=bool),
-                   np.zeros(mesh.n_nodes))
+    start = _State(0.0, m.u_inf.copy(), np.zeros(mesh.n_nodes, dtype=bool), np.zeros(mesh.n_nodes))
     history = [start]
     out: list[_State] = []
     iters = 0
@@ -282,7 +319,7 @@ def _march(m: _Model, targets: Sequence[float], cancel, progress, first_step: fl
             halvings = 0
             while True:
                 u0 = last.u.copy()
-                if len(history) > 1 and last.D > history[-2].D:     # secant predictor
+                if len(history) > 1 and last.D > history[-2].D:  # secant predictor
                     prev = history[-2]
                     u0 += (last.u - prev.u) * (Dn - last.D) / (last.D - prev.D)
                 # the contact set grows from the last one (a first guess from the
@@ -297,8 +334,9 @@ def _march(m: _Model, targets: Sequence[float], cancel, progress, first_step: fl
                     if halvings > _MAX_HALVINGS:
                         raise ConvergenceError(
                             f"the finite-element solve did not converge at D = {Dn:.5g} m "
-                            f"({e}); try more elements or a smaller deflection") from None
-                    step = 0.5 * (Dn - last.D)      # halve the increment that failed
+                            f"({e}); try more elements or a smaller deflection"
+                        ) from None
+                    step = 0.5 * (Dn - last.D)  # halve the increment that failed
                     Dn = last.D + step
             history = [*history[-1:], _State(Dn, u, active, lam)]
             if halvings == 0:
@@ -339,13 +377,13 @@ def _solution(m: _Model, st: _State, iters: int) -> FESolution:
     y = mesh.X[:, 1] + u[1::3]
     if m.linear:
         er = np.column_stack([np.sin(mesh.theta), -np.cos(mesh.theta)])
-        radial = mesh.r_ref + np.einsum("ij,ij->i", np.column_stack([u[0::3], u[1::3]]), er) \
-            - m.r_inf
+        radial = (
+            mesh.r_ref + np.einsum("ij,ij->i", np.column_stack([u[0::3], u[1::3]]), er) - m.r_inf
+        )
         N, Q, M = _linear_resultants(m, u)
     else:
         radial = np.hypot(x, y) - m.r_inf
-        _, _, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=False,
-                                  law=m.beam_law)
+        _, _, state = beam_forces(mesh, u, p.EA, p.GA, p.EI, tangent=False, law=m.beam_law)
         N, Q, M = state.N, state.Q, state.M
     res, _ = _assemble(m, u, tangent=False)
     res[3 * np.nonzero(st.active)[0] + 1] -= st.lam[st.active]
@@ -354,18 +392,37 @@ def _solution(m: _Model, st: _State, iters: int) -> FESolution:
     wr = mesh.r_ref if m.linear else m.r_inf
     pressure = np.where(st.active, st.lam / (p.b * wr * mesh.weight), 0.0)
     xe, th_e = _edge(m, st, x, pressure)
-    arrays = dict(theta=mesh.theta, x=x, y=y, radial=radial, phi=u[2::3], pressure=pressure,
-                  in_contact=st.active.copy(),
-                  theta_mid=0.5 * (mesh.theta[:-1] + mesh.theta[1:]), N=N, V=-Q, M=M)
+    arrays = dict(
+        theta=mesh.theta,
+        x=x,
+        y=y,
+        radial=radial,
+        phi=u[2::3],
+        pressure=pressure,
+        in_contact=st.active.copy(),
+        theta_mid=0.5 * (mesh.theta[:-1] + mesh.theta[1:]),
+        N=N,
+        V=-Q,
+        M=M,
+    )
     for arr in arrays.values():
         arr.flags.writeable = False
-    return FESolution(params=p, linear=m.linear, beam_law=m.beam_law,
-                      n_elements=mesh.n_elements,
-                      deflection=st.D, load=load, counter_deflection=float(y[-1] - m.r_inf),
-                      contact_length=2.0 * xe, theta_L=th_e, r_inf=m.r_inf,
-                      ground_y=-m.r_inf + st.D,
-                      residual=float(np.max(np.abs(res)) / m.force_scale),
-                      iterations=iters, **arrays)
+    return FESolution(
+        params=p,
+        linear=m.linear,
+        beam_law=m.beam_law,
+        n_elements=mesh.n_elements,
+        deflection=st.D,
+        load=load,
+        counter_deflection=float(y[-1] - m.r_inf),
+        contact_length=2.0 * xe,
+        theta_L=th_e,
+        r_inf=m.r_inf,
+        ground_y=-m.r_inf + st.D,
+        residual=float(np.max(np.abs(res)) / m.force_scale),
+        iterations=iters,
+        **arrays,
+    )
 
 
 def _linear_resultants(m: _Model, u: np.ndarray):
@@ -373,8 +430,9 @@ def _linear_resultants(m: _Model, u: np.ndarray):
     normal force including the inflation part (notes §2: N = N_s + R(P b − F_p))."""
     p, mesh = m.p, m.mesh
     ue = u[mesh.dofs]
-    t = np.column_stack([np.cos(mesh.theta[:-1] + 0.5 * mesh.delta),
-                         np.sin(mesh.theta[:-1] + 0.5 * mesh.delta)])
+    t = np.column_stack(
+        [np.cos(mesh.theta[:-1] + 0.5 * mesh.delta), np.sin(mesh.theta[:-1] + 0.5 * mesh.delta)]
+    )
     nn = np.column_stack([-t[:, 1], t[:, 0]])
     da = (ue[:, 3:5] - ue[:, 0:2]) / mesh.L0
     pm = 0.5 * (ue[:, 2] + ue[:, 5])
@@ -384,9 +442,15 @@ def _linear_resultants(m: _Model, u: np.ndarray):
     return p.EA * g1, p.GA * g2, p.EI * kap
 
 
-def fe_solve(params: TireParams, deflection: float, *, linear: bool = False,
-             n_elements: int = DEFAULT_ELEMENTS, beam_law: str = "centre-line",
-             cancel: threading.Event | None = None) -> FESolution:
+def fe_solve(
+    params: TireParams,
+    deflection: float,
+    *,
+    linear: bool = False,
+    n_elements: int = DEFAULT_ELEMENTS,
+    beam_law: str = "centre-line",
+    cancel: threading.Event | None = None,
+) -> FESolution:
     """Finite-element solution of the tire pressed on flat ground by D.
 
     Parameters
@@ -437,12 +501,17 @@ def default_deflections(params: TireParams, n_points: int = 20) -> np.ndarray:
     return top * np.arange(1, n_points + 1) / n_points
 
 
-def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None, *,
-                  linear: bool = False, n_elements: int = DEFAULT_ELEMENTS,
-                  beam_law: str = "centre-line",
-                  n_points: int = 20,
-                  progress: Callable[[int, int], None] | None = None,
-                  cancel: threading.Event | None = None) -> FECurve:
+def fe_load_curve(
+    params: TireParams,
+    deflections: Sequence[float] | None = None,
+    *,
+    linear: bool = False,
+    n_elements: int = DEFAULT_ELEMENTS,
+    beam_law: str = "centre-line",
+    n_points: int = 20,
+    progress: Callable[[int, int], None] | None = None,
+    cancel: threading.Event | None = None,
+) -> FECurve:
     """Load and counter-deflection over increasing ground displacements, by continuation.
 
     Parameters
@@ -466,8 +535,11 @@ def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None
     if not isinstance(params, TireParams):
         raise InputError(f"params must be a TireParams, got {type(params).__name__}")
     if deflections is None:
-        if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) \
-                or not 1 <= n_points <= 1000:
+        if (
+            isinstance(n_points, bool)
+            or not isinstance(n_points, (int, np.integer))
+            or not 1 <= n_points <= 1000
+        ):
             raise InputError(f"n_points = {n_points!r} is out of range; allowed 1…1000")
         deflections = default_deflections(params, int(n_points))
     Ds = np.array([_check_deflection(params, d, "deflections") for d in deflections])
@@ -483,7 +555,14 @@ def fe_load_curve(params: TireParams, deflections: Sequence[float] | None = None
         cols[:, i] = (s.deflection, s.load, s.counter_deflection, s.contact_length, s.theta_L)
     for c in cols:
         c.flags.writeable = False
-    return FECurve(params=params, linear=bool(linear), beam_law=m.beam_law,
-                   n_elements=m.mesh.n_elements,
-                   deflection=cols[0], load=cols[1], counter_deflection=cols[2],
-                   contact_length=cols[3], theta_L=cols[4])
+    return FECurve(
+        params=params,
+        linear=bool(linear),
+        beam_law=m.beam_law,
+        n_elements=m.mesh.n_elements,
+        deflection=cols[0],
+        load=cols[1],
+        counter_deflection=cols[2],
+        contact_length=cols[3],
+        theta_L=cols[4],
+    )

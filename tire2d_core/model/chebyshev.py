@@ -7,8 +7,14 @@ from functools import lru_cache
 import numpy as np
 from scipy.fft import dct
 
-__all__ = ["points", "diff_matrix", "cc_weights", "interp_matrix", "coefficients",
-           "last_coefficients"]
+__all__ = [
+    "points",
+    "diff_matrix",
+    "cc_weights",
+    "interp_matrix",
+    "coefficients",
+    "last_coefficients",
+]
 
 
 def points(n: int, a: float, b: float) -> np.ndarray:

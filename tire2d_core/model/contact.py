@@ -29,8 +29,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import chebyshev as cheb
 from ..errors import ConvergenceError
+from . import chebyshev as cheb
 from .ring import RingCoefficients
 
 __all__ = ["ContactFamily", "exact_contact_family", "exact_contact_families", "contact_states"]
@@ -94,12 +94,14 @@ class ContactFamily:
     def residual_tail(self) -> float:
         """Relative size of the last Chebyshev coefficients of the states and of the
         pressure (resolution check)."""
-        return max(_tail(self._n, np.column_stack([self._x_p, self._null])),
-                   _pressure_tail(self._p_nodes))
+        return max(
+            _tail(self._n, np.column_stack([self._x_p, self._null])), _pressure_tail(self._p_nodes)
+        )
 
 
-def contact_states(coef: RingCoefficients, theta: np.ndarray, z: np.ndarray, D: float,
-                   rho: float) -> tuple[np.ndarray, np.ndarray]:
+def contact_states(
+    coef: RingCoefficients, theta: np.ndarray, z: np.ndarray, D: float, rho: float
+) -> tuple[np.ndarray, np.ndarray]:
     """All six dimensionless states and p̂ from z = (h, φ, M, X) on the contact region.
 
     ``D`` is the dimensionless deflection, ``rho`` the dimensionless curvature radius of
@@ -109,7 +111,7 @@ def contact_states(coef: RingCoefficients, theta: np.ndarray, z: np.ndarray, D: 
     s, c = np.sin(theta), np.cos(theta)
     a, sh, e = coef.a, coef.s, coef.e
     kt, kr = coef.k_theta, coef.k_rC
-    g = D - rho * (1.0 - c)                       # (2.5.6)
+    g = D - rho * (1.0 - c)  # (2.5.6)
     gp = -rho * s
     gpp = -rho * c
     w = -g * c + h * s
@@ -128,8 +130,7 @@ def contact_states(coef: RingCoefficients, theta: np.ndarray, z: np.ndarray, D: 
     return np.array([w, u, phi, N, V, M]), p
 
 
-def _rows(coef: RingCoefficients, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray,
-                                                              np.ndarray]:
+def _rows(coef: RingCoefficients, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """z′ = B z + G_g g + G_gp g′ at each θ: returns B (k,4,4), G_g (k,4), G_gp (k,4)."""
     s, c = np.sin(theta), np.cos(theta)
     a, sh, e = coef.a, coef.s, coef.e
@@ -182,10 +183,10 @@ def _tail(n: int, x: np.ndarray) -> float:
 def _layout(n: int) -> tuple[np.ndarray, ...]:
     """Index arrays of the collocation matrix for degree n."""
     m = n + 1
-    base = np.arange(4)[:, None] * m + np.arange(m)[None, :]                # (4, m)
-    ii, kk = np.broadcast_arrays(base[:, None, :], base[None, :, :])         # (4, 4, m)
-    keep = (np.arange(4)[:, None] * m + np.arange(1, m)[None, :]).ravel()   # θ_1..θ_n
-    free = np.array([2 * m, 3 * m, 4 * m])                                 # M(0), X(0), D
+    base = np.arange(4)[:, None] * m + np.arange(m)[None, :]  # (4, m)
+    ii, kk = np.broadcast_arrays(base[:, None, :], base[None, :, :])  # (4, 4, m)
+    keep = (np.arange(4)[:, None] * m + np.arange(1, m)[None, :]).ravel()  # θ_1..θ_n
+    free = np.array([2 * m, 3 * m, 4 * m])  # M(0), X(0), D
     rest = np.setdiff1d(np.arange(4 * m + 1), free)
     return ii, kk, keep, free, rest
 
@@ -201,12 +202,12 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
     op[ii, kk] -= B.transpose(1, 2, 0)
     k = 4 * n + 2
     rows = np.zeros((k, 4 * m + 1))
-    rows[:4 * n, :4 * m] = op[keep]
-    rows[:4 * n, -1] = -Gg.T.ravel()[keep]
+    rows[: 4 * n, : 4 * m] = op[keep]
+    rows[: 4 * n, -1] = -Gg.T.ravel()[keep]
     rhs = np.zeros(k)
-    rhs[:4 * n] = (-Gg * (1.0 - c)[:, None] - Ggp * s[:, None]).T.ravel()[keep]
-    rows[4 * n, 0] = 1.0                         # h(0) = 0   (u(0) = 0)
-    rows[4 * n + 1, m] = 1.0                     # φ(0) = 0
+    rhs[: 4 * n] = (-Gg * (1.0 - c)[:, None] - Ggp * s[:, None]).T.ravel()[keep]
+    rows[4 * n, 0] = 1.0  # h(0) = 0   (u(0) = 0)
+    rows[4 * n + 1, m] = 1.0  # φ(0) = 0
     if stiff:
         # null space from a complete QR: robust when the modes grow strongly over the patch
         q, r = np.linalg.qr(rows.T, mode="complete")
@@ -220,8 +221,7 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
         try:
             sol = np.linalg.solve(rows[:, rest], np.column_stack([rhs, -rows[:, free]]))
         except np.linalg.LinAlgError:
-            raise ConvergenceError("contact region: collocation equations are singular") \
-                from None
+            raise ConvergenceError("contact region: collocation equations are singular") from None
         x_p = np.zeros(4 * m + 1)
         x_p[rest] = sol[:, 0]
         basis = np.zeros((4 * m + 1, 3))
@@ -229,7 +229,7 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
         basis[free, [0, 1, 2]] = 1.0
         null, _ = np.linalg.qr(basis)
     cols = np.column_stack([x_p, null])
-    zall = cols[:-1].reshape(4, m, 4)              # (component, node, column)
+    zall = cols[:-1].reshape(4, m, 4)  # (component, node, column)
     rho = np.array([1.0, 0.0, 0.0, 0.0])
     edge, _ = contact_states(coef, np.full(4, theta_L), zall[:, -1, :], cols[-1], rho)
     _, p = contact_states(coef, theta[:, None], zall, cols[-1][None, :], rho[None, :])
@@ -237,9 +237,16 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
     return _make_family(coef, theta_L, n, x_p, null, edge, loads, p)
 
 
-def _make_family(coef: RingCoefficients, theta_L: float, n: int, x_p: np.ndarray,
-                 null: np.ndarray, edge: np.ndarray, loads: np.ndarray, p: np.ndarray
-                 ) -> ContactFamily:
+def _make_family(
+    coef: RingCoefficients,
+    theta_L: float,
+    n: int,
+    x_p: np.ndarray,
+    null: np.ndarray,
+    edge: np.ndarray,
+    loads: np.ndarray,
+    p: np.ndarray,
+) -> ContactFamily:
     """A ContactFamily from its particular solution (column 0) and null-space basis."""
     return ContactFamily(
         theta_L=float(theta_L),
@@ -249,7 +256,11 @@ def _make_family(coef: RingCoefficients, theta_L: float, n: int, x_p: np.ndarray
         deflection_basis=null[-1].copy(),
         load_particular=float(loads[0]),
         load_basis=loads[1:].copy(),
-        _coef=coef, _n=n, _x_p=x_p, _null=null, _p_nodes=p,
+        _coef=coef,
+        _n=n,
+        _x_p=x_p,
+        _null=null,
+        _p_nodes=p,
     )
 
 
@@ -260,8 +271,7 @@ def _kron_unit(n: int) -> np.ndarray:
     return k
 
 
-def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]
-                           ) -> list[ContactFamily]:
+def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]) -> list[ContactFamily]:
     """:func:`exact_contact_family` for many half-angles at once (vectorized over θ_L
     where the patch is not stiff; same results)."""
     th = np.asarray(thetas, dtype=float)
@@ -269,8 +279,8 @@ def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]
         return [exact_contact_family(coef, t) for t in th]
     n = CHEB_DEGREES[0]
     m = n + 1
-    x = (1.0 - np.cos(np.pi * np.arange(m) / n)) / 2.0        # points on [0, 1]
-    theta = th[:, None] * x[None, :]                           # (A, m)
+    x = (1.0 - np.cos(np.pi * np.arange(m) / n)) / 2.0  # points on [0, 1]
+    theta = th[:, None] * x[None, :]  # (A, m)
     B, Gg, Ggp = _rows(coef, theta)
     s, c = np.sin(theta), np.cos(theta)
     ii, kk, keep, free, rest = _layout(n)
@@ -279,22 +289,24 @@ def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]
     op[:, ii, kk] -= B.transpose(0, 2, 3, 1)
     k = 4 * n + 2
     rows = np.zeros((A, k, 4 * m + 1))
-    rows[:, :4 * n, :4 * m] = op[:, keep]
-    rows[:, :4 * n, -1] = -Gg.transpose(0, 2, 1).reshape(A, -1)[:, keep]
+    rows[:, : 4 * n, : 4 * m] = op[:, keep]
+    rows[:, : 4 * n, -1] = -Gg.transpose(0, 2, 1).reshape(A, -1)[:, keep]
     rhs = np.zeros((A, k))
-    rhs[:, :4 * n] = (-Gg * (1.0 - c)[..., None] - Ggp * s[..., None]).transpose(
-        0, 2, 1).reshape(A, -1)[:, keep]
+    rhs[:, : 4 * n] = (
+        (-Gg * (1.0 - c)[..., None] - Ggp * s[..., None]).transpose(0, 2, 1).reshape(A, -1)[:, keep]
+    )
     rows[:, 4 * n, 0] = 1.0
     rows[:, 4 * n + 1, m] = 1.0
-    sol = np.linalg.solve(rows[:, :, rest], np.concatenate(
-        [rhs[:, :, None], -rows[:, :, free]], axis=2))
+    sol = np.linalg.solve(
+        rows[:, :, rest], np.concatenate([rhs[:, :, None], -rows[:, :, free]], axis=2)
+    )
     x_p = np.zeros((A, 4 * m + 1))
     x_p[:, rest] = sol[:, :, 0]
     basis = np.zeros((A, 4 * m + 1, 3))
     basis[:, rest] = sol[:, :, 1:]
     basis[:, free, [0, 1, 2]] = 1.0
     null, _ = np.linalg.qr(basis)
-    cols = np.concatenate([x_p[:, :, None], null], axis=2)      # (A, 4m+1, 4)
+    cols = np.concatenate([x_p[:, :, None], null], axis=2)  # (A, 4m+1, 4)
     z = cols[:, :-1].reshape(A, 4, m, 4).transpose(1, 0, 2, 3)  # (4, A, m, 4)
     rho = np.array([1.0, 0.0, 0.0, 0.0])
     edge, _ = contact_states(coef, th[:, None], z[:, :, -1, :], cols[:, -1], rho)
@@ -302,13 +314,15 @@ def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]
     w_cc = cheb.cc_weights(n, 0.0, 1.0)
     loads = np.einsum("j,ajc->ac", w_cc, p) * th[:, None]
     # resolution check per angle, as in ContactFamily.residual_tail
-    zc = np.abs(cheb.coefficients(z, axis=2)[:, :, -2:, :]).max(axis=(2, 3))   # (4, A)
+    zc = np.abs(cheb.coefficients(z, axis=2)[:, :, -2:, :]).max(axis=(2, 3))  # (4, A)
     zs = np.abs(z).max(axis=(2, 3))
-    ztail = np.where(zs > 0, np.maximum(zc - 1e-14 * zs.max(axis=0), 0.0)
-                     / np.where(zs > 0, zs, 1.0), 0.0).max(axis=0)
+    ztail = np.where(
+        zs > 0, np.maximum(zc - 1e-14 * zs.max(axis=0), 0.0) / np.where(zs > 0, zs, 1.0), 0.0
+    ).max(axis=0)
     ps = np.abs(p).max(axis=(1, 2))
     ptail = np.abs(cheb.coefficients(p, axis=1)[:, -2:, :]).max(axis=(1, 2)) / np.where(
-        ps > 0, ps, 1.0)
+        ps > 0, ps, 1.0
+    )
     out = []
     for i in range(A):
         if max(ztail[i], ptail[i]) >= CHEB_TOL or not np.all(np.isfinite(cols[i])):

@@ -119,56 +119,168 @@ class TireParams:
         Belt width [m].
     """
 
-    EA: float = field(default=1e7, metadata=_spec(
-        name="EA", symbol="EA", label="Belt extensional stiffness", unit="N",
-        display_unit="kN", display_scale=1e-3, minimum=1e5, maximum=1e8, log=True,
-        description="Force that stretches the belt by 100 %: how hard the belt is to stretch "
-                    "around its circumference."))
-    EI: float = field(default=6.0, metadata=_spec(
-        name="EI", symbol="EI", label="Belt bending stiffness", unit="N·m²",
-        display_unit="N·m²", display_scale=1.0, minimum=0.1, maximum=1e3, log=True,
-        description="Moment per unit curvature change of the belt: how hard the belt is to bend."))
-    GA: float = field(default=800.0, metadata=_spec(
-        name="GA", symbol="GA", label="Belt shear stiffness", unit="N",
-        display_unit="kN", display_scale=1e-3, minimum=10.0, maximum=1e5, log=True,
-        description="Transverse shear force per unit shear angle of the belt cross-section "
-                    "(Timoshenko shear stiffness)."))
-    K_theta: float = field(default=6e4, metadata=_spec(
-        name="K_theta", symbol="K_θ", label="Sidewall circumferential stiffness", unit="Pa",
-        display_unit="kPa", display_scale=1e-3, minimum=0.0, maximum=1e7, log=True,
-        log_floor=1e2,
-        description="Circumferential force per unit belt area per metre of circumferential "
-                    "belt displacement, from the sidewall rubber and the inflated cords."))
-    K_rT: float = field(default=1e5, metadata=_spec(
-        name="K_rT", symbol="K_r^T", label="Sidewall radial stiffness, tension", unit="Pa",
-        display_unit="kPa", display_scale=1e-3, minimum=0.0, maximum=1e7, log=True,
-        log_floor=1e2,
-        description="Radial force per unit belt area per metre where the belt has moved "
-                    "outward from its inflated radius (sidewall cords pulled taut)."))
-    K_rC: float = field(default=0.0, metadata=_spec(
-        name="K_rC", symbol="K_r^C", label="Sidewall radial stiffness, compression", unit="Pa",
-        display_unit="kPa", display_scale=1e-3, minimum=0.0, maximum=1e7, log=True,
-        log_floor=1e2,
-        description="Radial force per unit belt area per metre where the belt has moved "
-                    "inward from its inflated radius (sidewall bulging, cords slack)."))
-    F_p: float = field(default=0.0, metadata=_spec(
-        name="F_p", symbol="F_p", label="Sidewall pre-tension", unit="N/m",
-        display_unit="N/m", display_scale=1.0, minimum=0.0, maximum=1e6, log=False,
-        description="Inward pull of the inflated sidewall cords on the belt per unit "
-                    "circumferential length; it cannot exceed the pressure load P·b."))
-    P: float = field(default=2e5, metadata=_spec(
-        name="P", symbol="P", label="Inflation pressure", unit="Pa",
-        display_unit="bar", display_scale=1e-5, minimum=0.0, maximum=1e6, log=False,
-        description="Gauge pressure of the air inside the tire (0 for a deflated or "
-                    "non-pneumatic tire)."))
-    R: float = field(default=0.3263, metadata=_spec(
-        name="R", symbol="R", label="Belt radius", unit="m",
-        display_unit="mm", display_scale=1e3, minimum=0.1, maximum=1.5, log=False,
-        description="Radius of the belt's mid-line in the uninflated, unloaded tire."))
-    b: float = field(default=0.1829, metadata=_spec(
-        name="b", symbol="b", label="Belt width", unit="m",
-        display_unit="mm", display_scale=1e3, minimum=0.02, maximum=1.0, log=False,
-        description="Axial width of the belt, over which pressures act."))
+    EA: float = field(
+        default=1e7,
+        metadata=_spec(
+            name="EA",
+            symbol="EA",
+            label="Belt extensional stiffness",
+            unit="N",
+            display_unit="kN",
+            display_scale=1e-3,
+            minimum=1e5,
+            maximum=1e8,
+            log=True,
+            description="Force that stretches the belt by 100 %: how hard the belt is to stretch "
+            "around its circumference.",
+        ),
+    )
+    EI: float = field(
+        default=6.0,
+        metadata=_spec(
+            name="EI",
+            symbol="EI",
+            label="Belt bending stiffness",
+            unit="N·m²",
+            display_unit="N·m²",
+            display_scale=1.0,
+            minimum=0.1,
+            maximum=1e3,
+            log=True,
+            description=(
+                "Moment per unit curvature change of the belt: how hard the belt is to bend."
+            ),
+        ),
+    )
+    GA: float = field(
+        default=800.0,
+        metadata=_spec(
+            name="GA",
+            symbol="GA",
+            label="Belt shear stiffness",
+            unit="N",
+            display_unit="kN",
+            display_scale=1e-3,
+            minimum=10.0,
+            maximum=1e5,
+            log=True,
+            description="Transverse shear force per unit shear angle of the belt cross-section "
+            "(Timoshenko shear stiffness).",
+        ),
+    )
+    K_theta: float = field(
+        default=6e4,
+        metadata=_spec(
+            name="K_theta",
+            symbol="K_θ",
+            label="Sidewall circumferential stiffness",
+            unit="Pa",
+            display_unit="kPa",
+            display_scale=1e-3,
+            minimum=0.0,
+            maximum=1e7,
+            log=True,
+            log_floor=1e2,
+            description="Circumferential force per unit belt area per metre of circumferential "
+            "belt displacement, from the sidewall rubber and the inflated cords.",
+        ),
+    )
+    K_rT: float = field(
+        default=1e5,
+        metadata=_spec(
+            name="K_rT",
+            symbol="K_r^T",
+            label="Sidewall radial stiffness, tension",
+            unit="Pa",
+            display_unit="kPa",
+            display_scale=1e-3,
+            minimum=0.0,
+            maximum=1e7,
+            log=True,
+            log_floor=1e2,
+            description="Radial force per unit belt area per metre where the belt has moved "
+            "outward from its inflated radius (sidewall cords pulled taut).",
+        ),
+    )
+    K_rC: float = field(
+        default=0.0,
+        metadata=_spec(
+            name="K_rC",
+            symbol="K_r^C",
+            label="Sidewall radial stiffness, compression",
+            unit="Pa",
+            display_unit="kPa",
+            display_scale=1e-3,
+            minimum=0.0,
+            maximum=1e7,
+            log=True,
+            log_floor=1e2,
+            description="Radial force per unit belt area per metre where the belt has moved "
+            "inward from its inflated radius (sidewall bulging, cords slack).",
+        ),
+    )
+    F_p: float = field(
+        default=0.0,
+        metadata=_spec(
+            name="F_p",
+            symbol="F_p",
+            label="Sidewall pre-tension",
+            unit="N/m",
+            display_unit="N/m",
+            display_scale=1.0,
+            minimum=0.0,
+            maximum=1e6,
+            log=False,
+            description="Inward pull of the inflated sidewall cords on the belt per unit "
+            "circumferential length; it cannot exceed the pressure load P·b.",
+        ),
+    )
+    P: float = field(
+        default=2e5,
+        metadata=_spec(
+            name="P",
+            symbol="P",
+            label="Inflation pressure",
+            unit="Pa",
+            display_unit="bar",
+            display_scale=1e-5,
+            minimum=0.0,
+            maximum=1e6,
+            log=False,
+            description="Gauge pressure of the air inside the tire (0 for a deflated or "
+            "non-pneumatic tire).",
+        ),
+    )
+    R: float = field(
+        default=0.3263,
+        metadata=_spec(
+            name="R",
+            symbol="R",
+            label="Belt radius",
+            unit="m",
+            display_unit="mm",
+            display_scale=1e3,
+            minimum=0.1,
+            maximum=1.5,
+            log=False,
+            description="Radius of the belt's mid-line in the uninflated, unloaded tire.",
+        ),
+    )
+    b: float = field(
+        default=0.1829,
+        metadata=_spec(
+            name="b",
+            symbol="b",
+            label="Belt width",
+            unit="m",
+            display_unit="mm",
+            display_scale=1e3,
+            minimum=0.02,
+            maximum=1.0,
+            log=False,
+            description="Axial width of the belt, over which pressures act.",
+        ),
+    )
 
     def __post_init__(self) -> None:
         for spec in parameter_specs():
@@ -227,18 +339,22 @@ def parameter_specs() -> tuple[ParamSpec, ...]:
     return _SPECS
 
 
-_SPECS: tuple[ParamSpec, ...] = tuple(
-    f.metadata["spec"] for f in dataclasses.fields(TireParams)
-)
+_SPECS: tuple[ParamSpec, ...] = tuple(f.metadata["spec"] for f in dataclasses.fields(TireParams))
 
 #: Largest contact half-angle the solver accepts [deg]; the maximum of :data:`THETA_L_SPEC`.
 THETA_L_MAX_DEG = 30.0
 THETA_L_SPEC = ParamSpec(
-    name="theta_L", symbol="θ_L", label="Contact half-angle", unit="rad",
-    display_unit="deg", display_scale=180.0 / math.pi, minimum=0.0, maximum=math.radians(THETA_L_MAX_DEG),
+    name="theta_L",
+    symbol="θ_L",
+    label="Contact half-angle",
+    unit="rad",
+    display_unit="deg",
+    display_scale=180.0 / math.pi,
+    minimum=0.0,
+    maximum=math.radians(THETA_L_MAX_DEG),
     log=False,
     description="Half of the angle the flat contact patch subtends at the wheel centre; "
-                "the solver's prescribed input (the load and deflection follow from it).",
+    "the solver's prescribed input (the load and deflection follow from it).",
 )
 
 
@@ -261,14 +377,44 @@ def validate_theta_L_deg(theta_L_deg: float) -> float:
 
 PRESETS: dict[str, TireParams] = {
     # Thesis Table 3.1, P = 2 bar.
-    "thesis-2bar": TireParams(EA=1e7, EI=6.0, GA=800.0, K_theta=6e4, K_rT=1e5, K_rC=0.0,
-                              F_p=0.0, P=2e5, R=0.3263, b=0.1829),
+    "thesis-2bar": TireParams(
+        EA=1e7,
+        EI=6.0,
+        GA=800.0,
+        K_theta=6e4,
+        K_rT=1e5,
+        K_rC=0.0,
+        F_p=0.0,
+        P=2e5,
+        R=0.3263,
+        b=0.1829,
+    ),
     # Thesis Table 3.1, P = 0.
-    "thesis-0bar": TireParams(EA=8e5, EI=15.0, GA=923.45, K_theta=6.82e5, K_rT=1e5, K_rC=0.0,
-                              F_p=0.0, P=0.0, R=0.3263, b=0.1829),
+    "thesis-0bar": TireParams(
+        EA=8e5,
+        EI=15.0,
+        GA=923.45,
+        K_theta=6.82e5,
+        K_rT=1e5,
+        K_rC=0.0,
+        F_p=0.0,
+        P=0.0,
+        R=0.3263,
+        b=0.1829,
+    ),
     # Thesis Table 3.2, Tweel model (K_theta = 0).
-    "non-pneumatic": TireParams(EA=9e6, EI=168.75, GA=3600.0, K_theta=0.0, K_rT=1e6, K_rC=0.0,
-                                F_p=0.0, P=0.0, R=0.200, b=0.060),
+    "non-pneumatic": TireParams(
+        EA=9e6,
+        EI=168.75,
+        GA=3600.0,
+        K_theta=0.0,
+        K_rT=1e6,
+        K_rC=0.0,
+        F_p=0.0,
+        P=0.0,
+        R=0.200,
+        b=0.060,
+    ),
 }
 
 PRESET_TITLES: dict[str, str] = {
@@ -283,6 +429,4 @@ def preset(name: str) -> TireParams:
     try:
         return PRESETS[name]
     except KeyError:
-        raise InputError(
-            f"unknown preset {name!r}; choose one of {', '.join(PRESETS)}"
-        ) from None
+        raise InputError(f"unknown preset {name!r}; choose one of {', '.join(PRESETS)}") from None

@@ -18,8 +18,8 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from .contact import ContactFamily
 from ..errors import ConvergenceError
+from .contact import ContactFamily
 from .ring import LoadedRing, RingCoefficients
 from .support import SupportSolution, solve_support
 
@@ -32,14 +32,14 @@ _SWITCH_TOL = 1e-7
 _MAX_ITER = 60
 
 
-def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tuple[float,
-                                                                                  float]:
+def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tuple[float, float]:
     y = sup.Y[node]
-    return float(y[0]), float(y[1] - y[2] + coef.s * y[4])   # w, w′ = u − φ + V R/GA
+    return float(y[0]), float(y[1] - y[2] + coef.s * y[4])  # w, w′ = u − φ + V R/GA
 
 
-def _scan_roots(sup: SupportSolution, model: LoadedRing, lo: float, hi: float,
-                step: float = _SCAN_STEP) -> list[float]:
+def _scan_roots(
+    sup: SupportSolution, model: LoadedRing, lo: float, hi: float, step: float = _SCAN_STEP
+) -> list[float]:
     """Approximate sign changes of w on (lo, hi): scan every 0.5° of the exact solution
     (a sign change narrower than that is not resolved),
     then linear interpolation (the switch iteration refines them to round-off)."""
@@ -64,15 +64,21 @@ def _flip(kind: str) -> str:
 
 def _drop_region(s: list[float], kind: str, i: int) -> tuple[list[float], str]:
     """Remove region i (between boundaries i and i+1 of θ_L, s…, π)."""
-    if i == 0:                                      # first region vanishes at θ_L
+    if i == 0:  # first region vanishes at θ_L
         return s[1:], _flip(kind)
-    if i == len(s):                                 # last region vanishes at π
+    if i == len(s):  # last region vanishes at π
         return s[:-1], kind
-    return s[:i - 1] + s[i + 1:], kind              # a region between two switches
+    return s[: i - 1] + s[i + 1 :], kind  # a region between two switches
 
 
-def _coupled_step(model: LoadedRing, family: ContactFamily, s: list[float], kind: str,
-                  w: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+def _coupled_step(
+    model: LoadedRing,
+    family: ContactFamily,
+    s: list[float],
+    kind: str,
+    w: np.ndarray,
+    fallback: np.ndarray,
+) -> np.ndarray:
     """Newton step for the switch vector with the full Jacobian ∂w(s_i)/∂s_j."""
     h = 1e-7
     J = np.empty((len(s), len(s)))
@@ -91,9 +97,13 @@ def _coupled_step(model: LoadedRing, family: ContactFamily, s: list[float], kind
     return step if np.all(np.isfinite(step)) else fallback
 
 
-def _newton_switches(model: LoadedRing, family: ContactFamily, switches: list[float],
-                     first_kind: str, max_iter: int = _MAX_ITER
-                     ) -> tuple[SupportSolution, list[float], str]:
+def _newton_switches(
+    model: LoadedRing,
+    family: ContactFamily,
+    switches: list[float],
+    first_kind: str,
+    max_iter: int = _MAX_ITER,
+) -> tuple[SupportSolution, list[float], str]:
     """Move each switch to the root of w of the solution it defines.
 
     The sensitivity of the solution to a switch angle is proportional to w there, so at
@@ -108,7 +118,7 @@ def _newton_switches(model: LoadedRing, family: ContactFamily, switches: list[fl
     prev = None
     for it in range(max_iter):
         gaps = np.diff(np.concatenate([[theta_L], s, [np.pi]]))
-        if s and gaps.min() < 1e-7:                 # a vanishing region (< 6e-6 deg): drop it
+        if s and gaps.min() < 1e-7:  # a vanishing region (< 6e-6 deg): drop it
             i = int(np.argmin(gaps))
             s, kind = _drop_region(s, kind, i)
             continue
@@ -122,8 +132,7 @@ def _newton_switches(model: LoadedRing, family: ContactFamily, switches: list[fl
                 return sup, s, kind
             break
         prev = sig
-        slope = np.array([_w_and_slope(sup, model.coef, node)
-                          for node in sup.boundary_nodes[1:-1]])
+        slope = np.array([_w_and_slope(sup, model.coef, node) for node in sup.boundary_nodes[1:-1]])
         w, wp = slope[:, 0], slope[:, 1]
         step = np.where(wp != 0.0, -w / np.where(wp != 0.0, wp, 1.0), 0.0)
         if len(s) > 1 and it >= 4:
@@ -148,11 +157,13 @@ def _newton_switches(model: LoadedRing, family: ContactFamily, switches: list[fl
     raise ConvergenceError(
         f"sidewall regions did not converge at θ_L = {math.degrees(theta_L):.4g}° "
         f"(switch angles {[round(math.degrees(x), 4) for x in s]} deg): the bilinear "
-        "sidewall law has no consistent set of regions found for these inputs")
+        "sidewall law has no consistent set of regions found for these inputs"
+    )
 
 
-def sidewall_regions(model: LoadedRing, family: ContactFamily, law: str,
-             guess: list[float] | None) -> tuple[SupportSolution, list[float], bool]:
+def sidewall_regions(
+    model: LoadedRing, family: ContactFamily, law: str, guess: list[float] | None
+) -> tuple[SupportSolution, list[float], bool]:
     """Self-consistent sidewall regions for the given law.
 
     Three-region law (thesis): compression on (θ_L, θ_S), tension on (θ_S, π), θ_S the
@@ -167,7 +178,7 @@ def sidewall_regions(model: LoadedRing, family: ContactFamily, law: str,
     kind = sup.kinds[0]
     w0 = float(sup.Y[0, 0])
     if not further and ((w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13):
-        return sup, s, True            # the three-region solution is self-consistent
+        return sup, s, True  # the three-region solution is self-consistent
     cand = s + further
     if guess and len(guess) > 1 and s:
         cand = [s[0], *guess[1:]]
@@ -187,8 +198,7 @@ def _violation(sup: SupportSolution, model: LoadedRing) -> float:
     scale = float(np.abs(w).max())
     if scale == 0.0:
         return 0.0
-    region = np.clip(np.searchsorted(sup.boundaries, t, side="right") - 1, 0,
-                     len(sup.kinds) - 1)
+    region = np.clip(np.searchsorted(sup.boundaries, t, side="right") - 1, 0, len(sup.kinds) - 1)
     tension = np.array([k == "tension" for k in sup.kinds])[region]
     bad = np.where(tension, -w, w)
     return float(max(bad.max(), 0.0)) / scale
@@ -199,8 +209,9 @@ def _violation(sup: SupportSolution, model: LoadedRing) -> float:
 _VIOLATION_TOL = 1e-9
 
 
-def _consistent(model: LoadedRing, sup: SupportSolution, s: list[float], kind: str
-                ) -> tuple[bool, list[float], bool]:
+def _consistent(
+    model: LoadedRing, sup: SupportSolution, s: list[float], kind: str
+) -> tuple[bool, list[float], bool]:
     roots = _scan_roots(sup, model, sup.boundaries[0], np.pi)
     w0 = float(sup.Y[0, 0])
     kind_ok = (w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13
@@ -208,25 +219,28 @@ def _consistent(model: LoadedRing, sup: SupportSolution, s: list[float], kind: s
     return kind_ok and same, roots, kind_ok
 
 
-def _bilinear_newton(model: LoadedRing, family: ContactFamily, cand: list[float], kind: str
-                     ) -> tuple[SupportSolution, list[float]]:
+def _bilinear_newton(
+    model: LoadedRing, family: ContactFamily, cand: list[float], kind: str
+) -> tuple[SupportSolution, list[float]]:
     for _ in range(_MAX_ITER):
         sup, s, kind = _newton_switches(model, family, cand, kind)
         ok, roots, kind_ok = _consistent(model, sup, s, kind)
         if ok:
             return sup, s
         if _violation(sup, model) < _VIOLATION_TOL:
-            return sup, s          # only a negligible (tangential) dip is unresolved
+            return sup, s  # only a negligible (tangential) dip is unresolved
         if not kind_ok:
             kind = _flip(kind)
         cand = roots
     raise ConvergenceError(
         f"sidewall regions (bilinear law) did not settle at θ_L = "
-        f"{math.degrees(family.theta_L):.4g}°")
+        f"{math.degrees(family.theta_L):.4g}°"
+    )
 
 
-def _bilinear_fixed_point(model: LoadedRing, family: ContactFamily, sup: SupportSolution
-                          ) -> tuple[SupportSolution, list[float]]:
+def _bilinear_fixed_point(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution
+) -> tuple[SupportSolution, list[float]]:
     """Fallback: switches ← roots of the current solution, until nothing changes (robust
     when a shallow dip of u_r − u_r0 opens or closes between two switches)."""
     theta_L = family.theta_L
@@ -236,16 +250,19 @@ def _bilinear_fixed_point(model: LoadedRing, family: ContactFamily, sup: Support
         sup = solve_support(family, model.props, roots, kind)
         new = refine_roots(model, sup, _scan_roots(sup, model, theta_L, np.pi))
         settled = len(new) == len(roots) and (
-            not roots or np.max(np.abs(np.subtract(new, roots))) < 1e-9)
+            not roots or np.max(np.abs(np.subtract(new, roots))) < 1e-9
+        )
         if settled or _violation(sup, model) < _VIOLATION_TOL:
             return sup, roots
         roots = new
     raise ConvergenceError(
-        f"sidewall regions (bilinear law) did not settle at θ_L = {math.degrees(theta_L):.4g}°")
+        f"sidewall regions (bilinear law) did not settle at θ_L = {math.degrees(theta_L):.4g}°"
+    )
 
 
-def _three_region(model: LoadedRing, family: ContactFamily, guess: list[float] | None
-                  ) -> tuple[SupportSolution, list[float], list[float]]:
+def _three_region(
+    model: LoadedRing, family: ContactFamily, guess: list[float] | None
+) -> tuple[SupportSolution, list[float], list[float]]:
     """Thesis's law: compression on (θ_L, θ_S), tension on (θ_S, π), θ_S = first root.
 
     Returns the solution, [θ_S] (empty if there is no compression region or no sign
@@ -260,11 +277,10 @@ def _three_region(model: LoadedRing, family: ContactFamily, guess: list[float] |
     if not guess:
         start = "tension" if p.K_rT >= p.K_rC else "compression"
         sup0 = solve_support(family, model.props, [], start)
-        roots = _scan_roots(sup0, model, theta_L, np.pi, 4 * _SCAN_STEP)   # a first guess
+        roots = _scan_roots(sup0, model, theta_L, np.pi, 4 * _SCAN_STEP)  # a first guess
         guess = roots[:1] if roots else [theta_L + 0.5 * _SCAN_STEP]
     try:
-        sup, s, kind = _newton_switches(model, family, guess[:1], "compression",
-                                        max_iter=12)
+        sup, s, kind = _newton_switches(model, family, guess[:1], "compression", max_iter=12)
         if kind == "compression" and len(s) == 1:
             roots = _scan_roots(sup, model, theta_L, np.pi)
             if not roots or abs(roots[0] - s[0]) < 2 * _SCAN_STEP:
@@ -276,8 +292,9 @@ def _three_region(model: LoadedRing, family: ContactFamily, guess: list[float] |
     return sup, s, _scan_roots(sup, model, lo, np.pi)
 
 
-def _three_region_bracketed(model: LoadedRing, family: ContactFamily
-                            ) -> tuple[SupportSolution, list[float]]:
+def _three_region_bracketed(
+    model: LoadedRing, family: ContactFamily
+) -> tuple[SupportSolution, list[float]]:
     theta_L = family.theta_L
 
     def F(x: float) -> float:
@@ -289,7 +306,7 @@ def _three_region_bracketed(model: LoadedRing, family: ContactFamily
     if flo > 0.0:
         tension = solve_support(family, model.props, [], "tension")
         if not _scan_roots(tension, model, theta_L, np.pi):
-            return tension, []              # no compression region: θ_S = θ_L
+            return tension, []  # no compression region: θ_S = θ_L
     for x in grid:
         fx = F(x)
         if flo < 0.0 < fx:
@@ -299,25 +316,27 @@ def _three_region_bracketed(model: LoadedRing, family: ContactFamily
         lo, flo = x, fx
     compression = solve_support(family, model.props, [], "compression")
     if not _scan_roots(compression, model, theta_L, np.pi):
-        return compression, []              # compression everywhere: no θ_S
+        return compression, []  # compression everywhere: no θ_S
     raise ConvergenceError(
         f"bifurcation angle not found at θ_L = {math.degrees(theta_L):.4g}°: "
-        "u_r − u_r0 has no consistent first sign change")
+        "u_r − u_r0 has no consistent first sign change"
+    )
 
 
-def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float],
-                   law: str) -> None:
+def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float], law: str) -> None:
     """Refuse a solution whose switches are not roots of u_r − u_r0, or (bilinear law)
     whose regions disagree with its sign."""
     w_nodes = np.abs(sup.Y[:, 0]).max()
-    bad = [x for x in switches
-           if abs(sup.evaluate_w(np.array([x]), model.props)[0]) > 1e-8 * w_nodes]
+    bad = [
+        x for x in switches if abs(sup.evaluate_w(np.array([x]), model.props)[0]) > 1e-8 * w_nodes
+    ]
     if bad or (law == "bilinear" and _violation(sup, model) > 1e-7):
         raise ConvergenceError(
             f"sidewall regions are not consistent at θ_L = "
             f"{math.degrees(sup.boundaries[0]):.4g}° (u_r − u_r0 changes sign where the "
             "sidewall law does not): no self-consistent set of regions was found for "
-            "these inputs")
+            "these inputs"
+        )
 
 
 def refine_roots(model: LoadedRing, sup: SupportSolution, s: list[float]) -> list[float]:

@@ -94,13 +94,21 @@ class RingCoefficients:
     k_rC: float
 
     @classmethod
-    def from_params(cls, EA: float, EI: float, GA: float, K_theta: float, K_rT: float,
-                    K_rC: float, R: float) -> RingCoefficients:
+    def from_params(
+        cls, EA: float, EI: float, GA: float, K_theta: float, K_rT: float, K_rC: float, R: float
+    ) -> RingCoefficients:
         """Coefficients for stiffnesses in SI and ring radius R [m]."""
         F0 = GA
-        return cls(R=R, F0=F0, a=F0 / EA, s=F0 / GA, e=F0 * R * R / EI,
-                   k_theta=R * R * K_theta / F0, k_rT=R * R * K_rT / F0,
-                   k_rC=R * R * K_rC / F0)
+        return cls(
+            R=R,
+            F0=F0,
+            a=F0 / EA,
+            s=F0 / GA,
+            e=F0 * R * R / EI,
+            k_theta=R * R * K_theta / F0,
+            k_rT=R * R * K_rT / F0,
+            k_rC=R * R * K_rC / F0,
+        )
 
     def k_r(self, kind: str) -> float:
         """Dimensionless radial stiffness of a region kind (contact uses K_r^C)."""
@@ -118,14 +126,16 @@ class RingCoefficients:
 
 def system_matrix(c: RingCoefficients, k_r: float) -> np.ndarray:
     """The 6×6 matrix A of y′ = A y (+ forcing) for dimensionless radial stiffness k_r."""
-    return np.array([
-        [0.0, 1.0, -1.0, 0.0, c.s, 0.0],
-        [-1.0, 0.0, 0.0, c.a, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 0.0, c.e],
-        [0.0, c.k_theta, 0.0, 0.0, -1.0, 0.0],
-        [k_r, 0.0, 0.0, 1.0, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
-    ])
+    return np.array(
+        [
+            [0.0, 1.0, -1.0, 0.0, c.s, 0.0],
+            [-1.0, 0.0, 0.0, c.a, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, c.e],
+            [0.0, c.k_theta, 0.0, 0.0, -1.0, 0.0],
+            [k_r, 0.0, 0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+        ]
+    )
 
 
 class Propagator:
@@ -190,7 +200,7 @@ class Propagator:
             k = 2
             while k < ts.size:
                 m = min(k, ts.size - k)
-                powers[k:k + m] = (powers[k - 1] @ powers[1]) @ powers[:m]
+                powers[k : k + m] = (powers[k - 1] @ powers[1]) @ powers[:m]
                 k += m
             out[:, order] = (powers @ y1).T
             return out
@@ -248,12 +258,14 @@ def loaded_ring(params: TireParams) -> LoadedRing:
     if params.K_rT == 0.0 and params.K_theta == 0.0:
         raise InputError(
             "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
-            "outward (tension side); make K_rT or K_theta positive")
+            "outward (tension side); make K_rT or K_theta positive"
+        )
     # Notes §6: the loaded problem is solved on the inflated ring R_i = R + u_r0(R, P).
-    R_i = params.R + inflation_displacement(params.R, params.P, params.b, params.F_p,
-                                            params.EA)
-    coef = RingCoefficients.from_params(params.EA, params.EI, params.GA, params.K_theta,
-                                        params.K_rT, params.K_rC, R_i)
-    props = {kind: Propagator(system_matrix(coef, coef.k_r(kind)))
-             for kind in ("compression", "tension")}
+    R_i = params.R + inflation_displacement(params.R, params.P, params.b, params.F_p, params.EA)
+    coef = RingCoefficients.from_params(
+        params.EA, params.EI, params.GA, params.K_theta, params.K_rT, params.K_rC, R_i
+    )
+    props = {
+        kind: Propagator(system_matrix(coef, coef.k_r(kind))) for kind in ("compression", "tension")
+    }
     return LoadedRing(params=params, R_i=R_i, coef=coef, props=props)

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import chebyshev as npcheb
 
-from . import chebyshev as cheb
 from ..errors import ConvergenceError
+from . import chebyshev as cheb
 from .ring import RingCoefficients, system_matrix
 
 __all__ = ["SeriesContactFamily", "series_contact_family"]
@@ -69,7 +69,7 @@ class SeriesContactFamily:
     deflection_basis: np.ndarray
     load_particular: float
     load_basis: np.ndarray
-    _Y: np.ndarray              # (K, 6, m+4): series coefficients per unknown
+    _Y: np.ndarray  # (K, 6, m+4): series coefficients per unknown
     _x_p: np.ndarray
     _null: np.ndarray
 
@@ -85,10 +85,10 @@ class SeriesContactFamily:
         """Dimensionless states (6, n) and pressure p̂ (n,) at θ ∈ [0, θ_L]."""
         theta = np.asarray(theta, dtype=float)
         x = self.combine(c)
-        coeff = self._Y @ x[:-1]                      # (K, 6)
+        coeff = self._Y @ x[:-1]  # (K, 6)
         s = theta / self.theta_L
         y = np.zeros((6, theta.size))
-        for k in range(coeff.shape[0] - 1, -1, -1):   # Horner
+        for k in range(coeff.shape[0] - 1, -1, -1):  # Horner
             y = y * s + coeff[k][:, None]
         return y, _pressure(theta, self.theta_L, x[3:-1])
 
@@ -98,8 +98,7 @@ def _pressure(theta: np.ndarray, theta_L: float, a: np.ndarray) -> np.ndarray:
     return npcheb.chebval(2.0 * t - 1.0, a)
 
 
-def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
-                          ) -> SeriesContactFamily:
+def series_contact_family(coef: RingCoefficients, theta_L: float, m: int) -> SeriesContactFamily:
     """The finite-series contact family with m + 1 pressure terms (2.5.7)–(2.5.10).
 
     Raises
@@ -108,17 +107,17 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
         If the power series cannot be summed accurately in float64 (very stiff inputs).
     """
     A = system_matrix(coef, coef.k_rC)
-    nu = m + 4                                      # w0, N0, M0, a_0..a_m
+    nu = m + 4  # w0, N0, M0, a_0..a_m
     K = _MAX_TERMS
     k = np.arange(K)
     # power series in s of sinθ, cosθ, t, on θ = θ_L s
     with np.errstate(over="ignore"):
         fact = np.cumprod(np.concatenate([[1.0], np.arange(1, K)]).astype(float))
-        powers = theta_L ** k / fact
+        powers = theta_L**k / fact
     sin_s = np.where(k % 2 == 1, powers * (-1.0) ** ((k - 1) // 2), 0.0)
     cos_s = np.where(k % 2 == 0, powers * (-1.0) ** (k // 2), 0.0)
     t_s = -cos_s / (1.0 - np.cos(theta_L))
-    t_s[0] = 0.0                                    # (1 − cos θ)/(1 − cos θ_L)
+    t_s[0] = 0.0  # (1 − cos θ)/(1 − cos θ_L)
     tau = 2.0 * t_s
     tau[0] -= 1.0
     basis = [np.zeros(K), tau.copy()]
@@ -126,14 +125,14 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
     for _ in range(2, m + 1):
         basis.append(2.0 * _mul(tau, basis[-1]) - basis[-2])
     basis = basis[: m + 1]
-    forcing = np.zeros((K, 6, nu))                  # [p̂ f]_k per unknown a_j
+    forcing = np.zeros((K, 6, nu))  # [p̂ f]_k per unknown a_j
     for j, psi in enumerate(basis):
         forcing[:, 3, 3 + j] = -_mul(psi, sin_s)
         forcing[:, 4, 3 + j] = _mul(psi, cos_s)
     Y = np.zeros((K, 6, nu))
-    Y[0, 0, 0] = 1.0                                # w(0) = w0
-    Y[0, 3, 1] = 1.0                                # N(0) = N0
-    Y[0, 5, 2] = 1.0                                # M(0) = M0  (u = φ = V = 0)
+    Y[0, 0, 0] = 1.0  # w(0) = w0
+    Y[0, 3, 1] = 1.0  # N(0) = N0
+    Y[0, 5, 2] = 1.0  # M(0) = M0  (u = φ = V = 0)
     biggest = np.abs(Y[0]).max()
     used = K
     for i in range(K - 1):
@@ -142,7 +141,8 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
         if not np.isfinite(size) or size > 1e250:
             raise ConvergenceError(
                 f"finite series (m = {m}): the contact region's power series overflows for "
-                "these stiff inputs; use the converged solution (m = None)")
+                "these stiff inputs; use the converged solution (m = None)"
+            )
         biggest = max(biggest, size)
         if i > 8 and size < 1e-18 * biggest and np.abs(Y[i]).max() < 1e-18 * biggest:
             used = i + 2
@@ -150,7 +150,8 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
     else:
         raise ConvergenceError(
             f"finite series (m = {m}): power series of the contact region did not converge; "
-            "use the converged solution (m = None)")
+            "use the converged solution (m = None)"
+        )
     Y = Y[:used]
     # contact condition residual r = u sinθ − w cosθ − D + (1 − cosθ), per unknown
     sin_u, cos_u = sin_s[:used], cos_s[:used]
@@ -158,12 +159,12 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
     for j in range(nu):
         r[:, j] = _mul(Y[:, 1, j], sin_u) - _mul(Y[:, 0, j], cos_u)
     r_const = -cos_u.copy()
-    r_const[0] += 1.0                               # 1 − cosθ
-    rows_i = 2 * np.arange(m + 2)                   # s^0, s^2, …, s^{2(m+1)}   (2.5.8)
+    r_const[0] += 1.0  # 1 − cosθ
+    rows_i = 2 * np.arange(m + 2)  # s^0, s^2, …, s^{2(m+1)}   (2.5.8)
     T = np.zeros((m + 2, nu + 1))
     T[:, :nu] = r[rows_i]
     T[:, nu] = 0.0
-    T[0, nu] = -1.0                                 # −D in the s^0 coefficient
+    T[0, nu] = -1.0  # −D in the s^0 coefficient
     rhs = -r_const[rows_i]
     scale = np.linalg.norm(T, axis=0)
     scale[scale == 0.0] = 1.0
@@ -185,7 +186,8 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int
         if value > 0 and worst > MAX_CANCELLATION * value:
             raise ConvergenceError(
                 f"finite series (m = {m}) loses accuracy in float64 for these inputs "
-                "(power series cancellation); use the converged solution (m = None)")
+                "(power series cancellation); use the converged solution (m = None)"
+            )
     nq = 48
     tq = cheb.points(nq, 0.0, theta_L)
     wq = cheb.cc_weights(nq, 0.0, theta_L)

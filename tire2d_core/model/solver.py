@@ -14,16 +14,23 @@ from functools import lru_cache
 
 import numpy as np
 
-from .contact import ContactFamily, exact_contact_families, exact_contact_family
 from ..errors import ConvergenceError, InputError
+from .contact import ContactFamily, exact_contact_families, exact_contact_family
 from .params import THETA_L_MAX_DEG, TireParams, validate_theta_L_deg
 from .regions import check_regions, refine_roots, sidewall_regions
 from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
 from .ring import LoadedRing, inflation_displacement, loaded_ring
 from .support import SupportSolution
 
-__all__ = ["solve", "load_curve", "fields_at", "clear_caches", "DEFAULT_CURVE_DEG", "M_CHOICES",
-           "SIDEWALL_LAWS"]
+__all__ = [
+    "solve",
+    "load_curve",
+    "fields_at",
+    "clear_caches",
+    "DEFAULT_CURVE_DEG",
+    "M_CHOICES",
+    "SIDEWALL_LAWS",
+]
 
 #: Default sweep of :func:`load_curve`: 40 angles from 0.5° to 20°.
 DEFAULT_CURVE_DEG: tuple[float, ...] = tuple(np.linspace(0.5, 20.0, 40).tolist())
@@ -31,7 +38,6 @@ DEFAULT_CURVE_DEG: tuple[float, ...] = tuple(np.linspace(0.5, 20.0, 40).tolist()
 SIDEWALL_LAWS = ("bilinear", "three-region")
 #: Finite-series term counts offered (m + 1 cosine terms); None is the converged solution.
 M_CHOICES: tuple[int, ...] = tuple(range(0, 13))
-
 
 
 def _family(model: LoadedRing, theta_L: float, m: int | None) -> ContactFamily:
@@ -61,8 +67,9 @@ class _Scalars:
     p_struct: float
 
 
-def _scalars(model: LoadedRing, family: ContactFamily, sup: SupportSolution,
-             corrected: bool) -> _Scalars:
+def _scalars(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution, corrected: bool
+) -> _Scalars:
     p = model.params
     coef = model.coef
     R_i, b, EA, F_p = model.R_i, p.b, p.EA, p.F_p
@@ -70,10 +77,10 @@ def _scalars(model: LoadedRing, family: ContactFamily, sup: SupportSolution,
     D_unit = (family.deflection_particular + family.deflection_basis @ c) * R_i
     load_unit = 2.0 * coef.F0 * (family.load_particular + family.load_basis @ c)
     edge = sup.Y[0]
-    n1 = edge[3] * coef.F0                           # N_s(θ_L) of the unit solution [N]
+    n1 = edge[3] * coef.F0  # N_s(θ_L) of the unit solution [N]
     # Notes §6: the unit solution is for ρ = R_i; the structural solution at pressure P_s
     # is σ times it with σ = (R_i + u_r0(R_i, P_s))/R_i; N(θ_L) is affine in P_s.
-    q_star = -n1 / (R_i + R_i * n1 / EA)             # P* b − F_p from N(θ_L) = 0
+    q_star = -n1 / (R_i + R_i * n1 / EA)  # P* b − F_p from N(θ_L) = 0
     p_star = (F_p + q_star) / b
     p_struct = p_star if corrected else p.P
     u_r0 = inflation_displacement(R_i, p_struct, b, F_p, EA)
@@ -84,13 +91,23 @@ def _scalars(model: LoadedRing, family: ContactFamily, sup: SupportSolution,
     theta_L = family.theta_L
     half = (R_i + w_L + u_r0) * math.sin(theta_L) + u_L * math.cos(theta_L)
     area = 2.0 * b * half
-    load = F_s + (p.P - p_struct) * area             # (3.5.6)
-    N_edge = sigma * n1 + R_i * (p.P * b - F_p)      # corrected: N + R b (P − P*)
+    load = F_s + (p.P - p_struct) * area  # (3.5.6)
+    N_edge = sigma * n1 + R_i * (p.P * b - F_p)  # corrected: N + R b (P − P*)
     counter = sigma * sup.Y[-1, 0] * R_i
-    return _Scalars(theta_L=theta_L, deflection=D, delta=D - u_r0, load=load,
-                    load_structural=F_s, p_star=p_star, counter=counter,
-                    contact_length=2.0 * half, N_edge=N_edge, u_r0=u_r0, sigma=sigma,
-                    p_struct=p_struct)
+    return _Scalars(
+        theta_L=theta_L,
+        deflection=D,
+        delta=D - u_r0,
+        load=load,
+        load_structural=F_s,
+        p_star=p_star,
+        counter=counter,
+        contact_length=2.0 * half,
+        N_edge=N_edge,
+        u_r0=u_r0,
+        sigma=sigma,
+        p_struct=p_struct,
+    )
 
 
 def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> np.ndarray:
@@ -100,8 +117,9 @@ def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> np.ndarray:
     return np.concatenate([-t[:0:-1], t])
 
 
-def _fields(model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars,
-            theta: np.ndarray) -> Fields:
+def _fields(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, theta: np.ndarray
+) -> Fields:
     p = model.params
     coef = model.coef
     R_i = model.R_i
@@ -144,15 +162,25 @@ def _fields(model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: 
     X2 = r2 * s + 2 * r1 * c - rad * s + v2 * c - 2 * v1 * s - u * scale[1] * c
     Y2 = -r2 * c + 2 * r1 * s + rad * c + v2 * s + 2 * v1 * c - u * scale[1] * s
     kappa = (X1 * Y2 - Y1 * X2) / (X1 * X1 + Y1 * Y1) ** 1.5
-    pressure = np.where(in_contact, pr * coef.pressure_scale(p.b) * sc.sigma
-                        + (p.P - sc.p_struct), 0.0)
+    pressure = np.where(
+        in_contact, pr * coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct), 0.0
+    )
     N_tot = N * scale[3] + R_i * (p.P * p.b - p.F_p)
-    sign = np.where(theta < 0.0, -1.0, 1.0)           # u_θ, φ, V and x are odd in θ
-    arrays = dict(theta=theta, u_r=u_r[back], u_theta=u_th[back] * sign,
-                  phi=(phi * scale[2])[back] * sign, N=N_tot[back],
-                  V=(V * scale[4])[back] * sign, M=(M * scale[5])[back],
-                  pressure=pressure[back], x=x[back] * sign, y=yy[back],
-                  curvature=kappa[back], region=region[back])
+    sign = np.where(theta < 0.0, -1.0, 1.0)  # u_θ, φ, V and x are odd in θ
+    arrays = dict(
+        theta=theta,
+        u_r=u_r[back],
+        u_theta=u_th[back] * sign,
+        phi=(phi * scale[2])[back] * sign,
+        N=N_tot[back],
+        V=(V * scale[4])[back] * sign,
+        M=(M * scale[5])[back],
+        pressure=pressure[back],
+        x=x[back] * sign,
+        y=yy[back],
+        curvature=kappa[back],
+        region=region[back],
+    )
     for a in arrays.values():
         a.flags.writeable = False
     return Fields(**arrays)
@@ -171,11 +199,13 @@ def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
         out.append(
             f"the contact pressure is negative on part of the patch (down to "
             f"{p_min * 1e-5:.3g} bar): the belt would lift off there, so the prescribed "
-            f"θ_L = {sol.theta_L_deg:.3g}° is too large for these stiffnesses")
+            f"θ_L = {sol.theta_L_deg:.3g}° is too large for these stiffnesses"
+        )
     if sol.load <= 0.0:
         out.append(
             f"the corrected load is not positive (F = {sol.load:.4g} N): the P* correction "
-            "of thesis section 2.6 is outside its range here; compare the linear solution")
+            "of thesis section 2.6 is outside its range here; compare the linear solution"
+        )
     return tuple(out)
 
 
@@ -185,10 +215,13 @@ def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
 def _check_options(m: int | None, sidewall_law: str) -> None:
     if sidewall_law not in SIDEWALL_LAWS:
         raise InputError(f"sidewall_law = {sidewall_law!r}; choose one of {SIDEWALL_LAWS}")
-    if m is not None and (isinstance(m, bool) or not isinstance(m, (int, np.integer))
-                          or m not in M_CHOICES):
-        raise InputError(f"m = {m!r} is out of range; allowed: None (converged) or an integer "
-                         f"{M_CHOICES[0]}…{M_CHOICES[-1]}")
+    if m is not None and (
+        isinstance(m, bool) or not isinstance(m, (int, np.integer)) or m not in M_CHOICES
+    ):
+        raise InputError(
+            f"m = {m!r} is out of range; allowed: None (converged) or an integer "
+            f"{M_CHOICES[0]}…{M_CHOICES[-1]}"
+        )
 
 
 def _validate_params(params: TireParams) -> None:
@@ -196,9 +229,15 @@ def _validate_params(params: TireParams) -> None:
         raise InputError(f"params must be a TireParams, got {type(params).__name__}")
 
 
-def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None,
-          corrected: bool = True, sidewall_law: str = "bilinear",
-          n_theta: int = 361) -> Solution:
+def solve(
+    params: TireParams,
+    theta_L_deg: float = 10.0,
+    *,
+    m: int | None = None,
+    corrected: bool = True,
+    sidewall_law: str = "bilinear",
+    n_theta: int = 361,
+) -> Solution:
     """Solve the loaded tire for a prescribed contact half-angle.
 
     Parameters
@@ -235,13 +274,15 @@ def solve(params: TireParams, theta_L_deg: float = 10.0, *, m: int | None = None
     _check_options(m, sidewall_law)
     if not isinstance(n_theta, (int, np.integer)) or not 3 <= n_theta <= 100_001:
         raise InputError(f"n_theta = {n_theta!r} is out of range; allowed 3…100001")
-    return _solve_cached(params, theta_L, None if m is None else int(m), bool(corrected),
-                         sidewall_law, int(n_theta))
+    return _solve_cached(
+        params, theta_L, None if m is None else int(m), bool(corrected), sidewall_law, int(n_theta)
+    )
 
 
 @lru_cache(maxsize=512)
-def _internal(params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str
-              ) -> tuple[LoadedRing, ContactFamily, SupportSolution, list[float], _Scalars]:
+def _internal(
+    params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str
+) -> tuple[LoadedRing, ContactFamily, SupportSolution, list[float], _Scalars]:
     model = loaded_ring(params)
     family = _family(model, theta_L, m)
     sup, switches, verified = sidewall_regions(model, family, law, None)
@@ -266,32 +307,52 @@ def fields_at(solution: Solution, theta: np.ndarray | Sequence[float]) -> Fields
     theta = np.asarray(theta, dtype=float).ravel()
     if not np.all(np.isfinite(theta)) or np.any(np.abs(theta) > np.pi):
         raise InputError("theta must be finite angles in [−π, π] rad")
-    model, family, sup, _, sc = _internal(solution.params, solution.theta_L, solution.m,
-                                          solution.corrected, solution.sidewall_law)
+    model, family, sup, _, sc = _internal(
+        solution.params, solution.theta_L, solution.m, solution.corrected, solution.sidewall_law
+    )
     return _fields(model, family, sup, sc, theta)
 
 
 @lru_cache(maxsize=512)
-def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: bool,
-                  law: str, n_theta: int) -> Solution:
+def _solve_cached(
+    params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str, n_theta: int
+) -> Solution:
     model, family, sup, switches, sc = _internal(params, theta_L, m, corrected, law)
     fields = _fields(model, family, sup, sc, _grid(theta_L, sup.boundaries, n_theta))
     p_min, peak = _pressure_range(fields, theta_L)
     regions = [Region("contact", 0.0, theta_L)]
-    regions += [Region(k, float(sup.boundaries[i]), float(sup.boundaries[i + 1]))
-                for i, k in enumerate(sup.kinds)]
-    theta_s = switches[0] if switches and sup.kinds[0] == "compression" else (
-        theta_L if sup.kinds[0] == "tension" else float("nan"))
-    mean = sc.load_structural / (2.0 * model.R_i * params.b * theta_L) + (
-        params.P - sc.p_struct)
+    regions += [
+        Region(k, float(sup.boundaries[i]), float(sup.boundaries[i + 1]))
+        for i, k in enumerate(sup.kinds)
+    ]
+    theta_s = (
+        switches[0]
+        if switches and sup.kinds[0] == "compression"
+        else (theta_L if sup.kinds[0] == "tension" else float("nan"))
+    )
+    mean = sc.load_structural / (2.0 * model.R_i * params.b * theta_L) + (params.P - sc.p_struct)
     sol = Solution(
-        params=params, theta_L=theta_L, corrected=corrected, sidewall_law=law, m=m,
-        deflection=sc.deflection, delta=sc.delta, load=sc.load,
-        load_structural=sc.load_structural, p_star=sc.p_star, theta_s=float(theta_s),
+        params=params,
+        theta_L=theta_L,
+        corrected=corrected,
+        sidewall_law=law,
+        m=m,
+        deflection=sc.deflection,
+        delta=sc.delta,
+        load=sc.load,
+        load_structural=sc.load_structural,
+        p_star=sc.p_star,
+        theta_s=float(theta_s),
         switch_angles=tuple(float(x) for x in switches),
-        counter_deflection=sc.counter, contact_length=sc.contact_length,
-        contact_area=sc.contact_length * params.b, mean_pressure=mean, peak_pressure=peak,
-        N_edge=sc.N_edge, u_r0=sc.u_r0, R_i=model.R_i, regions=tuple(regions),
+        counter_deflection=sc.counter,
+        contact_length=sc.contact_length,
+        contact_area=sc.contact_length * params.b,
+        mean_pressure=mean,
+        peak_pressure=peak,
+        N_edge=sc.N_edge,
+        u_r0=sc.u_r0,
+        R_i=model.R_i,
+        regions=tuple(regions),
         fields=fields,
     )
     _check_finite(sol)
@@ -299,16 +360,28 @@ def _solve_cached(params: TireParams, theta_L: float, m: int | None, corrected: 
 
 
 def _check_finite(sol: Solution) -> None:
-    values = [sol.deflection, sol.load, sol.load_structural, sol.p_star,
-              sol.counter_deflection, sol.contact_length]
+    values = [
+        sol.deflection,
+        sol.load,
+        sol.load_structural,
+        sol.p_star,
+        sol.counter_deflection,
+        sol.contact_length,
+    ]
     if not all(math.isfinite(v) for v in values):
         raise ConvergenceError(
-            f"the solve produced non-finite results at θ_L = {sol.theta_L_deg:.4g}°")
+            f"the solve produced non-finite results at θ_L = {sol.theta_L_deg:.4g}°"
+        )
 
 
-def load_curve(params: TireParams, theta_L_deg: Sequence[float] | None = None, *,
-               m: int | None = None, corrected: bool = True,
-               sidewall_law: str = "bilinear") -> LoadCurve:
+def load_curve(
+    params: TireParams,
+    theta_L_deg: Sequence[float] | None = None,
+    *,
+    m: int | None = None,
+    corrected: bool = True,
+    sidewall_law: str = "bilinear",
+) -> LoadCurve:
     """Load vs deflection and counter-deflection over a sweep of θ_L.
 
     Parameters
@@ -332,8 +405,9 @@ def load_curve(params: TireParams, theta_L_deg: Sequence[float] | None = None, *
         )
     theta = tuple(validate_theta_L_deg(a) for a in angles)
     _check_options(m, sidewall_law)
-    return _curve_cached(params, theta, None if m is None else int(m), bool(corrected),
-                         sidewall_law)
+    return _curve_cached(
+        params, theta, None if m is None else int(m), bool(corrected), sidewall_law
+    )
 
 
 def _extrapolate(history: list[tuple[float, list[float]]], target: float) -> list[float] | None:
@@ -354,12 +428,13 @@ def _extrapolate(history: list[tuple[float, list[float]]], target: float) -> lis
 
 
 @lru_cache(maxsize=128)
-def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
-                  corrected: bool, law: str) -> LoadCurve:
+def _curve_cached(
+    params: TireParams, theta: tuple[float, ...], m: int | None, corrected: bool, law: str
+) -> LoadCurve:
     model = loaded_ring(params)
     out = np.empty((7, len(theta)))
     guess: list[float] | None = None
-    history: list[tuple[float, list[float]]] = []     # (θ_L, switches) of the last angles
+    history: list[tuple[float, list[float]]] = []  # (θ_L, switches) of the last angles
     order = list(np.argsort(theta))
     families = exact_contact_families(model.coef, theta) if m is None else None
     for pos, i in enumerate(order):
@@ -376,20 +451,39 @@ def _curve_cached(params: TireParams, theta: tuple[float, ...], m: int | None,
         else:
             guess, history = None, []
         sc = _scalars(model, family, sup, corrected)
-        ts = switches[0] if switches and sup.kinds[0] == "compression" else (
-            theta[i] if sup.kinds[0] == "tension" else math.nan)
-        out[:, i] = (sc.deflection, sc.load, sc.load_structural, sc.counter, sc.p_star, ts,
-                     sc.contact_length)
+        ts = (
+            switches[0]
+            if switches and sup.kinds[0] == "compression"
+            else (theta[i] if sup.kinds[0] == "tension" else math.nan)
+        )
+        out[:, i] = (
+            sc.deflection,
+            sc.load,
+            sc.load_structural,
+            sc.counter,
+            sc.p_star,
+            ts,
+            sc.contact_length,
+        )
         if not np.all(np.isfinite(out[[0, 1, 2, 3, 4, 6], i])):
             raise ConvergenceError(
-                f"the solve produced non-finite results at θ_L = {math.degrees(theta[i]):.4g}°")
+                f"the solve produced non-finite results at θ_L = {math.degrees(theta[i]):.4g}°"
+            )
     arrays = [np.asarray(theta), *out]
     for a in arrays:
         a.flags.writeable = False
-    return LoadCurve(params=params, theta_L=arrays[0], deflection=arrays[1], load=arrays[2],
-                     load_structural=arrays[3], counter_deflection=arrays[4],
-                     p_star=arrays[5], theta_s=arrays[6], contact_length=arrays[7],
-                     corrected=corrected)
+    return LoadCurve(
+        params=params,
+        theta_L=arrays[0],
+        deflection=arrays[1],
+        load=arrays[2],
+        load_structural=arrays[3],
+        counter_deflection=arrays[4],
+        p_star=arrays[5],
+        theta_s=arrays[6],
+        contact_length=arrays[7],
+        corrected=corrected,
+    )
 
 
 def clear_caches() -> None:

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .contact import ContactFamily
 from ..errors import ConvergenceError
+from .contact import ContactFamily
 from .ring import Propagator
 
 __all__ = ["SupportSolution", "solve_support"]
@@ -58,16 +58,18 @@ class SupportSolution:
         theta = np.asarray(theta, dtype=float)
         cut = np.searchsorted(theta, self.nodes[1:-1], side="right")
         parts = np.split(theta, cut)
-        out = [props[self.node_kind[k]].apply_w(t - self.nodes[k], self.Y[k])
-               for k, t in enumerate(parts) if t.size]
+        out = [
+            props[self.node_kind[k]].apply_w(t - self.nodes[k], self.Y[k])
+            for k, t in enumerate(parts)
+            if t.size
+        ]
         return np.concatenate(out) if out else np.zeros(0)
 
     def evaluate(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
         """Dimensionless states (6, n) at θ ∈ [θ_L, π] (exact, from the left node)."""
         theta = np.asarray(theta, dtype=float)
         out = np.empty((6, theta.size))
-        idx = np.clip(np.searchsorted(self.nodes, theta, side="right") - 1, 0,
-                      len(self.nodes) - 2)
+        idx = np.clip(np.searchsorted(self.nodes, theta, side="right") - 1, 0, len(self.nodes) - 2)
         for k in np.unique(idx):
             sel = idx == k
             prop = props[self.node_kind[k]]
@@ -75,8 +77,12 @@ class SupportSolution:
         return out
 
 
-def solve_support(family: ContactFamily, props: dict[str, Propagator],
-                  switches: list[float] | np.ndarray, first_kind: str) -> SupportSolution:
+def solve_support(
+    family: ContactFamily,
+    props: dict[str, Propagator],
+    switches: list[float] | np.ndarray,
+    first_kind: str,
+) -> SupportSolution:
     """Solve the global linear BVP for given switch angles (sign changes of u_r − u_r0).
 
     Parameters
@@ -125,17 +131,18 @@ def solve_support(family: ContactFamily, props: dict[str, Propagator],
     h[0:6] = family.edge_particular
     for k, phi in enumerate(mats):
         r = 6 + 6 * k
-        G[r:r + 6, 3 + 6 * k:9 + 6 * k] = -phi
-        G[r:r + 6, 9 + 6 * k:15 + 6 * k] = eye
+        G[r : r + 6, 3 + 6 * k : 9 + 6 * k] = -phi
+        G[r : r + 6, 9 + 6 * k : 15 + 6 * k] = eye
     last = 3 + 6 * K
-    for r, comp in zip(range(size - 3, size), (1, 2, 4), strict=True):   # u = φ = V = 0, θ = π
+    for r, comp in zip(range(size - 3, size), (1, 2, 4), strict=True):  # u = φ = V = 0, θ = π
         G[r, last + comp] = 1.0
     try:
         x = np.linalg.solve(G, h)
     except np.linalg.LinAlgError:
         raise ConvergenceError(
             "the loaded ring has no unique solution (singular system): the sidewall "
-            "gives no support; make K_rT, K_rC or K_theta positive") from None
+            "gives no support; make K_rT, K_rC or K_theta positive"
+        ) from None
     if not np.all(np.isfinite(x)):
         raise ConvergenceError("the loaded ring's linear system gave non-finite values")
     return SupportSolution(

@@ -82,16 +82,18 @@ _DEFAULT_N = 401
 # --------------------------------------------------------------------------------------------
 
 
-def _scalar(name: str, value: float, unit: str, *, minimum: float = -math.inf,
-            strict: bool = False) -> float:
+def _scalar(
+    name: str, value: float, unit: str, *, minimum: float = -math.inf, strict: bool = False
+) -> float:
     """``value`` as a finite float ``>= minimum`` (``> minimum`` if ``strict``) or ValueError."""
     op = ">" if strict else ">="
     allowed = f"{name} {op} {minimum:g} {unit}" if math.isfinite(minimum) else "finite"
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number in {unit}, got {value!r}; "
-                         f"allowed range: {allowed}") from None
+        raise InputError(
+            f"{name} must be a number in {unit}, got {value!r}; allowed range: {allowed}"
+        ) from None
     if not math.isfinite(x):
         raise InputError(f"{name} = {x} is not a finite number; allowed range: {allowed}")
     if (x <= minimum) if strict else (x < minimum):
@@ -99,24 +101,28 @@ def _scalar(name: str, value: float, unit: str, *, minimum: float = -math.inf,
     return x
 
 
-def _array(name: str, value: ArrayLike, unit: str, *, minimum: float = -math.inf,
-           strict: bool = False) -> np.ndarray:
+def _array(
+    name: str, value: ArrayLike, unit: str, *, minimum: float = -math.inf, strict: bool = False
+) -> np.ndarray:
     """``value`` as a finite float array with every element ``>= minimum`` (or ``>``)."""
     op = ">" if strict else ">="
     allowed = f"{name} {op} {minimum:g} {unit}" if math.isfinite(minimum) else "finite"
     try:
         x = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be numbers in {unit}, got {value!r}; "
-                         f"allowed range: {allowed}") from None
+        raise InputError(
+            f"{name} must be numbers in {unit}, got {value!r}; allowed range: {allowed}"
+        ) from None
     bad = ~np.isfinite(x)
     if bad.any():
-        raise InputError(f"{name} = {x[bad].flat[0]} is not a finite number; "
-                         f"allowed range: {allowed}")
+        raise InputError(
+            f"{name} = {x[bad].flat[0]} is not a finite number; allowed range: {allowed}"
+        )
     bad = (x <= minimum) if strict else (x < minimum)
     if bad.any():
-        raise InputError(f"{name} = {x[bad].flat[0]:g} {unit} is out of range; "
-                         f"allowed range: {allowed}")
+        raise InputError(
+            f"{name} = {x[bad].flat[0]:g} {unit} is out of range; allowed range: {allowed}"
+        )
     return x
 
 
@@ -130,8 +136,7 @@ def _out(x: np.ndarray) -> np.ndarray | float:
 # --------------------------------------------------------------------------------------------
 
 
-def sidewall_geometry(L: ArrayLike, W: ArrayLike) -> tuple[np.ndarray | float,
-                                                           np.ndarray | float]:
+def sidewall_geometry(L: ArrayLike, W: ArrayLike) -> tuple[np.ndarray | float, np.ndarray | float]:
     """Radius and central angle of a circular-arc sidewall from its chord and sagitta.
 
     Parameters
@@ -192,8 +197,9 @@ def sidewall_arc_length(L: ArrayLike, W: ArrayLike) -> np.ndarray | float:
     return _out(np.asarray(_arc_length(L, W)))
 
 
-def membrane_displacement_range(L: float = L_REFERENCE,
-                                W: float = W_REFERENCE) -> tuple[float, float]:
+def membrane_displacement_range(
+    L: float = L_REFERENCE, W: float = W_REFERENCE
+) -> tuple[float, float]:
     """Open interval of radial displacements for which the membrane sidewall has a shape.
 
     Parameters
@@ -284,6 +290,7 @@ def _check_displacement(displacement: ArrayLike, L: float, W: float) -> np.ndarr
 
 def _solve_W1(L1: float, s0: float) -> float:
     """W1 > 0 with arc length s(L1, W1) = s0, for 0 < L1 < s0."""
+
     # s(L1, W) increases strictly from L1 (W -> 0) to infinity; at W = s0/2 the arc, longer
     # than twice the distance from an end to its apex, is longer than s0: a valid bracket.
     def f(W1: float) -> float:
@@ -292,8 +299,9 @@ def _solve_W1(L1: float, s0: float) -> float:
     return brentq(f, 0.0, 0.5 * s0, xtol=1e-300, rtol=4.0 * np.finfo(float).eps, maxiter=500)
 
 
-def deformed_sidewall(displacement: ArrayLike, L: float = L_REFERENCE,
-                      W: float = W_REFERENCE) -> tuple[np.ndarray | float, ...]:
+def deformed_sidewall(
+    displacement: ArrayLike, L: float = L_REFERENCE, W: float = W_REFERENCE
+) -> tuple[np.ndarray | float, ...]:
     """Shape of the inextensible sidewall after a radial displacement of the belt.
 
     Parameters
@@ -334,8 +342,9 @@ def deformed_sidewall(displacement: ArrayLike, L: float = L_REFERENCE,
     return _out(L1), _out(W1), _out(R1), _out(theta1)
 
 
-def membrane_normalized_load(displacement: ArrayLike, L: float = L_REFERENCE,
-                             W: float = W_REFERENCE) -> np.ndarray | float:
+def membrane_normalized_load(
+    displacement: ArrayLike, L: float = L_REFERENCE, W: float = W_REFERENCE
+) -> np.ndarray | float:
     """Normalized radial load ``F / P`` of the membrane sidewall, as plotted in Fig. 2.2 [m].
 
     Parameters
@@ -361,8 +370,9 @@ def membrane_normalized_load(displacement: ArrayLike, L: float = L_REFERENCE,
     return _out((L1**2 - 4.0 * W1**2) / (8.0 * W1))
 
 
-def membrane_radial_load(displacement: ArrayLike, P: float, L: float = L_REFERENCE,
-                         W: float = W_REFERENCE) -> np.ndarray | float:
+def membrane_radial_load(
+    displacement: ArrayLike, P: float, L: float = L_REFERENCE, W: float = W_REFERENCE
+) -> np.ndarray | float:
     """Radial load of an inextensible membrane sidewall on the belt, (2.1.1)-(2.1.7).
 
     Parameters
@@ -444,8 +454,9 @@ class BilinearSidewall:
         return self.F_p - self.K_rC * u_r0
 
 
-def fit_bilinear(displacement: ArrayLike, load: ArrayLike,
-                 F_p: float | None = None) -> BilinearSidewall:
+def fit_bilinear(
+    displacement: ArrayLike, load: ArrayLike, F_p: float | None = None
+) -> BilinearSidewall:
     """Least-squares fit of the continuous bilinear law ``F ≈ F_p + K_rT Δ⁺ + K_rC Δ⁻``.
 
     Parameters
@@ -472,8 +483,9 @@ def fit_bilinear(displacement: ArrayLike, load: ArrayLike,
     d = _array("displacement", displacement, "m")
     F = _array("load", load, "N/m")
     if d.ndim != 1 or F.shape != d.shape:
-        raise InputError(f"displacement and load must be 1-D of equal length, got shapes "
-                         f"{d.shape} and {F.shape}")
+        raise InputError(
+            f"displacement and load must be 1-D of equal length, got shapes {d.shape} and {F.shape}"
+        )
     n_pos, n_neg = int((d > 0).sum()), int((d < 0).sum())
     if n_pos < 1 or n_neg < 1 or (F_p is None and d.size < 3):
         raise InputError(
@@ -526,8 +538,9 @@ class SidewallCharacterization:
     fit: BilinearSidewall
 
 
-def default_displacement_range(L: float = L_REFERENCE,
-                               W: float = W_REFERENCE) -> tuple[float, float]:
+def default_displacement_range(
+    L: float = L_REFERENCE, W: float = W_REFERENCE
+) -> tuple[float, float]:
     """Default displacement range sampled by :func:`characterize_sidewall` [m].
 
     Compression down to 1.5 × the half-circle displacement (the sidewall well past a half
@@ -560,9 +573,14 @@ def default_displacement_range(L: float = L_REFERENCE,
     return float(lower), float(upper)
 
 
-def characterize_sidewall(P: float, L: float = L_REFERENCE, W: float = W_REFERENCE,
-                          displacement_range: Sequence[float] | None = None,
-                          n: int = _DEFAULT_N, fix_F_p: bool = True) -> SidewallCharacterization:
+def characterize_sidewall(
+    P: float,
+    L: float = L_REFERENCE,
+    W: float = W_REFERENCE,
+    displacement_range: Sequence[float] | None = None,
+    n: int = _DEFAULT_N,
+    fix_F_p: bool = True,
+) -> SidewallCharacterization:
     """Sample the membrane sidewall curve and fit the bilinear spring to it.
 
     Parameters
@@ -599,8 +617,9 @@ def characterize_sidewall(P: float, L: float = L_REFERENCE, W: float = W_REFEREN
         try:
             lower, upper = (float(v) for v in displacement_range)
         except (TypeError, ValueError):
-            raise InputError(f"displacement_range must be (lower, upper) in m, got "
-                             f"{displacement_range!r}") from None
+            raise InputError(
+                f"displacement_range must be (lower, upper) in m, got {displacement_range!r}"
+            ) from None
         lo, hi = membrane_displacement_range(L, W)
         if not (math.isfinite(lower) and math.isfinite(upper) and lo < lower < 0.0 < upper < hi):
             raise InputError(
@@ -614,8 +633,9 @@ def characterize_sidewall(P: float, L: float = L_REFERENCE, W: float = W_REFEREN
     fit = fit_bilinear(d, F, F_p=F_p)
     for a in (d, F, Fn):
         a.flags.writeable = False
-    return SidewallCharacterization(P=P, L=L, W=W, displacement=d, load=F,
-                                    normalized_load=Fn, fit=fit)
+    return SidewallCharacterization(
+        P=P, L=L, W=W, displacement=d, load=F, normalized_load=Fn, fit=fit
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -692,8 +712,10 @@ def fit_k_theta_vs_pressure(P: ArrayLike, K_theta: ArrayLike) -> tuple[float, fl
     P = _array("P", P, "Pa", minimum=0.0)
     K = _array("K_theta", K_theta, "Pa")
     if P.ndim != 1 or K.shape != P.shape or np.unique(P).size < 2:
-        raise InputError(f"P and K_theta must be 1-D of equal length with at least two distinct "
-                         f"pressures, got shapes {P.shape}, {K.shape}")
+        raise InputError(
+            f"P and K_theta must be 1-D of equal length with at least two distinct "
+            f"pressures, got shapes {P.shape}, {K.shape}"
+        )
     A = np.column_stack([P, np.ones_like(P)])
     (C, D), *_ = np.linalg.lstsq(A, K, rcond=None)
     return float(C), float(D)
@@ -747,8 +769,9 @@ def torque_from_k_theta(K_theta: ArrayLike, R: float, u_theta0: ArrayLike) -> np
     return _out(2.0 * np.pi * R**2 * K * u)  # (2.1.22)
 
 
-def _cord_args(u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float,
-               b: float) -> tuple[np.ndarray, float, float, float, float]:
+def _cord_args(
+    u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float, b: float
+) -> tuple[np.ndarray, float, float, float, float]:
     u = _array("u_theta0", u_theta0, "m")
     SW = _scalar("SW", SW, "m", minimum=0.0, strict=True)
     K_rT = _scalar("K_rT", K_rT, "Pa", minimum=0.0)
@@ -757,8 +780,9 @@ def _cord_args(u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float,
     return u, SW, K_rT, F_p, b
 
 
-def cord_load(u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float,
-              b: float) -> np.ndarray | float:
+def cord_load(
+    u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float, b: float
+) -> np.ndarray | float:
     """Load along the sidewall cords after a belt rotation, (2.1.14)-(2.1.16).
 
     Parameters
@@ -785,8 +809,9 @@ def cord_load(u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float,
     return _out(-K_rT * dSW / b - F_p / b)  # (2.1.14), (2.1.16)
 
 
-def cord_loads_exact(u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float,
-                     b: float) -> tuple[np.ndarray | float, np.ndarray | float]:
+def cord_loads_exact(
+    u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float, b: float
+) -> tuple[np.ndarray | float, np.ndarray | float]:
     """Radial and circumferential components of the de-radialized cord load (2.1.17)-(2.1.18).
 
     Parameters
@@ -817,8 +842,9 @@ def cord_loads_exact(u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float,
     return _out(q_r), _out(q_t)
 
 
-def cord_loads_small_rotation(u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float,
-                              b: float) -> tuple[np.ndarray | float, np.ndarray | float]:
+def cord_loads_small_rotation(
+    u_theta0: ArrayLike, SW: float, K_rT: float, F_p: float, b: float
+) -> tuple[np.ndarray | float, np.ndarray | float]:
     """Leading-order terms of the cord loads for ``u_θ0 ≪ SW`` (2.1.19).
 
     Parameters

@@ -45,10 +45,10 @@ from scipy.optimize import least_squares
 from scipy.stats import t as student_t
 
 from ..errors import Cancelled, ConvergenceError, FitError
-from .measurements import Measurements
 from ..model.params import THETA_L_MAX_DEG, TireParams, parameter_specs, preset
 from ..model.results import LoadCurve
 from ..model.solver import load_curve, solve
+from .measurements import Measurements
 
 __all__ = [
     "STIFFNESS_NAMES",
@@ -65,16 +65,14 @@ STIFFNESS_NAMES: tuple[str, ...] = ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC",
 #: Names of the coefficients of K_θ = C·P + D (2.1.20) when K_θ is linear in pressure.
 K_THETA_C, K_THETA_D = "K_theta_C", "K_theta_D"
 
-_N_NODES = 16             # contact half-angles per load curve
-_NODE_POWER = 1.5         # θ_k = θ_max (k/N)^1.5: denser at small θ where F(D) bends most
-_MARGIN = 1.15            # the curve reaches 15 % beyond the largest measured deflection
-_FD_STEP = 1e-5           # forward-difference step in the unknowns
-_PENALTY = 1e3            # residual of a failed trial point (scaled residuals are O(0.01))
-_STDERR_LIMIT = 0.5       # relative standard error above which a parameter is undetermined
+_N_NODES = 16  # contact half-angles per load curve
+_NODE_POWER = 1.5  # θ_k = θ_max (k/N)^1.5: denser at small θ where F(D) bends most
+_MARGIN = 1.15  # the curve reaches 15 % beyond the largest measured deflection
+_FD_STEP = 1e-5  # forward-difference step in the unknowns
+_PENALTY = 1e3  # residual of a failed trial point (scaled residuals are O(0.01))
+_STDERR_LIMIT = 0.5  # relative standard error above which a parameter is undetermined
 _SENSITIVITY_LIMIT = 1e-3  # RMS of ∂(F/s_F)/∂ln p below which the data do not see p
 _CORRELATION_LIMIT = 0.98
-
-
 
 
 def fitted_parameter_units() -> dict[str, str]:
@@ -87,12 +85,12 @@ def fitted_parameter_units() -> dict[str, str]:
 
 @dataclass(frozen=True)
 class _Unknown:
-    label: str              # "EI", "F_p@2bar", "K_theta_C"
-    name: str               # TireParams field, or K_THETA_C / K_THETA_D
+    label: str  # "EI", "F_p@2bar", "K_theta_C"
+    name: str  # TireParams field, or K_THETA_C / K_THETA_D
     pressure: float | None  # Pa, for a per-pressure unknown
     log: bool
-    scale: float            # linear unknowns: value = scale * x
-    lower: float            # SI
+    scale: float  # linear unknowns: value = scale * x
+    lower: float  # SI
     upper: float
     start: float
 
@@ -179,6 +177,7 @@ class FitResult:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary [SI]; non-finite numbers become None."""
+
         def num(x: float) -> float | None:
             return float(x) if math.isfinite(x) else None
 
@@ -187,9 +186,10 @@ class FitResult:
 
         return {
             "params": self.params.to_dict(),
-            "params_by_pressure": [{"pressure_Pa": P, "pressure_bar": P * 1e-5,
-                                    "params": p.to_dict()}
-                                   for P, p in self.params_by_pressure],
+            "params_by_pressure": [
+                {"pressure_Pa": P, "pressure_bar": P * 1e-5, "params": p.to_dict()}
+                for P, p in self.params_by_pressure
+            ],
             "free": list(self.free),
             "units": {k: self.unit(k) for k in self.free},
             "values": {k: num(v) for k, v in self.values.items()},
@@ -255,8 +255,10 @@ class _PressureModel:
     def _curve(self, p: TireParams) -> LoadCurve:
         if self.theta_max is None:
             probe = solve(p, 10.0, n_theta=3, **self.options)
-            grow = max(self.D_need * _MARGIN / probe.deflection if self.D_need else 0.0,
-                       self.F_need * _MARGIN / probe.load if self.F_need else 0.0)
+            grow = max(
+                self.D_need * _MARGIN / probe.deflection if self.D_need else 0.0,
+                self.F_need * _MARGIN / probe.load if self.F_need else 0.0,
+            )
             self.theta_max = min(THETA_L_MAX_DEG, max(1.0, 10.0 * grow))
         curve = load_curve(p, self._nodes(self.theta_max), **self.options)
         for _ in range(4):
@@ -264,11 +266,15 @@ class _PressureModel:
             if grow <= 1.0:
                 return curve
             if self.theta_max >= THETA_L_MAX_DEG:
-                what = (f"deflection {self.D_need * 1e3:.4g} mm" if self.D_need and
-                        self.D_need * _MARGIN > curve.deflection[-1] else
-                        f"load {self.F_need * 1e-3:.4g} kN")
-                raise _TrialFailed(f"at {_bar(self.P)} the {what} is beyond what θ_L ≤ {THETA_L_MAX_DEG:g}° "
-                                   "gives for this design")
+                what = (
+                    f"deflection {self.D_need * 1e3:.4g} mm"
+                    if self.D_need and self.D_need * _MARGIN > curve.deflection[-1]
+                    else f"load {self.F_need * 1e-3:.4g} kN"
+                )
+                raise _TrialFailed(
+                    f"at {_bar(self.P)} the {what} is beyond what θ_L ≤ {THETA_L_MAX_DEG:g}° "
+                    "gives for this design"
+                )
             self.theta_max = min(THETA_L_MAX_DEG, self.theta_max * max(grow, 1.05))
             self.version += 1
             curve = load_curve(p, self._nodes(self.theta_max), **self.options)
@@ -281,8 +287,9 @@ class _PressureModel:
         D = np.r_[0.0, curve.deflection]
         F = np.r_[0.0, curve.load]
         if np.any(np.diff(D) <= 0.0):
-            raise _TrialFailed(f"at {_bar(self.P)} the deflection does not increase with θ_L "
-                               "for this design")
+            raise _TrialFailed(
+                f"at {_bar(self.P)} the deflection does not increase with θ_L for this design"
+            )
         F_at_D = CubicSpline(D, F)(self.D) if self.D.size else np.empty(0)
         if not self.F_c.size:
             return F_at_D, np.empty(0)
@@ -290,9 +297,11 @@ class _PressureModel:
         falls = np.flatnonzero(np.diff(F) <= 0.0)
         k = int(falls[0]) + 1 if falls.size else F.size
         if F[k - 1] < self.F_need:
-            raise _TrialFailed(f"at {_bar(self.P)} the model's load peaks at "
-                               f"{F[k - 1] * 1e-3:.4g} kN, below the measured "
-                               f"{self.F_need * 1e-3:.4g} kN")
+            raise _TrialFailed(
+                f"at {_bar(self.P)} the model's load peaks at "
+                f"{F[k - 1] * 1e-3:.4g} kN, below the measured "
+                f"{self.F_need * 1e-3:.4g} kN"
+            )
         c = np.r_[0.0, curve.counter_deflection]
         return F_at_D, CubicSpline(F[:k], c[:k])(self.F_c)
 
@@ -308,24 +317,33 @@ def _spec_bounds(name: str) -> tuple[float, float, bool]:
     return lower, s.maximum, s.log
 
 
-def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
-              bounds: dict[str, tuple[float, float]], per_pressure: Sequence[str],
-              linear_k: bool, notes: list[str]) -> list[_Unknown]:
+def _unknowns(
+    m: Measurements,
+    free: Sequence[str],
+    start: TireParams,
+    bounds: dict[str, tuple[float, float]],
+    per_pressure: Sequence[str],
+    linear_k: bool,
+    notes: list[str],
+) -> list[_Unknown]:
     pressures = [float(P) for P in m.pressures]
     b = start.b
     free = list(dict.fromkeys(free))
     unknown_names = set(free) - set(STIFFNESS_NAMES)
     if unknown_names:
-        raise FitError(f"cannot fit {', '.join(sorted(unknown_names))}; free parameters are "
-                       f"chosen from {', '.join(STIFFNESS_NAMES)}")
+        raise FitError(
+            f"cannot fit {', '.join(sorted(unknown_names))}; free parameters are "
+            f"chosen from {', '.join(STIFFNESS_NAMES)}"
+        )
     bad_pp = set(per_pressure) - set(free)
     if bad_pp:
-        raise FitError(f"per-pressure parameter(s) {', '.join(sorted(bad_pp))} must also be "
-                       "free")
+        raise FitError(f"per-pressure parameter(s) {', '.join(sorted(bad_pp))} must also be free")
     if linear_k:
         if len(pressures) < 2:
-            raise FitError("K_θ = C·P + D needs data at two or more pressures; the data have "
-                           f"one ({_bar(pressures[0])})")
+            raise FitError(
+                "K_θ = C·P + D needs data at two or more pressures; the data have "
+                f"one ({_bar(pressures[0])})"
+            )
         if "K_theta" in per_pressure:
             raise FitError("K_theta cannot be both per-pressure and C·P + D; choose one")
         free = [n for n in free if n != "K_theta"]
@@ -335,8 +353,16 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
     if extra:
         raise FitError(f"bounds given for {', '.join(sorted(extra))}, which is not fitted")
 
-    def make(name: str, P: float | None, lo: float, hi: float, log: bool, start_value: float,
-             scale: float = 1.0, cap: float = math.inf) -> _Unknown:
+    def make(
+        name: str,
+        P: float | None,
+        lo: float,
+        hi: float,
+        log: bool,
+        start_value: float,
+        scale: float = 1.0,
+        cap: float = math.inf,
+    ) -> _Unknown:
         """``cap``: a further upper limit the user's bounds are cut to (F_p ≤ P·b)."""
         label = name if P is None else f"{name}@{_bar(P)}"
         if name in bounds:
@@ -344,22 +370,29 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
             if not (math.isfinite(ulo) and math.isfinite(uhi)) or not ulo < uhi:
                 raise FitError(f"bounds of {name}: need lower < upper, got [{ulo:g}, {uhi:g}]")
             if ulo < lo or uhi > hi:
-                raise FitError(f"bounds of {name} [{ulo:g}, {uhi:g}] leave its allowed range "
-                               f"[{lo:g}, {hi:g}]")
+                raise FitError(
+                    f"bounds of {name} [{ulo:g}, {uhi:g}] leave its allowed range [{lo:g}, {hi:g}]"
+                )
             lo, hi = ulo, uhi
         hi = min(hi, cap)
         if not lo < hi:
-            raise FitError(f"bounds of {label}: the lower bound {lo:g} is not below the upper "
-                           f"limit P·b = {hi:g} N/m")
+            raise FitError(
+                f"bounds of {label}: the lower bound {lo:g} is not below the upper "
+                f"limit P·b = {hi:g} N/m"
+            )
         v = start_value
         if log and v <= 0.0:
             v = math.sqrt(lo * hi)
-            notes.append(f"{label} starts at {v:.3g} (the geometric mean of its bounds): its "
-                         "start value 0 cannot start a fit in ln p")
+            notes.append(
+                f"{label} starts at {v:.3g} (the geometric mean of its bounds): its "
+                "start value 0 cannot start a fit in ln p"
+            )
         elif not lo <= v <= hi:
             v = min(max(v, lo), hi)
-            notes.append(f"{label} starts at its bound {v:.3g} (its start value "
-                         f"{start_value:.3g} is outside [{lo:.3g}, {hi:.3g}])")
+            notes.append(
+                f"{label} starts at its bound {v:.3g} (its start value "
+                f"{start_value:.3g} is outside [{lo:.3g}, {hi:.3g}])"
+            )
         return _Unknown(label, name, P, log, scale, lo, hi, v)
 
     out: list[_Unknown] = []
@@ -374,7 +407,8 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
                         raise FitError(
                             "F_p cannot be shared across pressures here: F_p ≤ P·b is 0 at "
                             f"{_bar(P_lim)}; fit it per pressure (per_pressure / "
-                            "--per-pressure F_p), which keeps it 0 at 0 bar")
+                            "--per-pressure F_p), which keeps it 0 at 0 bar"
+                        )
                     notes.append(f"F_p@{_bar(P)} stays 0 (F_p ≤ P·b = 0 at 0 bar)")
                     continue
                 scale = max(pressures) * b if P is None else P * b
@@ -387,15 +421,18 @@ def _unknowns(m: Measurements, free: Sequence[str], start: TireParams,
         c_hi = 1e7 / max(pressures)
         out.append(make(K_THETA_C, None, 1e-4, c_hi, True, min(K0 / (2 * P_ref), c_hi / 2)))
         out.append(make(K_THETA_D, None, 1e2, 1e7, True, K0 / 2))
-        notes.append("K_θ = C·P + D (2.1.20): C and D start at half of the start K_θ each "
-                     f"(structural and membrane halves at {_bar(P_ref)}, thesis 2.1.2)")
+        notes.append(
+            "K_θ = C·P + D (2.1.20): C and D start at half of the start K_θ each "
+            f"(structural and membrane halves at {_bar(P_ref)}, thesis 2.1.2)"
+        )
     if not out:
         raise FitError("no parameter is left to fit")
     return out
 
 
-def _params_at(start: TireParams, pressures: list[float], unknowns: list[_Unknown],
-               x: np.ndarray) -> list[TireParams]:
+def _params_at(
+    start: TireParams, pressures: list[float], unknowns: list[_Unknown], x: np.ndarray
+) -> list[TireParams]:
     out = []
     for P in pressures:
         values = {"P": P}
@@ -409,20 +446,26 @@ def _params_at(start: TireParams, pressures: list[float], unknowns: list[_Unknow
             elif u.pressure is None or u.pressure == P:
                 values[u.name] = v
         if C is not None and D is not None:
-            values["K_theta"] = C * P + D       # (2.1.20)
+            values["K_theta"] = C * P + D  # (2.1.20)
         if "F_p" in values:
-            values["F_p"] = min(values["F_p"], P * start.b)   # rounding at the bound only
+            values["F_p"] = min(values["F_p"], P * start.b)  # rounding at the bound only
         out.append(start.replace(**values))
     return out
 
 
-def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), *,
-        start: TireParams | None = None,
-        bounds: dict[str, tuple[float, float]] | None = None,
-        per_pressure: Sequence[str] = (), k_theta_linear_in_pressure: bool = False,
-        progress: Callable[[int, float], None] | None = None,
-        cancel: threading.Event | None = None, max_nfev: int = 100,
-        **options: object) -> FitResult:
+def fit(
+    measurements: Measurements,
+    free: Sequence[str] = ("EI", "GA", "K_rT"),
+    *,
+    start: TireParams | None = None,
+    bounds: dict[str, tuple[float, float]] | None = None,
+    per_pressure: Sequence[str] = (),
+    k_theta_linear_in_pressure: bool = False,
+    progress: Callable[[int, float], None] | None = None,
+    cancel: threading.Event | None = None,
+    max_nfev: int = 100,
+    **options: object,
+) -> FitResult:
     """Fit free stiffnesses to measured load–deflection (and counter-deflection) points.
 
     Parameters
@@ -484,27 +527,37 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
     notes: list[str] = []
     m = measurements
     pressures = [float(P) for P in m.pressures]
-    unknowns = _unknowns(m, free, start, dict(bounds or {}), tuple(per_pressure),
-                         bool(k_theta_linear_in_pressure), notes)
+    unknowns = _unknowns(
+        m,
+        free,
+        start,
+        dict(bounds or {}),
+        tuple(per_pressure),
+        bool(k_theta_linear_in_pressure),
+        notes,
+    )
     fixed_fp = not any(u.name == "F_p" for u in unknowns)
     for P in pressures:
         if fixed_fp and start.F_p > P * start.b:
-            raise FitError(f"the start F_p = {start.F_p:g} N/m exceeds P·b = {P * start.b:g} "
-                           f"N/m at {_bar(P)}; lower it or fit F_p per pressure")
+            raise FitError(
+                f"the start F_p = {start.F_p:g} N/m exceeds P·b = {P * start.b:g} "
+                f"N/m at {_bar(P)}; lower it or fit F_p per pressure"
+            )
     models = [_PressureModel(m, P, dict(options)) for P in pressures]
     n_res = sum(pm.D.size + pm.c.size for pm in models)
     k = len(unknowns)
     if n_res <= k:
-        raise FitError(f"{n_res} measured value(s) cannot determine {k} unknown(s) with an "
-                       "error estimate; give more points or free fewer parameters")
+        raise FitError(
+            f"{n_res} measured value(s) cannot determine {k} unknown(s) with an "
+            "error estimate; give more points or free fewer parameters"
+        )
     loads = m.load[np.isfinite(m.deflection)]
-    s_F = float(np.sqrt(np.mean(loads ** 2))) if loads.size else 1.0
+    s_F = float(np.sqrt(np.mean(loads**2))) if loads.size else 1.0
     cs = m.counter_deflection[np.isfinite(m.counter_deflection)]
-    s_c = float(np.sqrt(np.mean(cs ** 2))) if cs.size else 1.0
+    s_c = float(np.sqrt(np.mean(cs**2))) if cs.size else 1.0
     s_c = s_c if s_c > 0 else 1e-3
 
-    state: dict[str, Any] = {"nfev": 0, "failures": 0, "first_failure": None,
-                             "best_rms": math.inf}
+    state: dict[str, Any] = {"nfev": 0, "failures": 0, "first_failure": None, "best_rms": math.inf}
 
     def model(x: np.ndarray, count: bool = True) -> tuple[np.ndarray, np.ndarray]:
         if cancel is not None and cancel.is_set():
@@ -526,7 +579,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
 
     def report(F: np.ndarray) -> None:
         dF = F - m.load
-        rms = float(np.sqrt(np.nanmean(dF ** 2))) if np.any(np.isfinite(dF)) else math.nan
+        rms = float(np.sqrt(np.nanmean(dF**2))) if np.any(np.isfinite(dF)) else math.nan
         if math.isfinite(rms):
             state["best_rms"] = min(state["best_rms"], rms)
         if progress is not None:
@@ -565,7 +618,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
             r = trial(x)
             cache[key] = r
             if [pm.version for pm in models] != versions:
-                cache.clear()          # the θ grid grew: previous residuals are stale
+                cache.clear()  # the θ grid grew: previous residuals are stale
                 cache[key] = r
         r = cache[key]
         return penalty if r is None else r
@@ -587,24 +640,26 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
                     h = -h
                     rh = trial(xh)
                 if rh is None:
-                    raise FitError(f"the model cannot be solved next to the point reached "
-                                   f"(varying {unknowns[j].label}): {state['first_failure']}")
+                    raise FitError(
+                        f"the model cannot be solved next to the point reached "
+                        f"(varying {unknowns[j].label}): {state['first_failure']}"
+                    )
                 J[:, j] = (rh - r) / h
             if [pm.version for pm in models] == versions:
                 return J
             cache.clear()
         return J
 
-    res = least_squares(fun, x0, jac=jac, bounds=(lower, upper), method="trf", x_scale=1.0,
-                        max_nfev=max_nfev)
+    res = least_squares(
+        fun, x0, jac=jac, bounds=(lower, upper), method="trf", x_scale=1.0, max_nfev=max_nfev
+    )
     x = res.x
     r = fun(x)
     if r is penalty:
-        raise FitError(f"the fit ended at a point the model cannot solve: "
-                       f"{state['first_failure']}")
+        raise FitError(f"the fit ended at a point the model cannot solve: {state['first_failure']}")
     J = jac(x)
-    r = fun(x)                         # on the grid J was computed on
-    F, c = model(x, count=False)       # the solves of fun(x) again, from the solver's cache
+    r = fun(x)  # on the grid J was computed on
+    F, c = model(x, count=False)  # the solves of fun(x) again, from the solver's cache
     params = _params_at(start, pressures, unknowns, x)
 
     n = r.size
@@ -616,7 +671,7 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
     cond = float(S[0] / S[-1]) if S[-1] > 0 else math.inf
     singular = S < S[0] * 1e-8
     S_inv = np.where(singular, 0.0, 1.0 / np.where(singular, 1.0, S))
-    cov_unit = (Vt.T * S_inv ** 2) @ Vt                 # (JᵀJ)⁻¹ of the normalized columns
+    cov_unit = (Vt.T * S_inv**2) @ Vt  # (JᵀJ)⁻¹ of the normalized columns
     cov = s2 * cov_unit / np.outer(safe, safe)
     sigma = np.sqrt(np.maximum(np.diag(cov), 0.0))
     in_null = np.zeros(k, dtype=bool)
@@ -636,71 +691,117 @@ def fit(measurements: Measurements, free: Sequence[str] = ("EI", "GA", "K_rT"), 
         values[u.label] = v
         if u.log:
             stderr[u.label] = float(v * si)
-            ci95[u.label] = ((_exp(xi - tq * si), _exp(xi + tq * si))
-                             if math.isfinite(si) else (0.0, math.inf))
+            ci95[u.label] = (
+                (_exp(xi - tq * si), _exp(xi + tq * si)) if math.isfinite(si) else (0.0, math.inf)
+            )
         else:
             stderr[u.label] = float(u.scale * si)
-            ci95[u.label] = ((u.scale * (xi - tq * si), u.scale * (xi + tq * si))
-                             if math.isfinite(si) else (-math.inf, math.inf))
+            ci95[u.label] = (
+                (u.scale * (xi - tq * si), u.scale * (xi + tq * si))
+                if math.isfinite(si)
+                else (-math.inf, math.inf)
+            )
 
-    warnings = _identifiability(unknowns, x, sigma, norms / math.sqrt(n), corr, in_null,
-                                res.active_mask, cond)
+    warnings = _identifiability(
+        unknowns, x, sigma, norms / math.sqrt(n), corr, in_null, res.active_mask, cond
+    )
     if state["failures"]:
-        notes.append(f"{state['failures']} trial point(s) could not be solved and were "
-                     f"rejected (first: {state['first_failure']})")
+        notes.append(
+            f"{state['failures']} trial point(s) could not be solved and were "
+            f"rejected (first: {state['first_failure']})"
+        )
 
     dF = F - m.load
     dc = c - m.counter_deflection
-    rms_F = float(np.sqrt(np.nanmean(dF ** 2))) if np.any(np.isfinite(dF)) else math.nan
-    rms_c = float(np.sqrt(np.nanmean(dc ** 2))) if np.any(np.isfinite(dc)) else math.nan
+    rms_F = float(np.sqrt(np.nanmean(dF**2))) if np.any(np.isfinite(dF)) else math.nan
+    rms_c = float(np.sqrt(np.nanmean(dc**2))) if np.any(np.isfinite(dc)) else math.nan
     curves = tuple(pm.plot_curve(p) for pm, p in zip(models, params, strict=True))
     first = pressures.index(float(m.pressure[0]))
     return FitResult(
         params=params[first],
         params_by_pressure=tuple(zip(pressures, params, strict=True)),
-        free=tuple(u.label for u in unknowns), values=values, stderr=stderr, ci95=ci95,
-        correlation=corr, residual_load=dF, residual_counter_deflection=dc, rms_load_N=rms_F,
-        rms_counter_deflection_m=rms_c, condition_number=cond, warnings=tuple(warnings),
-        notes=tuple(notes), nfev=state["nfev"], success=bool(res.status > 0),
-        message=str(res.message), curves=curves, measurements=m)
+        free=tuple(u.label for u in unknowns),
+        values=values,
+        stderr=stderr,
+        ci95=ci95,
+        correlation=corr,
+        residual_load=dF,
+        residual_counter_deflection=dc,
+        rms_load_N=rms_F,
+        rms_counter_deflection_m=rms_c,
+        condition_number=cond,
+        warnings=tuple(warnings),
+        notes=tuple(notes),
+        nfev=state["nfev"],
+        success=bool(res.status > 0),
+        message=str(res.message),
+        curves=curves,
+        measurements=m,
+    )
 
 
-def _identifiability(unknowns: list[_Unknown], x: np.ndarray, sigma: np.ndarray,
-                     sensitivity: np.ndarray, corr: np.ndarray, in_null: np.ndarray,
-                     active: np.ndarray, cond: float) -> list[str]:
+def _identifiability(
+    unknowns: list[_Unknown],
+    x: np.ndarray,
+    sigma: np.ndarray,
+    sensitivity: np.ndarray,
+    corr: np.ndarray,
+    in_null: np.ndarray,
+    active: np.ndarray,
+    cond: float,
+) -> list[str]:
     out = []
     for i, u in enumerate(unknowns):
         if sensitivity[i] < _SENSITIVITY_LIMIT:
-            out.append(f"{u.label} is not identifiable from these data: a 100 % change of it "
-                       f"moves the model by {100 * sensitivity[i]:.2g} % of the measured scale "
-                       "(fix it, or add data it affects)")
+            out.append(
+                f"{u.label} is not identifiable from these data: a 100 % change of it "
+                f"moves the model by {100 * sensitivity[i]:.2g} % of the measured scale "
+                "(fix it, or add data it affects)"
+            )
         elif in_null[i]:
-            out.append(f"{u.label} is not identifiable from these data: only a combination "
-                       f"with other parameters is (condition number {cond:.3g})")
+            out.append(
+                f"{u.label} is not identifiable from these data: only a combination "
+                f"with other parameters is (condition number {cond:.3g})"
+            )
         elif sigma[i] > _STDERR_LIMIT:
             ratio = _exp(1.96 * sigma[i]) if u.log else math.nan
-            span = (f"its 95 % interval spans ×1/{ratio:.3g} … ×{ratio:.3g}" if u.log else
-                    f"its standard error is {100 * sigma[i]:.3g} % of P·b")
-            out.append(f"{u.label} is poorly determined by these data: {span} (fix it, or "
-                       "add data it affects)")
+            span = (
+                f"its 95 % interval spans ×1/{ratio:.3g} … ×{ratio:.3g}"
+                if u.log
+                else f"its standard error is {100 * sigma[i]:.3g} % of P·b"
+            )
+            out.append(
+                f"{u.label} is poorly determined by these data: {span} (fix it, or "
+                "add data it affects)"
+            )
         if active[i] != 0:
             side = "lower" if active[i] < 0 else "upper"
-            out.append(f"{u.label} ended at its {side} bound {u.value(float(x[i])):.4g} "
-                       f"{fitted_parameter_units()[u.name]}: the best fit may lie beyond it; "
-                       "its interval is not meaningful")
+            out.append(
+                f"{u.label} ended at its {side} bound {u.value(float(x[i])):.4g} "
+                f"{fitted_parameter_units()[u.name]}: the best fit may lie beyond it; "
+                "its interval is not meaningful"
+            )
     for i in range(len(unknowns)):
         for j in range(i + 1, len(unknowns)):
             if abs(corr[i, j]) > _CORRELATION_LIMIT:
-                out.append(f"{unknowns[i].label} and {unknowns[j].label} are strongly "
-                           f"correlated (ρ = {corr[i, j]:+.3f}): the data determine a "
-                           "combination of them better than each")
+                out.append(
+                    f"{unknowns[i].label} and {unknowns[j].label} are strongly "
+                    f"correlated (ρ = {corr[i, j]:+.3f}): the data determine a "
+                    "combination of them better than each"
+                )
     return out
 
 
-def synthetic_measurements(params: TireParams, pressures_Pa: Sequence[float],
-                           deflections_m: Sequence[float], *, noise: float = 0.0,
-                           counter_deflection: bool = False, seed: int = 0,
-                           **options: object) -> Measurements:
+def synthetic_measurements(
+    params: TireParams,
+    pressures_Pa: Sequence[float],
+    deflections_m: Sequence[float],
+    *,
+    noise: float = 0.0,
+    counter_deflection: bool = False,
+    seed: int = 0,
+    **options: object,
+) -> Measurements:
     """Measurements computed from known parameters (exact solves), optionally with noise.
 
     For tests, benchmarks and demonstrations of :func:`fit`.
@@ -737,6 +838,7 @@ def synthetic_measurements(params: TireParams, pressures_Pa: Sequence[float],
             c.append(sol.counter_deflection)
     F_arr = np.array(F) * (1.0 + noise * rng.standard_normal(len(F)))
     c_arr = np.array(c)
-    c_arr = c_arr + noise * float(np.sqrt(np.mean(c_arr ** 2))) * rng.standard_normal(len(c))
-    return Measurements.from_arrays(P, D, F_arr, c_arr if counter_deflection else None,
-                                    source="<synthetic>")
+    c_arr = c_arr + noise * float(np.sqrt(np.mean(c_arr**2))) * rng.standard_normal(len(c))
+    return Measurements.from_arrays(
+        P, D, F_arr, c_arr if counter_deflection else None, source="<synthetic>"
+    )

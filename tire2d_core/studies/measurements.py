@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MeasurementError
+
 __all__ = [
     "COLUMNS",
     "MAX_BYTES",
@@ -52,13 +53,11 @@ MAX_ROWS = 10_000
 MAX_PRESSURES = 10
 
 # Plausibility limits that catch a wrong unit (the model's own ranges are wider).
-_MAX_PRESSURE_BAR = 10.0        # TireParams.P ≤ 1e6 Pa
-_MIN_MAX_DEFLECTION_MM = 0.5    # a largest deflection below 0.5 mm: given in metres
-_MAX_DEFLECTION_MM = 1000.0     # beyond the largest belt radius: given in µm
-_MAX_LOAD_KN = 500.0            # more than any tire: given in newtons
+_MAX_PRESSURE_BAR = 10.0  # TireParams.P ≤ 1e6 Pa
+_MIN_MAX_DEFLECTION_MM = 0.5  # a largest deflection below 0.5 mm: given in metres
+_MAX_DEFLECTION_MM = 1000.0  # beyond the largest belt radius: given in µm
+_MAX_LOAD_KN = 500.0  # more than any tire: given in newtons
 _MAX_COUNTER_MM = 100.0
-
-
 
 
 @dataclass(frozen=True, eq=False)
@@ -89,8 +88,9 @@ class Measurements:
     source: str = "<data>"
 
     @classmethod
-    def from_arrays(cls, pressure_Pa, deflection_m, load_N, counter_deflection_m=None,
-                    source: str = "<data>") -> Measurements:
+    def from_arrays(
+        cls, pressure_Pa, deflection_m, load_N, counter_deflection_m=None, source: str = "<data>"
+    ) -> Measurements:
         """Build from SI arrays (nan = not measured), with the checks of the CSV reader."""
         P = np.asarray(pressure_Pa, dtype=float).ravel()
         n = P.size
@@ -98,9 +98,18 @@ class Measurements:
         F = _column(load_N, n, "load_N")
         c = _column(counter_deflection_m, n, "counter_deflection_m")
         m = cls(P, D, F, c, np.zeros(n, dtype=int), source)
-        rows = [(i + 1, {"pressure_bar": P[i] / 1e5, "deflection_mm": D[i] * 1e3,
-                         "load_kN": F[i] / 1e3, "counter_deflection_mm": c[i] * 1e3})
-                for i in range(n)]
+        rows = [
+            (
+                i + 1,
+                {
+                    "pressure_bar": P[i] / 1e5,
+                    "deflection_mm": D[i] * 1e3,
+                    "load_kN": F[i] / 1e3,
+                    "counter_deflection_mm": c[i] * 1e3,
+                },
+            )
+            for i in range(n)
+        ]
         _check_rows(rows, source, label="point")
         _check_overall(m, source)
         return m
@@ -125,14 +134,22 @@ class Measurements:
 
     def to_csv(self) -> str:
         """The points as CSV text in the format :func:`read_measurements` reads."""
+
         def cell(x: float, scale: float) -> str:
             return "" if math.isnan(x) else f"{x * scale:.10g}"
 
         rows = [", ".join(COLUMNS)]
         for i in range(len(self)):
-            rows.append(", ".join((cell(self.pressure[i], 1e-5), cell(self.deflection[i], 1e3),
-                                   cell(self.load[i], 1e-3),
-                                   cell(self.counter_deflection[i], 1e3))))
+            rows.append(
+                ", ".join(
+                    (
+                        cell(self.pressure[i], 1e-5),
+                        cell(self.deflection[i], 1e3),
+                        cell(self.load[i], 1e-3),
+                        cell(self.counter_deflection[i], 1e3),
+                    )
+                )
+            )
         return "\n".join(rows) + "\n"
 
     def where(self, index: int) -> str:
@@ -166,9 +183,12 @@ def _header(cells: list[str], where: str) -> list[str]:
         if key is None:
             stem = name.lower().rsplit("_", 1)[0]
             hint = next((k for k in COLUMNS if k.rsplit("_", 1)[0].lower() == stem), None)
-            fix = (f"give it as {hint!r} ({COLUMNS[hint][1]} are not accepted: the unit is "
-                   f"{hint.rsplit('_', 1)[1]})" if hint else
-                   f"the columns are {', '.join(COLUMNS)}")
+            fix = (
+                f"give it as {hint!r} ({COLUMNS[hint][1]} are not accepted: the unit is "
+                f"{hint.rsplit('_', 1)[1]})"
+                if hint
+                else f"the columns are {', '.join(COLUMNS)}"
+            )
             raise MeasurementError(f"{where}: unknown column {name!r}; {fix}")
         if key in out:
             raise MeasurementError(f"{where}: column {key!r} appears twice")
@@ -177,7 +197,8 @@ def _header(cells: list[str], where: str) -> list[str]:
     if missing:
         raise MeasurementError(
             f"{where}: missing column(s) {', '.join(missing)}; the header must name "
-            f"{', '.join(_REQUIRED)} and optionally counter_deflection_mm")
+            f"{', '.join(_REQUIRED)} and optionally counter_deflection_mm"
+        )
     return out
 
 
@@ -199,73 +220,91 @@ def _check_rows(rows: list[tuple[int, dict[str, float]]], source: str, label: st
     problems: list[str] = []
     for line, v in rows:
         where = f"{source} line {line}" if label == "line" else f"{label} {line}"
-        p, d, f, c = (v["pressure_bar"], v["deflection_mm"], v["load_kN"],
-                      v["counter_deflection_mm"])
+        p, d, f, c = (
+            v["pressure_bar"],
+            v["deflection_mm"],
+            v["load_kN"],
+            v["counter_deflection_mm"],
+        )
         msg = None
         if math.isnan(p):
             msg = "pressure_bar is empty"
         elif not math.isfinite(p) or not 0.0 <= p <= _MAX_PRESSURE_BAR:
-            msg = (f"pressure_bar = {p:g} is out of range [0, {_MAX_PRESSURE_BAR:g}] bar"
-                   + (" (it looks like kPa or Pa: give bar, e.g. 2 for 200 kPa)"
-                      if p > _MAX_PRESSURE_BAR else ""))
+            msg = f"pressure_bar = {p:g} is out of range [0, {_MAX_PRESSURE_BAR:g}] bar" + (
+                " (it looks like kPa or Pa: give bar, e.g. 2 for 200 kPa)"
+                if p > _MAX_PRESSURE_BAR
+                else ""
+            )
         elif math.isnan(f):
             msg = "load_kN is empty"
         elif not math.isfinite(f) or f <= 0.0:
             msg = f"load_kN = {f:g} must be positive (the load pressing the tire down, kN)"
         elif f > _MAX_LOAD_KN:
-            msg = (f"load_kN = {f:g} kN is implausibly large (over {_MAX_LOAD_KN:g} kN; "
-                   "it looks like newtons: give kN)")
+            msg = (
+                f"load_kN = {f:g} kN is implausibly large (over {_MAX_LOAD_KN:g} kN; "
+                "it looks like newtons: give kN)"
+            )
         elif math.isnan(d) and math.isnan(c):
             msg = "neither deflection_mm nor counter_deflection_mm is given"
         elif not math.isnan(d) and (not math.isfinite(d) or d <= 0.0):
             msg = f"deflection_mm = {d:g} must be positive (mm, from the inflated tire)"
         elif not math.isnan(d) and d > _MAX_DEFLECTION_MM:
-            msg = (f"deflection_mm = {d:g} is implausibly large (over {_MAX_DEFLECTION_MM:g} "
-                   "mm; give mm)")
+            msg = (
+                f"deflection_mm = {d:g} is implausibly large (over {_MAX_DEFLECTION_MM:g} "
+                "mm; give mm)"
+            )
         elif not math.isnan(c) and (not math.isfinite(c) or abs(c) > _MAX_COUNTER_MM):
-            msg = (f"counter_deflection_mm = {c:g} is implausibly large (over "
-                   f"{_MAX_COUNTER_MM:g} mm; give mm)")
+            msg = (
+                f"counter_deflection_mm = {c:g} is implausibly large (over "
+                f"{_MAX_COUNTER_MM:g} mm; give mm)"
+            )
         if msg:
             problems.append(f"{where}: {msg}")
     if problems:
-        more = (f" (and {len(problems) - 1} more line(s) with problems)"
-                if len(problems) > 1 else "")
+        more = f" (and {len(problems) - 1} more line(s) with problems)" if len(problems) > 1 else ""
         raise MeasurementError(problems[0] + more)
 
 
 def _check_overall(m: Measurements, source: str) -> None:
     if len(m) == 0:
-        raise MeasurementError(f"{source}: no measurements (only a header); add lines of "
-                               f"{', '.join(_REQUIRED)}")
+        raise MeasurementError(
+            f"{source}: no measurements (only a header); add lines of {', '.join(_REQUIRED)}"
+        )
     if len(m) > MAX_ROWS:
-        raise MeasurementError(f"{source}: {len(m)} measurements is more than the limit of "
-                               f"{MAX_ROWS}")
+        raise MeasurementError(
+            f"{source}: {len(m)} measurements is more than the limit of {MAX_ROWS}"
+        )
     if m.pressures.size > MAX_PRESSURES:
-        raise MeasurementError(f"{source}: {m.pressures.size} distinct pressures is more than "
-                               f"the limit of {MAX_PRESSURES}")
+        raise MeasurementError(
+            f"{source}: {m.pressures.size} distinct pressures is more than "
+            f"the limit of {MAX_PRESSURES}"
+        )
     d = m.deflection[np.isfinite(m.deflection)]
     if d.size and d.max() < _MIN_MAX_DEFLECTION_MM * 1e-3:
         i = int(np.nanargmax(m.deflection))
         raise MeasurementError(
             f"{m.where(i)}: the largest deflection_mm is {d.max() * 1e3:g}; that looks like "
-            "metres: give millimetres (e.g. 24.1 for 0.0241 m)")
+            "metres: give millimetres (e.g. 24.1 for 0.0241 m)"
+        )
     c = m.counter_deflection[np.isfinite(m.counter_deflection)]
     if c.size and np.abs(c).max() < 1e-6 and np.any(c != 0.0):
         raise MeasurementError(
             f"{source}: the largest counter_deflection_mm is {np.abs(c).max() * 1e3:g}; that "
-            "looks like metres: give millimetres")
+            "looks like metres: give millimetres"
+        )
 
 
 def _read_text(source: str | Path | bytes, name: str | None) -> tuple[str, str]:
     if isinstance(source, bytes):
         if len(source) > MAX_BYTES:
-            raise MeasurementError(f"{name or '<upload>'}: {len(source)} bytes is more than "
-                                   f"the limit of {MAX_BYTES} bytes (1 MB)")
+            raise MeasurementError(
+                f"{name or '<upload>'}: {len(source)} bytes is more than "
+                f"the limit of {MAX_BYTES} bytes (1 MB)"
+            )
         try:
             return source.decode("utf-8-sig"), "<upload>"
         except UnicodeDecodeError:
-            raise MeasurementError(f"{name or '<upload>'}: not a text (UTF-8) CSV file") \
-                from None
+            raise MeasurementError(f"{name or '<upload>'}: not a text (UTF-8) CSV file") from None
     if isinstance(source, str) and ("\n" in source or "," in source or ";" in source):
         if len(source.encode()) > MAX_BYTES:
             raise MeasurementError(f"<text>: more than the limit of {MAX_BYTES} bytes (1 MB)")
@@ -276,8 +315,9 @@ def _read_text(source: str | Path | bytes, name: str | None) -> tuple[str, str]:
     except OSError as e:
         raise MeasurementError(f"{path}: cannot read ({e.strerror})") from None
     if size > MAX_BYTES:
-        raise MeasurementError(f"{path}: {size} bytes is more than the limit of {MAX_BYTES} "
-                               "bytes (1 MB)")
+        raise MeasurementError(
+            f"{path}: {size} bytes is more than the limit of {MAX_BYTES} bytes (1 MB)"
+        )
     try:
         return path.read_bytes().decode("utf-8-sig"), path.name
     except UnicodeDecodeError:
@@ -312,15 +352,21 @@ def read_measurements(source: str | Path | bytes, name: str | None = None) -> Me
     """
     text, src = _read_text(source, name)
     src = name or src
-    lines = [(i + 1, ln) for i, ln in enumerate(text.splitlines())
-             if ln.strip() and not ln.lstrip().startswith("#")]
+    lines = [
+        (i + 1, ln)
+        for i, ln in enumerate(text.splitlines())
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
     if not lines:
-        raise MeasurementError(f"{src}: the file is empty; it needs a header "
-                               f"({', '.join(_REQUIRED)}[, counter_deflection_mm]) and lines "
-                               "of values")
+        raise MeasurementError(
+            f"{src}: the file is empty; it needs a header "
+            f"({', '.join(_REQUIRED)}[, counter_deflection_mm]) and lines "
+            "of values"
+        )
     if len(lines) - 1 > MAX_ROWS:
-        raise MeasurementError(f"{src}: {len(lines) - 1} lines is more than the limit of "
-                               f"{MAX_ROWS}")
+        raise MeasurementError(
+            f"{src}: {len(lines) - 1} lines is more than the limit of {MAX_ROWS}"
+        )
     delim = _delimiter(lines[0][1])
     reader = csv.reader(io.StringIO("\n".join(ln for _, ln in lines)), delimiter=delim)
     rows = list(reader)
@@ -329,16 +375,22 @@ def read_measurements(source: str | Path | bytes, name: str | None = None) -> Me
     for (line, _), cells in zip(lines[1:], rows[1:], strict=True):
         where = f"{src} line {line}"
         if len(cells) != len(columns):
-            raise MeasurementError(f"{where}: {len(cells)} values for {len(columns)} columns "
-                                   f"({', '.join(columns)})")
+            raise MeasurementError(
+                f"{where}: {len(cells)} values for {len(columns)} columns ({', '.join(columns)})"
+            )
         v = {k: math.nan for k in COLUMNS}
         for key, cell in zip(columns, cells, strict=True):
             v[key] = _number(cell, key, where)
         values.append((line, v))
     _check_rows(values, src, label="line")
     arr = {k: np.array([v[k] for _, v in values], dtype=float) * COLUMNS[k][0] for k in COLUMNS}
-    m = Measurements(pressure=arr["pressure_bar"], deflection=arr["deflection_mm"],
-                     load=arr["load_kN"], counter_deflection=arr["counter_deflection_mm"],
-                     line=np.array([ln for ln, _ in values], dtype=int), source=src)
+    m = Measurements(
+        pressure=arr["pressure_bar"],
+        deflection=arr["deflection_mm"],
+        load=arr["load_kN"],
+        counter_deflection=arr["counter_deflection_mm"],
+        line=np.array([ln for ln, _ in values], dtype=int),
+        source=src,
+    )
     _check_overall(m, src)
     return m

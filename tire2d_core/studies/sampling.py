@@ -24,8 +24,15 @@ import numpy as np
 from ..errors import SpecError
 from ..model.params import PRESETS, ParamSpec, TireParams, parameter_specs, preset
 
-__all__ = ["ParamRange", "SamplingSpec", "parse_spec", "sample_values",
-           "METHODS", "SCALES", "MAX_DESIGNS"]
+__all__ = [
+    "ParamRange",
+    "SamplingSpec",
+    "parse_spec",
+    "sample_values",
+    "METHODS",
+    "SCALES",
+    "MAX_DESIGNS",
+]
 
 #: Sampling methods: Latin hypercube and full-factorial grid.
 METHODS = ("lhs", "grid")
@@ -33,8 +40,6 @@ METHODS = ("lhs", "grid")
 SCALES = ("linear", "log")
 #: Largest sweep a spec may ask for (the issue's upper end, 10^7 designs).
 MAX_DESIGNS = 10_000_000
-
-
 
 
 @dataclass(frozen=True)
@@ -105,8 +110,13 @@ class SamplingSpec:
             if r.levels is not None:
                 entry["levels"] = r.levels
             ranges[r.name] = entry
-        return {"method": self.method, "n": self.n, "seed": self.seed, "base": self.base,
-                "ranges": ranges}
+        return {
+            "method": self.method,
+            "n": self.n,
+            "seed": self.seed,
+            "base": self.base,
+            "ranges": ranges,
+        }
 
 
 def _number(where: str, value: Any) -> float:
@@ -131,31 +141,41 @@ def _parse_range(name: str, entry: Any, specs: Mapping[str, ParamSpec]) -> Param
         raise SpecError(f"ranges: unknown parameter {name!r}; known: {', '.join(specs)}")
     spec = specs[name]
     if not isinstance(entry, Mapping):
-        raise SpecError(f"ranges.{name} must be an object like "
-                        f'{{"min": ..., "max": ..., "scale": "log"}}, got {entry!r}')
+        raise SpecError(
+            f"ranges.{name} must be an object like "
+            f'{{"min": ..., "max": ..., "scale": "log"}}, got {entry!r}'
+        )
     unknown = set(entry) - {"min", "max", "scale", "levels"}
     if unknown:
-        raise SpecError(f"ranges.{name}: unknown key(s) {sorted(unknown)}; allowed: min, max, "
-                        "scale, levels")
+        raise SpecError(
+            f"ranges.{name}: unknown key(s) {sorted(unknown)}; allowed: min, max, scale, levels"
+        )
     for key in ("min", "max"):
         if key not in entry:
-            raise SpecError(f"ranges.{name}: missing {key!r} (SI, allowed range "
-                            f"{spec.range_text()})")
+            raise SpecError(
+                f"ranges.{name}: missing {key!r} (SI, allowed range {spec.range_text()})"
+            )
     lo = _number(f"ranges.{name}.min", entry["min"])
     hi = _number(f"ranges.{name}.max", entry["max"])
     for key, v in (("min", lo), ("max", hi)):
         if not spec.minimum <= v <= spec.maximum:
-            raise SpecError(f"ranges.{name}.{key} = {v:g} {spec.unit} is outside the allowed "
-                            f"range of {name}, {spec.range_text()}")
+            raise SpecError(
+                f"ranges.{name}.{key} = {v:g} {spec.unit} is outside the allowed "
+                f"range of {name}, {spec.range_text()}"
+            )
     if not lo < hi:
-        raise SpecError(f"ranges.{name}: min = {lo:g} must be less than max = {hi:g} "
-                        f"(a fixed value belongs in the base design, not in a range)")
+        raise SpecError(
+            f"ranges.{name}: min = {lo:g} must be less than max = {hi:g} "
+            f"(a fixed value belongs in the base design, not in a range)"
+        )
     scale = entry.get("scale", "log" if spec.log else "linear")
     if scale not in SCALES:
         raise SpecError(f"ranges.{name}.scale = {scale!r}; choose one of {', '.join(SCALES)}")
     if scale == "log" and lo <= 0.0:
-        raise SpecError(f"ranges.{name}: a log scale needs min > 0, got min = {lo:g}; use "
-                        f'"scale": "linear" or a positive min')
+        raise SpecError(
+            f"ranges.{name}: a log scale needs min > 0, got min = {lo:g}; use "
+            f'"scale": "linear" or a positive min'
+        )
     levels = entry.get("levels")
     if levels is not None:
         levels = _integer(f"ranges.{name}.levels", levels, 2)
@@ -167,23 +187,27 @@ def _grid_levels(ranges: tuple[ParamRange, ...], n: int | None) -> tuple[int, ..
     if all(g is not None for g in given):
         total = math.prod(given)  # type: ignore[arg-type]
         if n is not None and n != total:
-            raise SpecError(f"grid: n = {n} but the levels given multiply to {total}; "
-                            "drop n or make them agree")
+            raise SpecError(
+                f"grid: n = {n} but the levels given multiply to {total}; drop n or make them agree"
+            )
         return tuple(given)  # type: ignore[arg-type]
     if any(g is not None for g in given):
         missing = [r.name for r in ranges if r.levels is None]
-        raise SpecError(f"grid: give 'levels' for every range or for none (missing for "
-                        f"{', '.join(missing)})")
+        raise SpecError(
+            f"grid: give 'levels' for every range or for none (missing for {', '.join(missing)})"
+        )
     if n is None:
         raise SpecError("grid: give n (a k-th power for k ranges) or 'levels' per range")
     k = len(ranges)
     per = round(n ** (1.0 / k))
-    if per ** k != n or per < 2:
+    if per**k != n or per < 2:
         lower = max(2, math.floor(n ** (1.0 / k)))
-        options = sorted({lower ** k, (lower + 1) ** k})
-        raise SpecError(f"grid: n = {n} is not L**{k} for an integer L ≥ 2 (L levels for "
-                        f"each of the {k} ranges); use n = {' or '.join(map(str, options))}, "
-                        "or give 'levels' per range")
+        options = sorted({lower**k, (lower + 1) ** k})
+        raise SpecError(
+            f"grid: n = {n} is not L**{k} for an integer L ≥ 2 (L levels for "
+            f"each of the {k} ranges); use n = {' or '.join(map(str, options))}, "
+            "or give 'levels' per range"
+        )
     return (per,) * k
 
 
@@ -199,8 +223,9 @@ def parse_spec(data: Mapping[str, Any]) -> SamplingSpec:
         raise SpecError(f"a sampling spec must be a JSON object, got {type(data).__name__}")
     unknown = set(data) - {"method", "n", "seed", "base", "ranges"}
     if unknown:
-        raise SpecError(f"unknown key(s) {sorted(unknown)} in the spec; allowed: method, n, "
-                        "seed, base, ranges")
+        raise SpecError(
+            f"unknown key(s) {sorted(unknown)} in the spec; allowed: method, n, seed, base, ranges"
+        )
     method = data.get("method", "lhs")
     if method not in METHODS:
         raise SpecError(f"method = {method!r}; choose one of {', '.join(METHODS)}")
@@ -210,8 +235,10 @@ def parse_spec(data: Mapping[str, Any]) -> SamplingSpec:
     seed = _integer("seed", data.get("seed", 0), 0)
     raw = data.get("ranges")
     if not isinstance(raw, Mapping) or not raw:
-        raise SpecError("ranges: give at least one parameter range, e.g. "
-                        '"ranges": {"EI": {"min": 1, "max": 50}}')
+        raise SpecError(
+            "ranges: give at least one parameter range, e.g. "
+            '"ranges": {"EI": {"min": 1, "max": 50}}'
+        )
     specs = {s.name: s for s in parameter_specs()}
     ranges = tuple(_parse_range(name, entry, specs) for name, entry in raw.items())
     n = data.get("n")
@@ -219,8 +246,10 @@ def parse_spec(data: Mapping[str, Any]) -> SamplingSpec:
         n = _integer("n", n, 1)
     if method == "grid":
         levels = _grid_levels(ranges, n)
-        ranges = tuple(ParamRange(r.name, r.minimum, r.maximum, r.scale, lv)
-                       for r, lv in zip(ranges, levels, strict=True))
+        ranges = tuple(
+            ParamRange(r.name, r.minimum, r.maximum, r.scale, lv)
+            for r, lv in zip(ranges, levels, strict=True)
+        )
         n = math.prod(levels)
     else:
         if n is None:
@@ -228,8 +257,9 @@ def parse_spec(data: Mapping[str, Any]) -> SamplingSpec:
         if any(r.levels is not None for r in ranges):
             raise SpecError("'levels' is for method \"grid\"; a Latin hypercube takes n")
     if n > MAX_DESIGNS:
-        raise SpecError(f"n = {n} designs is more than the {MAX_DESIGNS:.0e} a sweep takes; "
-                        "split the study")
+        raise SpecError(
+            f"n = {n} designs is more than the {MAX_DESIGNS:.0e} a sweep takes; split the study"
+        )
     return SamplingSpec(method=method, n=n, seed=seed, base=base, ranges=ranges)
 
 

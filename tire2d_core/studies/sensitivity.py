@@ -36,10 +36,20 @@ __all__ = [
 ]
 
 #: The inputs a sensitivity study covers: the seven stiffnesses, P, R and b.
-SENSITIVITY_NAMES: tuple[str, ...] = ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p", "P",
-                                      "R", "b")
+SENSITIVITY_NAMES: tuple[str, ...] = (
+    "EA",
+    "EI",
+    "GA",
+    "K_theta",
+    "K_rT",
+    "K_rC",
+    "F_p",
+    "P",
+    "R",
+    "b",
+)
 #: Default levels of :func:`parameter_sweep`: ×0.5 … ×2 in equal ratios.
-DEFAULT_FACTORS: tuple[float, ...] = (0.5, 2 ** -0.5, 1.0, 2 ** 0.5, 2.0)
+DEFAULT_FACTORS: tuple[float, ...] = (0.5, 2**-0.5, 1.0, 2**0.5, 2.0)
 
 _THETA_MIN, _THETA_MAX = 0.05, THETA_L_MAX_DEG  # bracket of the contact half-angle [deg]
 
@@ -97,10 +107,13 @@ def _spec(name: str):
     return specs[name]
 
 
-def parameter_sweep(params: TireParams, name: str,
-                    factors: Sequence[float] = DEFAULT_FACTORS,
-                    theta_L_deg: Sequence[float] | None = None, **options: object
-                    ) -> ParameterSweep:
+def parameter_sweep(
+    params: TireParams,
+    name: str,
+    factors: Sequence[float] = DEFAULT_FACTORS,
+    theta_L_deg: Sequence[float] | None = None,
+    **options: object,
+) -> ParameterSweep:
     """Vary one input over ``factors`` × its base value (thesis Figs. 4.1–4.13).
 
     Parameters
@@ -124,12 +137,15 @@ def parameter_sweep(params: TireParams, name: str,
     spec = _spec(name)
     base = getattr(params, name)
     if base == 0.0:
-        raise InputError(f"{name} is 0 in this design, so every level (a multiple of it) is 0; "
-                         f"give {name} a positive value first (range {spec.range_text()})")
+        raise InputError(
+            f"{name} is 0 in this design, so every level (a multiple of it) is 0; "
+            f"give {name} a positive value first (range {spec.range_text()})"
+        )
     f = np.asarray(factors, dtype=float)
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0.0):
-        raise InputError("factors must be positive numbers, got "
-                         f"[{', '.join(f'{float(k):g}' for k in factors)}]")
+        raise InputError(
+            f"factors must be positive numbers, got [{', '.join(f'{float(k):g}' for k in factors)}]"
+        )
     curves = []
     for k in f:
         try:
@@ -153,7 +169,8 @@ def _solve_at(params: TireParams, target: float, attr: str, **options: object) -
         sol_hi = getattr(solve(params, _THETA_MAX, n_theta=3, **options), attr)
         raise InputError(
             f"{attr} = {target:g} m is outside what θ_L in [{_THETA_MIN}, {_THETA_MAX}] deg "
-            f"gives for this design ([{sol_lo:g}, {sol_hi:g}] m)")
+            f"gives for this design ([{sol_lo:g}, {sol_hi:g}] m)"
+        )
     theta = brentq(gap, _THETA_MIN, _THETA_MAX, xtol=1e-12, rtol=1e-13)
     return solve(params, theta, n_theta=3, **options)
 
@@ -166,8 +183,9 @@ def solve_at_deflection(params: TireParams, deflection_m: float, **options: obje
     return _solve_at(params, float(deflection_m), "deflection", **options)
 
 
-def solve_at_counter_deflection(params: TireParams, counter_deflection_m: float,
-                                **options: object) -> Solution:
+def solve_at_counter_deflection(
+    params: TireParams, counter_deflection_m: float, **options: object
+) -> Solution:
     """The loaded tire at a prescribed counter-deflection u_r(π) − u_r0 [m]."""
     return _solve_at(params, float(counter_deflection_m), "counter_deflection", **options)
 
@@ -188,9 +206,13 @@ def _log_derivative(params: TireParams, name: str, rel_step: float, load) -> flo
     return (math.log(f_hi) - math.log(f_lo)) / (math.log(hi_v) - math.log(lo_v))
 
 
-def normalized_sensitivities(params: TireParams, deflection_m: float,
-                             names: Sequence[str] = SENSITIVITY_NAMES, rel_step: float = 1e-3,
-                             **options: object) -> tuple[Sensitivity, ...]:
+def normalized_sensitivities(
+    params: TireParams,
+    deflection_m: float,
+    names: Sequence[str] = SENSITIVITY_NAMES,
+    rel_step: float = 1e-3,
+    **options: object,
+) -> tuple[Sensitivity, ...]:
     """∂ln F/∂ln p of each input at a chosen deflection, for a tornado chart.
 
     Parameters
@@ -213,12 +235,20 @@ def normalized_sensitivities(params: TireParams, deflection_m: float,
     out = []
     for name in names:
         s_d = _log_derivative(
-            params, name, rel_step,
-            lambda p: solve_at_deflection(p, deflection_m, **options).load)
+            params, name, rel_step, lambda p: solve_at_deflection(p, deflection_m, **options).load
+        )
         s_c = _log_derivative(
-            params, name, rel_step,
-            lambda p: solve_at_counter_deflection(p, counter, **options).load)
-        out.append(Sensitivity(name=name, load_at_deflection=s_d,
-                               load_at_counter_deflection=s_c,
-                               base_value=float(getattr(params, name))))
+            params,
+            name,
+            rel_step,
+            lambda p: solve_at_counter_deflection(p, counter, **options).load,
+        )
+        out.append(
+            Sensitivity(
+                name=name,
+                load_at_deflection=s_d,
+                load_at_counter_deflection=s_c,
+                base_value=float(getattr(params, name)),
+            )
+        )
     return tuple(out)

@@ -41,15 +41,23 @@ from typing import Any, TextIO
 import numpy as np
 import pyarrow as pa
 
-from ..model.params import PRESETS, TireParams, parameter_specs, preset
 from ..errors import InputError, SpecError, SweepError
+from ..model.params import PRESETS, TireParams, parameter_specs, preset
 from .sampling import SamplingSpec, parse_spec, sample_values
 from .sweep_outputs import SweepSettings, evaluate_rows, output_names
 from .sweep_store import FORMAT, ChunkStore, parts_dir_for, read_sweep_metadata
 
-__all__ = ["DesignTable", "SweepSettings", "SweepReport",
-           "run_sweep", "compute_chunk", "PARAM_NAMES", "DEFAULT_CHUNK_SIZE",
-           "read_sweep_metadata", "parts_dir_for"]
+__all__ = [
+    "DesignTable",
+    "SweepSettings",
+    "SweepReport",
+    "run_sweep",
+    "compute_chunk",
+    "PARAM_NAMES",
+    "DEFAULT_CHUNK_SIZE",
+    "read_sweep_metadata",
+    "parts_dir_for",
+]
 
 #: Input columns, in :func:`parameter_specs` order.
 PARAM_NAMES: tuple[str, ...] = tuple(s.name for s in parameter_specs())
@@ -59,6 +67,7 @@ _STATUS_COLUMNS = ("status", "error", "warnings")
 
 
 # ---------------------------------------------------------------------------- designs
+
 
 @dataclass(frozen=True, eq=False)
 class DesignTable:
@@ -101,8 +110,9 @@ class DesignTable:
     def from_params(cls, designs: Iterable[TireParams]) -> DesignTable:
         """From a sequence of parameter sets."""
         rows = [[getattr(p, n) for n in PARAM_NAMES] for p in designs]
-        return cls(np.array(rows, dtype=float).reshape(-1, len(PARAM_NAMES)),
-                   source={"kind": "params"})
+        return cls(
+            np.array(rows, dtype=float).reshape(-1, len(PARAM_NAMES)), source={"kind": "params"}
+        )
 
     @classmethod
     def from_spec(cls, spec: SamplingSpec | Mapping[str, Any]) -> DesignTable:
@@ -112,8 +122,9 @@ class DesignTable:
         return cls(sample_values(spec), source={"kind": "spec", "spec": spec.to_dict()})
 
     @classmethod
-    def from_csv(cls, path: str | os.PathLike[str], base: str = "thesis-2bar",
-                 carry: Sequence[str] = ()) -> DesignTable:
+    def from_csv(
+        cls, path: str | os.PathLike[str], base: str = "thesis-2bar", carry: Sequence[str] = ()
+    ) -> DesignTable:
         """Designs from a CSV file with a header row.
 
         Columns named as :class:`TireParams` fields hold SI values; parameters without a
@@ -125,11 +136,11 @@ class DesignTable:
 
         path = Path(path)
         if base not in PRESETS:
-            raise SpecError(f"base = {base!r} is not a preset; choose one of "
-                            f"{', '.join(PRESETS)}")
+            raise SpecError(f"base = {base!r} is not a preset; choose one of {', '.join(PRESETS)}")
         try:
-            table = pacsv.read_csv(path, convert_options=pacsv.ConvertOptions(
-                strings_can_be_null=True))
+            table = pacsv.read_csv(
+                path, convert_options=pacsv.ConvertOptions(strings_can_be_null=True)
+            )
         except FileNotFoundError:
             raise SpecError(f"{path}: no such file") from None
         except OSError as e:
@@ -146,17 +157,22 @@ class DesignTable:
             if c not in names:
                 raise SpecError(f"{path}: no column {c!r} to carry; columns: {', '.join(names)}")
             if c in PARAM_NAMES or c in reserved:
-                raise SpecError(f"{path}: column {c!r} cannot be carried (it is an input or an "
-                                "output column name)")
+                raise SpecError(
+                    f"{path}: column {c!r} cannot be carried (it is an input or an "
+                    "output column name)"
+                )
         unknown = [n for n in names if n not in PARAM_NAMES and n not in carry]
         if unknown:
-            raise SpecError(f"{path}: unknown column(s) {unknown}; parameter columns are "
-                            f"{', '.join(PARAM_NAMES)} (SI units); use --carry NAME (carry=) "
-                            "to copy other columns such as an ID to the output")
+            raise SpecError(
+                f"{path}: unknown column(s) {unknown}; parameter columns are "
+                f"{', '.join(PARAM_NAMES)} (SI units); use --carry NAME (carry=) "
+                "to copy other columns such as an ID to the output"
+            )
         given = [n for n in PARAM_NAMES if n in names]
         if not given:
-            raise SpecError(f"{path}: no parameter columns; name columns as "
-                            f"{', '.join(PARAM_NAMES)} (SI units)")
+            raise SpecError(
+                f"{path}: no parameter columns; name columns as {', '.join(PARAM_NAMES)} (SI units)"
+            )
         if table.num_rows == 0:
             raise SpecError(f"{path}: no designs (the file has a header only)")
         b = preset(base)
@@ -164,8 +180,11 @@ class DesignTable:
         for n in given:
             values[:, PARAM_NAMES.index(n)] = _float_column(path, n, table.column(n))
         carried = table.select(carry) if carry else None
-        return cls(values, carried, source={"kind": "csv", "path": str(path), "base": base,
-                                            "columns": given})
+        return cls(
+            values,
+            carried,
+            source={"kind": "csv", "path": str(path), "base": base, "columns": given},
+        )
 
 
 def _float_column(path: Path, name: str, column: pa.ChunkedArray) -> np.ndarray:
@@ -181,13 +200,15 @@ def _float_column(path: Path, name: str, column: pa.ChunkedArray) -> np.ndarray:
             try:
                 float(v)
             except (TypeError, ValueError):
-                raise SpecError(f"{path}: column {name}, data row {i + 1}: {v!r} is not a "
-                                "number (SI units)") from None
+                raise SpecError(
+                    f"{path}: column {name}, data row {i + 1}: {v!r} is not a number (SI units)"
+                ) from None
         raise SpecError(f"{path}: column {name} is not numeric") from None
     return col.to_numpy(zero_copy_only=False).astype(float)
 
 
 # ---------------------------------------------------------------------------- one chunk
+
 
 def compute_chunk(settings: SweepSettings, values: np.ndarray) -> dict[str, list]:
     """Outputs of one block of designs (rows of SI values in :data:`PARAM_NAMES` order).
@@ -207,8 +228,9 @@ def _schema(designs: DesignTable, settings: SweepSettings) -> pa.Schema:
     return pa.schema(fields)
 
 
-def _chunk_table(designs: DesignTable, schema: pa.Schema, start: int, stop: int,
-                 outputs: Mapping[str, list]) -> pa.Table:
+def _chunk_table(
+    designs: DesignTable, schema: pa.Schema, start: int, stop: int, outputs: Mapping[str, list]
+) -> pa.Table:
     cols: dict[str, Any] = {"design": np.arange(start, stop, dtype=np.int64)}
     if designs.carried is not None:
         for n in designs.carried.column_names:
@@ -235,11 +257,13 @@ def sweep_hash(designs: DesignTable, settings: SweepSettings) -> str:
 
 # ---------------------------------------------------------------------------- progress
 
+
 class _Progress:
     """One line on stderr: chunks and designs done, designs/s of this run, time left."""
 
-    def __init__(self, n_chunks: int, done: int, n_designs: int, enabled: bool,
-                 stream: TextIO | None = None) -> None:
+    def __init__(
+        self, n_chunks: int, done: int, n_designs: int, enabled: bool, stream: TextIO | None = None
+    ) -> None:
         self.n_chunks, self.done, self.n_designs = n_chunks, done, n_designs
         self.enabled = enabled
         self.stream = stream or sys.stderr
@@ -252,8 +276,10 @@ class _Progress:
     def start(self, todo_designs: int) -> None:
         self.todo_designs = todo_designs
         if self.enabled and self.done:
-            print(f"sweep: resuming, {self.done} of {self.n_chunks} chunks already done",
-                  file=self.stream)
+            print(
+                f"sweep: resuming, {self.done} of {self.n_chunks} chunks already done",
+                file=self.stream,
+            )
         self._show(force=True)
 
     def advance(self, designs: int) -> None:
@@ -265,16 +291,21 @@ class _Progress:
         if not self.enabled:
             return
         now = time.perf_counter()
-        if not force and now - self.last < (0.2 if self.tty else 10.0) and \
-                self.done < self.n_chunks:
+        if (
+            not force
+            and now - self.last < (0.2 if self.tty else 10.0)
+            and self.done < self.n_chunks
+        ):
             return
         self.last = now
         dt = now - self.t0
         rate = self.designs_now / dt if dt > 0 else 0.0
         left = (self.todo_designs - self.designs_now) / rate if rate > 0 else math.nan
         speed = "" if math.isnan(left) else f", {rate:.1f} designs/s, {left:.0f} s left"
-        text = (f"sweep: {self.done}/{self.n_chunks} chunks "
-                f"({100.0 * self.done / self.n_chunks:.0f} %){speed}")
+        text = (
+            f"sweep: {self.done}/{self.n_chunks} chunks "
+            f"({100.0 * self.done / self.n_chunks:.0f} %){speed}"
+        )
         if self.tty:
             self.stream.write("\r" + text.ljust(78) + end)
         else:
@@ -291,8 +322,12 @@ class _Progress:
 _OnResult = Callable[[int, dict[str, list]], None]
 
 
-def _run_serial(todo: Sequence[int], block: Callable[[int], np.ndarray],
-                settings: SweepSettings, on_result: _OnResult) -> None:
+def _run_serial(
+    todo: Sequence[int],
+    block: Callable[[int], np.ndarray],
+    settings: SweepSettings,
+    on_result: _OnResult,
+) -> None:
     for k in todo:
         on_result(k, compute_chunk(settings, block(k)))
 
@@ -300,12 +335,12 @@ def _run_serial(todo: Sequence[int], block: Callable[[int], np.ndarray],
 def _quiet_worker() -> None:
     import signal
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)      # the parent handles Ctrl-C
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
 
 
 def _stop_pool(pool: Any) -> None:
     pool.shutdown(wait=False, cancel_futures=True)
-    stop = getattr(pool, "terminate_workers", None)   # Python ≥ 3.14
+    stop = getattr(pool, "terminate_workers", None)  # Python ≥ 3.14
     if stop is not None:
         stop()
         return
@@ -314,9 +349,14 @@ def _stop_pool(pool: Any) -> None:
             proc.terminate()
 
 
-def _run_pool(todo: Sequence[int], block: Callable[[int], np.ndarray],
-              settings: SweepSettings, on_result: _OnResult, jobs: int,
-              max_restarts: int = 3) -> int:
+def _run_pool(
+    todo: Sequence[int],
+    block: Callable[[int], np.ndarray],
+    settings: SweepSettings,
+    on_result: _OnResult,
+    jobs: int,
+    max_restarts: int = 3,
+) -> int:
     """Chunks over ``jobs`` processes; a pool whose process died is replaced and the chunks
     it held are computed again (their results were never written). Returns the number of
     replacements."""
@@ -361,15 +401,23 @@ def _run_pool(todo: Sequence[int], block: Callable[[int], np.ndarray],
             _stop_pool(pool)
             restarts += 1
             if restarts > max_restarts:
-                raise SweepError(f"worker processes died {restarts} times; finished chunks are "
-                                 "kept, rerun to resume")
+                raise SweepError(
+                    f"worker processes died {restarts} times; finished chunks are "
+                    "kept, rerun to resume"
+                )
         else:
             pool.shutdown(wait=True)
     return restarts
 
 
-def _run_dask(todo: Sequence[int], block: Callable[[int], np.ndarray],
-              settings: SweepSettings, on_result: _OnResult, client: Any, key: str) -> None:
+def _run_dask(
+    todo: Sequence[int],
+    block: Callable[[int], np.ndarray],
+    settings: SweepSettings,
+    on_result: _OnResult,
+    client: Any,
+    key: str,
+) -> None:
     """Chunks as Dask tasks, a window of about 4 per worker thread in flight. The scheduler
     re-runs the task of a worker that died; results come back here and are written here, so
     the workers need no shared file system."""
@@ -386,8 +434,9 @@ def _run_dask(todo: Sequence[int], block: Callable[[int], np.ndarray],
 
     def submit() -> None:
         k = queue.popleft()
-        fut = client.submit(compute_chunk, settings, block(k), key=f"{key}-chunk-{k:06d}",
-                            pure=False)
+        fut = client.submit(
+            compute_chunk, settings, block(k), key=f"{key}-chunk-{k:06d}", pure=False
+        )
         chunk_of[fut.key] = k
         ready.add(fut)
 
@@ -403,8 +452,10 @@ def _run_dask(todo: Sequence[int], block: Callable[[int], np.ndarray],
             try:
                 result = fut.result()
             except Exception as e:
-                raise SweepError(f"chunk {k} failed on the cluster ({type(e).__name__}: {e}); "
-                                 "finished chunks are kept, rerun to resume") from None
+                raise SweepError(
+                    f"chunk {k} failed on the cluster ({type(e).__name__}: {e}); "
+                    "finished chunks are kept, rerun to resume"
+                ) from None
             fut.release()
             on_result(k, result)
             completed += 1
@@ -427,8 +478,10 @@ def _dask_client(client: Any, scheduler: str | None, workers: int | None):
     try:
         from distributed import Client, LocalCluster
     except ImportError:
-        raise SweepError("a Dask cluster needs dask.distributed: pip install "
-                         "'tire2d[sweep]' (or 'dask[distributed]')") from None
+        raise SweepError(
+            "a Dask cluster needs dask.distributed: pip install "
+            "'tire2d[sweep]' (or 'dask[distributed]')"
+        ) from None
     if scheduler is not None:
         try:
             c = Client(scheduler, timeout="20s")
@@ -439,13 +492,21 @@ def _dask_client(client: Any, scheduler: str | None, workers: int | None):
         return
     import logging
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
-            Client(cluster) as c:
+    with (
+        LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        ) as cluster,
+        Client(cluster) as c,
+    ):
         yield c
 
 
 # ---------------------------------------------------------------------------- run
+
 
 @dataclass(frozen=True)
 class SweepReport:
@@ -500,12 +561,20 @@ def _default_jobs() -> int:
         return os.cpu_count() or 1
 
 
-def run_sweep(designs: DesignTable, out: str | os.PathLike[str],
-              settings: SweepSettings | None = None, *,
-              chunk_size: int = DEFAULT_CHUNK_SIZE, jobs: int | None = None,
-              scheduler: str | None = None, workers: int | None = None, client: Any = None,
-              restart: bool = False, keep_parts: bool = False, progress: bool = True
-              ) -> SweepReport:
+def run_sweep(
+    designs: DesignTable,
+    out: str | os.PathLike[str],
+    settings: SweepSettings | None = None,
+    *,
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    client: Any = None,
+    restart: bool = False,
+    keep_parts: bool = False,
+    progress: bool = True,
+) -> SweepReport:
     """Compute every design and write the Parquet output (resuming a previous run).
 
     Parameters
@@ -547,14 +616,18 @@ def run_sweep(designs: DesignTable, out: str | os.PathLike[str],
         raise InputError("designs must be a DesignTable (from_spec, from_csv, from_params)")
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise InputError(f"chunk_size = {chunk_size!r} must be a positive integer")
-    chosen = [name for name, v in (("scheduler", scheduler), ("workers", workers),
-                                   ("client", client)) if v is not None]
+    chosen = [
+        name
+        for name, v in (("scheduler", scheduler), ("workers", workers), ("client", client))
+        if v is not None
+    ]
     if len(chosen) > 1:
         raise InputError(f"give one of scheduler, workers, client (got {', '.join(chosen)})")
     if chosen and jobs is not None:
         raise InputError("jobs is for local processes; with a Dask cluster give its workers")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or workers < 1):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
         raise InputError(f"workers = {workers!r} must be a positive integer")
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise InputError(f"jobs = {jobs!r} must be a positive integer")
@@ -564,12 +637,25 @@ def run_sweep(designs: DesignTable, out: str | os.PathLike[str],
     h = sweep_hash(designs, settings)
     identity = {"sweep_hash": h, "n_designs": len(designs), "chunk_size": chunk_size}
     store = ChunkStore(out, identity)
-    metadata = {"settings": settings.to_dict(), "source": designs.source,
-                "inputs": list(PARAM_NAMES), "outputs": output_names(settings),
-                "units": {s.name: s.unit for s in parameter_specs()}}
+    metadata = {
+        "settings": settings.to_dict(),
+        "source": designs.source,
+        "inputs": list(PARAM_NAMES),
+        "outputs": output_names(settings),
+        "units": {s.name: s.unit for s in parameter_specs()},
+    }
     if not restart and not parts_dir_for(out).exists() and store.finished_output():
-        return SweepReport(out, len(designs), store.n_chunks, (), store.n_chunks, 0,
-                           _count_errors(out), time.perf_counter() - t0, "none")
+        return SweepReport(
+            out,
+            len(designs),
+            store.n_chunks,
+            (),
+            store.n_chunks,
+            0,
+            _count_errors(out),
+            time.perf_counter() - t0,
+            "none",
+        )
     store.open(restart)
     try:
         done = store.done_chunks()
@@ -607,9 +693,18 @@ def run_sweep(designs: DesignTable, out: str | os.PathLike[str],
     finally:
         store.close()
     n_computed = sum(store.chunk_bounds(k)[1] - store.chunk_bounds(k)[0] for k in computed)
-    return SweepReport(out, len(designs), store.n_chunks, tuple(computed), len(done),
-                       n_computed, _count_errors(out), time.perf_counter() - t0, executor,
-                       restarts)
+    return SweepReport(
+        out,
+        len(designs),
+        store.n_chunks,
+        tuple(computed),
+        len(done),
+        n_computed,
+        _count_errors(out),
+        time.perf_counter() - t0,
+        executor,
+        restarts,
+    )
 
 
 def _count_errors(out: Path) -> int:

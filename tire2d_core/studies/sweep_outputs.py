@@ -44,7 +44,8 @@ __all__ = ["SweepSettings", "DEFAULT_SWEEP_CURVE_DEG", "evaluate_design", "outpu
 #: graded towards small θ_L where D(θ_L) bends most (D grows about like θ_L there, not θ_L²):
 #: ten times more accurate at small deflections than 20 equal steps, at the same cost.
 DEFAULT_SWEEP_CURVE_DEG: tuple[float, ...] = tuple(
-    (20.0 * (np.arange(1, 21) / 20.0) ** 1.5).tolist())
+    (20.0 * (np.arange(1, 21) / 20.0) ** 1.5).tolist()
+)
 
 
 def _label(x: float) -> str:
@@ -88,23 +89,26 @@ class SweepSettings:
         object.__setattr__(self, "load_N", f)
         c = tuple(float(x) for x in self.curve_deg)
         if len(c) < 4:
-            raise InputError(f"the curve needs at least 4 angles for the cubic interpolation, "
-                             f"got {len(c)}")
-        if not all(math.isfinite(x) and 0.0 < x <= THETA_L_MAX_DEG for x in c):
             raise InputError(
-                f"curve angles must be in (0, {THETA_L_MAX_DEG:g}] deg, got {list(c)}"
+                f"the curve needs at least 4 angles for the cubic interpolation, got {len(c)}"
             )
+        if not all(math.isfinite(x) and 0.0 < x <= THETA_L_MAX_DEG for x in c):
+            raise InputError(f"curve angles must be in (0, {THETA_L_MAX_DEG:g}] deg, got {list(c)}")
         if any(b <= a for a, b in zip(c[:-1], c[1:], strict=True)):
             raise InputError("curve angles must be strictly increasing")
         object.__setattr__(self, "curve_deg", c)
         if self.sidewall_law not in SIDEWALL_LAWS:
-            raise InputError(f"sidewall_law = {self.sidewall_law!r}; choose one of "
-                             f"{SIDEWALL_LAWS}")
+            raise InputError(f"sidewall_law = {self.sidewall_law!r}; choose one of {SIDEWALL_LAWS}")
         if self.m is not None:
-            if isinstance(self.m, bool) or not isinstance(self.m, (int, np.integer)) or \
-                    self.m not in M_CHOICES:
-                raise InputError(f"m = {self.m!r} is out of range; allowed: None (converged) "
-                                 f"or an integer {M_CHOICES[0]}…{M_CHOICES[-1]}")
+            if (
+                isinstance(self.m, bool)
+                or not isinstance(self.m, (int, np.integer))
+                or self.m not in M_CHOICES
+            ):
+                raise InputError(
+                    f"m = {self.m!r} is out of range; allowed: None (converged) "
+                    f"or an integer {M_CHOICES[0]}…{M_CHOICES[-1]}"
+                )
             object.__setattr__(self, "m", int(self.m))
         object.__setattr__(self, "corrected", bool(self.corrected))
 
@@ -118,9 +122,14 @@ class SweepSettings:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> SweepSettings:
         """Inverse of :meth:`to_dict`."""
-        return cls(deflections_m=tuple(data["deflections_m"]), load_N=data["load_N"],
-                   curve_deg=tuple(data["curve_deg"]), m=data["m"],
-                   corrected=data["corrected"], sidewall_law=data["sidewall_law"])
+        return cls(
+            deflections_m=tuple(data["deflections_m"]),
+            load_N=data["load_N"],
+            curve_deg=tuple(data["curve_deg"]),
+            m=data["m"],
+            corrected=data["corrected"],
+            sidewall_law=data["sidewall_law"],
+        )
 
     # ------------------------------------------------------------------ column names
     def load_columns(self) -> list[str]:
@@ -130,19 +139,30 @@ class SweepSettings:
     def reference_columns(self) -> list[str]:
         """Columns at the reference load, stiffness first."""
         f = _label(self.load_N)
-        return [f"stiffness_N_per_m_at_F_{f}N", f"theta_L_deg_at_F_{f}N",
-                f"deflection_m_at_F_{f}N", f"counter_deflection_m_at_F_{f}N",
-                f"contact_length_m_at_F_{f}N", f"p_star_Pa_at_F_{f}N"]
+        return [
+            f"stiffness_N_per_m_at_F_{f}N",
+            f"theta_L_deg_at_F_{f}N",
+            f"deflection_m_at_F_{f}N",
+            f"counter_deflection_m_at_F_{f}N",
+            f"contact_length_m_at_F_{f}N",
+            f"p_star_Pa_at_F_{f}N",
+        ]
 
 
 def output_names(settings: SweepSettings) -> list[str]:
     """Names of the numeric output columns, in file order."""
-    return [*settings.load_columns(), *settings.reference_columns(), "max_deflection_m",
-            "max_load_N"]
+    return [
+        *settings.load_columns(),
+        *settings.reference_columns(),
+        "max_deflection_m",
+        "max_load_N",
+    ]
 
 
-_FIRST = ("{} falls in the first interval of the curve (θ_L below {:.3g}°), where the "
-          "interpolation is less accurate (up to about 1 %)")
+_FIRST = (
+    "{} falls in the first interval of the curve (θ_L below {:.3g}°), where the "
+    "interpolation is less accurate (up to about 1 %)"
+)
 
 
 def _first_root(spline: CubicSpline, value: float, lo: float, hi: float) -> float:
@@ -152,26 +172,35 @@ def _first_root(spline: CubicSpline, value: float, lo: float, hi: float) -> floa
     return float(roots.min()) if roots.size else math.nan
 
 
-def evaluate_design(params: TireParams, settings: SweepSettings
-                    ) -> tuple[dict[str, float], list[str]]:
+def evaluate_design(
+    params: TireParams, settings: SweepSettings
+) -> tuple[dict[str, float], list[str]]:
     """The outputs of one design and the warnings (values outside the curve, non-monotonic
     curve). Raises what the solver raises (ValueError, ConvergenceError)."""
-    curve = load_curve(params, settings.curve_deg, m=settings.m, corrected=settings.corrected,
-                       sidewall_law=settings.sidewall_law)
+    curve = load_curve(
+        params,
+        settings.curve_deg,
+        m=settings.m,
+        corrected=settings.corrected,
+        sidewall_law=settings.sidewall_law,
+    )
     th = np.asarray(curve.theta_L)
     D, F = np.asarray(curve.deflection), np.asarray(curve.load)
     lo, hi = float(th[0]), float(th[-1])
     s_D, s_F = CubicSpline(th, D), CubicSpline(th, F)
     notes: list[str] = []
     if np.any(np.diff(D) <= 0.0) or np.any(np.diff(F) <= 0.0):
-        notes.append("the load–deflection curve is not monotonic in θ_L; values are taken at "
-                     "the first crossing")
+        notes.append(
+            "the load–deflection curve is not monotonic in θ_L; values are taken at "
+            "the first crossing"
+        )
     out: dict[str, float] = {}
     for d, name in zip(settings.deflections_m, settings.load_columns(), strict=True):
         t = _first_root(s_D, d, lo, hi)
         if math.isnan(t):
-            notes.append(f"D = {d:g} m is outside this design's curve, D in "
-                         f"[{D.min():.4g}, {D.max():.4g}] m")
+            notes.append(
+                f"D = {d:g} m is outside this design's curve, D in [{D.min():.4g}, {D.max():.4g}] m"
+            )
         elif t < th[1]:
             notes.append(_FIRST.format(f"D = {d:g} m", math.degrees(th[1])))
         out[name] = float(s_F(t)) if not math.isnan(t) else math.nan
@@ -179,23 +208,29 @@ def evaluate_design(params: TireParams, settings: SweepSettings
     t = _first_root(s_F, f_ref, lo, hi)
     ref = settings.reference_columns()
     if math.isnan(t):
-        notes.append(f"F = {f_ref:g} N is outside this design's curve, F in "
-                     f"[{F.min():.4g}, {F.max():.4g}] N")
+        notes.append(
+            f"F = {f_ref:g} N is outside this design's curve, F in [{F.min():.4g}, {F.max():.4g}] N"
+        )
         values = [math.nan] * len(ref)
     else:
         if t < th[1]:
             notes.append(_FIRST.format(f"F = {f_ref:g} N", math.degrees(th[1])))
         series = (curve.counter_deflection, curve.contact_length, curve.p_star)
-        values = [float(s_F(t, 1) / s_D(t, 1)), math.degrees(t), float(s_D(t)),
-                  *(float(CubicSpline(th, np.asarray(y))(t)) for y in series)]
+        values = [
+            float(s_F(t, 1) / s_D(t, 1)),
+            math.degrees(t),
+            float(s_D(t)),
+            *(float(CubicSpline(th, np.asarray(y))(t)) for y in series),
+        ]
     out.update(zip(ref, values, strict=True))
     out["max_deflection_m"] = float(D[-1])
     out["max_load_N"] = float(F[-1])
     return out, notes
 
 
-def evaluate_rows(values: np.ndarray, names: Sequence[str], settings: SweepSettings
-                  ) -> dict[str, list]:
+def evaluate_rows(
+    values: np.ndarray, names: Sequence[str], settings: SweepSettings
+) -> dict[str, list]:
     """Outputs of a block of designs (rows of SI values in ``names`` order), never raising:
     a design that is invalid or does not converge gets status ``"error"``, its message in
     ``error`` and NaN outputs."""

@@ -31,6 +31,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..errors import SweepError
+
 __all__ = ["ChunkStore", "FORMAT", "METADATA_KEY", "parts_dir_for"]
 
 #: Format tag of the manifest and of the output's metadata.
@@ -39,8 +40,6 @@ FORMAT = "tire2d-sweep/1"
 METADATA_KEY = b"tire2d.sweep"
 #: Rows per row group of the output (chunks are joined up to this; readers like large groups).
 ROW_GROUP_ROWS = 65_536
-
-
 
 
 def parts_dir_for(out: Path) -> Path:
@@ -103,11 +102,13 @@ class ChunkStore:
                 old = {}
             self._check_same(old, where=str(self.dir))
         elif any(self.dir.glob("chunk-*.parquet")):
-            raise SweepError(f"{self.dir} holds chunks but no manifest; rerun with --restart "
-                             "(restart=True) to discard them")
+            raise SweepError(
+                f"{self.dir} holds chunks but no manifest; rerun with --restart "
+                "(restart=True) to discard them"
+            )
         else:
             _atomic_write_bytes(manifest, json.dumps(self.identity, indent=1).encode())
-        for tmp in self.dir.glob(".*.tmp-*"):          # left by a run that was killed
+        for tmp in self.dir.glob(".*.tmp-*"):  # left by a run that was killed
             with contextlib.suppress(OSError):
                 tmp.unlink()
 
@@ -120,15 +121,17 @@ class ChunkStore:
     def _lock(self) -> None:
         try:
             import fcntl
-        except ImportError:     # not POSIX: no protection against two concurrent runs
+        except ImportError:  # not POSIX: no protection against two concurrent runs
             return
         f = open(self.dir / "lock", "a+")  # noqa: SIM115 (held until close())
         try:
             fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
             f.close()
-            raise SweepError(f"another process is running this sweep into {self.out} "
-                             f"(lock {self.dir / 'lock'} is held)") from None
+            raise SweepError(
+                f"another process is running this sweep into {self.out} "
+                f"(lock {self.dir / 'lock'} is held)"
+            ) from None
         self._lock_file = f
 
     def _discard(self) -> None:
@@ -138,14 +141,20 @@ class ChunkStore:
             self.out.unlink()
 
     def _check_same(self, old: dict[str, Any], where: str, chunks: bool = True) -> None:
-        if old.get("sweep_hash") != self.identity["sweep_hash"] or \
-                old.get("n_designs") != self.n_designs:
-            raise SweepError(f"{where} holds results of a different sweep (other designs or "
-                             "settings); rerun with --restart (restart=True) to discard them, "
-                             "or write to another --out")
+        if (
+            old.get("sweep_hash") != self.identity["sweep_hash"]
+            or old.get("n_designs") != self.n_designs
+        ):
+            raise SweepError(
+                f"{where} holds results of a different sweep (other designs or "
+                "settings); rerun with --restart (restart=True) to discard them, "
+                "or write to another --out"
+            )
         if chunks and old.get("chunk_size") != self.chunk_size:
-            raise SweepError(f"{where} was started with --chunk-size {old.get('chunk_size')}; "
-                             f"resume with that chunk size or rerun with --restart")
+            raise SweepError(
+                f"{where} was started with --chunk-size {old.get('chunk_size')}; "
+                f"resume with that chunk size or rerun with --restart"
+            )
 
     def _check_existing_output(self) -> None:
         if not self.out.exists() or self.dir.exists():
@@ -155,8 +164,10 @@ class ChunkStore:
         except (OSError, pa.ArrowException):
             meta = None
         if meta is None:
-            raise SweepError(f"{self.out} exists and is not a tire2d sweep output; remove it, "
-                             "rerun with --restart, or write to another --out")
+            raise SweepError(
+                f"{self.out} exists and is not a tire2d sweep output; remove it, "
+                "rerun with --restart, or write to another --out"
+            )
         self._check_same(meta, where=str(self.out), chunks=False)
 
     def finished_output(self) -> bool:
@@ -167,8 +178,11 @@ class ChunkStore:
             meta = read_sweep_metadata(self.out)
         except (OSError, pa.ArrowException, ValueError):
             return False
-        return bool(meta) and meta.get("sweep_hash") == self.identity["sweep_hash"] and \
-            pq.read_metadata(self.out).num_rows == self.n_designs
+        return (
+            bool(meta)
+            and meta.get("sweep_hash") == self.identity["sweep_hash"]
+            and pq.read_metadata(self.out).num_rows == self.n_designs
+        )
 
     # ------------------------------------------------------------------ chunks
     def chunk_path(self, k: int) -> Path:
@@ -187,8 +201,9 @@ class ChunkStore:
         start, stop = self.chunk_bounds(k)
         design = table.column("design").to_pylist()
         if design != list(range(start, stop)):
-            raise SweepError(f"chunk {k} should hold designs {start}…{stop - 1}, got "
-                             f"{len(design)} rows")
+            raise SweepError(
+                f"chunk {k} should hold designs {start}…{stop - 1}, got {len(design)} rows"
+            )
         table = table.replace_schema_metadata(self._metadata())
         path = self.chunk_path(k)
         tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}")
@@ -206,8 +221,11 @@ class ChunkStore:
         start, stop = self.chunk_bounds(k)
         kv = meta.metadata or {}
         raw = kv.get(METADATA_KEY)
-        return meta.num_rows == stop - start and raw is not None and \
-            json.loads(raw).get("sweep_hash") == self.identity["sweep_hash"]
+        return (
+            meta.num_rows == stop - start
+            and raw is not None
+            and json.loads(raw).get("sweep_hash") == self.identity["sweep_hash"]
+        )
 
     def done_chunks(self) -> set[int]:
         """Chunks already on disk and valid (a damaged or foreign file is removed)."""
@@ -233,8 +251,9 @@ class ChunkStore:
             start, stop = self.chunk_bounds(k)
             design = table.column("design")
             if design.to_pylist() != list(range(start, stop)):
-                raise SweepError(f"{path} does not hold exactly designs {start}…{stop - 1}; "
-                                 "delete it and rerun")
+                raise SweepError(
+                    f"{path} does not hold exactly designs {start}…{stop - 1}; delete it and rerun"
+                )
             yield table
 
     def assemble(self, metadata: dict[str, Any], keep_parts: bool = False) -> int:

@@ -1,12 +1,17 @@
-"""``tire2d serve``: start the dashboard with Panel's server (liveness at /liveness)."""
+"""``tire2d serve``: start the dashboard with Panel's server (liveness at /liveness).
+
+The command joins the core's ``tire2d`` parser through the entry point ``serve`` of the group
+``tire2d.commands`` (pyproject.toml): the app depends on the core's CLI, never the reverse.
+"""
 
 from __future__ import annotations
 
+import argparse
 import logging
 import os
 from collections.abc import Sequence
 
-__all__ = ["serve", "websocket_origins", "ORIGIN_ENV"]
+__all__ = ["register", "serve", "websocket_origins", "ORIGIN_ENV"]
 
 #: comma-separated websocket origins used when none are given on the command line
 ORIGIN_ENV = "TIRE2D_ALLOW_WEBSOCKET_ORIGIN"
@@ -71,3 +76,29 @@ def serve(
         print(f"tire2d serve: error: {e}", flush=True)
         return 1
     return 0
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add ``serve`` to the ``tire2d`` parser (see :mod:`tire2d_core.cli.main`)."""
+    p = commands.add_parser("serve", help="start the dashboard (http://localhost:5006)")
+    p.add_argument("--port", type=int, default=5006)
+    p.add_argument("--address", default=None, help="address to listen on (default: all interfaces)")
+    p.add_argument(
+        "--allow-websocket-origin",
+        action="append",
+        default=None,
+        metavar="HOST[:PORT]",
+        help="allowed websocket origin; repeatable (default: localhost:PORT, or "
+        f"the {ORIGIN_ENV} environment variable, comma-separated)",
+    )
+    p.add_argument("--show", action="store_true", help="open a browser")
+    p.set_defaults(run=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    return serve(
+        port=args.port,
+        address=args.address,
+        allow_websocket_origin=args.allow_websocket_origin,
+        show=args.show,
+    )

@@ -12,20 +12,19 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .model.params import PRESETS
+from ..errors import SweepError, UsageError
+from ..model.params import PRESETS
+from .options import add_model_options, model_kwargs, read_json_object
 
-__all__ = ["add_sweep_parser", "run"]
+__all__ = ["register"]
 
 
-def add_sweep_parser(
-    sub: Any, add_model_options: Callable[[argparse.ArgumentParser], None]
-) -> None:
-    """Add the ``sweep`` subcommand to the ``tire2d`` parser."""
-    p = sub.add_parser(
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add ``sweep`` to the ``tire2d`` parser."""
+    p = commands.add_parser(
         "sweep",
         help="many designs, one load–deflection curve each, to a Parquet file",
         description="Sweep a design space: designs from a CSV file or a sampling spec; one "
@@ -148,11 +147,10 @@ def add_sweep_parser(
         help="keep FILE.parquet.parts/ (the finished chunks) after writing",
     )
     run_g.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    p.set_defaults(run=run)
 
 
 def _parse_range(item: str) -> tuple[str, dict[str, Any]]:
-    from .cli import UsageError
-
     if "=" not in item:
         raise UsageError(f"--range {item}: expected NAME=MIN:MAX[:SCALE[:LEVELS]]")
     name, text = (s.strip() for s in item.split("=", 1))
@@ -176,8 +174,6 @@ def _parse_range(item: str) -> tuple[str, dict[str, Any]]:
 
 
 def _spec_data(args: argparse.Namespace) -> dict[str, Any]:
-    from .cli import read_json_object
-
     data: dict[str, Any] = read_json_object("--spec", Path(args.spec)) if args.spec else {}
     for key in ("method", "n", "seed", "base"):
         if getattr(args, key) is not None:
@@ -193,8 +189,8 @@ def _spec_data(args: argparse.Namespace) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``tire2d sweep`` from parsed arguments; return the exit code."""
-    from .cli import UsageError, _model_kwargs
-    from .studies.sweep import DEFAULT_CHUNK_SIZE, DesignTable, SweepError, SweepSettings, run_sweep
+    # here, not at the top: pyarrow takes longer to import than `tire2d solve` takes to run
+    from ..studies.sweep import DEFAULT_CHUNK_SIZE, DesignTable, SweepSettings, run_sweep
 
     spec_given = bool(
         args.spec or args.ranges or args.method or args.n is not None or args.seed is not None
@@ -230,7 +226,7 @@ def run(args: argparse.Namespace) -> int:
             deflections_m=tuple(d * 1e-3 for d in args.deflection_mm),
             load_N=args.load_kN * 1e3,
             **({} if args.curve_deg is None else {"curve_deg": tuple(args.curve_deg)}),
-            **_model_kwargs(args),
+            **model_kwargs(args),
         )
     except ValueError as e:
         raise UsageError(str(e)) from None

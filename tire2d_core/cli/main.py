@@ -1,0 +1,62 @@
+"""The ``tire2d`` command: a parser made of the commands' own ``register`` functions.
+
+Every command is a module here with ``register(commands)``, which adds its subparser and sets
+``run`` (a function of the parsed arguments returning the exit code). Commands of layers
+above the core (the dashboard's ``serve``) register the same way through the entry-point
+group ``tire2d.commands``, so the core never imports them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Callable, Sequence
+from importlib.metadata import entry_points
+
+from ..errors import Tire2dError
+from . import curve, fe, fe_curve, fit, solve, sweep
+
+__all__ = ["main", "build_parser", "PLUGIN_GROUP"]
+
+#: Entry-point group of commands from other packages: ``NAME = "module:register"``.
+PLUGIN_GROUP = "tire2d.commands"
+
+_BUILT_IN: tuple[Callable[[argparse._SubParsersAction], None], ...] = (
+    solve.register,
+    curve.register,
+    fit.register,
+    sweep.register,
+    fe.register,
+    fe_curve.register,
+)
+
+
+def _plugins() -> list[Callable[[argparse._SubParsersAction], None]]:
+    return [ep.load() for ep in sorted(entry_points(group=PLUGIN_GROUP), key=lambda e: e.name)]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``tire2d`` command."""
+    parser = argparse.ArgumentParser(
+        prog="tire2d",
+        description="Analytical 2-D tire model (Lewis thesis): solve, sweep, or serve the "
+        "dashboard.",
+    )
+    commands = parser.add_subparsers(dest="command", required=True)
+    for register in (*_BUILT_IN, *_plugins()):
+        register(commands)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``tire2d`` console script; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except (Tire2dError, ValueError) as e:
+        print(f"tire2d {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # e.g. `tire2d curve --csv | head`
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1

@@ -1,0 +1,39 @@
+"""How the ``tire2d`` commands print: aligned tables, CSV or JSON columns."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import sys
+from collections.abc import Sequence
+
+__all__ = ["print_table", "print_columns", "json_default"]
+
+
+def json_default(x: object) -> object:
+    """``json.dumps(default=...)``: non-finite floats as null."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    raise TypeError(type(x).__name__)
+
+
+def print_table(rows: Sequence[tuple[str, str, str]]) -> None:
+    """Print ``(quantity, value, unit)`` rows as an aligned table."""
+    width = max(len(r[0]) for r in rows)
+    for name, value, unit in rows:
+        print(f"{name:<{width}}  {value} {unit}".rstrip())
+
+
+def print_columns(columns: dict[str, Sequence[float]], as_json: bool) -> None:
+    """Print equal-length columns as CSV (a header, 10 significant digits) or one JSON object
+    of lists (non-finite values as null)."""
+    if as_json:
+        print(
+            json.dumps({k: [float(x) for x in v] for k, v in columns.items()}, default=json_default)
+        )
+        return
+    writer = csv.writer(sys.stdout, lineterminator="\n")
+    writer.writerow(columns)
+    for row in zip(*columns.values(), strict=True):
+        writer.writerow([f"{x:.10g}" for x in row])

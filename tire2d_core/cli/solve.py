@@ -1,0 +1,55 @@
+"""``tire2d solve``: one loaded tire at a contact half-angle, as a table or JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ..model.params import THETA_L_MAX_DEG
+from ..model.solver import solve
+from .options import add_model_options, add_param_options, model_kwargs, params_from_args
+from .output import json_default, print_table
+
+__all__ = ["register"]
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add ``solve`` to the ``tire2d`` parser."""
+    p = commands.add_parser("solve", help="solve one loaded tire for a contact half-angle")
+    add_param_options(p)
+    add_model_options(p)
+    p.add_argument(
+        "--theta-L-deg",
+        type=float,
+        required=True,
+        metavar="X",
+        help=f"contact half-angle θ_L [deg], 0 < X ≤ {THETA_L_MAX_DEG:g}",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    params = params_from_args(args)
+    sol = solve(params, args.theta_L_deg, n_theta=73, **model_kwargs(args))
+    out = sol.scalars()
+    if args.json:
+        out["params"] = params.to_dict()
+        print(json.dumps(out, default=json_default, allow_nan=False))
+        return 0
+    rows = [
+        ("θ_L", f"{sol.theta_L_deg:.4f}", "deg"),
+        ("θ_S", f"{sol.theta_s_deg:.4f}", "deg"),
+        ("deflection D", f"{sol.deflection * 1e3:.4f}", "mm"),
+        ("load F", f"{sol.load * 1e-3:.5f}", "kN"),
+        ("structural load F_s", f"{sol.load_structural * 1e-3:.5f}", "kN"),
+        ("P*", f"{sol.p_star * 1e-5:.5f}", "bar"),
+        ("counter-deflection", f"{sol.counter_deflection * 1e3:.5f}", "mm"),
+        ("contact length", f"{sol.contact_length * 1e3:.3f}", "mm"),
+        ("mean contact pressure", f"{sol.mean_pressure * 1e-5:.4f}", "bar"),
+        ("peak contact pressure", f"{sol.peak_pressure * 1e-5:.4f}", "bar"),
+        ("N(θ_L)", f"{sol.N_edge * 1e-3:.4f}", "kN"),
+        ("regions", ", ".join(sol.region_kinds), ""),
+    ]
+    print_table(rows)
+    return 0

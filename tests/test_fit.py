@@ -23,11 +23,8 @@ from scipy.optimize import brentq
 
 from tire2d_core import ConvergenceError, preset, solve
 from tire2d_core.errors import Cancelled, FitError
-from tire2d_core.studies.fit import (
-    _PressureModel,
-    fit,
-    synthetic_measurements,
-)
+from tire2d_core.studies.fit import fit, synthetic_measurements
+from tire2d_core.studies.fit_problem import PressureModel
 from tire2d_core.studies.measurements import Measurements
 from tire2d_core.studies.sensitivity import solve_at_deflection
 
@@ -65,7 +62,7 @@ def test_splined_model_matches_exact_solves(name, P):
     exact = [solve_at_deflection(p, d) for d in D]
     F = np.array([s.load for s in exact])
     m = Measurements.from_arrays(np.full(D.size, P), D, F, [s.counter_deflection for s in exact])
-    pm = _PressureModel(m, P, {})
+    pm = PressureModel(m, P, {})
     F_model, c_model = pm.evaluate(p)
     np.testing.assert_allclose(F_model, F, rtol=5e-5)
     # counter-deflection at the measured load: exact θ_L from the load
@@ -219,7 +216,7 @@ def test_failed_trial_points_are_rejected_not_fatal(noisy, monkeypatch):
     to the same values and says how many points failed."""
     clean = fit(noisy, ["GA"], start=TRUE.replace(GA=700.0))
     calls = {"n": 0}
-    evaluate = _PressureModel.evaluate
+    evaluate = PressureModel.evaluate
 
     def flaky(self, p):
         calls["n"] += 1
@@ -227,7 +224,7 @@ def test_failed_trial_points_are_rejected_not_fatal(noisy, monkeypatch):
             raise ConvergenceError("test: no convergence here")
         return evaluate(self, p)
 
-    monkeypatch.setattr(_PressureModel, "evaluate", flaky)
+    monkeypatch.setattr(PressureModel, "evaluate", flaky)
     r = fit(noisy, ["GA"], start=TRUE.replace(GA=700.0))
     assert r.success
     assert r.values["GA"] == pytest.approx(clean.values["GA"], rel=1e-6)

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import FitError
 from ..model.params import TireParams, parameter_specs
+from ..sidewall import k_theta_from_pressure
 from .measurements import Measurements
 
 __all__ = [
@@ -211,7 +212,7 @@ def params_at(
             elif u.pressure is None or u.pressure == P:
                 values[u.name] = v
         if C is not None and D is not None:
-            values["K_theta"] = C * P + D  # (2.1.20)
+            values["K_theta"] = k_theta_from_pressure(P, C, D)  # (2.1.20)
         if "F_p" in values:
             values["F_p"] = min(values["F_p"], P * start.b)  # rounding at the bound only
         out.append(start.replace(**values))

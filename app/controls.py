@@ -1,8 +1,11 @@
 """Input controls generated from the core's parameter metadata (never retyped here).
 
 One :class:`ParamControl` per :class:`tire2d_core.ParamSpec`: a slider (logarithmic when
-``spec.log``) plus a number box for typing an exact value, both in the spec's display unit.
-The slider reports only on release (``value_throttled``), so dragging never queues solves.
+``spec.log``) plus a number box for typing an exact value, both in the spec's display unit,
+bound to one parameter of a :class:`param.Parameterized` state (:class:`app.state.DesignState`):
+a user change sets the parameter, a change of the parameter (preset, reset, URL, fitted
+values) moves both widgets. The slider reports only on release (``value_throttled``), so
+dragging never queues solves.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ import math
 from collections.abc import Callable
 
 import panel as pn
+import param
 
 from tire2d_core.model.params import ParamSpec
 
@@ -29,26 +33,38 @@ def fmt_display(x: float) -> str:
     return f"{x:.6g}"
 
 
-class ParamControl:
-    """Slider + exact-value box for one parameter; values exchanged in SI.
+def _identity(x: float) -> float:
+    return x
 
-    ``on_change(name, si_value)`` is called after a user change (slider release or a
-    committed number); :meth:`set_si` updates both widgets without calling it.
+
+class ParamControl:
+    """Slider + exact-value box for one parameter of ``state``.
+
+    The parameter is ``name`` (default ``spec.name``); ``from_state`` / ``to_state`` convert
+    its value to SI and back (default: it is SI). A user change (slider release or a committed
+    number) sets the parameter; the sibling widget follows with the next redraw (:meth:`flush`,
+    the same message). A change of the parameter from elsewhere shows in both widgets.
     """
 
     def __init__(
         self,
         spec: ParamSpec,
-        si_value: float,
-        on_change: Callable[[str, float], None],
+        state: param.Parameterized,
+        name: str | None = None,
         *,
+        from_state: Callable[[float], float] = _identity,
+        to_state: Callable[[float], float] = _identity,
         minimum_display: float | None = None,
         maximum_display: float | None = None,
         width: int = 300,
     ):
         self.spec = spec
-        self._on_change = on_change
+        self.state = state
+        self.name = name or spec.name
+        self._from_state, self._to_state = from_state, to_state
+        si_value = from_state(getattr(state, self.name))
         self._silent = False
+        self._writing = False
         self._pending: tuple | None = None
         lo = spec.to_display(spec.minimum) if minimum_display is None else minimum_display
         hi = spec.to_display(spec.maximum) if maximum_display is None else maximum_display
@@ -104,6 +120,7 @@ class ParamControl:
         )
         self.slider.param.watch(self._slider_released, "value_throttled")
         self.input.param.watch(self._input_committed, "value")
+        state.param.watch(self._state_changed, self.name)
         self.panel = pn.Row(
             pn.Column(self.label, self.slider, margin=0),
             self.input,
@@ -129,7 +146,7 @@ class ParamControl:
             return
         display = self._from_slider(event.new)
         self._pending = (self.input, display)  # shown with the next redraw, same message
-        self._on_change(self.spec.name, round_sig(self.spec.from_display(display), 12))
+        self._write(round_sig(self.spec.from_display(display), 12))
 
     def _input_committed(self, event) -> None:
         if self._silent:
@@ -139,7 +156,24 @@ class ParamControl:
             return
         if math.isfinite(display):
             self._pending = (self.slider, self._to_slider(display))
-        self._on_change(self.spec.name, round_sig(self.spec.from_display(display), 12))
+        self._write(round_sig(self.spec.from_display(display), 12))
+
+    def _write(self, si_value: float) -> None:
+        """Set the state's parameter (a user change); an unchanged value still counts as a
+        change (the page redraws, as for any committed input)."""
+        value = self._to_state(si_value)
+        self._writing = True
+        try:
+            if value == getattr(self.state, self.name):
+                self.state.param.trigger(self.name)
+            else:
+                setattr(self.state, self.name, value)
+        finally:
+            self._writing = False
+
+    def _state_changed(self, event) -> None:
+        if not self._writing:  # set elsewhere: show it in both widgets
+            self.set_si(self._from_state(event.new))
 
     def flush(self) -> None:
         """Move the sibling widget to the last user change (call inside ``pn.io.hold()``, so

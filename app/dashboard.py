@@ -8,22 +8,20 @@ pushes the results into Bokeh sources inside one ``pn.io.hold()`` (one message p
 from __future__ import annotations
 
 import csv
-import functools
 import io
 import json
 import logging
 import math
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import panel as pn
+from bokeh.models import ImportedStyleSheet
+from panel.io.resources import CDN_DIST, LOCAL_DIST
 
 from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import (
-    PRESET_TITLES,
     PRESETS,
     THETA_L_MAX_DEG,
     THETA_L_SPEC,
@@ -33,70 +31,37 @@ from tire2d_core.model.params import (
 from tire2d_core.model.results import REGION_CODES
 
 from .controls import ParamControl, round_sig
+from .design import Design, cached_curve, cached_solve, m_choices
+from .design_space import DesignSpace
 from .fe_check import FECheck
+from .fit_tab import FitTab
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
+from .sensitivity_tab import SensitivityTab
+from .state import (
+    CONVERGED,
+    DEFAULT_PRESET,
+    DEFAULTS,
+    SIDEWALL_LAWS,
+    THETA_L_MIN_DEG,
+    DesignState,
+)
 from .teaching import teaching_markdown
 
-__all__ = ["Dashboard", "THETA_L_MIN_DEG", "THETA_L_MAX_DEG", "DEFAULTS"]
+__all__ = [
+    "Dashboard",
+    "Design",
+    "DesignState",
+    "THETA_L_MIN_DEG",
+    "THETA_L_MAX_DEG",
+    "DEFAULTS",
+    "cached_solve",
+    "cached_curve",
+    "diff_text",
+]
 
 log = logging.getLogger("tire2d.app")
 
-THETA_L_MIN_DEG = 0.5
-SIDEWALL_LAWS = {
-    "true bilinear law (default)": "bilinear",
-    "thesis three-region law": "three-region",
-}
-DEFAULT_PRESET = "thesis-2bar"
-DEFAULTS: dict[str, Any] = {
-    "theta_L_deg": 10.0,
-    "m": None,
-    "corrected": True,
-    "sidewall_law": "bilinear",
-    "mag": 1,
-    "preset": DEFAULT_PRESET,
-}
 SIDEBAR_WIDTH = 330
-
-
-def _solver():
-    """The core's solver module (imported lazily so the app module imports without it)."""
-    from tire2d_core.model import solver
-
-    return solver
-
-
-def m_choices() -> tuple[int, ...]:
-    return tuple(_solver().M_CHOICES)
-
-
-@functools.lru_cache(maxsize=256)
-def cached_solve(
-    params: TireParams, theta_L_deg: float, m: int | None, corrected: bool, sidewall_law: str
-):
-    return _solver().solve(
-        params, theta_L_deg, m=m, corrected=corrected, sidewall_law=sidewall_law, n_theta=361
-    )
-
-
-@functools.lru_cache(maxsize=256)
-def cached_curve(params: TireParams, m: int | None, corrected: bool, sidewall_law: str):
-    return _solver().load_curve(params, None, m=m, corrected=corrected, sidewall_law=sidewall_law)
-
-
-@dataclass(frozen=True)
-class Design:
-    """Everything that defines what is computed (the magnification is display only)."""
-
-    params: TireParams
-    theta_L_deg: float
-    m: int | None
-    corrected: bool
-    sidewall_law: str
-
-    def model_text(self) -> str:
-        series = "converged" if self.m is None else f"m = {self.m}"
-        corr = "P* correction on" if self.corrected else "linear (no P* correction)"
-        return f"{series}, {corr}, {self.sidewall_law} sidewall law"
 
 
 def _fmt(x: float, digits: int = 4) -> str:
@@ -148,21 +113,19 @@ def diff_text(pin: Design, current: Design) -> str:
 
 
 class Dashboard(pn.viewable.Viewer):
-    """The whole page. ``Dashboard(query={...})`` or, in a server session, the URL's query."""
+    """The whole page. ``Dashboard(query={...})`` or, in a server session, the URL's query.
+
+    The design lives in :attr:`state` (a :class:`~app.state.DesignState`): set a parameter,
+    e.g. ``dash.state.EI = 12.0``, and the page redraws (in a server session on the next tick,
+    one solve for any number of changes). After each redraw :attr:`last_result` holds the
+    design, solution and load curve shown. Tabs see only the state, never the dashboard."""
 
     def __init__(self, query: dict[str, str] | None = None, **params: Any) -> None:
         super().__init__(**params)
         self._specs = parameter_specs()
-        self._values: dict[str, float] = PRESETS[DEFAULT_PRESET].to_dict()
-        self._theta_L_deg = DEFAULTS["theta_L_deg"]
-        self._m: int | None = None
-        self._corrected = True
-        self._law = "bilinear"
-        self._mag = 1
-        self._pins: list[Design] = []
-        self._design_listeners: list[Callable[[Design], None]] = []
-        self._last: tuple[Design, Any, Any] | None = None
-        self._suspend = False
+        self.state = DesignState()
+        self.pins: list[Design] = []
+        self.last_result: tuple[Design, Any, Any] | None = None
         self._dirty = False
         self._scheduled = False
         self.update_count = 0
@@ -173,24 +136,21 @@ class Dashboard(pn.viewable.Viewer):
         if in_server:
             self._local_dist_url(doc)
         self.plots = Plots()
-        self._build_widgets()
         notices = self._apply_query(self._session_query() if query is None else query)
-        self._refresh(notices=notices)
+        self._build_widgets()
+        self.state.param.watch(self._on_state, list(DesignState.DESIGN_PARAMETERS))
+        self.state.param.watch(self._on_preset, "preset")
+        self.refresh(notices=notices)
         if in_server:
-            pn.state.onload(self._local_stylesheets)
+            pn.state.onload(self.local_stylesheets)
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
         w = SIDEBAR_WIDTH - 20
-        self.preset_select = pn.widgets.Select(
-            label="Preset (thesis parameter sets)",
-            options={title: key for key, title in PRESET_TITLES.items()},
-            value=DEFAULT_PRESET,
-            width=w,
-            css_classes=["preset-select"],
-            description="Load one of the thesis's parameter sets (Tables 3.1 and 3.2).",
+        st = self.state
+        self.preset_select = pn.widgets.Select.from_param(
+            st.param.preset, width=w, css_classes=["preset-select"]
         )
-        self.preset_select.param.watch(self._on_preset, "value")
         self.reset_button = pn.widgets.Button(
             label="Reset to preset",
             color="default",
@@ -198,53 +158,27 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["reset-button"],
             description="Back to the selected preset, θ_L = 10°, converged series.",
         )
-        self.reset_button.on_click(self._on_reset)
-        self.controls = {
-            spec.name: ParamControl(spec, self._values[spec.name], self._on_param, width=w)
-            for spec in self._specs
-        }
+        self.reset_button.on_click(self.reset)
+        self.controls = {spec.name: ParamControl(spec, st, width=w) for spec in self._specs}
         self.theta_control = ParamControl(
             THETA_L_SPEC,
-            math.radians(self._theta_L_deg),
-            self._on_theta,
+            st,
+            "theta_L_deg",
+            from_state=math.radians,
+            to_state=lambda rad: round_sig(math.degrees(rad), 10),
             minimum_display=THETA_L_MIN_DEG,
             width=w,
         )
-        self.mag_select = pn.widgets.Select(
-            label="Display magnification of the displacements",
-            options={("×1 (true scale)" if k == 1 else f"×{k}"): k for k in MAGNIFICATIONS},
-            value=1,
-            width=w,
-            css_classes=["mag-select"],
-            description="Multiplies the belt displacements in the deformed-shape plot only.",
+        self.mag_select = pn.widgets.Select.from_param(
+            st.param.mag, width=w, css_classes=["mag-select"]
         )
-        self.mag_select.param.watch(self._on_model, "value")
-        m_opts = {"converged (exact, m → ∞)": "converged"}
-        m_opts.update({f"m = {k} ({k + 1} pressure terms)": str(k) for k in m_choices()})
-        self.m_select = pn.widgets.Select(
-            label="Contact-pressure series terms m",
-            options=m_opts,
-            value="converged",
-            width=w,
-            css_classes=["m-select"],
-            description="The thesis writes the contact pressure as a cosine series with m + 1 "
-            "terms; 'converged' is its exact limit.",
+        self.m_select = pn.widgets.Select.from_param(st.param.m, width=w, css_classes=["m-select"])
+        self.corrected_box = pn.widgets.Checkbox.from_param(
+            st.param.corrected, css_classes=["corrected-box"]
         )
-        self.m_select.param.watch(self._on_model, "value")
-        self.corrected_box = pn.widgets.Checkbox(
-            label="P* correction (thesis §2.6)", value=True, css_classes=["corrected-box"]
+        self.law_select = pn.widgets.Select.from_param(
+            st.param.sidewall_law, width=w, css_classes=["law-select"]
         )
-        self.corrected_box.param.watch(self._on_model, "value")
-        self.law_select = pn.widgets.Select(
-            label="Sidewall law",
-            options=SIDEWALL_LAWS,
-            value="bilinear",
-            width=w,
-            css_classes=["law-select"],
-            description="Bilinear: K_r^C or K_r^T wherever the belt is inside or outside its "
-            "inflated radius. Three-region: the thesis's single switch at θ_S.",
-        )
-        self.law_select.param.watch(self._on_model, "value")
 
         self.status = pn.pane.Alert(
             "", alert_type="info", visible=False, width=1060, css_classes=["status"], margin=(5, 10)
@@ -258,10 +192,10 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["pin-button"],
             description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).",
         )
-        self.pin_button.on_click(self._on_pin)
+        self.pin_button.on_click(self.pin)
         self.pins_column = pn.Column(margin=0, css_classes=["pins"])
         self.download_fields = pn.widgets.FileDownload(
-            callback=self._fields_csv,
+            callback=self.fields_csv,
             filename="tire2d_fields.csv",
             label="Fields CSV",
             color="default",
@@ -270,7 +204,7 @@ class Dashboard(pn.viewable.Viewer):
             embed=False,
         )
         self.download_curve = pn.widgets.FileDownload(
-            callback=self._curve_csv,
+            callback=self.curve_csv,
             filename="tire2d_load_curve.csv",
             label="Load curve CSV",
             color="default",
@@ -279,7 +213,7 @@ class Dashboard(pn.viewable.Viewer):
             embed=False,
         )
         self.download_json = pn.widgets.FileDownload(
-            callback=self._design_json,
+            callback=self.design_json,
             filename="tire2d_design.json",
             label="Parameters + results JSON",
             color="default",
@@ -287,7 +221,13 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["download-json"],
             embed=False,
         )
-        self.fe_check = FECheck(self, self.plots)
+        self.fe_check = FECheck(st, self.plots)
+        #: the tabs after "Design": studies that start from the design in the sidebar
+        self.studies: dict[str, Any] = {
+            "Sensitivity": SensitivityTab(st),
+            "Fit to data": FitTab(st),
+            "Design space": DesignSpace(st),
+        }
 
     # ------------------------------------------------------------------------------ layout
     def __panel__(self):
@@ -362,43 +302,32 @@ class Dashboard(pn.viewable.Viewer):
             teaching,
             margin=0,
         )
-        self._studies = self._study_tabs()
         self.tabs = pn.Tabs(
             ("Design", design_tab),
-            *self._studies,
+            *self.studies.items(),
             dynamic=False,
             margin=0,
             css_classes=["main-tabs"],
         )
         self.tabs.param.watch(self._on_tab, "active")
+        self._on_tab()
         self._layout = pn.Row(sidebar, pn.Column(header, self.tabs, margin=0), margin=0)
         return self._layout
 
-    def _study_tabs(self) -> list[tuple[str, Any]]:
-        """The tabs after "Design": studies that start from the design in the sidebar."""
-        from .design_space import DesignSpace
-        from .fit_tab import FitTab
-        from .sensitivity_tab import SensitivityTab
-
-        return [
-            ("Sensitivity", SensitivityTab(self)),
-            ("Fit to data", FitTab(self)),
-            ("Design space", DesignSpace(self)),
-        ]
+    def tab(self, title: str) -> Any:
+        """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space")."""
+        return self.studies[title]
 
     def tab_index(self, title: str) -> int:
         """Position of the tab called ``title`` in :attr:`tabs`."""
-        return ["Design", *(t for t, _ in self._studies)].index(title)
+        return ["Design", *self.studies].index(title)
 
-    def _on_tab(self, event) -> None:
-        if event.new > 0:
-            on_shown = getattr(self._studies[event.new - 1][1], "on_shown", None)
-            if on_shown is not None:
-                on_shown()
-
-    def add_design_listener(self, callback: Callable[[Design], None]) -> None:
-        """Call ``callback(design)`` after every successful redraw of the sidebar's design."""
-        self._design_listeners.append(callback)
+    def _on_tab(self, event=None) -> None:
+        """Tell every study tab whether it is shown (the one selected catches up)."""
+        active = self.tabs.active
+        order = sorted(self.studies.items(), key=lambda kv: self.tab_index(kv[0]) == active)
+        for title, study in order:  # the hidden ones first, then the one shown
+            study.shown = self.tab_index(title) == active
 
     @staticmethod
     def _local_dist_url(doc) -> None:
@@ -409,19 +338,14 @@ class Dashboard(pn.viewable.Viewer):
         a component model made before that and outside the page's roots at render time keeps
         the CDN address (seen under many concurrent session starts: the browser then asks the
         CDN, unreachable offline). Setting the same value first makes every model local."""
-        from panel.io.resources import LOCAL_DIST
-
         rel = pn.state.rel_path
         doc._template_variables.setdefault("dist_url", f"{rel}/{LOCAL_DIST}" if rel else LOCAL_DIST)
 
     @staticmethod
-    def _local_stylesheets() -> None:
+    def local_stylesheets() -> None:
         """Safety net: Panel occasionally renders a page whose component stylesheets point to
         its CDN (seen under many concurrent session starts); the server has them locally, so
         point them there (an offline browser would otherwise show the page unstyled)."""
-        from bokeh.models import ImportedStyleSheet
-        from panel.io.resources import CDN_DIST, LOCAL_DIST
-
         doc = pn.state.curdoc
         if doc is None:
             return
@@ -454,24 +378,32 @@ class Dashboard(pn.viewable.Viewer):
                 out[k] = raw.decode("utf-8", "replace") if isinstance(raw, bytes) else str(raw)
         return out
 
+    # Panel's pn.state.location.sync(state, ...) does not fit here, so the query is read from
+    # the session's arguments and written with location.update_query: sync applies the query
+    # only once the browser has connected (the first page would show the default design, then
+    # solve again), it reports a failed update as one batch without saying which value was bad
+    # and cannot replace it by its default, it knows nothing of unknown keys or of checks
+    # across values (F_p <= P*b) or of the preset being the base of the other values, and its
+    # JSON serialization would change the links' format (no m=converged, EA=10000000.0).
     def _apply_query(self, query: dict[str, str]) -> list[str]:
-        """Set the design from URL values; return the problems found (reported in the page)."""
+        """Set the state from URL values; return the problems found (reported in the page)."""
         notices: list[str] = []
         if not query:
             return notices
         specs = {s.name: s for s in self._specs}
-        values = dict(self._values)
+        st = self.state
         preset_key = query.get("preset")
         if preset_key is not None:
             if preset_key in PRESETS:
-                values = PRESETS[preset_key].to_dict()
-                self._set_silently(self.preset_select, preset_key)
+                st.preset = preset_key  # loads its values: the base of the others
             else:
                 notices.append(
                     f"preset={preset_key!r} is not a preset "
                     f"({', '.join(PRESETS)}); using {DEFAULT_PRESET}"
                 )
-        base = PRESETS[self.preset_select.value].to_dict()
+        base = PRESETS[st.preset].to_dict()
+        values = st.si_values()
+        options: dict[str, Any] = {}
         known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset"}
         for key, text in query.items():
             if key not in known:
@@ -495,14 +427,13 @@ class Dashboard(pn.viewable.Viewer):
         except ValueError as e:
             notices.append(f"{e}; using the preset's values instead")
             values = base
-        self._values = values
         if "theta_L_deg" in query:
             try:
                 t = float(query["theta_L_deg"])
             except ValueError:
                 t = float("nan")
             if math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG:
-                self._theta_L_deg = t
+                options["theta_L_deg"] = t
             else:
                 notices.append(
                     f"theta_L_deg={query['theta_L_deg']!r} is not in "
@@ -512,9 +443,9 @@ class Dashboard(pn.viewable.Viewer):
         if "m" in query:
             text = query["m"]
             if text in ("converged", "none", "None", ""):
-                self._m = None
+                options["m"] = CONVERGED
             elif text.isdigit() and int(text) in m_choices():
-                self._m = int(text)
+                options["m"] = int(text)
             else:
                 notices.append(
                     f"m={text!r} is not 'converged' or one of {m_choices()}; using converged"
@@ -522,14 +453,14 @@ class Dashboard(pn.viewable.Viewer):
         if "corrected" in query:
             text = query["corrected"].lower()
             if text in ("1", "true", "yes", "on"):
-                self._corrected = True
+                options["corrected"] = True
             elif text in ("0", "false", "no", "off"):
-                self._corrected = False
+                options["corrected"] = False
             else:
                 notices.append(f"corrected={query['corrected']!r} is not true/false; using true")
         if "law" in query:
             if query["law"] in SIDEWALL_LAWS.values():
-                self._law = query["law"]
+                options["sidewall_law"] = query["law"]
             else:
                 notices.append(
                     f"law={query['law']!r} is not one of "
@@ -541,21 +472,22 @@ class Dashboard(pn.viewable.Viewer):
             except ValueError:
                 mag = -1
             if mag in MAGNIFICATIONS:
-                self._mag = mag
+                options["mag"] = mag
             else:
                 notices.append(f"mag={query['mag']!r} is not one of {MAGNIFICATIONS}; using 1")
-        self._sync_widgets()
+        st.param.update(**values, **options)
         return ["URL: " + n for n in notices]
 
     def query(self) -> dict[str, str]:
         """The URL query of the current design (SI values, as in the JSON download)."""
-        q = {"preset": self.preset_select.value}
-        q.update({k: f"{v:.12g}" for k, v in self._values.items()})
-        q["theta_L_deg"] = f"{self._theta_L_deg:.12g}"
-        q["m"] = "converged" if self._m is None else str(self._m)
-        q["corrected"] = "true" if self._corrected else "false"
-        q["law"] = self._law
-        q["mag"] = str(self._mag)
+        st = self.state
+        q = {"preset": st.preset}
+        q.update({k: f"{v:.12g}" for k, v in st.si_values().items()})
+        q["theta_L_deg"] = f"{st.theta_L_deg:.12g}"
+        q["m"] = str(st.m)
+        q["corrected"] = "true" if st.corrected else "false"
+        q["law"] = st.sidewall_law
+        q["mag"] = str(st.mag)
         return q
 
     def _push_url(self) -> None:
@@ -568,95 +500,45 @@ class Dashboard(pn.viewable.Viewer):
             log.debug("could not update the URL", exc_info=True)
 
     # ------------------------------------------------------------------------------ events
-    def _set_silently(self, widget, value) -> None:
-        self._suspend = True
-        try:
-            widget.value = value
-        finally:
-            self._suspend = False
-
-    def _sync_widgets(self) -> None:
-        """Show the internal design in every widget without triggering updates."""
-        self._suspend = True
-        try:
-            for name, ctl in self.controls.items():
-                ctl.set_si(self._values[name])
-            self.theta_control.set_si(math.radians(self._theta_L_deg))
-            self.m_select.value = "converged" if self._m is None else str(self._m)
-            self.corrected_box.value = self._corrected
-            self.law_select.value = self._law
-            self.mag_select.value = self._mag
-        finally:
-            self._suspend = False
-
-    def _on_param(self, name: str, si_value: float) -> None:
-        self._values[name] = si_value
-        self._request_refresh()
-
-    def _on_theta(self, name: str, si_value: float) -> None:
-        self._theta_L_deg = round_sig(math.degrees(si_value), 10)
-        self._request_refresh()
-
-    def _on_model(self, event=None) -> None:
-        if self._suspend:
-            return
-        self._m = None if self.m_select.value == "converged" else int(self.m_select.value)
-        self._corrected = bool(self.corrected_box.value)
-        self._law = self.law_select.value
-        self._mag = int(self.mag_select.value)
+    def _on_state(self, *events) -> None:
         self._request_refresh()
 
     def _on_preset(self, event) -> None:
-        if self._suspend:
-            return
-        self._values = PRESETS[event.new].to_dict()
-        self._sync_widgets()
-        self._request_refresh()
+        self._request_refresh()  # the preset's values have been loaded (DesignState)
 
-    def _on_reset(self, event=None) -> None:
-        self._values = PRESETS[self.preset_select.value].to_dict()
-        self._theta_L_deg = DEFAULTS["theta_L_deg"]
-        self._m, self._corrected, self._law = None, True, "bilinear"
-        self._mag = DEFAULTS["mag"]
-        self._sync_widgets()
-        self._request_refresh()
+    def reset(self, event=None) -> None:
+        """Back to the selected preset, θ_L = 10°, converged series (the Reset button)."""
+        self.state.reset()
 
-    def _on_pin(self, event=None) -> None:
-        if self._last is None:
+    def pin(self, event=None) -> None:
+        """Pin the design shown (the "Pin this design" button)."""
+        if self.last_result is None:
             return
-        design = self._last[0]
-        if len(self._pins) >= MAX_PINS:
+        design = self.last_result[0]
+        if len(self.pins) >= MAX_PINS:
             self._show("warning", f"At most {MAX_PINS} pinned designs; remove one first.")
             return
-        if design in self._pins:
+        if design in self.pins:
             self._show("warning", "This design is already pinned.")
             return
-        self._pins.append(design)
+        self.pins.append(design)
         self._request_refresh()
 
-    def _remove_pin(self, index: int) -> None:
-        if 0 <= index < len(self._pins):
-            del self._pins[index]
+    def remove_pin(self, index: int) -> None:
+        """Remove pin ``index`` (0-based; its ✕ button)."""
+        if 0 <= index < len(self.pins):
+            del self.pins[index]
         self._request_refresh()
 
     def apply_params(self, params: TireParams) -> None:
         """Put a whole parameter set into the sidebar (e.g. fitted values) and redraw."""
-        self._values = params.to_dict()
-        self._sync_widgets()
-        self._request_refresh()
+        self.state.apply_params(params)
 
-    # ------------------------------------------------------------------------------ update
     def current_design(self) -> Design:
         """The design the widgets describe; raises ValueError naming a bad input."""
-        params = TireParams(**self._values)
-        t = self._theta_L_deg
-        if not (math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG):
-            raise ValueError(
-                f"θ_L = {t:g}° is out of range; allowed range "
-                f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg"
-            )
-        return Design(params, float(t), self._m, self._corrected, self._law)
+        return self.state.current_design()
 
+    # ------------------------------------------------------------------------------ update
     def _show(self, kind: str, text: str) -> None:
         self.status.alert_type = kind
         self.status.object = text
@@ -666,11 +548,9 @@ class Dashboard(pn.viewable.Viewer):
         """Redraw soon. In a server session the work runs on the next tick of the event loop,
         so widget events that arrive meanwhile (fast key presses, several programmatic
         changes) collapse into one solve and one message: the latest state wins."""
-        if self._suspend:
-            return
         doc = pn.state.curdoc
         if doc is None or doc.session_context is None:
-            self._refresh()
+            self.refresh()
             return
         self._dirty = True
         if not self._scheduled:
@@ -681,12 +561,10 @@ class Dashboard(pn.viewable.Viewer):
         self._scheduled = False
         if self._dirty:
             self._dirty = False
-            self._refresh()
+            self.refresh()
 
-    def _refresh(self, notices: list[str] | None = None) -> None:
-        """Solve the current design and redraw everything in one message."""
-        if self._suspend:
-            return
+    def refresh(self, notices: list[str] | None = None) -> None:
+        """Solve the current design and redraw everything in one message (now)."""
         t0 = time.perf_counter()
         try:
             design = self.current_design()
@@ -699,7 +577,7 @@ class Dashboard(pn.viewable.Viewer):
                     cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
                     f"pin {k + 1}: {diff_text(p, design)}",
                 )
-                for k, p in enumerate(self._pins)
+                for k, p in enumerate(self.pins)
             ]
             compute_ms = (time.perf_counter() - t0) * 1e3
         except (ValueError, ConvergenceError) as e:
@@ -712,7 +590,7 @@ class Dashboard(pn.viewable.Viewer):
             return
         with pn.io.hold():
             self._flush_controls()
-            self.plots.update_solution(sol, self._mag)
+            self.plots.update_solution(sol, self.state.mag)
             self.plots.update_curves(curve, sol, pin_curves)
             self.card.object = self._card_html(
                 design, sol, update=self.update_count + 1, compute_ms=compute_ms
@@ -727,10 +605,9 @@ class Dashboard(pn.viewable.Viewer):
                 self._show("info", "")
             self._push_url()
             self.fe_check.design_changed(design.params)
-        self._last = (design, sol, curve)
+        self.last_result = (design, sol, curve)
         self.update_count += 1
-        for callback in self._design_listeners:
-            callback(design)
+        self.state.set_last_design(design)  # tells the tabs (DesignState.on_design)
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
 
     def _flush_controls(self) -> None:
@@ -739,16 +616,16 @@ class Dashboard(pn.viewable.Viewer):
 
     def _error(self, text: str, notices: list[str] | None) -> None:
         msg = text
-        if self._last is not None:
+        if self.last_result is not None:
             msg += " — the plots and numbers still show the last valid design."
         if notices:
             msg = "<br>".join([*notices, msg])
         with pn.io.hold():
             self._flush_controls()
             self._show("danger", msg)
-            if self._last is not None:
+            if self.last_result is not None:
                 self.card.object = self._card_html(
-                    self._last[0], self._last[1], stale=True, update=self.update_count
+                    self.last_result[0], self.last_result[1], stale=True, update=self.update_count
                 )
 
     def _update_pins_list(self, current: Design) -> None:
@@ -757,14 +634,14 @@ class Dashboard(pn.viewable.Viewer):
         labels = [
             f"<span style='color:{PIN_COLORS[k]};font-weight:700'>— — pin {k + 1}</span>"
             f": {diff_text(p, current)}"
-            for k, p in enumerate(self._pins)
+            for k, p in enumerate(self.pins)
         ]
-        if tuple(self._pins) == getattr(self, "_pins_shown", None):
+        if tuple(self.pins) == getattr(self, "_pins_shown", None):
             for pane, text in zip(self._pin_labels, labels, strict=True):
                 if pane.object != text:
                     pane.object = text
             return
-        self._pins_shown = tuple(self._pins)
+        self._pins_shown = tuple(self.pins)
         rows, self._pin_labels = [], []
         for k, text in enumerate(labels):
             btn = pn.widgets.Button(
@@ -775,7 +652,7 @@ class Dashboard(pn.viewable.Viewer):
                 css_classes=[f"unpin-{k + 1}"],
                 description=f"Remove pin {k + 1}",
             )
-            btn.on_click(lambda event, k=k: self._remove_pin(k))
+            btn.on_click(lambda event, k=k: self.remove_pin(k))
             label = pn.pane.HTML(text, width=400, margin=(4, 4), css_classes=[f"pin-label-{k + 1}"])
             self._pin_labels.append(label)
             rows.append(pn.Row(btn, label, margin=0))
@@ -850,10 +727,11 @@ class Dashboard(pn.viewable.Viewer):
         )
 
     # ------------------------------------------------------------------------------ downloads
-    def _fields_csv(self) -> io.StringIO:
-        if self._last is None:
+    def fields_csv(self) -> io.StringIO:
+        """The fields of the design shown, as the "Fields CSV" download."""
+        if self.last_result is None:
             return io.StringIO("")
-        _design, sol, _curve = self._last
+        _design, sol, _curve = self.last_result
         f = sol.fields
         names = {v: k for k, v in REGION_CODES.items()}
         cols = {
@@ -878,10 +756,11 @@ class Dashboard(pn.viewable.Viewer):
         out.seek(0)
         return out
 
-    def _curve_csv(self) -> io.StringIO:
-        if self._last is None:
+    def curve_csv(self) -> io.StringIO:
+        """The load curve of the design shown, as the "Load curve CSV" download."""
+        if self.last_result is None:
             return io.StringIO("")
-        c = self._last[2]
+        c = self.last_result[2]
         cols = {
             "theta_L_deg": c.theta_L_deg,
             "deflection_m": c.deflection,
@@ -901,9 +780,9 @@ class Dashboard(pn.viewable.Viewer):
         return out
 
     def design_dict(self) -> dict[str, Any]:
-        if self._last is None:
+        if self.last_result is None:
             return {}
-        design, sol, _ = self._last
+        design, sol, _ = self.last_result
         return _json_safe(
             {
                 "tire2d": "dashboard design",
@@ -917,5 +796,6 @@ class Dashboard(pn.viewable.Viewer):
             }
         )
 
-    def _design_json(self) -> io.StringIO:
+    def design_json(self) -> io.StringIO:
+        """The "Parameters + results JSON" download."""
         return io.StringIO(json.dumps(self.design_dict(), indent=2, allow_nan=False))

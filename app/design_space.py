@@ -18,11 +18,14 @@ from typing import Any
 
 import numpy as np
 import panel as pn
+import param
 from bokeh.models import ColorBar, ColumnDataSource, HoverTool, LinearColorMapper
 from bokeh.palettes import Viridis256
 from bokeh.plotting import figure
 
 from tire2d_core.model.params import TireParams, parameter_specs
+
+from .design import Design, DesignSource
 
 __all__ = ["DesignSpace", "MAX_UPLOAD_BYTES", "MAX_POINTS", "column_info"]
 
@@ -100,13 +103,16 @@ def _current_outputs(params: TireParams, settings: Any) -> tuple[dict[str, float
 
 
 class DesignSpace(pn.viewable.Viewer):
-    """Scatter of a sweep's designs. ``DesignSpace(dashboard)`` marks ``dashboard``'s current
-    design and follows it (the last valid one, like the Design tab); without a dashboard
-    nothing is marked."""
+    """Scatter of a sweep's designs. ``DesignSpace(source)`` marks the current design of
+    ``source`` (a :class:`~app.design.DesignSource`, e.g. the dashboard's ``state``) and
+    follows it (the last valid one, like the Design tab); without a source nothing is marked.
+    ``shown`` is set by the page while the tab is selected (the marker waits otherwise)."""
 
-    def __init__(self, dashboard: Any = None, **params: Any) -> None:
+    shown = param.Boolean(default=True, doc="Whether the tab is on screen.")
+
+    def __init__(self, source: DesignSource | None = None, **params: Any) -> None:
         super().__init__(**params)
-        self._dashboard = dashboard
+        self.source = source
         self._data: dict[str, np.ndarray] | None = None
         self._info: dict[str, ColumnInfo] = {}
         self._settings: Any = None
@@ -114,12 +120,12 @@ class DesignSpace(pn.viewable.Viewer):
         self._design: Any = None
         self._stale = False
         self._build()
-        if dashboard is not None:
+        if source is not None:
             try:
-                self._design = dashboard.current_design()
+                self._design = source.current_design()
             except ValueError:
                 self._design = None
-            dashboard.add_design_listener(self._on_design)
+            source.on_design(self._on_design)
 
     # ------------------------------------------------------------------------------ widgets
     def _build(self) -> None:
@@ -381,16 +387,12 @@ class DesignSpace(pn.viewable.Viewer):
             self.summary.object = "; ".join(notes) + "."
 
     # ------------------------------------------------------------------------------ marker
-    def _is_shown(self) -> bool:
-        tabs = getattr(self._dashboard, "tabs", None)
-        return tabs is None or tabs.active == self._dashboard.tab_index("Design space")
-
-    def _on_design(self, design: Any) -> None:
+    def _on_design(self, design: Design) -> None:
         """The sidebar's design changed (and solved): move the marker, now if shown."""
         self._design = design
         if self._data is None:
             return
-        if not self._is_shown():
+        if not self.shown:
             self._stale = True
             return
         doc = pn.state.curdoc
@@ -398,6 +400,11 @@ class DesignSpace(pn.viewable.Viewer):
             pn.state.execute(self._redraw, schedule=True)  # after the sidebar's message
         else:
             self._redraw()
+
+    @param.depends("shown", watch=True)
+    def _on_shown_changed(self) -> None:
+        if self.shown:
+            self.on_shown()
 
     def on_shown(self) -> None:
         """Called when the tab is selected: catch up with the sidebar."""
@@ -409,7 +416,7 @@ class DesignSpace(pn.viewable.Viewer):
         """Put the current design's point on the plot; return a note if it cannot be."""
         self.current.data = {"x": [], "y": []}
         if self._design is None:
-            return "" if self._dashboard is None else "current design not marked: it is invalid"
+            return "" if self.source is None else "current design not marked: it is invalid"
         params = self._design.params
         values: dict[str, float] = {}
         coords = []

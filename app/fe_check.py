@@ -1,31 +1,28 @@
 """ "Check with nonlinear FE": the finite-element load curve of the current design, computed
 in a background thread and overlaid on the load–deflection and counter-deflection plots.
 
-The worker thread never touches the page: progress, the result and errors go to the Bokeh
-document through ``doc.add_next_tick_callback`` (Bokeh's thread-safe entry point), so the
-event loop stays free and sliders keep redrawing while the FE runs.  The result belongs to
+The work runs as an :class:`app.jobs.Job`: the worker thread never touches the page, progress
+and the result arrive on the session's event loop, so sliders keep redrawing while the FE
+runs.  The result belongs to
 one parameter set: when the design's parameters change, a running check is cancelled and a
 shown curve is cleared (θ_L, m, the P* switch and the sidewall law do not change the FE).
 """
 
 from __future__ import annotations
 
-import logging
 import os
-import threading
-import time
 from functools import partial
 from typing import Any
 
 import panel as pn
 
 from tire2d_core import ConvergenceError, TireParams
-from tire2d_core.errors import Cancelled
 from tire2d_core.fe import DEFAULT_ELEMENTS, FECurve, fe_load_curve
 
-__all__ = ["FECheck", "FE_POINTS", "fe_elements"]
+from .design import DesignSource
+from .jobs import Job, JobContext, Outcome
 
-log = logging.getLogger(__name__)
+__all__ = ["FECheck", "FE_POINTS", "fe_elements"]
 
 #: Points of the FE curve (deflections up to the analytical D at θ_L = 20°).
 FE_POINTS = 20
@@ -41,17 +38,19 @@ def fe_elements() -> int:
 
 
 class FECheck(pn.viewable.Viewer):
-    """Button, progress bar, cancel and a message; draws into ``plots.fe_curve``."""
+    """Button, progress bar, cancel and a message; draws into ``plots.fe_curve``.
 
-    def __init__(self, dashboard: Any, plots: Any, **params: Any) -> None:
+    ``start()`` runs the check for the source's current design (as the button does),
+    ``cancel()`` stops it (as Cancel does); ``job`` is the background job."""
+
+    def __init__(self, source: DesignSource, plots: Any, **params: Any) -> None:
         super().__init__(**params)
-        self._dashboard = dashboard
+        self.source = source
         self._plots = plots
-        self._cancel: threading.Event | None = None
-        self._token = 0
         self._params: TireParams | None = None  # parameters of the running/shown curve
         self._cache: dict[TireParams, tuple[FECurve, float]] = {}
-        self._worker: threading.Thread | None = None
+        # threaded even without a server session, so a check can be cancelled while it runs
+        self.job = Job("tire2d-fe-check", "the FE check", threaded=True)
         self.button = pn.widgets.Button(
             label="Check with nonlinear FE",
             color="primary",
@@ -60,7 +59,7 @@ class FECheck(pn.viewable.Viewer):
             description="Compute the geometrically nonlinear finite-element load curve of "
             "this design (docs/fe.md) and overlay it on the load curves.",
         )
-        self.button.on_click(self._on_check)
+        self.button.on_click(self.start)
         self.cancel_button = pn.widgets.Button(
             label="Cancel",
             color="default",
@@ -68,7 +67,7 @@ class FECheck(pn.viewable.Viewer):
             disabled=True,
             css_classes=["fe-cancel-button"],
         )
-        self.cancel_button.on_click(self._on_cancel)
+        self.cancel_button.on_click(self.cancel)
         self.progress = pn.indicators.Progress(
             value=0,
             max=FE_POINTS,
@@ -78,13 +77,6 @@ class FECheck(pn.viewable.Viewer):
             margin=(12, 5),
         )
         self.message = pn.pane.HTML("", width=560, css_classes=["fe-message"], margin=(5, 5))
-        doc = pn.state.curdoc
-        if doc is not None and doc.session_context is not None:
-            pn.state.on_session_destroyed(self._on_session_destroyed)
-
-    def _on_session_destroyed(self, session_context) -> None:
-        if self._cancel is not None:  # the page was closed: stop the worker
-            self._cancel.set()
 
     def __panel__(self):
         return pn.Row(
@@ -99,13 +91,14 @@ class FECheck(pn.viewable.Viewer):
     # ------------------------------------------------------------------------------ actions
     @property
     def running(self) -> bool:
-        return self._cancel is not None
+        return self.job.running
 
-    def _on_check(self, event=None) -> None:
+    def start(self, event=None) -> None:
+        """Run the FE check of the current design (the button)."""
         if self.running:
             return
         try:
-            params = self._dashboard.current_design().params
+            params = self.source.current_design().params
         except ValueError as e:
             self.message.object = f"<span style='color:#b00'>Cannot run the FE: {e}</span>"
             return
@@ -113,9 +106,7 @@ class FECheck(pn.viewable.Viewer):
             self._params = params
             self._show(*self._cache[params])
             return
-        self._token += 1
         self._params = params
-        self._cancel = threading.Event()
         with pn.io.hold():
             self._plots.set_fe_curve(None)
             self.button.disabled = True
@@ -126,18 +117,12 @@ class FECheck(pn.viewable.Viewer):
                 "Computing the nonlinear FE curve "
                 f"({FE_POINTS} deflections, {fe_elements()} elements)…"
             )
-        doc = pn.state.curdoc
-        self._worker = threading.Thread(
-            target=self._work,
-            name="tire2d-fe-check",
-            daemon=True,
-            args=(params, self._cancel, self._token, doc),
-        )
-        self._worker.start()
+        self.job.start(partial(self._work, params), self._on_done)
 
-    def _on_cancel(self, event=None) -> None:
-        if self._cancel is not None:
-            self._cancel.set()
+    def cancel(self, event=None) -> None:
+        """Stop a running check (the Cancel button)."""
+        if self.running:
+            self.job.cancel()
             self.cancel_button.disabled = True
             self.message.object = "Cancelling…"
 
@@ -146,9 +131,8 @@ class FECheck(pn.viewable.Viewer):
         cleared (and a run for them cancelled)."""
         if self._params is None or params == self._params:
             return
-        if self._cancel is not None:
-            self._cancel.set()
-            self._token += 1  # its late messages are ignored
+        if self.running:
+            self.job.drop()  # its late messages are ignored
             self._finish()
         self._params = None
         self._plots.set_fe_curve(None)
@@ -157,73 +141,41 @@ class FECheck(pn.viewable.Viewer):
         )
 
     # ------------------------------------------------------------------------------ worker
-    def _work(self, params: TireParams, cancel: threading.Event, token: int, doc) -> None:
-        t0 = time.perf_counter()
-        try:
-            curve = fe_load_curve(
-                params,
-                n_points=FE_POINTS,
-                n_elements=fe_elements(),
-                cancel=cancel,
-                progress=lambda i, n: self._post(doc, partial(self._on_progress, token, i)),
-            )
-        except Cancelled:
-            self._post(doc, partial(self._on_stopped, token, "The FE check was cancelled."))
-        except (ValueError, ConvergenceError) as e:
-            self._post(
-                doc,
-                partial(
-                    self._on_stopped,
-                    token,
-                    f"<span style='color:#b00'>The FE did not finish: {e}</span>",
-                ),
-            )
-        except Exception as e:  # never a traceback in the page
-            log.exception("unexpected error in the FE check")
-            self._post(
-                doc,
-                partial(
-                    self._on_stopped,
-                    token,
-                    f"<span style='color:#b00'>Unexpected error in the FE "
-                    f"({type(e).__name__}: {e})</span>",
-                ),
-            )
-        else:
-            self._post(doc, partial(self._on_done, token, params, curve, time.perf_counter() - t0))
-
-    @staticmethod
-    def _post(doc, fn) -> None:
-        if doc is None or doc.session_context is None:
-            fn()
-            return
-        try:
-            doc.add_next_tick_callback(fn)  # thread-safe; runs with the document locked
-        except Exception:  # the session has gone meanwhile
-            log.debug("FE check: session closed before the result arrived", exc_info=True)
+    def _work(self, params: TireParams, ctx: JobContext) -> tuple[TireParams, FECurve]:
+        curve = fe_load_curve(
+            params,
+            n_points=FE_POINTS,
+            n_elements=fe_elements(),
+            cancel=ctx.cancel,
+            progress=lambda i, n: ctx.post(self._on_progress, i),
+        )
+        return params, curve
 
     # ------------------------------------------------------------------------------ on the loop
-    def _on_progress(self, token: int, done: int) -> None:
-        if token == self._token and self.running:
-            self.progress.value = done
+    def _on_progress(self, done: int) -> None:
+        self.progress.value = done
 
-    def _on_stopped(self, token: int, text: str) -> None:
-        if token != self._token:
-            return
+    def _on_done(self, outcome: Outcome[tuple[TireParams, FECurve]]) -> None:
         with pn.io.hold():
             self._finish()
-            self.message.object = text
-
-    def _on_done(self, token: int, params: TireParams, curve: FECurve, seconds: float) -> None:
-        if token != self._token:
-            return
-        self._cache = {params: (curve, seconds)}
-        with pn.io.hold():
-            self._finish()
-            self._show(curve, seconds)
+            if outcome.cancelled:
+                self.message.object = "The FE check was cancelled."
+            elif isinstance(outcome.error, (ValueError, ConvergenceError)):
+                self.message.object = (
+                    f"<span style='color:#b00'>The FE did not finish: {outcome.error}</span>"
+                )
+            elif outcome.error is not None:  # never a traceback in the page
+                e = outcome.error
+                self.message.object = (
+                    f"<span style='color:#b00'>Unexpected error in the FE "
+                    f"({type(e).__name__}: {e})</span>"
+                )
+            else:
+                params, curve = outcome.value
+                self._cache = {params: (curve, outcome.seconds)}
+                self._show(curve, outcome.seconds)
 
     def _finish(self) -> None:
-        self._cancel = None
         self.button.disabled = False
         self.cancel_button.disabled = True
         self.progress.visible = False

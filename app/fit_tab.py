@@ -14,9 +14,7 @@ from __future__ import annotations
 import dataclasses
 import html
 import io
-import logging
 import math
-import threading
 import time
 from functools import partial
 from typing import Any
@@ -25,7 +23,7 @@ import numpy as np
 import panel as pn
 
 from tire2d_core import preset
-from tire2d_core.errors import Cancelled, ConvergenceError
+from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import parameter_specs
 from tire2d_core.studies.fit import (
     K_THETA_C,
@@ -37,11 +35,11 @@ from tire2d_core.studies.fit import (
 )
 from tire2d_core.studies.measurements import MAX_BYTES, Measurements, read_measurements
 
+from .design import DesignSource
 from .fit_plots import FitFigures
+from .jobs import Job, JobContext, Outcome
 
 __all__ = ["FitTab", "EXAMPLE_TRUE", "example_measurements"]
-
-log = logging.getLogger(__name__)
 
 DEFAULT_FREE = ("EI", "GA", "K_rT")
 MAX_NFEV = 100
@@ -143,25 +141,20 @@ class _ParamRow:
 
 
 class FitTab(pn.viewable.Viewer):
-    """Upload data, choose free parameters, fit, see and apply the result."""
+    """Upload data, choose free parameters, fit, see and apply the result.
 
-    def __init__(self, dashboard: Any, **params: Any) -> None:
+    Public surface (what the buttons do): ``use_example()``, ``set_data()``, ``run()``,
+    ``cancel()``, ``apply()``; ``data``, ``result`` and ``job`` (the background fit)."""
+
+    def __init__(self, source: DesignSource, **params: Any) -> None:
         super().__init__(**params)
-        self._dash = dashboard
-        self._data: Measurements | None = None
-        self._result: FitResult | None = None
-        self._cancel: threading.Event | None = None
-        self._generation = 0
+        self.source = source
+        self.data: Measurements | None = None
+        self.result: FitResult | None = None
+        self.job = Job("tire2d-fit", "the fit")
         self.run_count = 0
         self.figs = FitFigures()
         self._build_widgets()
-        doc = pn.state.curdoc
-        if doc is not None and doc.session_context is not None:
-            pn.state.on_session_destroyed(self._on_session_destroyed)
-
-    def _on_session_destroyed(self, session_context) -> None:
-        if self._cancel is not None:
-            self._cancel.set()
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -183,7 +176,7 @@ class FitTab(pn.viewable.Viewer):
             description="Synthetic data of the thesis's 2 bar tire with EI = 9 N·m², "
             "GA = 1.1 kN, K_r^T = 140 kPa, at 1, 2, 3 bar, 1 % noise.",
         )
-        self.example_button.on_click(self._on_example)
+        self.example_button.on_click(self.use_example)
         self.example_download = pn.widgets.FileDownload(
             callback=lambda: io.StringIO(example_measurements().to_csv()),
             filename="tire2d_example_measurements.csv",
@@ -265,11 +258,11 @@ class FitTab(pn.viewable.Viewer):
         self.run_button = pn.widgets.Button(
             label="Run fit", color="primary", width=120, css_classes=["fit-run"], disabled=True
         )
-        self.run_button.on_click(self._on_run)
+        self.run_button.on_click(self.run)
         self.cancel_button = pn.widgets.Button(
             label="Cancel", color="default", width=90, css_classes=["fit-cancel"], disabled=True
         )
-        self.cancel_button.on_click(self._on_cancel)
+        self.cancel_button.on_click(self.cancel)
         self.progress = pn.indicators.Progress(
             value=0,
             max=100,
@@ -316,7 +309,7 @@ class FitTab(pn.viewable.Viewer):
             css_classes=["fit-apply"],
             margin=(22, 10),
         )
-        self.apply_button.on_click(self._on_apply)
+        self.apply_button.on_click(self.apply)
         self.apply_note = pn.pane.HTML(
             "", width=500, margin=(24, 10), css_classes=["fit-apply-note"]
         )
@@ -390,22 +383,22 @@ class FitTab(pn.viewable.Viewer):
                 value if isinstance(value, bytes) else value.encode(), name=name
             )
         except ValueError as e:
-            self._set_data(None, str(e))
+            self.set_data(None, str(e))
             return
-        self._set_data(data)
+        self.set_data(data)
 
-    def _on_example(self, event=None) -> None:
-        self._set_data(example_measurements())
+    def use_example(self, event=None) -> None:
+        """Load the example data set (the "Use example data" button)."""
+        self.set_data(example_measurements())
 
-    def _set_data(self, data: Measurements | None, error: str = "") -> None:
-        if self._cancel is not None:  # new data: a running fit is of the old data
-            self._cancel.set()
-            self._generation += 1
+    def set_data(self, data: Measurements | None, error: str = "") -> None:
+        """Show ``data`` (None: none, with ``error`` said); a running fit is dropped."""
+        self.job.drop()  # new data: a running fit is of the old data
         with pn.io.hold():
-            self._data = data
+            self.data = data
             self.cancel_button.disabled = True
             self.progress.visible = False
-            self._result = None
+            self.result = None
             self.data_status.object = error
             self.data_status.visible = bool(error)
             self.run_button.disabled = data is None
@@ -428,9 +421,9 @@ class FitTab(pn.viewable.Viewer):
     # ------------------------------------------------------------------------------ fit
     def _options(self) -> dict[str, Any]:
         """fit() keyword arguments from the widgets and the sidebar; ValueError if bad."""
-        if self._data is None:
+        if self.data is None:
             raise ValueError("no data: upload a CSV or use the example data first")
-        design = self._dash.current_design()
+        design = self.source.current_design()
         linear = self.k_linear.value
         free = [
             n
@@ -457,17 +450,15 @@ class FitTab(pn.viewable.Viewer):
             sidewall_law=design.sidewall_law,
         )
 
-    def _on_run(self, event=None) -> None:
+    def run(self, event=None) -> None:
+        """Start the fit (the "Run fit" button); inline without a server session."""
         try:
             options = self._options()
         except ValueError as e:
             self._show_error(f"Invalid input: {e}")
             return
-        self._generation += 1
-        generation = self._generation
-        cancel = self._cancel = threading.Event()
         k = (
-            len(options["free"]) * (len(self._data.pressures) if options["per_pressure"] else 1)
+            len(options["free"]) * (len(self.data.pressures) if options["per_pressure"] else 1)
             + 2 * options["k_theta_linear_in_pressure"]
         )
         with pn.io.hold():
@@ -478,71 +469,50 @@ class FitTab(pn.viewable.Viewer):
             self.progress.value = 0
             self.progress.visible = True
             self.progress_text.object = "starting…"
-        doc = pn.state.curdoc
-        if doc is None or doc.session_context is None:
-            self._finish(generation, self._compute(options, cancel, None, generation))
-            return
-        threading.Thread(
-            target=self._work,
-            args=(doc, generation, options, cancel),
-            daemon=True,
-            name="tire2d-fit",
-        ).start()
+        self.job.start(partial(self._compute, self.data, options), self._finish)
 
-    def _work(self, doc, generation: int, options: dict[str, Any], cancel) -> None:
-        result = self._compute(options, cancel, doc, generation)
-        doc.add_next_tick_callback(partial(self._finish, generation, result))
-
-    def _compute(
-        self, options: dict[str, Any], cancel: threading.Event, doc, generation: int
-    ) -> tuple[str, Any]:
+    def _compute(self, data: Measurements, options: dict[str, Any], ctx: JobContext) -> FitResult:
         last = [0.0]
 
         def progress(nfev: int, rms: float) -> None:
             now = time.perf_counter()
-            if doc is not None and now - last[0] > _PROGRESS_EVERY_S:
+            if now - last[0] > _PROGRESS_EVERY_S:
                 last[0] = now
-                doc.add_next_tick_callback(partial(self._show_progress, generation, nfev, rms))
+                ctx.post(self._show_progress, nfev, rms)
 
-        try:
-            return "ok", fit(self._data, progress=progress, cancel=cancel, **options)
-        except Cancelled:
-            return "cancelled", "Fit cancelled; the plots show the data and the last result."
-        except (ValueError, ConvergenceError) as e:
-            return "error", f"The fit could not run: {e}"
-        except Exception as e:  # never a traceback in the page
-            log.exception("unexpected error in the fit")
-            return "error", f"Unexpected error in the fit ({type(e).__name__}: {e})"
+        return fit(data, progress=progress, cancel=ctx.cancel, **options)
 
-    def _show_progress(self, generation: int, nfev: int, rms: float) -> None:
-        if generation != self._generation or self.cancel_button.disabled:
-            return
+    def _show_progress(self, nfev: int, rms: float) -> None:
         self.progress.value = min(nfev, self.progress.max)
         rms_text = f" · best RMS load residual {rms * 1e-3:.4g} kN" if math.isfinite(rms) else ""
         self.progress_text.object = f"model evaluations: {nfev}{rms_text}"
 
-    def _on_cancel(self, event=None) -> None:
-        if self._cancel is not None:
-            self._cancel.set()
+    def cancel(self, event=None) -> None:
+        """Stop a running fit (the Cancel button)."""
+        self.job.cancel()
         self.progress_text.object = "cancelling…"
 
-    def _finish(self, generation: int, outcome: tuple[str, Any]) -> None:
-        if generation != self._generation:
-            return
-        kind, payload = outcome
+    def _finish(self, outcome: Outcome[FitResult]) -> None:
+        e = outcome.error
         with pn.io.hold():
-            self.run_button.disabled = self._data is None
+            self.run_button.disabled = self.data is None
             self.cancel_button.disabled = True
             self.progress.visible = False
-            if kind != "ok":
+            if e is not None:
                 self.progress_text.object = ""
-                self._show_error(payload, "warning" if kind == "cancelled" else "danger")
+                if outcome.cancelled:
+                    text = "Fit cancelled; the plots show the data and the last result."
+                elif isinstance(e, (ValueError, ConvergenceError)):
+                    text = f"The fit could not run: {e}"
+                else:  # never a traceback in the page (the job logged it)
+                    text = f"Unexpected error in the fit ({type(e).__name__}: {e})"
+                self._show_error(text, "warning" if outcome.cancelled else "danger")
                 return
-            self._show_result(payload)
+            self._show_result(outcome.value)
             self.run_count += 1
 
     def _show_result(self, r: FitResult) -> None:
-        self._result = r
+        self.result = r
         self.status.visible = False
         self.progress_text.object = (
             f"done: {r.nfev} model evaluations, "
@@ -557,7 +527,7 @@ class FitTab(pn.viewable.Viewer):
         self.warnings.visible = bool(lines)
         opts = {f"{P * 1e-5:g} bar": P for P, _ in r.params_by_pressure}
         try:
-            sidebar_P = self._dash.current_design().params.P
+            sidebar_P = self.source.current_design().params.P
         except ValueError:
             sidebar_P = r.params.P
         nearest = min(opts.values(), key=lambda P: abs(P - sidebar_P))
@@ -579,12 +549,13 @@ class FitTab(pn.viewable.Viewer):
         self.status.object = html.escape(text)
         self.status.visible = True
 
-    def _on_apply(self, event=None) -> None:
-        if self._result is None:
+    def apply(self, event=None) -> None:
+        """Put the fitted set at the chosen pressure into the sidebar (the Apply button)."""
+        if self.result is None:
             return
         P = self.apply_select.value
-        params = dict(self._result.params_by_pressure)[P]
-        self._dash.apply_params(params)
+        params = dict(self.result.params_by_pressure)[P]
+        self.source.apply_params(params)
         self.apply_note.object = (
             f"Applied the fitted set at {P * 1e-5:g} bar to the sidebar (see the Design tab)."
         )

@@ -9,14 +9,13 @@ on the next visit.
 
 from __future__ import annotations
 
-import logging
 import math
-import threading
 from functools import partial
 from typing import Any
 
 import numpy as np
 import panel as pn
+import param
 
 from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import THETA_L_MAX_DEG, parameter_specs
@@ -27,11 +26,11 @@ from tire2d_core.studies.sensitivity import (
     parameter_sweep,
 )
 
+from .design import Design, DesignSource, cached_solve
+from .jobs import Job, JobContext, Outcome
 from .sensitivity_plots import SweepFigures, TornadoFigure
 
 __all__ = ["SensitivityTab", "study_levels"]
-
-log = logging.getLogger(__name__)
 
 MAX_LEVELS = 9
 
@@ -53,20 +52,25 @@ def study_levels(smallest: float | None, largest: float | None, n: int | None) -
 
 
 class SensitivityTab(pn.viewable.Viewer):
-    """Curve families and tornado chart for the sidebar's design (thesis Chapter 4)."""
+    """Curve families and tornado chart for the sidebar's design (thesis Chapter 4).
 
-    def __init__(self, dashboard: Any, **params: Any) -> None:
+    ``request()`` recomputes for the current inputs (in a :class:`~app.jobs.Job`);
+    ``shown`` is set by the page while the tab is selected (the study follows the sidebar
+    only then, and catches up when it becomes shown)."""
+
+    shown = param.Boolean(default=True, doc="Whether the tab is on screen.")
+
+    def __init__(self, source: DesignSource, **params: Any) -> None:
         super().__init__(**params)
-        self._dash = dashboard
+        self.source = source
         self._specs = {s.name: s for s in parameter_specs()}
         self._shown_key: tuple | None = None
-        self._generation = 0
-        self._lock = threading.Lock()
+        self.job = Job("tire2d-sensitivity", "the sensitivity study")
         self.compute_count = 0
         self.sweep_figs = SweepFigures()
         self.tornado = TornadoFigure()
         self._build_widgets()
-        dashboard.add_design_listener(self._on_design)
+        source.on_design(self._on_design)
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -156,24 +160,25 @@ class SensitivityTab(pn.viewable.Viewer):
         )
 
     # ------------------------------------------------------------------------------ events
-    def _is_shown(self) -> bool:
-        tabs = getattr(self._dash, "tabs", None)
-        return tabs is None or tabs.active == self._dash.tab_index("Sensitivity")
-
-    def _on_design(self, design) -> None:
-        if self._is_shown():
+    def _on_design(self, design: Design) -> None:
+        if self.shown:
             self.request()
 
     def _on_widget(self, event=None) -> None:
         self.request()
 
+    @param.depends("shown", watch=True)
+    def _on_shown_changed(self) -> None:
+        if self.shown:
+            self.on_shown()
+
     def on_shown(self) -> None:
-        """Called when the tab is selected: catch up with the sidebar."""
+        """The tab was selected: catch up with the sidebar."""
         self.request()
 
     # ------------------------------------------------------------------------------ work
     def _inputs(self) -> tuple[Any, np.ndarray, float | None]:
-        design = self._dash.current_design()
+        design = self.source.current_design()
         levels = study_levels(self.lo_input.value, self.hi_input.value, self.n_input.value)
         d_mm = self.d_input.value
         if d_mm is not None and (not math.isfinite(d_mm) or d_mm <= 0.0):
@@ -190,83 +195,65 @@ class SensitivityTab(pn.viewable.Viewer):
         except ValueError as e:
             self._show_error(str(e))
             return
-        key = (design, self.name_select.value, tuple(levels), d_mm)
+        name = self.name_select.value
+        key = (design, name, tuple(levels), d_mm)
         if key == self._shown_key:
             return
-        with self._lock:
-            self._generation += 1
-            generation = self._generation
-        doc = pn.state.curdoc
-        if doc is None or doc.session_context is None:
-            self._apply(generation, key, self._compute(design, levels, d_mm))
-            return
         self.spinner.value = self.spinner.visible = True
-        threading.Thread(
-            target=self._work,
-            args=(doc, generation, key, design, levels, d_mm),
-            daemon=True,
-            name="tire2d-sensitivity",
-        ).start()
+        self.job.start(
+            partial(self._compute, design, name, levels, d_mm), partial(self._apply, key)
+        )
 
-    def _work(self, doc, generation: int, key: tuple, design, levels, d_mm) -> None:
-        result = self._compute(design, levels, d_mm)
-        doc.add_next_tick_callback(partial(self._apply, generation, key, result))
-
-    def _compute(self, design, levels: np.ndarray, d_mm: float | None) -> tuple[str, Any]:
-        """(``"ok"``, (sweep, sensitivities, D [mm])) or (``"error"``, message)."""
+    @staticmethod
+    def _compute(
+        design: Design, name: str, levels: np.ndarray, d_mm: float | None, ctx: JobContext
+    ) -> tuple[Any, Any, float]:
+        """(sweep, sensitivities, D [mm]); ValueError naming a bad input."""
         opts = {"m": design.m, "corrected": design.corrected, "sidewall_law": design.sidewall_law}
-        name = self.name_select.value
-        try:
-            from .dashboard import cached_solve
-
-            if d_mm is None:
-                d_mm = (
-                    cached_solve(
-                        design.params,
-                        design.theta_L_deg,
-                        design.m,
-                        design.corrected,
-                        design.sidewall_law,
-                    ).deflection
-                    * 1e3
+        if d_mm is None:
+            d_mm = (
+                cached_solve(
+                    design.params,
+                    design.theta_L_deg,
+                    design.m,
+                    design.corrected,
+                    design.sidewall_law,
+                ).deflection
+                * 1e3
+            )
+        else:
+            reach = (
+                cached_solve(
+                    design.params, THETA_L_MAX_DEG, design.m, design.corrected, design.sidewall_law
+                ).deflection
+                * 1e3
+            )
+            if d_mm > reach:
+                raise ValueError(
+                    f"Deflection D for the tornado = {d_mm:g} mm is beyond what this "
+                    f"design reaches at θ_L = {THETA_L_MAX_DEG:g}° ({reach:.4g} mm); give "
+                    f"0 < D ≤ {reach:.4g} mm"
                 )
-            else:
-                reach = (
-                    cached_solve(
-                        design.params,
-                        THETA_L_MAX_DEG,
-                        design.m,
-                        design.corrected,
-                        design.sidewall_law,
-                    ).deflection
-                    * 1e3
-                )
-                if d_mm > reach:
-                    raise ValueError(
-                        f"Deflection D for the tornado = {d_mm:g} mm is beyond what this "
-                        f"design reaches at θ_L = {THETA_L_MAX_DEG:g}° ({reach:.4g} mm); give "
-                        f"0 < D ≤ {reach:.4g} mm"
-                    )
-            sweep = parameter_sweep(design.params, name, levels, **opts)
-            sens = normalized_sensitivities(design.params, d_mm * 1e-3, **opts)
-        except (ValueError, ConvergenceError) as e:
-            kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
-            return "error", f"{kind}: {e}"
-        except Exception as e:  # never a traceback in the page
-            log.exception("unexpected error in the sensitivity study")
-            return "error", f"Unexpected error in the sensitivity study ({type(e).__name__}: {e})"
-        return "ok", (sweep, sens, d_mm)
+        sweep = parameter_sweep(design.params, name, levels, **opts)
+        sens = normalized_sensitivities(design.params, d_mm * 1e-3, **opts)
+        return sweep, sens, d_mm
 
-    def _apply(self, generation: int, key: tuple, result: tuple[str, Any]) -> None:
-        if generation != self._generation:
-            return  # a newer request is on its way
-        kind, payload = result
+    def _apply(self, key: tuple, outcome: Outcome) -> None:
         with pn.io.hold():
             self.spinner.value = self.spinner.visible = False
-            if kind == "error":
-                self._show_error(payload)
+            e = outcome.error
+            if isinstance(e, (ValueError, ConvergenceError)):
+                kind = (
+                    "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
+                )
+                self._show_error(f"{kind}: {e}")
                 return
-            sweep, sens, d_mm = payload
+            if e is not None:  # never a traceback in the page (the job logged it)
+                self._show_error(
+                    f"Unexpected error in the sensitivity study ({type(e).__name__}: {e})"
+                )
+                return
+            sweep, sens, d_mm = outcome.value
             self.sweep_figs.update(sweep)
             self.tornado.update(sens, d_mm)
             self.status.visible = False

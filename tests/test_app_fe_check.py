@@ -12,8 +12,8 @@ from tire2d_core.fe import fe_load_curve
 
 
 def _wait(check) -> None:
-    if check._worker is not None:
-        check._worker.join(timeout=120)
+    if check.job.thread is not None:
+        check.job.thread.join(timeout=120)
     assert not check.running
 
 
@@ -21,7 +21,7 @@ def test_fe_overlay_appears_and_matches_the_library(monkeypatch):
     monkeypatch.setenv("TIRE2D_FE_ELEMENTS", "120")
     dash = Dashboard(query={"preset": "non-pneumatic"})
     check = dash.fe_check
-    check._on_check()
+    check.start()
     _wait(check)
     data = dash.plots.fe_curve.data
     ref = fe_load_curve(preset("non-pneumatic"), n_points=FE_POINTS, n_elements=120)
@@ -31,8 +31,8 @@ def test_fe_overlay_appears_and_matches_the_library(monkeypatch):
     assert all(item.visible for item in dash.plots.fe_items)
     assert "Nonlinear FE (120 elements" in check.message.object
     # θ_L does not change the FE: the overlay stays
-    dash._theta_L_deg = 12.0
-    dash._refresh()
+    dash.state.theta_L_deg = 12.0
+    dash.refresh()
     assert len(dash.plots.fe_curve.data["F"]) == FE_POINTS
     # a parameter does: cleared and said so
     dash.apply_params(preset("non-pneumatic").replace(GA=5000.0))
@@ -45,9 +45,9 @@ def test_cancel_stops_the_worker(monkeypatch):
     monkeypatch.setenv("TIRE2D_FE_ELEMENTS", "2000")
     dash = Dashboard(query={})
     check = dash.fe_check
-    check._on_check()
+    check.start()
     assert check.running and not check.cancel_button.disabled and check.button.disabled
-    check._on_cancel()
+    check.cancel()
     _wait(check)
     assert "cancelled" in check.message.object
     assert len(dash.plots.fe_curve.data["F"]) == 0
@@ -56,7 +56,7 @@ def test_cancel_stops_the_worker(monkeypatch):
 
 def test_invalid_design_is_reported_not_run():
     dash = Dashboard(query={})
-    dash._values["GA"] = -5.0
-    dash.fe_check._on_check()
+    dash.state.GA = -5.0
+    dash.fe_check.start()
     assert "Cannot run the FE" in dash.fe_check.message.object
     assert not dash.fe_check.running

@@ -36,7 +36,7 @@ def test_bad_levels_name_the_input(lo, hi, n, text):
 def tab():
     dash = Dashboard(query={})
     dash.__panel__()
-    t = dash._studies[dash.tab_index("Sensitivity") - 1][1]
+    t = dash.tab("Sensitivity")
     t.request()
     return t
 

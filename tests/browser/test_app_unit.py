@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 
 import pytest
 
@@ -66,16 +65,16 @@ def test_bad_query_reported_and_defaults_used():
 
 
 def test_invalid_input_keeps_last_good(dash):
-    good = dash._last
-    dash._on_param("F_p", 1e6)
+    good = dash.last_result
+    dash.state.F_p = 1e6
     assert dash.status.alert_type == "danger"
     assert "F_p" in dash.status.object and "Traceback" not in dash.status.object
-    assert dash._last is good
+    assert dash.last_result is good
     assert "Last valid design" in dash.card.object
-    dash._on_param("F_p", 0.0)
-    dash._on_theta("theta_L", math.radians(0.2))
+    dash.state.F_p = 0.0
+    dash.state.theta_L_deg = 0.2
     assert "θ_L" in dash.status.object and dash.status.alert_type == "danger"
-    dash._on_theta("theta_L", math.radians(10.0))
+    dash.state.theta_L_deg = 10.0
     assert dash.status.visible is False
     assert "Last valid design" not in dash.card.object
 
@@ -84,52 +83,52 @@ def test_convergence_error_is_shown_not_raised(monkeypatch):
     import app.dashboard as dashboard_module
 
     d = Dashboard(query={})
-    good = d._last
+    good = d.last_result
 
     def failing(*args, **kw):
         raise ConvergenceError("root of u_r = u_r0 not found beyond θ_L (test)")
 
     monkeypatch.setattr(dashboard_module, "cached_solve", failing)
-    d._on_param("GA", 1234.0)
+    d.state.GA = 1234.0
     assert d.status.alert_type == "danger"
     assert "did not converge" in d.status.object and "root of u_r" in d.status.object
-    assert d._last is good
+    assert d.last_result is good
 
     def broken(*args, **kw):
         raise ZeroDivisionError("float division by zero")
 
     monkeypatch.setattr(dashboard_module, "cached_solve", broken)
-    d._on_param("GA", 1235.0)
+    d.state.GA = 1235.0
     assert d.status.alert_type == "danger" and "Unexpected error" in d.status.object
-    assert "Traceback" not in d.status.object and d._last is good
+    assert "Traceback" not in d.status.object and d.last_result is good
 
 
 def test_downloads_match_the_core(dash):
     sol = solve(preset("thesis-2bar"), 10.0)
-    fields = list(csv.DictReader(dash._fields_csv()))
+    fields = list(csv.DictReader(dash.fields_csv()))
     assert len(fields) == len(sol.fields.theta)
     assert float(fields[0]["u_r_m"]) == pytest.approx(sol.fields.u_r[0], rel=1e-9)
-    curve = list(csv.DictReader(dash._curve_csv()))
+    curve = list(csv.DictReader(dash.curve_csv()))
     assert len(curve) == 40
-    data = json.load(io.StringIO(dash._design_json().getvalue()))
+    data = json.load(io.StringIO(dash.design_json().getvalue()))
     assert data["params"] == preset("thesis-2bar").to_dict()
     assert data["results"]["load_N"] == pytest.approx(sol.load, rel=1e-12)
 
 
 def test_pins_and_diff_text():
     d = Dashboard(query={})
-    d._on_pin()
-    d._on_param("GA", 1600.0)
-    d._on_pin()
-    d._on_param("P", 1e5)
-    assert len(d._pins) == 2
+    d.pin()
+    d.state.GA = 1600.0
+    d.pin()
+    d.state.P = 1e5
+    assert len(d.pins) == 2
     labels = [item.label.value for item in d.plots.pin_items[0] if item.visible]
     assert labels[0].startswith("pin 1: ") and "GA = 0.800 (now 1.60) kN" in labels[0]
     assert "P = 2.00 (now 1.00) bar" in labels[1]
     a = Design(preset("thesis-2bar"), 10.0, None, True, "bilinear")
     assert diff_text(a, a) == "same as current"
-    d._remove_pin(0)
-    assert len(d._pins) == 1
+    d.remove_pin(0)
+    assert len(d.pins) == 1
     assert sum(item.visible for item in d.plots.pin_items[1]) == 1
 
 
@@ -156,7 +155,7 @@ def test_cdn_stylesheets_are_pointed_to_the_server():
     assert sheets
     sheets[0].url = CDN_DIST + "css/loading.css"
     with set_curdoc(doc):
-        Dashboard._local_stylesheets()
+        Dashboard.local_stylesheets()
     after = root.select({"type": ImportedStyleSheet})
     assert not any(str(s.url).startswith(CDN_DIST) for s in after)
     assert sheets[0].url == LOCAL_DIST + "css/loading.css"

@@ -32,7 +32,7 @@ def dash():
 
 
 def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, settings, dash):
-    view = DesignSpace(dash)
+    view = DesignSpace(dash.state)
     assert not view.plot_pane.visible  # nothing to plot yet
     assert view.load_path(sweep_file)
     assert view.plot_pane.visible
@@ -59,7 +59,7 @@ def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, s
 
 
 def test_axes_change_and_log_scale(sweep_file, dash):
-    view = DesignSpace(dash)
+    view = DesignSpace(dash.state)
     view.load_path(sweep_file)
     view.y_select.value = "stiffness_N_per_m_at_F_2000N"
     view.x_select.value = "EI"
@@ -78,13 +78,13 @@ def test_axes_change_and_log_scale(sweep_file, dash):
 def test_marker_follows_the_sidebar(sweep_file):
     d = Dashboard(query={})
     d.__panel__()
-    view = dict(d._studies)["Design space"]
+    view = d.tab("Design space")
     view.load_path(sweep_file)
     view.x_select.value, view.logx.value = "EI", False
     d.tabs.active = d.tab_index("Design space")
     d.apply_params(preset("thesis-2bar").replace(EI=12.0))
     assert view.current.data["x"] == [pytest.approx(12.0)]
-    d._on_param("F_p", 1e6)  # invalid: the last valid design stays marked
+    d.state.F_p = 1e6  # invalid: the last valid design stays marked
     assert d.status.alert_type == "danger"
     assert view.current.data["x"] == [pytest.approx(12.0)]
     # while another tab is shown the marker waits, and catches up when the tab is selected

@@ -1,0 +1,66 @@
+"""What the dashboard computes, below every tab: the :class:`Design`, the memoized solves, and
+the small interface (:class:`DesignSource`) through which a tab reads and sets the sidebar's
+design without knowing the dashboard."""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+from tire2d_core.model import solver
+from tire2d_core.model.params import TireParams
+
+__all__ = ["Design", "DesignSource", "cached_solve", "cached_curve", "m_choices"]
+
+
+def m_choices() -> tuple[int, ...]:
+    """The truncated series lengths m the solver offers (besides the converged series)."""
+    return tuple(solver.M_CHOICES)
+
+
+@functools.lru_cache(maxsize=256)
+def cached_solve(
+    params: TireParams, theta_L_deg: float, m: int | None, corrected: bool, sidewall_law: str
+):
+    return solver.solve(
+        params, theta_L_deg, m=m, corrected=corrected, sidewall_law=sidewall_law, n_theta=361
+    )
+
+
+@functools.lru_cache(maxsize=256)
+def cached_curve(params: TireParams, m: int | None, corrected: bool, sidewall_law: str):
+    return solver.load_curve(params, None, m=m, corrected=corrected, sidewall_law=sidewall_law)
+
+
+@dataclass(frozen=True)
+class Design:
+    """Everything that defines what is computed (the magnification is display only)."""
+
+    params: TireParams
+    theta_L_deg: float
+    m: int | None
+    corrected: bool
+    sidewall_law: str
+
+    def model_text(self) -> str:
+        series = "converged" if self.m is None else f"m = {self.m}"
+        corr = "P* correction on" if self.corrected else "linear (no P* correction)"
+        return f"{series}, {corr}, {self.sidewall_law} sidewall law"
+
+
+class DesignSource(Protocol):
+    """What a tab needs of the sidebar (:class:`app.state.DesignState` provides it)."""
+
+    def current_design(self) -> Design:
+        """The design the sidebar describes; ``ValueError`` naming a bad input."""
+        ...
+
+    def apply_params(self, params: TireParams) -> None:
+        """Put a whole parameter set into the sidebar (it redraws)."""
+        ...
+
+    def on_design(self, callback: Callable[[Design], None]) -> None:
+        """Call ``callback(design)`` after every successful redraw of the sidebar's design."""
+        ...

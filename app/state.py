@@ -1,0 +1,186 @@
+"""The dashboard's state: the sidebar's design as :mod:`param` parameters.
+
+The ten model inputs are declared from the core's :class:`~tire2d_core.model.params.ParamSpec`
+metadata (name, range, label, unit and description are never retyped here), plus the contact
+half-angle θ_L [deg], the model options, the display magnification and the preset. Values are
+SI, as in :class:`~tire2d_core.TireParams`. Widgets are made from these parameters and the
+dashboard watches them; tabs use the :class:`~app.design.DesignSource` methods.
+
+The ranges are ``softbounds`` (slider ends), not hard bounds: the state holds whatever the user
+typed, out of range included, so that the core's validation (:class:`~tire2d_core.TireParams`)
+reports it in its own words and the page keeps the last valid design.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import param
+
+from tire2d_core.model.params import (
+    PRESET_TITLES,
+    PRESETS,
+    THETA_L_MAX_DEG,
+    THETA_L_SPEC,
+    ParamSpec,
+    TireParams,
+    parameter_specs,
+)
+
+from .design import Design, m_choices
+from .plots import MAGNIFICATIONS
+
+__all__ = [
+    "DesignState",
+    "ModelInputs",
+    "DEFAULT_PRESET",
+    "DEFAULTS",
+    "SIDEWALL_LAWS",
+    "THETA_L_MIN_DEG",
+    "THETA_L_MAX_DEG",
+    "CONVERGED",
+]
+
+#: Smallest θ_L the dashboard offers [deg] (the load curves start there).
+THETA_L_MIN_DEG = 0.5
+#: Value of :attr:`DesignState.m` for the converged (exact) series.
+CONVERGED = "converged"
+SIDEWALL_LAWS = {
+    "true bilinear law (default)": "bilinear",
+    "thesis three-region law": "three-region",
+}
+DEFAULT_PRESET = "thesis-2bar"
+DEFAULTS: dict[str, Any] = {
+    "theta_L_deg": 10.0,
+    "m": None,
+    "corrected": True,
+    "sidewall_law": "bilinear",
+    "mag": 1,
+    "preset": DEFAULT_PRESET,
+}
+#: Names of the ten model inputs (the TireParams fields, in declaration order).
+INPUT_NAMES: tuple[str, ...] = tuple(s.name for s in parameter_specs())
+
+
+def _input(spec: ParamSpec, default: float) -> param.Number:
+    unit = f" [{spec.unit}]" if spec.unit else ""
+    return param.Number(
+        default=default,
+        softbounds=(spec.minimum, spec.maximum),
+        label=f"{spec.label} ({spec.symbol}){unit}",
+        doc=spec.description,
+    )
+
+
+#: The ten model inputs as parameters [SI], defaults from the default preset.
+ModelInputs = param.parameterized_class(
+    "ModelInputs",
+    {s.name: _input(s, getattr(PRESETS[DEFAULT_PRESET], s.name)) for s in parameter_specs()},
+)
+
+
+class DesignState(ModelInputs):
+    """The sidebar's design. ``state.EI = 12.0`` (SI) redraws the dashboard that owns it."""
+
+    theta_L_deg = param.Number(
+        default=DEFAULTS["theta_L_deg"],
+        softbounds=(THETA_L_MIN_DEG, THETA_L_MAX_DEG),
+        label=f"{THETA_L_SPEC.label} ({THETA_L_SPEC.symbol}) [{THETA_L_SPEC.display_unit}]",
+        doc=THETA_L_SPEC.description,
+    )
+    m = param.Selector(
+        objects={
+            "converged (exact, m → ∞)": CONVERGED,
+            **{f"m = {k} ({k + 1} pressure terms)": k for k in m_choices()},
+        },
+        default=CONVERGED,
+        label="Contact-pressure series terms m",
+        doc="The thesis writes the contact pressure as a cosine series with m + 1 terms; "
+        "'converged' is its exact limit.",
+    )  # "converged" rather than None: a Panel Select renders a None value as no selection
+    corrected = param.Boolean(
+        default=DEFAULTS["corrected"], label="P* correction (thesis §2.6)", doc="P* correction"
+    )
+    sidewall_law = param.Selector(
+        objects=SIDEWALL_LAWS,
+        default=DEFAULTS["sidewall_law"],
+        label="Sidewall law",
+        doc="Bilinear: K_r^C or K_r^T wherever the belt is inside or outside its inflated "
+        "radius. Three-region: the thesis's single switch at θ_S.",
+    )
+    mag = param.Selector(
+        objects={("×1 (true scale)" if k == 1 else f"×{k}"): k for k in MAGNIFICATIONS},
+        default=DEFAULTS["mag"],
+        label="Display magnification of the displacements",
+        doc="Multiplies the belt displacements in the deformed-shape plot only.",
+    )
+    preset = param.Selector(
+        objects={title: key for key, title in PRESET_TITLES.items()},
+        default=DEFAULT_PRESET,
+        label="Preset (thesis parameter sets)",
+        doc="Load one of the thesis's parameter sets (Tables 3.1 and 3.2).",
+    )
+    last_design = param.ClassSelector(
+        class_=Design,
+        default=None,
+        allow_None=True,
+        constant=True,
+        precedence=-1,
+        doc="The last design solved and shown (set by the dashboard after each redraw).",
+    )
+
+    #: the parameters that change what is computed or shown (the preset loads inputs)
+    DESIGN_PARAMETERS = (*INPUT_NAMES, "theta_L_deg", "m", "corrected", "sidewall_law", "mag")
+
+    @param.depends("preset", watch=True)
+    def _load_preset(self) -> None:
+        self.param.update(**PRESETS[self.preset].to_dict())
+
+    # ------------------------------------------------------------------------------ reading
+    def si_values(self) -> dict[str, float]:
+        """The ten model inputs by name [SI] (as typed: possibly invalid)."""
+        return {n: getattr(self, n) for n in INPUT_NAMES}
+
+    @property
+    def series_m(self) -> int | None:
+        """:attr:`m` as the solver takes it (None: converged)."""
+        return None if self.m == CONVERGED else int(self.m)
+
+    def current_design(self) -> Design:
+        """The design the state describes; raises ValueError naming a bad input."""
+        params = TireParams(**self.si_values())
+        t = self.theta_L_deg
+        if not (math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG):
+            raise ValueError(
+                f"θ_L = {t:g}° is out of range; allowed range "
+                f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg"
+            )
+        return Design(params, float(t), self.series_m, self.corrected, self.sidewall_law)
+
+    # ------------------------------------------------------------------------------ writing
+    def apply_params(self, params: TireParams) -> None:
+        """Put a whole parameter set into the sidebar (e.g. fitted values): one update."""
+        self.param.update(**params.to_dict())
+
+    def reset(self) -> None:
+        """Back to the selected preset, θ_L = 10°, converged series, ×1 (one update)."""
+        self.param.update(
+            **PRESETS[self.preset].to_dict(),
+            theta_L_deg=DEFAULTS["theta_L_deg"],
+            m=CONVERGED,
+            corrected=DEFAULTS["corrected"],
+            sidewall_law=DEFAULTS["sidewall_law"],
+            mag=DEFAULTS["mag"],
+        )
+
+    def set_last_design(self, design: Design) -> None:
+        """Called by the dashboard after a successful redraw; tells :meth:`on_design`'s
+        subscribers."""
+        with param.edit_constant(self):
+            self.last_design = design
+
+    def on_design(self, callback: Callable[[Design], None]) -> None:
+        """Call ``callback(design)`` after every successful redraw of the sidebar's design."""
+        self.param.watch(lambda event: callback(event.new), "last_design")

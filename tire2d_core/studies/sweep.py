@@ -561,6 +561,56 @@ def _default_jobs() -> int:
         return os.cpu_count() or 1
 
 
+@dataclass(frozen=True)
+class _Executor:
+    """Where the chunks are computed: local processes (``jobs``) or one Dask choice."""
+
+    jobs: int | None
+    scheduler: str | None
+    workers: int | None
+    client: Any
+
+    @property
+    def dask(self) -> bool:
+        return any(v is not None for v in (self.scheduler, self.workers, self.client))
+
+
+def _check_arguments(
+    designs: DesignTable,
+    out: str | os.PathLike[str],
+    chunk_size: int,
+    jobs: int | None,
+    scheduler: str | None,
+    workers: int | None,
+    client: Any,
+) -> tuple[Path, _Executor]:
+    """The output path and the executor chosen; InputError names a bad argument, SweepError a
+    missing output directory."""
+    if not isinstance(designs, DesignTable):
+        raise InputError("designs must be a DesignTable (from_spec, from_csv, from_params)")
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
+        raise InputError(f"chunk_size = {chunk_size!r} must be a positive integer")
+    chosen = [
+        name
+        for name, v in (("scheduler", scheduler), ("workers", workers), ("client", client))
+        if v is not None
+    ]
+    if len(chosen) > 1:
+        raise InputError(f"give one of scheduler, workers, client (got {', '.join(chosen)})")
+    if chosen and jobs is not None:
+        raise InputError("jobs is for local processes; with a Dask cluster give its workers")
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
+        raise InputError(f"workers = {workers!r} must be a positive integer")
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise InputError(f"jobs = {jobs!r} must be a positive integer")
+    out = Path(out)
+    if not out.parent.is_dir():
+        raise SweepError(f"{out.parent} is not a directory")
+    return out, _Executor(jobs, scheduler, workers, client)
+
+
 def run_sweep(
     designs: DesignTable,
     out: str | os.PathLike[str],
@@ -612,38 +662,11 @@ def run_sweep(
     """
     t0 = time.perf_counter()
     settings = settings if settings is not None else SweepSettings()
-    if not isinstance(designs, DesignTable):
-        raise InputError("designs must be a DesignTable (from_spec, from_csv, from_params)")
-    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
-        raise InputError(f"chunk_size = {chunk_size!r} must be a positive integer")
-    chosen = [
-        name
-        for name, v in (("scheduler", scheduler), ("workers", workers), ("client", client))
-        if v is not None
-    ]
-    if len(chosen) > 1:
-        raise InputError(f"give one of scheduler, workers, client (got {', '.join(chosen)})")
-    if chosen and jobs is not None:
-        raise InputError("jobs is for local processes; with a Dask cluster give its workers")
-    if workers is not None and (
-        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
-    ):
-        raise InputError(f"workers = {workers!r} must be a positive integer")
-    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
-        raise InputError(f"jobs = {jobs!r} must be a positive integer")
-    out = Path(out)
-    if not out.parent.is_dir():
-        raise SweepError(f"{out.parent} is not a directory")
+    out, executor = _check_arguments(designs, out, chunk_size, jobs, scheduler, workers, client)
     h = sweep_hash(designs, settings)
     identity = {"sweep_hash": h, "n_designs": len(designs), "chunk_size": chunk_size}
     store = ChunkStore(out, identity)
-    metadata = {
-        "settings": settings.to_dict(),
-        "source": designs.source,
-        "inputs": list(PARAM_NAMES),
-        "outputs": output_names(settings),
-        "units": {s.name: s.unit for s in parameter_specs()},
-    }
+    metadata = _metadata(designs, settings)
     if not restart and not parts_dir_for(out).exists() and store.finished_output():
         return SweepReport(
             out,
@@ -660,35 +683,9 @@ def run_sweep(
     try:
         done = store.done_chunks()
         todo = [k for k in range(store.n_chunks) if k not in done]
-        schema = _schema(designs, settings)
-        bar = _Progress(store.n_chunks, len(done), len(designs), progress)
-        bar.start(sum(store.chunk_bounds(k)[1] - store.chunk_bounds(k)[0] for k in todo))
-        computed: list[int] = []
-
-        def block(k: int) -> np.ndarray:
-            start, stop = store.chunk_bounds(k)
-            return designs.values[start:stop]
-
-        def on_result(k: int, outputs: dict[str, list]) -> None:
-            start, stop = store.chunk_bounds(k)
-            store.write_chunk(k, _chunk_table(designs, schema, start, stop, outputs))
-            computed.append(k)
-            bar.advance(stop - start)
-
-        n_jobs = jobs if jobs is not None else _default_jobs()
-        restarts = 0
-        if chosen:
-            with _dask_client(client, scheduler, workers) as c:
-                executor = f"dask:{getattr(c.scheduler, 'address', '?')}"
-                if todo:
-                    _run_dask(todo, block, settings, on_result, c, key=f"tire2d-{h[:12]}")
-        elif n_jobs == 1 or len(todo) <= 1:
-            executor = "serial"
-            _run_serial(todo, block, settings, on_result)
-        else:
-            executor = f"processes:{n_jobs}"
-            restarts = _run_pool(todo, block, settings, on_result, n_jobs)
-        bar.close()
+        computed, label, restarts = _compute_chunks(
+            store, designs, settings, todo, len(done), executor, progress, key=f"tire2d-{h[:12]}"
+        )
         store.assemble(metadata, keep_parts=keep_parts)
     finally:
         store.close()
@@ -702,9 +699,67 @@ def run_sweep(
         n_computed,
         _count_errors(out),
         time.perf_counter() - t0,
-        executor,
+        label,
         restarts,
     )
+
+
+def _metadata(designs: DesignTable, settings: SweepSettings) -> dict[str, Any]:
+    """What the output's metadata says about the sweep."""
+    return {
+        "settings": settings.to_dict(),
+        "source": designs.source,
+        "inputs": list(PARAM_NAMES),
+        "outputs": output_names(settings),
+        "units": {s.name: s.unit for s in parameter_specs()},
+    }
+
+
+def _compute_chunks(
+    store: ChunkStore,
+    designs: DesignTable,
+    settings: SweepSettings,
+    todo: list[int],
+    n_done: int,
+    executor: _Executor,
+    progress: bool,
+    key: str,
+) -> tuple[list[int], str, int]:
+    """Compute the chunks ``todo`` and write each to the store as it finishes.
+
+    Returns the chunks computed (in the order they finished), the executor's label and the
+    process-pool restarts.
+    """
+    schema = _schema(designs, settings)
+    bar = _Progress(store.n_chunks, n_done, len(designs), progress)
+    bar.start(sum(store.chunk_bounds(k)[1] - store.chunk_bounds(k)[0] for k in todo))
+    computed: list[int] = []
+
+    def block(k: int) -> np.ndarray:
+        start, stop = store.chunk_bounds(k)
+        return designs.values[start:stop]
+
+    def on_result(k: int, outputs: dict[str, list]) -> None:
+        start, stop = store.chunk_bounds(k)
+        store.write_chunk(k, _chunk_table(designs, schema, start, stop, outputs))
+        computed.append(k)
+        bar.advance(stop - start)
+
+    n_jobs = executor.jobs if executor.jobs is not None else _default_jobs()
+    restarts = 0
+    if executor.dask:
+        with _dask_client(executor.client, executor.scheduler, executor.workers) as c:
+            label = f"dask:{getattr(c.scheduler, 'address', '?')}"
+            if todo:
+                _run_dask(todo, block, settings, on_result, c, key=key)
+    elif n_jobs == 1 or len(todo) <= 1:
+        label = "serial"
+        _run_serial(todo, block, settings, on_result)
+    else:
+        label = f"processes:{n_jobs}"
+        restarts = _run_pool(todo, block, settings, on_result, n_jobs)
+    bar.close()
+    return computed, label, restarts
 
 
 def _count_errors(out: Path) -> int:

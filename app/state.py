@@ -101,7 +101,9 @@ class DesignState(ModelInputs):
         "'converged' is its exact limit.",
     )  # "converged" rather than None: a Panel Select renders a None value as no selection
     corrected = param.Boolean(
-        default=DEFAULTS["corrected"], label="P* correction (thesis §2.6)", doc="P* correction"
+        default=DEFAULTS["corrected"],
+        label="P* correction (thesis §2.6)",
+        doc="Whether the solution includes the thesis's P* correction (off: the linear model).",
     )
     sidewall_law = param.Selector(
         objects=SIDEWALL_LAWS,

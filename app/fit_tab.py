@@ -23,7 +23,7 @@ import numpy as np
 import panel as pn
 
 from tire2d_core import preset
-from tire2d_core.errors import ConvergenceError
+from tire2d_core.errors import ConvergenceError, InputError
 from tire2d_core.model.params import parameter_specs
 from tire2d_core.studies.fit import (
     K_THETA_C,
@@ -128,12 +128,12 @@ class _ParamRow:
         if lo is None and hi is None:
             return None
         if lo is None or hi is None or not (math.isfinite(lo) and math.isfinite(hi)):
-            raise ValueError(
+            raise InputError(
                 f"bounds of {self.name}: give both lower and upper "
                 f"[{self.unit}] (or leave both empty for the default range)"
             )
         if not lo < hi:
-            raise ValueError(
+            raise InputError(
                 f"bounds of {self.name}: lower ({lo:g} {self.unit}) must be below "
                 f"upper ({hi:g} {self.unit})"
             )
@@ -422,7 +422,7 @@ class FitTab(pn.viewable.Viewer):
     def _options(self) -> dict[str, Any]:
         """fit() keyword arguments from the widgets and the sidebar; ValueError if bad."""
         if self.data is None:
-            raise ValueError("no data: upload a CSV or use the example data first")
+            raise InputError("no data: upload a CSV or use the example data first")
         design = self.source.current_design()
         linear = self.k_linear.value
         free = [
@@ -431,7 +431,7 @@ class FitTab(pn.viewable.Viewer):
             if self.rows[n].free.value and not (linear and n == "K_theta")
         ]
         if not free and not linear:
-            raise ValueError("no free parameter: tick at least one")
+            raise InputError("no free parameter: tick at least one")
         bounds = {}
         for n in free + ([K_THETA_C, K_THETA_D] if linear else []):
             b = self.rows[n].bounds_si()

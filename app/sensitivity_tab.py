@@ -17,7 +17,7 @@ import numpy as np
 import panel as pn
 import param
 
-from tire2d_core.errors import ConvergenceError
+from tire2d_core.errors import ConvergenceError, InputError
 from tire2d_core.model.params import THETA_L_MAX_DEG, parameter_specs
 from tire2d_core.studies.sensitivity import (
     DEFAULT_FACTORS,
@@ -40,11 +40,11 @@ def study_levels(smallest: float | None, largest: float | None, n: int | None) -
     the bad input otherwise."""
     for label, x in (("Smallest level", smallest), ("Largest level", largest)):
         if x is None or not math.isfinite(x) or x <= 0.0:
-            raise ValueError(f"{label} = {x} is not allowed; give a factor > 0 (× the base value)")
+            raise InputError(f"{label} = {x} is not allowed; give a factor > 0 (× the base value)")
     if not largest > smallest:
-        raise ValueError(f"Largest level (×{largest:g}) must exceed the smallest (×{smallest:g})")
+        raise InputError(f"Largest level (×{largest:g}) must exceed the smallest (×{smallest:g})")
     if n is None or not 2 <= n <= MAX_LEVELS:
-        raise ValueError(f"Number of levels = {n} is out of range; allowed 2 … {MAX_LEVELS}")
+        raise InputError(f"Number of levels = {n} is out of range; allowed 2 … {MAX_LEVELS}")
     levels = np.geomspace(smallest, largest, n)
     near_one = np.isclose(levels, 1.0, rtol=1e-9)
     levels[near_one] = 1.0
@@ -182,7 +182,7 @@ class SensitivityTab(pn.viewable.Viewer):
         levels = study_levels(self.lo_input.value, self.hi_input.value, self.n_input.value)
         d_mm = self.d_input.value
         if d_mm is not None and (not math.isfinite(d_mm) or d_mm <= 0.0):
-            raise ValueError(
+            raise InputError(
                 f"Deflection D for the tornado = {d_mm} mm is not allowed; give "
                 f"D > 0 mm, or leave it empty for the sidebar design's D"
             )
@@ -229,7 +229,7 @@ class SensitivityTab(pn.viewable.Viewer):
                 * 1e3
             )
             if d_mm > reach:
-                raise ValueError(
+                raise InputError(
                     f"Deflection D for the tornado = {d_mm:g} mm is beyond what this "
                     f"design reaches at θ_L = {THETA_L_MAX_DEG:g}° ({reach:.4g} mm); give "
                     f"0 < D ≤ {reach:.4g} mm"

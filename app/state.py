@@ -19,6 +19,7 @@ from typing import Any
 
 import param
 
+from tire2d_core.errors import InputError
 from tire2d_core.model.params import (
     PRESET_TITLES,
     PRESETS,
@@ -155,7 +156,7 @@ class DesignState(ModelInputs):
         params = TireParams(**self.si_values())
         t = self.theta_L_deg
         if not (math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG):
-            raise ValueError(
+            raise InputError(
                 f"θ_L = {t:g}° is out of range; allowed range "
                 f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg"
             )

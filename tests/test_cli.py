@@ -138,3 +138,20 @@ def test_python_m_and_console_script_entry():
         timeout=120,
     )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
+
+
+def test_serve_joins_the_parser_through_the_entry_point(capsys):
+    """``serve`` is the app's command: it reaches the core's parser only through the
+    ``tire2d.commands`` entry point (the core imports nothing of the app)."""
+    from importlib.metadata import entry_points
+
+    from tire2d_core.cli.main import PLUGIN_GROUP
+
+    (serve,) = [ep for ep in entry_points(group=PLUGIN_GROUP) if ep.name == "serve"]
+    assert serve.value == "app.server:register"
+    with pytest.raises(SystemExit) as e:
+        main(["serve", "--help"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    for option in ("--port", "--address", "--allow-websocket-origin", "--show"):
+        assert option in out

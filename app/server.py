@@ -79,7 +79,7 @@ def serve(
 
 
 def register(commands: argparse._SubParsersAction) -> None:
-    """Add ``serve`` to the ``tire2d`` parser (see :mod:`tire2d_core.cli.main`)."""
+    """Add ``serve`` to the ``tire2d`` parser (see :mod:`tire2d_core.cli.commands`)."""
     p = commands.add_parser("serve", help="start the dashboard (http://localhost:5006)")
     p.add_argument("--port", type=int, default=5006)
     p.add_argument("--address", default=None, help="address to listen on (default: all interfaces)")

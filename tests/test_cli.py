@@ -145,7 +145,7 @@ def test_serve_joins_the_parser_through_the_entry_point(capsys):
     ``tire2d.commands`` entry point (the core imports nothing of the app)."""
     from importlib.metadata import entry_points
 
-    from tire2d_core.cli.main import PLUGIN_GROUP
+    from tire2d_core.cli.commands import PLUGIN_GROUP
 
     (serve,) = [ep for ep in entry_points(group=PLUGIN_GROUP) if ep.name == "serve"]
     assert serve.value == "app.server:register"
@@ -155,3 +155,14 @@ def test_serve_joins_the_parser_through_the_entry_point(capsys):
     out = capsys.readouterr().out
     for option in ("--port", "--address", "--allow-websocket-origin", "--show"):
         assert option in out
+
+
+def test_serve_without_the_dashboard_installed_says_what_to_do(capsys, monkeypatch):
+    from tire2d_core.cli import commands as cli_main
+
+    monkeypatch.setattr(cli_main, "_plugins", lambda: [])
+    code = main(["serve", "--port", "5006"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith("tire2d serve: error: the dashboard is not installed")
+    assert "pip install ." in err and len(err.strip().splitlines()) == 1

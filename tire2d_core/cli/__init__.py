@@ -9,6 +9,6 @@ exits with code 2 and a one-line message.
 
 from __future__ import annotations
 
-from .main import build_parser, main
+from .commands import build_parser, main
 
 __all__ = ["main", "build_parser"]

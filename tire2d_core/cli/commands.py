@@ -36,8 +36,7 @@ def _plugins() -> list[Callable[[argparse._SubParsersAction], None]]:
     return [ep.load() for ep in sorted(entry_points(group=PLUGIN_GROUP), key=lambda e: e.name)]
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``tire2d`` command."""
+def _parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
     parser = argparse.ArgumentParser(
         prog="tire2d",
         description="Analytical 2-D tire model (Lewis thesis): solve, sweep, or serve the "
@@ -46,12 +45,30 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
     for register in (*_BUILT_IN, *_plugins()):
         register(commands)
-    return parser
+    return parser, commands
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``tire2d`` command."""
+    return _parser()[0]
+
+
+#: Commands that come from other packages, and what to do when one is missing.
+_PLUGIN_HINTS = {
+    "serve": "the dashboard is not installed (its command joins through the entry point "
+    f"group {PLUGIN_GROUP}): run `pip install .` in the checkout, or `panel serve app/main.py`",
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``tire2d`` console script; returns the exit code."""
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser, commands = _parser()
+    command = argv[0] if argv else None
+    if command in _PLUGIN_HINTS and command not in commands.choices:
+        print(f"tire2d {command}: error: {_PLUGIN_HINTS[command]}", file=sys.stderr)
+        return 2
+    args = parser.parse_args(argv)
     try:
         return args.run(args)
     except (Tire2dError, ValueError) as e:

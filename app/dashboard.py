@@ -224,9 +224,10 @@ class Dashboard(pn.viewable.Viewer):
         self.fe_check = FECheck(st, self.plots)
         #: the tabs after "Design": studies that start from the design in the sidebar
         self.studies: dict[str, Any] = {
-            "Sensitivity": SensitivityTab(st),
+            # not on screen until the page says so (_on_tab): nothing computed for a hidden tab
+            "Sensitivity": SensitivityTab(st, shown=False),
             "Fit to data": FitTab(st),
-            "Design space": DesignSpace(st),
+            "Design space": DesignSpace(st, shown=False),
         }
 
     # ------------------------------------------------------------------------------ layout

@@ -10,6 +10,10 @@ event (the core's long computations then raise :class:`~tire2d_core.errors.Cance
 :meth:`Job.drop` also forgets the run. When the session is destroyed (the page was closed) the
 running job is cancelled and nothing more is delivered.
 
+Start runs from the page's callbacks, not while the session is being built: Bokeh takes a
+document's pending callbacks into its server session once, when it creates it, and a result
+posted from a worker thread at that moment can be lost (the page waits for it for ever).
+
 Without a server session (tests, scripts) ``work`` runs inline, unless the job is made with
 ``threaded=True``; its deliveries then run directly in the worker thread.
 """

@@ -65,6 +65,7 @@ class SensitivityTab(pn.viewable.Viewer):
         self.source = source
         self._specs = {s.name: s for s in parameter_specs()}
         self._shown_key: tuple | None = None
+        self._pending_key: tuple | None = None  # of the run in flight
         self.job = Job("tire2d-sensitivity", "the sensitivity study")
         self.compute_count = 0
         self.sweep_figs = SweepFigures()
@@ -197,8 +198,11 @@ class SensitivityTab(pn.viewable.Viewer):
             return
         name = self.name_select.value
         key = (design, name, tuple(levels), d_mm)
-        if key == self._shown_key:
+        if key == self._shown_key and not self.job.running:
             return
+        if key == self._pending_key and self.job.running:
+            return  # the run in flight computes exactly this: restarting it would only delay it
+        self._pending_key = key
         self.spinner.value = self.spinner.visible = True
         self.job.start(
             partial(self._compute, design, name, levels, d_mm), partial(self._apply, key)

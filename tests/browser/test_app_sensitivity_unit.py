@@ -63,3 +63,51 @@ def test_zero_base_value_and_unreachable_deflection_are_messages(tab):
     assert "give D > 0 mm" in tab.status.object
     names = tab.tornado.bars.data["name"]
     assert any(n.endswith("— 0 in this design") for n in names)
+
+
+def test_a_hidden_tab_computes_nothing_when_the_page_is_built():
+    """Building the page (and its first redraw) starts no study: the tabs after "Design" are
+    not on screen until selected. A job started while a server session is being built can
+    also lose its result (app/jobs.py)."""
+    dash = Dashboard(query={})
+    dash.__panel__()
+    dash.refresh()
+    tab = dash.tab("Sensitivity")
+    assert not tab.shown and not tab.job.running and tab.compute_count == 0
+    dash.tabs.active = dash.tab_index("Sensitivity")
+    assert tab.shown and tab.compute_count == 1
+
+
+def test_back_to_the_shown_design_while_another_runs_shows_the_design_asked_for(monkeypatch):
+    """Design A shown, B requested (running), back to A: the page ends on A, not on B's late
+    result."""
+    import threading
+
+    from app.jobs import Job
+    from app.sensitivity_tab import SensitivityTab
+
+    dash = Dashboard(query={})
+    dash.__panel__()
+    dash.tabs.active = dash.tab_index("Sensitivity")
+    tab = dash.tab("Sensitivity")
+    design_a = tab._shown_key[0]
+    gate = threading.Event()
+    compute = SensitivityTab._compute
+
+    def gated(*args):
+        gate.wait(60)
+        return compute(*args)
+
+    monkeypatch.setattr(SensitivityTab, "_compute", staticmethod(gated))
+    tab.job = Job("test-sensitivity", threaded=True)  # a worker thread, as in a server session
+    dash.state.GA = 2 * dash.state.GA
+    dash.refresh()  # design B: its run waits at the gate
+    running_b = tab.job.thread
+    assert tab.job.running
+    dash.state.GA = dash.state.GA / 2
+    dash.refresh()  # back to A while B runs
+    gate.set()
+    running_b.join(60)
+    tab.job.join(60)
+    assert not tab.job.running
+    assert tab._shown_key[0] == design_a

@@ -33,12 +33,21 @@ def sweep_labels(app) -> list[str]:
 
 
 def wait_labels(app, prefix: str, n: int) -> list[str]:
-    app.page.wait_for_function(
-        """([p, n]) => { const s = Bokeh.documents[0]
-        .get_model_by_name('sens_sweep_source'); const l = Array.from(s.data.label);
-        return l.length === n && l.every(x => x.startsWith(p)); }""",
-        arg=[prefix, n],
-    )
+    try:
+        app.page.wait_for_function(
+            """([p, n]) => { const s = Bokeh.documents[0]
+            .get_model_by_name('sens_sweep_source'); const l = Array.from(s.data.label);
+            return l.length === n && l.every(x => x.startsWith(p)); }""",
+            arg=[prefix, n],
+        )
+    except Exception as e:  # say what the tab shows instead, so a failure can be explained
+        status = app.page.locator(".sens-status").evaluate(
+            "e => e.checkVisibility() ? (e.shadowRoot || e).textContent : '(hidden)'"
+        )
+        pytest.fail(
+            f"no {n} curves '{prefix}…' in the tab ({type(e).__name__}); labels shown: "
+            f"{sweep_labels(app)}; tab message: {status}"
+        )
     return sweep_labels(app)
 
 

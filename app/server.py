@@ -7,8 +7,10 @@ The command joins the core's ``tire2d`` parser through the entry point ``serve``
 from __future__ import annotations
 
 import argparse
+import asyncio
 import logging
 import os
+import signal
 from collections.abc import Sequence
 
 __all__ = ["register", "serve", "websocket_origins", "ORIGIN_ENV"]
@@ -19,6 +21,9 @@ TITLE = "tire2d — 2-D tire model"
 #: Largest websocket message: an upload in the Design space tab arrives base64-encoded in one
 #: message (files up to app.design_space.MAX_UPLOAD_BYTES, 100 MB; Bokeh's default is 20 MB)
 WEBSOCKET_MAX_MESSAGE_BYTES = 160 * 2**20
+#: Longest wait for the browsers to answer the websocket close on SIGTERM [s]; the whole stop
+#: stays well inside the 10 s a container engine waits before it kills (docker/podman stop)
+CLOSE_WAIT_S = 3.0
 
 
 def websocket_origins(port: int, allow_websocket_origin: Sequence[str] | None = None) -> list[str]:
@@ -45,7 +50,8 @@ def serve(
     allow_websocket_origin: Sequence[str] | None = None,
     show: bool = False,
 ) -> int:
-    """Serve the dashboard at http://ADDRESS:PORT/ until interrupted; returns the exit code."""
+    """Serve the dashboard at http://ADDRESS:PORT/ until Ctrl-C or SIGTERM (sessions closed
+    first); returns the exit code."""
     import panel as pn
 
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
@@ -58,7 +64,7 @@ def serve(
         flush=True,
     )
     try:
-        pn.serve(
+        server = pn.serve(
             {"/": _session},
             port=port,
             address=address,
@@ -68,14 +74,66 @@ def serve(
             liveness=True,
             verbose=False,
             threaded=False,
+            start=False,
             websocket_max_message_size=WEBSOCKET_MAX_MESSAGE_BYTES,
         )
+        _stop_on_sigterm(server)
+        server.start()
+        server.io_loop.start()  # until Ctrl-C (Panel's SIGINT handler) or SIGTERM
     except KeyboardInterrupt:
         pass
     except OSError as e:
         print(f"tire2d serve: error: {e}", flush=True)
         return 1
     return 0
+
+
+def _stop_on_sigterm(server) -> None:
+    """On SIGTERM, close every session and stop the IOLoop, so that ``serve`` returns 0.
+
+    Python's default for SIGTERM is to die, and as PID 1 of a container (where the kernel
+    ignores signals without a handler) not even that: ``docker stop`` then waits for its kill.
+    """
+    loop = server.io_loop.asyncio_loop
+    stopping: list[asyncio.Task] = []  # the stop in progress; a second SIGTERM changes nothing
+
+    def on_sigterm() -> None:
+        if not stopping:
+            stopping.append(loop.create_task(_close_and_stop(server)))
+
+    loop.add_signal_handler(signal.SIGTERM, on_sigterm)
+
+
+async def _close_and_stop(server) -> None:
+    """Stop listening, close each browser's websocket (1001 "going away"), destroy the sessions
+    (their on_session_destroyed hooks run: background jobs are dropped), stop the server and
+    its IOLoop.
+
+    Bokeh's ``Server.stop`` does none of the closing (a TODO in bokeh.server.tornado), so this
+    uses its connection set and its session cleanup, as its own cleanup job does; the versions
+    are locked (requirements-image.txt) and tests/browser/test_browser_container.py checks it.
+    """
+    tornado_app = server._tornado
+    print(
+        f"tire2d serve: SIGTERM: closing {len(tornado_app._clients)} websocket connection(s)",
+        flush=True,
+    )
+    server.unlisten()
+    for connection in list(tornado_app._clients):
+        connection._socket.close(1001, "server shutting down")
+    deadline = server.io_loop.time() + CLOSE_WAIT_S
+    while tornado_app._clients and server.io_loop.time() < deadline:
+        await asyncio.sleep(0.02)
+    closed = 0
+    for context in tornado_app.applications.values():
+        sessions = list(context.sessions)
+        for session in sessions:
+            session.request_expiration()
+        await context._cleanup_sessions(0)
+        closed += sum(s.destroyed for s in sessions)
+    server.stop()
+    print(f"tire2d serve: closed {closed} session(s); stopped", flush=True)
+    server.io_loop.stop()
 
 
 def register(commands: argparse._SubParsersAction) -> None:

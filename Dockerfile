@@ -1,21 +1,55 @@
 # tire2d dashboard. Build: docker build -t tire2d .
-# Run:   docker run -p 5006:5006 -e TIRE2D_ALLOW_WEBSOCKET_ORIGIN=localhost:5006 tire2d
+# Run:   docker run -p 5006:5006 --read-only -e TIRE2D_ALLOW_WEBSOCKET_ORIGIN=HOST:PORT tire2d
 # TIRE2D_ALLOW_WEBSOCKET_ORIGIN: comma-separated HOST[:PORT] list the browser may connect from
-# (set it to the host name and port your users type in the address bar).
-FROM python:3.11-slim
+# (the host name and port your users type in the address bar; default localhost:5006).
+# The Python packages are those of requirements-image.txt (hash-locked; README: how to refresh).
+# Without a registry: bash scripts/container-base makes the base image (README, Container).
 
-ENV PYTHONDONTWRITEBYTECODE=1 \
-    PYTHONUNBUFFERED=1 \
-    PIP_NO_CACHE_DIR=1 \
+# --- build: a virtual environment in /opt/venv with the locked packages and tire2d ---------
+FROM docker.io/library/python:3.11-slim AS build
+
+# PIP_CERT: the system's CA bundle (build with it mounted from the host where a proxy needs it)
+ENV PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
-    TIRE2D_ALLOW_WEBSOCKET_ORIGIN=localhost:5006,127.0.0.1:5006
+    PIP_CERT=/etc/ssl/certs/ca-certificates.crt \
+    PYTHONDONTWRITEBYTECODE=1
 
-WORKDIR /opt/tire2d
+WORKDIR /src
+COPY requirements-image.txt ./
+RUN python3 -m venv /opt/venv \
+    && /opt/venv/bin/pip install --no-deps --require-hashes --only-binary=:all: \
+       -r requirements-image.txt
 COPY pyproject.toml README.md ./
 COPY tire2d_core ./tire2d_core
 COPY app ./app
-RUN pip install . \
-    && useradd --create-home --uid 10001 --shell /usr/sbin/nologin tire2d
+# setuptools (locked) builds tire2d without downloading anything; then it and pip go (the
+# server needs neither)
+RUN /opt/venv/bin/pip install --no-deps --no-build-isolation --no-index . \
+    && /opt/venv/bin/python -m pip uninstall --yes --quiet setuptools pip
+# Files the server never reads (README, Container: what takes the space): test suites, C, C++,
+# Cython and TypeScript sources and headers, source maps of the JavaScript bundles, pyarrow's
+# Flight and S3 libraries, Panel's bundles for panes the dashboard does not use
+RUN cd /opt/venv/lib/python3*/site-packages \
+    && find . -depth -type d -name tests -exec rm -rf {} + \
+    && find . -type f \( -name '*.pyx' -o -name '*.pxd' -o -name '*.pxi' -o -name '*.h' \
+       -o -name '*.hpp' -o -name '*.c' -o -name '*.cc' -o -name '*.cpp' -o -name '*.ts' \
+       -o -name '*.map' \) -delete \
+    && rm -rf pyarrow/include pyarrow/src \
+       pyarrow/libarrow_flight.so* pyarrow/_flight.*.so pyarrow/libarrow_s3.so* pyarrow/_s3fs.*.so \
+       panel/dist/bundled/deckglplot panel/dist/bundled/aceplot \
+       panel/dist/bundled/abstractvtkplot panel/dist/bundled/perspective \
+       panel/dist/bundled/plotlyplot
+
+# --- runtime: the base image, the virtual environment and an unprivileged user -------------
+FROM docker.io/library/python:3.11-slim
+
+ENV PATH=/opt/venv/bin:$PATH \
+    PYTHONDONTWRITEBYTECODE=1 \
+    PYTHONUNBUFFERED=1 \
+    TIRE2D_ALLOW_WEBSOCKET_ORIGIN=localhost:5006,127.0.0.1:5006
+
+RUN useradd --create-home --uid 10001 --shell /usr/sbin/nologin tire2d
+COPY --from=build /opt/venv /opt/venv
 
 USER tire2d
 WORKDIR /home/tire2d
@@ -24,4 +58,5 @@ EXPOSE 5006
 HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
     CMD ["python", "-c", "import sys, urllib.request; sys.exit(0 if urllib.request.urlopen('http://127.0.0.1:5006/liveness', timeout=4).status == 200 else 1)"]
 
+# tire2d serve closes its sessions and exits 0 on SIGTERM (also as PID 1): docker stop is clean
 CMD ["tire2d", "serve", "--port", "5006", "--address", "0.0.0.0"]

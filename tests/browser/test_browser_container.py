@@ -146,12 +146,17 @@ def image(tmp_path_factory, pytestconfig) -> Image:
         pytest.fail(f"{e}\n--- last lines of {log} ---\n{e.tail}", pytrace=False)
     size, base_size = image_size(TAG), image_size(BASE)
     cmd = json.loads(podman("image", "inspect", "--format", "{{json .Config.Cmd}}", TAG))
+    line = (
+        f"container image {TAG}: {size / MiB:.0f} MiB, {(size - base_size) / MiB:.0f} MiB over "
+        f"its base ({base_size / MiB:.0f} MiB); built in {build_s:.0f} s"
+    )
+    capture = pytestconfig.pluginmanager.get_plugin("capturemanager")
     reporter = pytestconfig.pluginmanager.get_plugin("terminalreporter")
-    if reporter is not None:
-        reporter.write_line(
-            f"\ncontainer image {TAG}: {size / MiB:.0f} MiB, {(size - base_size) / MiB:.0f} MiB "
-            f"over its base ({base_size / MiB:.0f} MiB); built in {build_s:.0f} s"
-        )
+    if capture is not None and reporter is not None:
+        with capture.global_and_fixture_disabled():
+            reporter.write_line("\n" + line)
+    else:
+        print(line)
     return Image(TAG, build_s, size, base_size, cmd)
 
 

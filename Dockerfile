@@ -1,12 +1,13 @@
 # tire2d dashboard. Build: docker build -t tire2d .
-# Run:   docker run -p 5006:5006 --read-only -e TIRE2D_ALLOW_WEBSOCKET_ORIGIN=HOST:PORT tire2d
-# TIRE2D_ALLOW_WEBSOCKET_ORIGIN: comma-separated HOST[:PORT] list the browser may connect from
-# (the host name and port your users type in the address bar; default localhost:5006).
+# Run:   docker run -p 5006:5006 --read-only --tmpfs /tmp tire2d
+# TIRE2D_ALLOW_WEBSOCKET_ORIGIN: comma-separated HOST[:PORT] of the other sites whose pages may
+# open the dashboard's websocket (pages that embed it; the public name behind a proxy that
+# rewrites Host); the dashboard's own pages always connect (README, Container).
 # The Python packages are those of requirements-image.txt (hash-locked; README: how to refresh).
 # Without a registry: bash scripts/container-base makes the base image (README, Container).
 
-# --- build: a virtual environment in /opt/venv with the locked packages and tire2d ---------
-FROM docker.io/library/python:3.11-slim AS build
+# --- locked: a virtual environment in /opt/venv with exactly the locked packages -----------
+FROM docker.io/library/python:3.11-slim AS locked
 
 # PIP_CERT: the system's CA bundle (build with it mounted from the host where a proxy needs it)
 ENV PIP_NO_CACHE_DIR=1 \
@@ -14,22 +15,27 @@ ENV PIP_NO_CACHE_DIR=1 \
     PIP_CERT=/etc/ssl/certs/ca-certificates.crt \
     PYTHONDONTWRITEBYTECODE=1
 
-WORKDIR /src
-COPY requirements-image.txt ./
+COPY requirements-image.txt /tmp/
 RUN python3 -m venv /opt/venv \
     && /opt/venv/bin/pip install --no-deps --require-hashes --only-binary=:all: \
-       -r requirements-image.txt
+       -r /tmp/requirements-image.txt
+
+# --- app: tire2d alone in /opt/tire2d, built offline by the locked setuptools -------------
+# (its own layer in the image: a change of the code leaves the packages' layer as it was)
+FROM locked AS app
+WORKDIR /src
 COPY pyproject.toml README.md ./
 COPY tire2d_core ./tire2d_core
 COPY app ./app
-# setuptools (locked) builds tire2d without downloading anything; then it and pip go (the
-# server needs neither)
-RUN /opt/venv/bin/pip install --no-deps --no-build-isolation --no-index . \
-    && /opt/venv/bin/python -m pip uninstall --yes --quiet setuptools pip
-# Files the server never reads (README, Container: what takes the space): test suites, C, C++,
-# Cython and TypeScript sources and headers, source maps of the JavaScript bundles, pyarrow's
-# Flight and S3 libraries, Panel's bundles for panes the dashboard does not use
-RUN cd /opt/venv/lib/python3*/site-packages \
+RUN /opt/venv/bin/pip install --no-deps --no-build-isolation --no-index --target /opt/tire2d .
+
+# --- deps: the environment without what the server never reads ----------------------------
+# pip and setuptools; test suites; C, C++, Cython and TypeScript sources and headers; source
+# maps of the JavaScript bundles; pyarrow's Flight and S3 libraries; Panel's bundles for panes
+# the dashboard does not use (README, Container: what takes the space)
+FROM locked AS deps
+RUN /opt/venv/bin/python -m pip uninstall --yes --quiet setuptools pip \
+    && cd /opt/venv/lib/python3*/site-packages \
     && find . -depth -type d -name tests -exec rm -rf {} + \
     && find . -type f \( -name '*.pyx' -o -name '*.pxd' -o -name '*.pxi' -o -name '*.h' \
        -o -name '*.hpp' -o -name '*.c' -o -name '*.cc' -o -name '*.cpp' -o -name '*.ts' \
@@ -40,16 +46,18 @@ RUN cd /opt/venv/lib/python3*/site-packages \
        panel/dist/bundled/abstractvtkplot panel/dist/bundled/perspective \
        panel/dist/bundled/plotlyplot
 
-# --- runtime: the base image, the virtual environment and an unprivileged user -------------
+# --- runtime: the base image, the packages, tire2d and an unprivileged user ---------------
 FROM docker.io/library/python:3.11-slim
 
-ENV PATH=/opt/venv/bin:$PATH \
+ENV PATH=/opt/tire2d/bin:/opt/venv/bin:$PATH \
+    PYTHONPATH=/opt/tire2d \
     PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
     TIRE2D_ALLOW_WEBSOCKET_ORIGIN=localhost:5006,127.0.0.1:5006
 
 RUN useradd --create-home --uid 10001 --shell /usr/sbin/nologin tire2d
-COPY --from=build /opt/venv /opt/venv
+COPY --from=deps /opt/venv /opt/venv
+COPY --from=app /opt/tire2d /opt/tire2d
 
 USER tire2d
 WORKDIR /home/tire2d

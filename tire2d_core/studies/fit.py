@@ -4,6 +4,9 @@ The thesis ends on "the determination of stiffness parameters that allow the mod
 experimental data is not a trivial matter" (3.5, 5.2–5.3, 6.1); :func:`fit` does it by
 nonlinear least squares on the analytical model (``scipy.optimize.least_squares``, 'trf').
 
+* Data: load–deflection (and counter-deflection) points and, optionally, the thesis's other
+  two tests: inflation pressure vs expansion (EA, given F_p) and torque vs rotation (K_θ, at
+  several pressures C and D of 2.1.20); see :mod:`.fit_inflation_torsion`.
 * Free parameters: any of the seven stiffnesses (EA, EI, GA, K_theta, K_rT, K_rC, F_p), shared
   across the pressures of the data, or one value per pressure for the names in
   ``per_pressure``; optionally K_θ = C·P + D (2.1.20) with C and D free instead of K_θ.
@@ -15,8 +18,9 @@ nonlinear least squares on the analytical model (``scipy.optimize.least_squares`
   deflection the spline is within 5e-5 of the load (tests/test_fit.py), far below the
   scatter of a measurement.
 * Residuals: (F_model − F_measured) / s_F at each measured deflection and (c_model −
-  c_measured) / s_c at each measured load, with s_F and s_c the RMS of the measured loads and
-  counter-deflections: each kind of data counts in proportion to its own scale.
+  c_measured) / s_c at each measured load, (u_model − u_measured) / s_u at each inflation
+  point and (T_model − T_measured) / s_T at each torsion point, each s the RMS of the measured
+  values of its kind: each kind of data counts in proportion to its own scale.
 * Unknowns: ln p for the positive stiffnesses (and C, D), F_p / (P·b) for F_p, so a unit step
   is a comparable change for all (x_scale = 1). Default bounds are the ParamSpec ranges (the
   logarithmic floor where the range starts at 0; F_p ≤ P·b at every pressure).
@@ -45,10 +49,12 @@ from scipy.optimize import least_squares
 from ..errors import FitError
 from ..model.params import TireParams, preset
 from ..model.results import LoadCurve
+from ..sidewall import L_REFERENCE
+from .fit_inflation_torsion import implied_pre_tension, synthetic_inflation, synthetic_torsion
 from .fit_problem import FitProblem
 from .fit_statistics import fit_statistics
 from .fit_unknowns import K_THETA_C, K_THETA_D, STIFFNESS_NAMES, fitted_parameter_units
-from .measurements import Measurements
+from .measurements import InflationMeasurements, Measurements, TorsionMeasurements
 
 __all__ = [
     "STIFFNESS_NAMES",
@@ -58,6 +64,8 @@ __all__ = [
     "fit",
     "fitted_parameter_units",
     "synthetic_measurements",
+    "synthetic_inflation",
+    "synthetic_torsion",
 ]
 
 
@@ -108,7 +116,21 @@ class FitResult:
         The fitted model at each pressure (same order as ``params_by_pressure``), over the
         range of the data, for plotting.
     measurements : Measurements
-        The data fitted.
+        The load data fitted.
+    inflation, torsion : InflationMeasurements or TorsionMeasurements or None
+        The inflation and torsion tests fitted, if any.
+    model_expansion, residual_expansion : ndarray
+        Model growth of the belt radius from 0 bar, and model − measured, at each inflation
+        point [m] (nan at 0 bar, which holds by definition); empty without inflation data.
+    model_torque, residual_torque : ndarray
+        Model torque, and model − measured, at each torsion point [N·m]; empty without.
+    rms_expansion_m, rms_torque_Nm : float
+        RMS of the expansion [m] and torque [N·m] residuals (nan without those data).
+    SW : float
+        Sidewall cord length between its ends used for the implied F_p [m].
+    implied_F_p : tuple of (float, float, (float, float))
+        With K_θ = C·P + D: (pressure [Pa], F_p = C·P·SW [N/m] (2.1.21), its 95 % interval
+        from C's) at each pressure of the load and torsion data; empty otherwise.
     """
 
     params: TireParams
@@ -130,6 +152,16 @@ class FitResult:
     message: str
     curves: tuple[LoadCurve, ...] = field(repr=False)
     measurements: Measurements = field(repr=False)
+    inflation: InflationMeasurements | None = field(default=None, repr=False)
+    torsion: TorsionMeasurements | None = field(default=None, repr=False)
+    model_expansion: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    residual_expansion: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    model_torque: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    residual_torque: np.ndarray = field(default_factory=lambda: np.empty(0), repr=False)
+    rms_expansion_m: float = math.nan
+    rms_torque_Nm: float = math.nan
+    SW: float = L_REFERENCE
+    implied_F_p: tuple[tuple[float, float, tuple[float, float]], ...] = ()
 
     def unit(self, label: str) -> str:
         """SI unit of an unknown's label."""
@@ -161,6 +193,26 @@ class FitResult:
             "residual_load_N": arr(self.residual_load),
             "residual_counter_deflection_m": arr(self.residual_counter_deflection),
             "lines": [int(x) for x in self.measurements.line],
+            "rms_expansion_m": num(self.rms_expansion_m),
+            "rms_torque_Nm": num(self.rms_torque_Nm),
+            "residual_expansion_m": arr(self.residual_expansion),
+            "residual_torque_Nm": arr(self.residual_torque),
+            "inflation_lines": (
+                [int(x) for x in self.inflation.line] if self.inflation is not None else []
+            ),
+            "torsion_lines": (
+                [int(x) for x in self.torsion.line] if self.torsion is not None else []
+            ),
+            "SW_m": self.SW,
+            "implied_F_p": [
+                {
+                    "pressure_Pa": P,
+                    "pressure_bar": P * 1e-5,
+                    "F_p": num(F),
+                    "ci95": [num(lo), num(hi)],
+                }
+                for P, F, (lo, hi) in self.implied_F_p
+            ],
             "condition_number": num(self.condition_number),
             "warnings": list(self.warnings),
             "notes": list(self.notes),
@@ -178,12 +230,16 @@ def fit(
     bounds: dict[str, tuple[float, float]] | None = None,
     per_pressure: Sequence[str] = (),
     k_theta_linear_in_pressure: bool = False,
+    inflation: InflationMeasurements | None = None,
+    torsion: TorsionMeasurements | None = None,
+    SW: float = L_REFERENCE,
     progress: Callable[[int, float], None] | None = None,
     cancel: threading.Event | None = None,
     max_nfev: int = 100,
     **options: object,
 ) -> FitResult:
-    """Fit free stiffnesses to measured load–deflection (and counter-deflection) points.
+    """Fit free stiffnesses to measured load–deflection (and counter-deflection) points, and
+    optionally an inflation and a torsion test (the thesis's four tests, 3.2 and 5.2–5.3).
 
     Parameters
     ----------
@@ -204,8 +260,18 @@ def fit(
         Free parameters fitted with one value per pressure instead of one shared value
         (e.g. ``["F_p"]``: F_p ≤ P·b holds at each pressure; at 0 bar F_p stays 0).
     k_theta_linear_in_pressure : bool
-        Fit K_θ = C·P + D (2.1.20) with C [-] and D [Pa] free (needs two or more pressures);
-        K_θ in ``free`` is then implied.
+        Fit K_θ = C·P + D (2.1.20) with C [-] and D [Pa] free (needs two or more pressures
+        in the load or torsion data); K_θ in ``free`` is then implied.
+    inflation : InflationMeasurements or None
+        Growth of the belt radius from 0 bar vs pressure (from
+        :func:`~tire2d_core.studies.measurements.read_inflation`), fitted with the model's
+        u_r0 = R²(P·b − F_p)/EA (2.4.3): it determines EA (given F_p).
+    torsion : TorsionMeasurements or None
+        Torque vs rotation (from :func:`~tire2d_core.studies.measurements.read_torsion`),
+        fitted with T = 2π R² K_θ R ψ (2.1.22): it determines K_θ at its pressures.
+    SW : float
+        Sidewall cord length between its ends [m] for the F_p that K_θ = C·P + D implies,
+        F_p = C·P·SW (2.1.21); default the thesis's reference sidewall chord, 90 mm.
     progress : callable or None
         Called as ``progress(nfev, rms_load_N)`` after every model evaluation.
     cancel : threading.Event or None
@@ -222,8 +288,9 @@ def fit(
     Raises
     ------
     FitError
-        Bad options, fewer data than unknowns + 1, or a start design the model cannot solve
-        at the data.
+        Bad options, fewer data than unknowns + 1, a per-pressure parameter an inflation or
+        torsion point needs at a pressure without load data, or a start design the model
+        cannot solve at the data.
     Cancelled
         ``cancel`` was set.
 
@@ -241,6 +308,14 @@ def fit(
     start = preset("thesis-2bar") if start is None else start
     if not isinstance(start, TireParams):
         raise FitError(f"start must be a TireParams, got {type(start).__name__}")
+    if inflation is not None and not isinstance(inflation, InflationMeasurements):
+        raise FitError(
+            f"inflation must be an InflationMeasurements, got {type(inflation).__name__}"
+        )
+    if torsion is not None and not isinstance(torsion, TorsionMeasurements):
+        raise FitError(f"torsion must be a TorsionMeasurements, got {type(torsion).__name__}")
+    if not (isinstance(SW, int | float) and math.isfinite(SW) and SW > 0):
+        raise FitError(f"SW = {SW!r} m is out of range; allowed range: SW > 0 m")
     m = measurements
     problem = FitProblem(
         m,
@@ -252,6 +327,8 @@ def fit(
         options=dict(options),
         progress=progress,
         cancel=cancel,
+        inflation=inflation,
+        torsion=torsion,
     )
     problem.evaluate_start()
     res = least_squares(
@@ -264,9 +341,19 @@ def fit(
         max_nfev=max_nfev,
     )
     x = res.x
-    r, J, F, c = problem.final(x)
+    r, J, F, c, u, T = problem.final(x)
     stats = fit_statistics(problem.unknowns, x, r, J, res.active_mask)
     notes = list(problem.notes)
+    warnings = list(stats.warnings)
+    implied: tuple[tuple[float, float, tuple[float, float]], ...] = ()
+    if k_theta_linear_in_pressure:
+        k_pressures = list(problem.pressures)
+        if torsion is not None:
+            k_pressures += [float(P) for P in torsion.pressures if float(P) not in k_pressures]
+        implied, more = implied_pre_tension(stats.values, stats.ci95, k_pressures, SW, start.b)
+        warnings += more
+    du = u - inflation.expansion if inflation is not None else np.empty(0)
+    dT = T - torsion.torque if torsion is not None else np.empty(0)
     if (note := problem.failure_note()) is not None:
         notes.append(note)
 
@@ -290,14 +377,30 @@ def fit(
         rms_load_N=rms_F,
         rms_counter_deflection_m=rms_c,
         condition_number=stats.condition_number,
-        warnings=stats.warnings,
+        warnings=tuple(warnings),
         notes=tuple(notes),
         nfev=problem.nfev,
         success=bool(res.status > 0),
         message=str(res.message),
         curves=problem.plot_curves(params),
         measurements=m,
+        inflation=inflation,
+        torsion=torsion,
+        model_expansion=u,
+        residual_expansion=du,
+        model_torque=T,
+        residual_torque=dT,
+        rms_expansion_m=_rms(du),
+        rms_torque_Nm=_rms(dT),
+        SW=float(SW),
+        implied_F_p=implied,
     )
+
+
+def _rms(d: np.ndarray) -> float:
+    """RMS of the finite entries of ``d``, nan if none."""
+    d = d[np.isfinite(d)]
+    return float(np.sqrt(np.mean(d**2))) if d.size else math.nan
 
 
 def synthetic_measurements(

@@ -1,5 +1,8 @@
 """The least-squares problem of a fit: data, unknowns, per-pressure models, residuals.
 
+The data are load–deflection points and, optionally, an inflation and a torsion test
+(:mod:`.fit_inflation_torsion`).
+
 :class:`FitProblem` holds the measurements, the unknowns (:mod:`.fit_unknowns`) with their
 bounds, one :class:`PressureModel` per pressure, and evaluates the scaled residuals and their
 forward-difference Jacobian for ``scipy.optimize.least_squares``, counting model evaluations,
@@ -19,8 +22,15 @@ from ..errors import Cancelled, ConvergenceError, FitError
 from ..model.params import THETA_L_MAX_DEG, TireParams
 from ..model.results import LoadCurve
 from ..model.solver import load_curve, solve
+from .fit_inflation_torsion import (
+    check_test_pressures,
+    model_expansion,
+    model_torque,
+    rms,
+    start_values_from_tests,
+)
 from .fit_unknowns import Unknown, build_unknowns, in_bar, params_at
-from .measurements import Measurements
+from .measurements import InflationMeasurements, Measurements, TorsionMeasurements
 
 __all__ = ["FitProblem", "PressureModel", "TrialFailed"]
 
@@ -144,8 +154,13 @@ class FitProblem:
         Start point and bounds in the unknowns.
     models : list of PressureModel
         One per pressure.
-    s_F, s_c : float
-        Scales of the load [N] and counter-deflection [m] residuals.
+    inflation, torsion : InflationMeasurements, TorsionMeasurements or None
+        The other two tests, if given.
+    idx_u : ndarray of int
+        Inflation points with a residual (P > 0).
+    s_F, s_c, s_u, s_T : float
+        Scales of the load [N], counter-deflection [m], expansion [m] and torque [N·m]
+        residuals: the RMS of the measured values of each kind.
     notes : list of str
         Adjustments made while setting up.
     nfev, failures : int
@@ -168,6 +183,8 @@ class FitProblem:
         options: dict[str, object],
         progress: Callable[[int, float], None] | None = None,
         cancel: threading.Event | None = None,
+        inflation: InflationMeasurements | None = None,
+        torsion: TorsionMeasurements | None = None,
     ) -> None:
         m = measurements
         self.measurements = m
@@ -176,6 +193,25 @@ class FitProblem:
         self.cancel = cancel
         self.notes: list[str] = []
         self.pressures = [float(P) for P in m.pressures]
+        self.inflation = inflation
+        self.torsion = torsion
+        # 0 bar inflation points hold by definition (growth from 0 bar): no residual
+        self.idx_u = (
+            np.flatnonzero(inflation.pressure > 0) if inflation is not None else np.empty(0, int)
+        )
+        p_inf = sorted({float(P) for P in inflation.pressure[self.idx_u]}) if inflation else []
+        p_tor = sorted({float(P) for P in torsion.pressure}) if torsion is not None else []
+        free_names = list(free) + (["K_theta"] if k_theta_linear_in_pressure else [])
+        check_test_pressures(self.pressures, per_pressure, p_inf, p_tor, start, free_names)
+        starts = start_values_from_tests(
+            start,
+            free,
+            per_pressure,
+            k_theta_linear_in_pressure,
+            inflation,
+            torsion,
+            self.notes,
+        )
         self.unknowns: list[Unknown] = build_unknowns(
             m,
             free,
@@ -184,6 +220,9 @@ class FitProblem:
             per_pressure,
             k_theta_linear_in_pressure,
             self.notes,
+            inflation_pressures=p_inf,
+            torsion_pressures=p_tor,
+            start_values=starts,
         )
         fixed_fp = not any(u.name == "F_p" for u in self.unknowns)
         for P in self.pressures:
@@ -194,6 +233,7 @@ class FitProblem:
                 )
         self.models = [PressureModel(m, P, dict(options)) for P in self.pressures]
         n_res = sum(pm.D.size + pm.c.size for pm in self.models)
+        n_res += self.idx_u.size + (len(torsion) if torsion is not None else 0)
         k = len(self.unknowns)
         if n_res <= k:
             raise FitError(
@@ -205,6 +245,8 @@ class FitProblem:
         cs = m.counter_deflection[np.isfinite(m.counter_deflection)]
         s_c = float(np.sqrt(np.mean(cs**2))) if cs.size else 1.0
         self.s_c = s_c if s_c > 0 else 1e-3
+        self.s_u = rms(inflation.expansion[self.idx_u], 1e-3) if inflation is not None else 1.0
+        self.s_T = rms(torsion.torque, 1.0) if torsion is not None else 1.0
         self.x0 = np.array([u.unknown(u.start) for u in self.unknowns])
         self.lower = np.array([u.unknown(u.lower) for u in self.unknowns])
         self.upper = np.array([u.unknown(u.upper) for u in self.unknowns])
@@ -221,9 +263,11 @@ class FitProblem:
         """The parameter set at each pressure for the unknowns ``x``."""
         return params_at(self.start, self.pressures, self.unknowns, x)
 
-    def model(self, x: np.ndarray, count: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """Model load [N] and counter-deflection [m] per line of the data (nan where not
-        measured); raises :class:`Cancelled` when the cancel event is set."""
+    def model(self, x: np.ndarray, count: bool = True) -> tuple[np.ndarray, ...]:
+        """Model load [N] and counter-deflection [m] per line of the load data (nan where not
+        measured), expansion [m] per line of the inflation data (nan at 0 bar) and torque
+        [N·m] per line of the torsion data; raises :class:`Cancelled` when the cancel event
+        is set."""
         if self.cancel is not None and self.cancel.is_set():
             raise Cancelled("fit cancelled")
         self.nfev += count
@@ -235,14 +279,32 @@ class FitProblem:
             F_at_D, c_at_F = pm.evaluate(p)
             F[pm.idx_D] = F_at_D
             c[pm.idx_c] = c_at_F
-        return F, c
+        u = np.full(len(self.inflation) if self.inflation is not None else 0, np.nan)
+        if self.inflation is not None:
+            u[self.idx_u] = model_expansion(
+                self.start, self.unknowns, x, self.inflation, self.idx_u
+            )
+        T = (
+            model_torque(self.start, self.unknowns, x, self.torsion)
+            if self.torsion is not None
+            else np.empty(0)
+        )
+        return F, c, u, T
 
-    def residuals_of(self, F: np.ndarray, c: np.ndarray) -> np.ndarray:
-        """Scaled residuals of a model evaluation: loads, then counter-deflections."""
+    def residuals_of(
+        self, F: np.ndarray, c: np.ndarray, u: np.ndarray, T: np.ndarray
+    ) -> np.ndarray:
+        """Scaled residuals of a model evaluation: loads, counter-deflections, expansions,
+        torques, each over the RMS of its measured values."""
         m = self.measurements
         rF = (F - m.load) / self.s_F
         rc = (c - m.counter_deflection) / self.s_c
-        return np.r_[rF[np.isfinite(rF)], rc[np.isfinite(rc)]]
+        parts = [rF[np.isfinite(rF)], rc[np.isfinite(rc)]]
+        if self.inflation is not None:
+            parts.append((u[self.idx_u] - self.inflation.expansion[self.idx_u]) / self.s_u)
+        if self.torsion is not None:
+            parts.append((T - self.torsion.torque) / self.s_T)
+        return np.concatenate(parts)
 
     def _report(self, F: np.ndarray) -> None:
         dF = F - self.measurements.load
@@ -255,7 +317,7 @@ class FitProblem:
     def trial(self, x: np.ndarray) -> np.ndarray | None:
         """Scaled residuals at ``x``, or None where the model fails there (counted)."""
         try:
-            F, c = self.model(x)
+            F, c, u, T = self.model(x)
         except (ValueError, ConvergenceError, TrialFailed) as e:
             self.failures += 1
             self.first_failure = self.first_failure or str(e)
@@ -263,14 +325,14 @@ class FitProblem:
                 self.progress(self.nfev, self.best_rms)
             return None
         self._report(F)
-        return self.residuals_of(F, c)
+        return self.residuals_of(F, c, u, T)
 
     def evaluate_start(self) -> np.ndarray:
         """Residuals at the start point; :class:`FitError` when the model fails there."""
         try:
-            F0, c0 = self.model(self.x0)
+            F0, c0, u0, T0 = self.model(self.x0)
             self._report(F0)
-            r0 = self.residuals_of(F0, c0)
+            r0 = self.residuals_of(F0, c0, u0, T0)
         except (ValueError, ConvergenceError, TrialFailed) as e:
             raise FitError(f"the start design cannot be solved at the data: {e}") from None
         self.penalty = np.full(r0.size, _PENALTY * (1.0 + float(np.max(np.abs(r0)))))
@@ -328,8 +390,9 @@ class FitProblem:
             self._cache.clear()
         return J
 
-    def final(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Residuals, Jacobian, model loads and counter-deflections at the point reached.
+    def final(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Residuals, Jacobian, model loads, counter-deflections, expansions and torques at
+        the point reached.
 
         Raises :class:`FitError` when the model cannot be solved there.
         """
@@ -338,8 +401,8 @@ class FitProblem:
             raise FitError(f"the fit ended at a point the model cannot solve: {self.first_failure}")
         J = self.jacobian(x)
         r = self.residuals(x)  # on the grid J was computed on
-        F, c = self.model(x, count=False)  # the solves of residuals(x) again, from the cache
-        return r, J, F, c
+        F, c, u, T = self.model(x, count=False)  # the solves of residuals(x), from the cache
+        return r, J, F, c, u, T
 
     def failure_note(self) -> str | None:
         """The note on rejected trial points, if any."""

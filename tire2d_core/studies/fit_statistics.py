@@ -18,6 +18,20 @@ __all__ = ["FitStatistics", "fit_statistics"]
 _STDERR_LIMIT = 0.5  # relative standard error above which a parameter is undetermined
 _SENSITIVITY_LIMIT = 1e-3  # RMS of ∂(F/s_F)/∂ln p below which the data do not see p
 _CORRELATION_LIMIT = 0.98
+# The test that determines a parameter the load curves cannot (thesis 3.2, 5.2-5.3).
+_TEST_HINT = {
+    "EA": "an inflation test (pressure vs expansion)",
+    "K_theta": "a torsion test (torque vs rotation)",
+    "K_theta_C": "torsion tests at several pressures",
+    "K_theta_D": "torsion tests at several pressures",
+}
+
+
+def _advice(name: str) -> str:
+    hint = _TEST_HINT.get(name)
+    return (
+        f"(fix it, or add data it affects: {hint})" if hint else "(fix it, or add data it affects)"
+    )
 
 
 def _exp(x: float) -> float:
@@ -129,7 +143,7 @@ def _identifiability(
             out.append(
                 f"{u.label} is not identifiable from these data: a 100 % change of it "
                 f"moves the model by {100 * sensitivity[i]:.2g} % of the measured scale "
-                "(fix it, or add data it affects)"
+                f"{_advice(u.name)}"
             )
         elif in_null[i]:
             out.append(
@@ -143,10 +157,7 @@ def _identifiability(
                 if u.log
                 else f"its standard error is {100 * sigma[i]:.3g} % of P·b"
             )
-            out.append(
-                f"{u.label} is poorly determined by these data: {span} (fix it, or "
-                "add data it affects)"
-            )
+            out.append(f"{u.label} is poorly determined by these data: {span} {_advice(u.name)}")
         if active[i] != 0:
             side = "lower" if active[i] < 0 else "upper"
             out.append(

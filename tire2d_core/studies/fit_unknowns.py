@@ -26,6 +26,7 @@ __all__ = [
     "build_unknowns",
     "fitted_parameter_units",
     "params_at",
+    "value_at",
     "in_bar",
 ]
 
@@ -86,12 +87,22 @@ def build_unknowns(
     per_pressure: Sequence[str],
     linear_k: bool,
     notes: list[str],
+    *,
+    inflation_pressures: Sequence[float] = (),
+    torsion_pressures: Sequence[float] = (),
+    start_values: dict[str, float] | None = None,
 ) -> list[Unknown]:
     """The unknowns for ``free`` (checked; FitError names a bad option), in fit order.
 
-    Adjustments (start values moved into the bounds, F_p kept 0 at 0 bar) go to ``notes``.
+    ``inflation_pressures`` (> 0) and ``torsion_pressures`` [Pa] are those of the inflation
+    and torsion data: a shared F_p is kept ≤ P·b at the inflation pressures too, and
+    K_θ = C·P + D may take its pressures from the torsion data. ``start_values`` overrides
+    start values by name (e.g. EA from the inflation data). Adjustments (start values moved
+    into the bounds, F_p kept 0 at 0 bar) go to ``notes``.
     """
     pressures = [float(P) for P in m.pressures]
+    k_pressures = sorted(set(pressures) | {float(P) for P in torsion_pressures})
+    starts = dict(start_values or {})
     b = start.b
     free = list(dict.fromkeys(free))
     unknown_names = set(free) - set(STIFFNESS_NAMES)
@@ -104,10 +115,10 @@ def build_unknowns(
     if bad_pp:
         raise FitError(f"per-pressure parameter(s) {', '.join(sorted(bad_pp))} must also be free")
     if linear_k:
-        if len(pressures) < 2:
+        if len(k_pressures) < 2:
             raise FitError(
-                "K_θ = C·P + D needs data at two or more pressures; the data have "
-                f"one ({in_bar(pressures[0])})"
+                "K_θ = C·P + D needs data at two or more pressures (load or torsion data); "
+                f"the data have one ({in_bar(k_pressures[0])})"
             )
         if "K_theta" in per_pressure:
             raise FitError("K_theta cannot be both per-pressure and C·P + D; choose one")
@@ -145,7 +156,7 @@ def build_unknowns(
                 f"bounds of {label}: the lower bound {lo:g} is not below the upper "
                 f"limit P·b = {hi:g} N/m"
             )
-        v = start_value
+        v = starts.get(label, start_value)
         if log and v <= 0.0:
             v = math.sqrt(lo * hi)
             notes.append(
@@ -166,7 +177,7 @@ def build_unknowns(
         targets: list[float | None] = list(pressures) if name in per_pressure else [None]
         for P in targets:
             if name == "F_p":
-                P_lim = min(pressures) if P is None else P
+                P_lim = min([*pressures, *inflation_pressures]) if P is None else P
                 if P_lim * b <= 0.0:
                     if P is None:
                         raise FitError(
@@ -181,15 +192,16 @@ def build_unknowns(
             else:
                 out.append(make(name, P, lo, hi, log, getattr(start, name)))
     if linear_k:
-        P_ref = start.P if start.P > 0 else max(pressures)
+        P_ref = start.P if start.P > 0 else max(k_pressures)
         K0 = start.K_theta if start.K_theta > 0 else 6e4
-        c_hi = 1e7 / max(pressures)
+        c_hi = 1e7 / max(k_pressures)
         out.append(make(K_THETA_C, None, 1e-4, c_hi, True, min(K0 / (2 * P_ref), c_hi / 2)))
         out.append(make(K_THETA_D, None, 1e2, 1e7, True, K0 / 2))
-        notes.append(
-            "K_θ = C·P + D (2.1.20): C and D start at half of the start K_θ each "
-            f"(structural and membrane halves at {in_bar(P_ref)}, thesis 2.1.2)"
-        )
+        if K_THETA_C not in starts:
+            notes.append(
+                "K_θ = C·P + D (2.1.20): C and D start at half of the start K_θ each "
+                f"(structural and membrane halves at {in_bar(P_ref)}, thesis 2.1.2)"
+            )
     if not out:
         raise FitError("no parameter is left to fit")
     return out
@@ -217,3 +229,25 @@ def params_at(
             values["F_p"] = min(values["F_p"], P * start.b)  # rounding at the bound only
         out.append(start.replace(**values))
     return out
+
+
+def value_at(
+    start: TireParams, unknowns: list[Unknown], x: np.ndarray, name: str, P: float
+) -> float:
+    """SI value of the parameter ``name`` at pressure ``P`` [Pa] for the unknowns ``x``: the
+    shared or per-pressure unknown, C·P + D for K_θ when it is linear in pressure (2.1.20),
+    else the start value (F_p cut to P·b as in :func:`params_at`)."""
+    v = getattr(start, name)
+    C = D = None
+    for u, xi in zip(unknowns, x, strict=True):
+        if u.name == name and (u.pressure is None or u.pressure == P):
+            v = u.value(float(xi))
+        elif u.name == K_THETA_C:
+            C = u.value(float(xi))
+        elif u.name == K_THETA_D:
+            D = u.value(float(xi))
+    if name == "K_theta" and C is not None and D is not None:
+        v = k_theta_from_pressure(P, C, D)  # (2.1.20)
+    if name == "F_p" and any(u.name == "F_p" for u in unknowns):
+        v = min(v, P * start.b)  # rounding at the bound only
+    return float(v)

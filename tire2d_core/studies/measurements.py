@@ -1,4 +1,7 @@
-"""Measured load–deflection data for a fit: reading and checking a CSV file.
+"""Measured data for a fit: reading and checking the CSV files of the thesis's four tests.
+
+Load–deflection and load–counter-deflection points (:func:`read_measurements`), inflation
+pressure vs expansion (:func:`read_inflation`) and torque vs rotation (:func:`read_torsion`).
 
 The file has a header and one measurement per line, in engineering units named in the
 columns::
@@ -14,6 +17,10 @@ are skipped; the separator may be ``,``, ``;`` or a tab. Every problem is report
 ``MeasurementError`` (a ``ValueError``) naming the line and what is wrong; values that look
 like the wrong unit (deflection in metres, load in newtons, pressure in kPa) are refused
 with the fix. Inside the core the values are SI (Pa, m, N).
+
+The inflation file is ``pressure_bar, expansion_mm`` (growth of the belt radius from 0 bar),
+the torsion file ``pressure_bar, rotation_deg, torque_Nm``; the same rules apply to them
+(see :func:`read_inflation`, :func:`read_torsion`).
 """
 
 from __future__ import annotations
@@ -35,6 +42,12 @@ __all__ = [
     "MAX_PRESSURES",
     "Measurements",
     "read_measurements",
+    "INFLATION_COLUMNS",
+    "InflationMeasurements",
+    "read_inflation",
+    "TORSION_COLUMNS",
+    "TorsionMeasurements",
+    "read_torsion",
 ]
 
 #: Column name -> (SI scale, SI unit) of the CSV's columns.
@@ -174,30 +187,37 @@ def _delimiter(header: str) -> str:
     return ","
 
 
-def _header(cells: list[str], where: str) -> list[str]:
+def _header(
+    cells: list[str],
+    where: str,
+    columns: dict[str, tuple[float, str]] = COLUMNS,
+    required: tuple[str, ...] = _REQUIRED,
+) -> list[str]:
     names = [c.strip() for c in cells]
-    known = {k.lower(): k for k in COLUMNS}
+    known = {k.lower(): k for k in columns}
     out = []
     for name in names:
         key = known.get(name.lower())
         if key is None:
             stem = name.lower().rsplit("_", 1)[0]
-            hint = next((k for k in COLUMNS if k.rsplit("_", 1)[0].lower() == stem), None)
+            hint = next((k for k in columns if k.rsplit("_", 1)[0].lower() == stem), None)
             fix = (
-                f"give it as {hint!r} ({COLUMNS[hint][1]} are not accepted: the unit is "
+                f"give it as {hint!r} ({columns[hint][1]} are not accepted: the unit is "
                 f"{hint.rsplit('_', 1)[1]})"
                 if hint
-                else f"the columns are {', '.join(COLUMNS)}"
+                else f"the columns are {', '.join(columns)}"
             )
             raise MeasurementError(f"{where}: unknown column {name!r}; {fix}")
         if key in out:
             raise MeasurementError(f"{where}: column {key!r} appears twice")
         out.append(key)
-    missing = [k for k in _REQUIRED if k not in out]
+    missing = [k for k in required if k not in out]
     if missing:
+        optional = [k for k in columns if k not in required]
         raise MeasurementError(
             f"{where}: missing column(s) {', '.join(missing)}; the header must name "
-            f"{', '.join(_REQUIRED)} and optionally counter_deflection_mm"
+            f"{', '.join(required)}"
+            + (f" and optionally {', '.join(optional)}" if optional else "")
         )
     return out
 
@@ -326,6 +346,50 @@ def _read_text(source: str | Path | bytes, name: str | None) -> tuple[str, str]:
         raise MeasurementError(f"{path}: cannot read ({e.strerror})") from None
 
 
+def _read_table(
+    source: str | Path | bytes,
+    name: str | None,
+    columns: dict[str, tuple[float, str]],
+    required: tuple[str, ...],
+) -> tuple[str, list[tuple[int, dict[str, float]]]]:
+    """The file's name for messages and its values by line, in the columns' units (nan =
+    empty cell); checks size, line count, header and that every cell is a finite number."""
+    text, src = _read_text(source, name)
+    src = name or src
+    lines = [
+        (i + 1, ln)
+        for i, ln in enumerate(text.splitlines())
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
+    if not lines:
+        optional = "".join(f"[, {k}]" for k in columns if k not in required)
+        raise MeasurementError(
+            f"{src}: the file is empty; it needs a header "
+            f"({', '.join(required)}{optional}) and lines "
+            "of values"
+        )
+    if len(lines) - 1 > MAX_ROWS:
+        raise MeasurementError(
+            f"{src}: {len(lines) - 1} lines is more than the limit of {MAX_ROWS}"
+        )
+    delim = _delimiter(lines[0][1])
+    reader = csv.reader(io.StringIO("\n".join(ln for _, ln in lines)), delimiter=delim)
+    rows = list(reader)
+    names = _header(rows[0], f"{src} line {lines[0][0]} (header)", columns, required)
+    values: list[tuple[int, dict[str, float]]] = []
+    for (line, _), cells in zip(lines[1:], rows[1:], strict=True):
+        where = f"{src} line {line}"
+        if len(cells) != len(names):
+            raise MeasurementError(
+                f"{where}: {len(cells)} values for {len(names)} columns ({', '.join(names)})"
+            )
+        v = {k: math.nan for k in columns}
+        for key, cell in zip(names, cells, strict=True):
+            v[key] = _number(cell, key, where)
+        values.append((line, v))
+    return src, values
+
+
 def read_measurements(source: str | Path | bytes, name: str | None = None) -> Measurements:
     """Read and check a measurement CSV (see the module docstring for the format).
 
@@ -350,38 +414,7 @@ def read_measurements(source: str | Path | bytes, name: str | None = None) -> Me
         an empty file, more than :data:`MAX_BYTES` bytes, :data:`MAX_ROWS` lines or
         :data:`MAX_PRESSURES` pressures.
     """
-    text, src = _read_text(source, name)
-    src = name or src
-    lines = [
-        (i + 1, ln)
-        for i, ln in enumerate(text.splitlines())
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
-    if not lines:
-        raise MeasurementError(
-            f"{src}: the file is empty; it needs a header "
-            f"({', '.join(_REQUIRED)}[, counter_deflection_mm]) and lines "
-            "of values"
-        )
-    if len(lines) - 1 > MAX_ROWS:
-        raise MeasurementError(
-            f"{src}: {len(lines) - 1} lines is more than the limit of {MAX_ROWS}"
-        )
-    delim = _delimiter(lines[0][1])
-    reader = csv.reader(io.StringIO("\n".join(ln for _, ln in lines)), delimiter=delim)
-    rows = list(reader)
-    columns = _header(rows[0], f"{src} line {lines[0][0]} (header)")
-    values: list[tuple[int, dict[str, float]]] = []
-    for (line, _), cells in zip(lines[1:], rows[1:], strict=True):
-        where = f"{src} line {line}"
-        if len(cells) != len(columns):
-            raise MeasurementError(
-                f"{where}: {len(cells)} values for {len(columns)} columns ({', '.join(columns)})"
-            )
-        v = {k: math.nan for k in COLUMNS}
-        for key, cell in zip(columns, cells, strict=True):
-            v[key] = _number(cell, key, where)
-        values.append((line, v))
+    src, values = _read_table(source, name, COLUMNS, _REQUIRED)
     _check_rows(values, src, label="line")
     arr = {k: np.array([v[k] for _, v in values], dtype=float) * COLUMNS[k][0] for k in COLUMNS}
     m = Measurements(
@@ -393,4 +426,305 @@ def read_measurements(source: str | Path | bytes, name: str | None = None) -> Me
         source=src,
     )
     _check_overall(m, src)
+    return m
+
+
+# ---------------------------------------------------------------------- inflation test
+
+#: Columns of an inflation test: pressure vs the growth of the belt radius from 0 bar.
+INFLATION_COLUMNS: dict[str, tuple[float, str]] = {
+    "pressure_bar": (1e5, "Pa"),
+    "expansion_mm": (1e-3, "m"),
+}
+_MAX_EXPANSION_MM = 100.0  # beyond any tire's radial growth: given in µm
+_MIN_MAX_EXPANSION_MM = 0.01  # a largest growth below 10 µm: given in metres
+
+
+@dataclass(frozen=True, eq=False)
+class InflationMeasurements:
+    """Inflation test: belt radius growth from 0 bar at each pressure [SI].
+
+    Attributes
+    ----------
+    pressure : ndarray
+        Inflation pressure of each point [Pa], >= 0.
+    expansion : ndarray
+        Growth of the belt radius from its 0 bar radius [m], >= 0 (0 at 0 bar).
+    line, source
+        As in :class:`Measurements`.
+    """
+
+    pressure: np.ndarray
+    expansion: np.ndarray
+    line: np.ndarray
+    source: str = "<data>"
+
+    @classmethod
+    def from_arrays(cls, pressure_Pa, expansion_m, source: str = "<data>") -> InflationMeasurements:
+        """Build from SI arrays, with the checks of the CSV reader."""
+        P = np.asarray(pressure_Pa, dtype=float).ravel()
+        u = _column(expansion_m, P.size, "expansion_m")
+        rows = [
+            (i + 1, {"pressure_bar": P[i] / 1e5, "expansion_mm": u[i] * 1e3}) for i in range(P.size)
+        ]
+        _check_tests(rows, source, "point", _inflation_row)
+        m = cls(P, u, np.zeros(P.size, dtype=int), source)
+        _check_inflation(m)
+        return m
+
+    def __len__(self) -> int:
+        return int(self.pressure.size)
+
+    def to_csv(self) -> str:
+        """The points as CSV text in the format :func:`read_inflation` reads."""
+        rows = [", ".join(INFLATION_COLUMNS)]
+        rows += [
+            f"{P * 1e-5:.10g}, {u * 1e3:.10g}"
+            for P, u in zip(self.pressure, self.expansion, strict=True)
+        ]
+        return "\n".join(rows) + "\n"
+
+    def where(self, index: int) -> str:
+        """``"inflation.csv line 7"`` (or ``"point 7"``) for error messages."""
+        line = int(self.line[index])
+        return f"{self.source} line {line}" if line else f"point {index + 1}"
+
+
+def _pressure_problem(p: float) -> str | None:
+    if math.isnan(p):
+        return "pressure_bar is empty"
+    if not 0.0 <= p <= _MAX_PRESSURE_BAR:
+        return f"pressure_bar = {p:g} is out of range [0, {_MAX_PRESSURE_BAR:g}] bar" + (
+            " (it looks like kPa or Pa: give bar, e.g. 2 for 200 kPa)"
+            if p > _MAX_PRESSURE_BAR
+            else ""
+        )
+    return None
+
+
+def _inflation_row(v: dict[str, float]) -> str | None:
+    p, u = v["pressure_bar"], v["expansion_mm"]
+    if (msg := _pressure_problem(p)) is not None:
+        return msg
+    if math.isnan(u):
+        return "expansion_mm is empty"
+    if u < 0.0:
+        return f"expansion_mm = {u:g} must be >= 0 (the growth of the belt radius from 0 bar, mm)"
+    if u > _MAX_EXPANSION_MM:
+        return f"expansion_mm = {u:g} is implausibly large (over {_MAX_EXPANSION_MM:g} mm; give mm)"
+    if p == 0.0 and u != 0.0:
+        return (
+            f"expansion_mm = {u:g} at 0 bar: the expansion is the growth from 0 bar, so it is "
+            "0 there"
+        )
+    return None
+
+
+def _check_tests(
+    rows: list[tuple[int, dict[str, float]]],
+    source: str,
+    label: str,
+    check,
+) -> None:
+    """Line-by-line checks of an inflation or torsion table, as :func:`_check_rows`."""
+    problems = []
+    for line, v in rows:
+        msg = check(v)
+        if msg:
+            where = f"{source} line {line}" if label == "line" else f"{label} {line}"
+            problems.append(f"{where}: {msg}")
+    if problems:
+        more = f" (and {len(problems) - 1} more line(s) with problems)" if len(problems) > 1 else ""
+        raise MeasurementError(problems[0] + more)
+
+
+def _check_inflation(m: InflationMeasurements) -> None:
+    if len(m) == 0:
+        raise MeasurementError(
+            f"{m.source}: no measurements (only a header); add lines of "
+            f"{', '.join(INFLATION_COLUMNS)}"
+        )
+    if not np.any(m.pressure > 0.0):
+        raise MeasurementError(
+            f"{m.source}: only 0 bar points; the expansion is measured from 0 bar, so they "
+            "carry no information: add points at pressures above 0"
+        )
+    largest = float(np.max(m.expansion))
+    if 0.0 < largest < _MIN_MAX_EXPANSION_MM * 1e-3:
+        i = int(np.argmax(m.expansion))
+        raise MeasurementError(
+            f"{m.where(i)}: the largest expansion_mm is {largest * 1e3:g}; that looks like "
+            "metres: give millimetres (e.g. 0.39 for 0.00039 m)"
+        )
+
+
+def read_inflation(source: str | Path | bytes, name: str | None = None) -> InflationMeasurements:
+    """Read and check an inflation-test CSV: ``pressure_bar, expansion_mm``.
+
+    The expansion is the growth of the belt radius from its 0 bar radius (thesis 5.2: EA from
+    "inflation pressure vs expansion"). Same format and rules as :func:`read_measurements`
+    (header, separators, comments, limits, the line named); refused besides: an expansion
+    < 0, over 100 mm ("give mm"), non-zero at 0 bar, a largest expansion below 0.01 mm
+    ("looks like metres"), only 0 bar points.
+    """
+    src, values = _read_table(source, name, INFLATION_COLUMNS, tuple(INFLATION_COLUMNS))
+    _check_tests(values, src, "line", _inflation_row)
+    m = InflationMeasurements(
+        pressure=np.array([v["pressure_bar"] for _, v in values]) * 1e5,
+        expansion=np.array([v["expansion_mm"] for _, v in values]) * 1e-3,
+        line=np.array([ln for ln, _ in values], dtype=int),
+        source=src,
+    )
+    _check_inflation(m)
+    return m
+
+
+# ---------------------------------------------------------------------- torsion test
+
+#: Columns of a torsion test: torque between rim and belt vs their relative rotation.
+TORSION_COLUMNS: dict[str, tuple[float, str]] = {
+    "pressure_bar": (1e5, "Pa"),
+    "rotation_deg": (math.pi / 180.0, "rad"),
+    "torque_Nm": (1.0, "N·m"),
+}
+_MAX_ROTATION_DEG = 30.0  # far beyond the small-rotation law (2.1.19)
+_MIN_MAX_ROTATION_DEG = 0.1  # a largest rotation below 0.1°: given in radians
+_MAX_TORQUE_NM = 1e5  # more than any tire's torsion test: given in N·mm
+
+
+@dataclass(frozen=True, eq=False)
+class TorsionMeasurements:
+    """Torsion test: torque to rotate the belt relative to the rim, at each pressure [SI].
+
+    Attributes
+    ----------
+    pressure : ndarray
+        Inflation pressure of each point [Pa].
+    rotation : ndarray
+        Rotation of the belt relative to the rim [rad] (u_θ0 = R · rotation).
+    torque : ndarray
+        Torque between rim and belt [N·m], of the rotation's sign.
+    line, source
+        As in :class:`Measurements`.
+    """
+
+    pressure: np.ndarray
+    rotation: np.ndarray
+    torque: np.ndarray
+    line: np.ndarray
+    source: str = "<data>"
+
+    @classmethod
+    def from_arrays(
+        cls, pressure_Pa, rotation_rad, torque_Nm, source: str = "<data>"
+    ) -> TorsionMeasurements:
+        """Build from SI arrays, with the checks of the CSV reader."""
+        P = np.asarray(pressure_Pa, dtype=float).ravel()
+        rot = _column(rotation_rad, P.size, "rotation_rad")
+        T = _column(torque_Nm, P.size, "torque_Nm")
+        rows = [
+            (
+                i + 1,
+                {
+                    "pressure_bar": P[i] / 1e5,
+                    "rotation_deg": math.degrees(rot[i]),
+                    "torque_Nm": T[i],
+                },
+            )
+            for i in range(P.size)
+        ]
+        _check_tests(rows, source, "point", _torsion_row)
+        m = cls(P, rot, T, np.zeros(P.size, dtype=int), source)
+        _check_torsion(m)
+        return m
+
+    def __len__(self) -> int:
+        return int(self.pressure.size)
+
+    @property
+    def pressures(self) -> np.ndarray:
+        """Distinct pressures in the order they first appear [Pa]."""
+        _, first = np.unique(self.pressure, return_index=True)
+        return self.pressure[np.sort(first)]
+
+    def to_csv(self) -> str:
+        """The points as CSV text in the format :func:`read_torsion` reads."""
+        rows = [", ".join(TORSION_COLUMNS)]
+        rows += [
+            f"{P * 1e-5:.10g}, {math.degrees(r):.10g}, {T:.10g}"
+            for P, r, T in zip(self.pressure, self.rotation, self.torque, strict=True)
+        ]
+        return "\n".join(rows) + "\n"
+
+    def where(self, index: int) -> str:
+        """``"torsion.csv line 7"`` (or ``"point 7"``) for error messages."""
+        line = int(self.line[index])
+        return f"{self.source} line {line}" if line else f"point {index + 1}"
+
+
+def _torsion_row(v: dict[str, float]) -> str | None:
+    p, rot, T = v["pressure_bar"], v["rotation_deg"], v["torque_Nm"]
+    if (msg := _pressure_problem(p)) is not None:
+        return msg
+    if math.isnan(rot):
+        return "rotation_deg is empty"
+    if abs(rot) > _MAX_ROTATION_DEG:
+        return (
+            f"rotation_deg = {rot:g} is out of range [-{_MAX_ROTATION_DEG:g}, "
+            f"{_MAX_ROTATION_DEG:g}] degrees (the torsion law (2.1.19) is for small "
+            "rotations; give degrees)"
+        )
+    if math.isnan(T):
+        return "torque_Nm is empty"
+    if abs(T) > _MAX_TORQUE_NM:
+        return (
+            f"torque_Nm = {T:g} is implausibly large (over {_MAX_TORQUE_NM:g} N·m; it looks "
+            "like N·mm: give N·m)"
+        )
+    if T * rot < 0.0:
+        return (
+            f"torque_Nm = {T:g} and rotation_deg = {rot:g} have opposite signs (the torque "
+            "turns the belt the way it rotates)"
+        )
+    return None
+
+
+def _check_torsion(m: TorsionMeasurements) -> None:
+    if len(m) == 0:
+        raise MeasurementError(
+            f"{m.source}: no measurements (only a header); add lines of "
+            f"{', '.join(TORSION_COLUMNS)}"
+        )
+    largest = float(np.max(np.abs(m.rotation)))
+    if largest == 0.0:
+        raise MeasurementError(
+            f"{m.source}: every rotation_deg is 0; K_θ needs points with a rotation"
+        )
+    if largest < math.radians(_MIN_MAX_ROTATION_DEG):
+        i = int(np.argmax(np.abs(m.rotation)))
+        raise MeasurementError(
+            f"{m.where(i)}: the largest rotation_deg is {math.degrees(largest):g}; that looks "
+            "like radians: give degrees (e.g. 1.5 for 0.026 rad)"
+        )
+
+
+def read_torsion(source: str | Path | bytes, name: str | None = None) -> TorsionMeasurements:
+    """Read and check a torsion-test CSV: ``pressure_bar, rotation_deg, torque_Nm``.
+
+    The torque rotates the belt relative to the rim (thesis 2.1.22, "torque vs rotation at
+    several inflation pressures"). Same format and rules as :func:`read_measurements`;
+    refused besides: a rotation beyond ±30°, a largest rotation below 0.1° ("looks like
+    radians"), a torque over 1e5 N·m ("looks like N·mm"), a torque of the opposite sign to
+    its rotation, no rotation other than 0.
+    """
+    src, values = _read_table(source, name, TORSION_COLUMNS, tuple(TORSION_COLUMNS))
+    _check_tests(values, src, "line", _torsion_row)
+    m = TorsionMeasurements(
+        pressure=np.array([v["pressure_bar"] for _, v in values]) * 1e5,
+        rotation=np.radians([v["rotation_deg"] for _, v in values]),
+        torque=np.array([v["torque_Nm"] for _, v in values], dtype=float),
+        line=np.array([ln for ln, _ in values], dtype=int),
+        source=src,
+    )
+    _check_torsion(m)
     return m

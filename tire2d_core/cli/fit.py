@@ -1,4 +1,5 @@
-"""``tire2d fit``: fit stiffnesses to measured load–deflection data (a CSV file)."""
+"""``tire2d fit``: fit stiffnesses to measured data — load–deflection (a CSV file), and
+optionally an inflation and a torsion test (the thesis's four tests)."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from pathlib import Path
 from ..errors import UsageError
 from ..model.params import PRESETS, parameter_specs
 from ..studies.fit import STIFFNESS_NAMES, fit
-from ..studies.measurements import read_measurements
+from ..studies.measurements import read_inflation, read_measurements, read_torsion
 from .options import add_model_options, model_kwargs, params_from_args
 
 __all__ = ["register"]
@@ -24,6 +25,24 @@ def register(commands: argparse._SubParsersAction) -> None:
         "data",
         metavar="DATA.csv",
         help="header pressure_bar, deflection_mm, load_kN[, counter_deflection_mm]",
+    )
+    p.add_argument(
+        "--inflation",
+        metavar="FILE.csv",
+        help="inflation test, header pressure_bar, expansion_mm (belt radius growth from 0 bar)",
+    )
+    p.add_argument(
+        "--torsion",
+        metavar="FILE.csv",
+        help="torsion test, header pressure_bar, rotation_deg, torque_Nm",
+    )
+    p.add_argument(
+        "--sw-mm",
+        type=float,
+        default=90.0,
+        metavar="MM",
+        help="sidewall cord length between its ends, for the F_p that --k-theta-linear "
+        "implies, F_p = C*P*SW (2.1.21) (default 90, the thesis's reference sidewall)",
     )
     p.add_argument(
         "--free",
@@ -101,6 +120,10 @@ def run(args: argparse.Namespace) -> int:
     start = params_from_args(args)
     bounds = _parse_bounds(args.bound)
     data = read_measurements(Path(args.data))
+    inflation = read_inflation(Path(args.inflation)) if args.inflation else None
+    torsion = read_torsion(Path(args.torsion)) if args.torsion else None
+    if not (math.isfinite(args.sw_mm) and args.sw_mm > 0):
+        raise UsageError(f"--sw-mm {args.sw_mm:g}: allowed range SW > 0 mm")
     result = fit(
         data,
         args.free,
@@ -108,6 +131,9 @@ def run(args: argparse.Namespace) -> int:
         bounds=bounds,
         per_pressure=args.per_pressure,
         k_theta_linear_in_pressure=args.k_theta_linear,
+        inflation=inflation,
+        torsion=torsion,
+        SW=args.sw_mm * 1e-3,
         max_nfev=args.max_nfev,
         **model_kwargs(args),
     )
@@ -115,9 +141,14 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict(), allow_nan=False))
         return 0 if result.success else 1
     specs = {s.name: s for s in parameter_specs()}
+    tests = "".join(
+        f", {len(d)} {kind} points"
+        for kind, d in (("inflation", inflation), ("torsion", torsion))
+        if d is not None
+    )
     print(
         f"fit of {len(data)} points at "
-        f"{', '.join(f'{P * 1e-5:g}' for P in data.pressures)} bar: {result.message}"
+        f"{', '.join(f'{P * 1e-5:g}' for P in data.pressures)} bar{tests}: {result.message}"
     )
     for label in result.free:
         spec = specs.get(label.split("@")[0])
@@ -132,8 +163,23 @@ def run(args: argparse.Namespace) -> int:
             if math.isfinite(result.rms_counter_deflection_m)
             else ""
         )
+        + (
+            f", expansion {result.rms_expansion_m * 1e3:.4g} mm"
+            if math.isfinite(result.rms_expansion_m)
+            else ""
+        )
+        + (
+            f", torque {result.rms_torque_Nm:.4g} N·m"
+            if math.isfinite(result.rms_torque_Nm)
+            else ""
+        )
         + f"; {result.nfev} model evaluations"
     )
+    for P, F_p, (lo, hi) in result.implied_F_p:
+        print(
+            f"  F_p implied by C at {P * 1e-5:g} bar (C·P·SW, 2.1.21, SW = {args.sw_mm:g} mm): "
+            f"{F_p:.5g} N/m   95 % CI [{lo:.5g}, {hi:.5g}]"
+        )
     for w in result.warnings:
         print(f"warning: {w}")
     for n in result.notes:

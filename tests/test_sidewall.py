@@ -357,3 +357,24 @@ def test_k_theta_pressure_relations():
 def test_circumferential_bad_inputs(func, args, name):
     with pytest.raises(ValueError, match=rf"^{name} .*allowed range"):
         func(*args)
+
+
+def test_solved_W1_matches_a_scalar_root_search_of_the_printed_2_1_5():
+    """The all-points bisection against brentq on (2.1.5) as printed (arccos form), point by
+    point, from the collapsed chord to nearly straight cords."""
+    from scipy.optimize import brentq
+
+    L0, W0 = 0.09, 0.02
+    lhs = (L0**2 + 4 * W0**2) / W0 * math.acos((L0**2 - 4 * W0**2) / (L0**2 + 4 * W0**2))
+    lo, hi = sw.membrane_displacement_range(L0, W0)
+    d = np.r_[np.linspace(0.95 * lo, 0.95 * hi, 41), 0.999 * hi]
+    _, W1, _, _ = sw.deformed_sidewall(d, L0, W0)
+    for di, wi in zip(d, W1, strict=True):
+        L1 = L0 + di
+
+        def f(W, L1=L1):
+            c = (L1**2 - 4 * W**2) / (L1**2 + 4 * W**2)
+            return (L1**2 + 4 * W**2) / W * math.acos(c) - lhs  # (2.1.5)
+
+        ref = brentq(f, 1e-9, 0.2, xtol=1e-18, rtol=1e-15)
+        assert wi == pytest.approx(ref, rel=1e-10), di

@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import brentq
 
 from ..errors import InputError
 from ._checks import _array, _out, _scalar
@@ -189,15 +188,26 @@ def _check_displacement(displacement: ArrayLike, L: float, W: float) -> np.ndarr
     return d
 
 
-def _solve_W1(L1: float, s0: float) -> float:
-    """W1 > 0 with arc length s(L1, W1) = s0, for 0 < L1 < s0."""
+def _solve_W1(L1: np.ndarray, s0: float) -> np.ndarray:
+    """W1 > 0 with arc length s(L1, W1) = s0 for each 0 < L1 < s0, all at once (bisection).
 
-    # s(L1, W) increases strictly from L1 (W -> 0) to infinity; at W = s0/2 the arc, longer
-    # than twice the distance from an end to its apex, is longer than s0: a valid bracket.
-    def f(W1: float) -> float:
-        return float(_arc_length(L1, W1)) - s0  # (2.1.5)
-
-    return brentq(f, 0.0, 0.5 * s0, xtol=1e-300, rtol=4.0 * np.finfo(float).eps, maxiter=500)
+    s(L1, W) increases strictly from L1 (W -> 0) to infinity; at W = s0/2 the arc, longer
+    than twice the distance from an end to its apex, is longer than s0: a valid bracket. The
+    bracket is halved for every point together until it is within 4 ulp (brentq's rtol
+    4·eps) — about 55 halvings for the shapes of Fig. 2.2, a few ms for 401 points instead of
+    401 scalar root searches.
+    """
+    lo = np.zeros_like(L1)
+    hi = np.full_like(L1, 0.5 * s0)
+    tol = 4.0 * np.finfo(float).eps
+    for _ in range(1100):  # from s0/2 down to the smallest normal float
+        mid = 0.5 * (lo + hi)
+        longer = np.asarray(_arc_length(L1, mid)) > s0  # (2.1.5)
+        hi = np.where(longer, mid, hi)
+        lo = np.where(longer, lo, mid)
+        if np.all(hi - lo <= tol * hi):
+            break
+    return 0.5 * (lo + hi)
 
 
 def deformed_sidewall(
@@ -237,7 +247,7 @@ def deformed_sidewall(
     d = _check_displacement(displacement, L, W)
     s0 = float(_arc_length(L, W))  # R0 θ0, preserved by (2.1.1)
     L1 = L + d  # (2.1.3)
-    W1 = np.array([_solve_W1(x, s0) for x in L1.ravel()]).reshape(L1.shape)  # (2.1.4)-(2.1.5)
+    W1 = _solve_W1(L1, s0)  # (2.1.4)-(2.1.5)
     R1 = (L1**2 + 4.0 * W1**2) / (8.0 * W1)  # (2.1.2)
     theta1 = 4.0 * np.arctan(2.0 * W1 / L1)  # (2.1.2)
     return _out(L1), _out(W1), _out(R1), _out(theta1)

@@ -9,7 +9,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import t as student_t
 
 from .fit_unknowns import Unknown, fitted_parameter_units
 
@@ -102,6 +101,9 @@ def fit_statistics(
         corr = cov / np.outer(np.sqrt(np.diag(cov)), np.sqrt(np.diag(cov)))
     corr = np.where(np.isfinite(corr), corr, np.nan)
     np.fill_diagonal(corr, 1.0)
+
+    # scipy.stats costs ~0.4 s to import; only a finished fit needs it, not every command
+    from scipy.stats import t as student_t
 
     tq = float(student_t.ppf(0.975, dof))
     values, stderr, ci95 = {}, {}, {}

@@ -15,7 +15,7 @@ from collections.abc import Callable, Sequence
 from importlib.metadata import entry_points
 
 from ..errors import Tire2dError
-from . import curve, fe, fe_curve, fit, solve, sweep
+from . import curve, fe, fe_curve, fit, sidewall, solve, sweep
 
 __all__ = ["main", "build_parser", "PLUGIN_GROUP"]
 
@@ -29,6 +29,7 @@ _BUILT_IN: tuple[Callable[[argparse._SubParsersAction], None], ...] = (
     sweep.register,
     fe.register,
     fe_curve.register,
+    sidewall.register,
 )
 
 

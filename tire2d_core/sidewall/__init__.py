@@ -30,7 +30,8 @@ Modules
     :mod:`.membrane` — geometry, arc length, deformed shape and load of the membrane
     (2.1.1)-(2.1.8); :mod:`.bilinear` — the bilinear spring (2.1.9)-(2.1.10), its fit and
     :func:`characterize_sidewall`; :mod:`.torsion` — the K_θ relations, torque and cord loads
-    (2.1.12)-(2.1.22).
+    (2.1.12)-(2.1.22); :mod:`.summary` — all of it for one sidewall at one pressure
+    (:func:`sidewall_summary`, what ``tire2d sidewall`` prints).
 """
 
 from .bilinear import (
@@ -52,6 +53,7 @@ from .membrane import (
     sidewall_arc_length,
     sidewall_geometry,
 )
+from .summary import SidewallSummary, sidewall_summary
 from .torsion import (
     cord_load,
     cord_loads_exact,
@@ -87,4 +89,6 @@ __all__ = [
     "cord_load",
     "cord_loads_exact",
     "cord_loads_small_rotation",
+    "SidewallSummary",
+    "sidewall_summary",
 ]

@@ -37,6 +37,7 @@ from .fe_check import FECheck
 from .fit_tab import FitTab
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
 from .sensitivity_tab import SensitivityTab
+from .sidewall_tab import SidewallTab
 from .state import (
     CONVERGED,
     DEFAULT_PRESET,
@@ -227,6 +228,7 @@ class Dashboard(pn.viewable.Viewer):
             "Sensitivity": SensitivityTab(st),
             "Fit to data": FitTab(st),
             "Design space": DesignSpace(st),
+            "Sidewall": SidewallTab(st),
         }
 
     # ------------------------------------------------------------------------------ layout

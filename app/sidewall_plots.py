@@ -1,0 +1,189 @@
+"""Bokeh figures of the Sidewall tab: the inflated and deformed sidewall (thesis Fig. 2.1), the
+de-radialized cord of a rotated belt (Fig. 2.3), and the membrane's radial load against the
+displacement with its bilinear fit (Fig. 2.2).
+
+Built once and updated in place (``source.data = ...``); sources carry ``name=`` so the browser
+tests can find them. Engineering units on every axis (mm, kN/m).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from bokeh.models import ColumnDataSource, HoverTool, Span
+from bokeh.plotting import figure
+
+from tire2d_core.sidewall import SidewallSummary, deformed_sidewall
+
+__all__ = ["SidewallFigures", "arc_points"]
+
+TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
+_N_ARC = 81
+#: The deformed shapes drawn besides the inflated one: (name, colour, where in the fit range)
+_SHAPES = (
+    ("pulled out (tension)", "#d62728", "upper"),
+    ("half circle: zero load", "#1f77b4", "zero"),
+    ("pushed in (compression)", "#6baed6", "lower"),
+)
+#: Exaggerated rotation drawn in Fig. 2.3 (u_θ0 / SW): the true ones are a few percent.
+_ROTATION_SHOWN = 0.35
+
+
+def arc_points(L1: float, W1: float, n: int = _N_ARC) -> tuple[np.ndarray, np.ndarray]:
+    """The meridian of a circular-arc sidewall [m]: bead at (0, 0), belt at (0, L1), bulging
+    to +x by the sagitta W1 (radius and angle from (2.1.2))."""
+    R1 = (L1**2 + 4.0 * W1**2) / (8.0 * W1)
+    half = 2.0 * np.arctan(2.0 * W1 / L1)  # θ1 / 2
+    phi = np.linspace(-half, half, n)
+    return W1 - R1 + R1 * np.cos(phi), L1 / 2.0 + R1 * np.sin(phi)
+
+
+class SidewallFigures:
+    """The three figures of the tab, with :meth:`update` from a :class:`SidewallSummary`."""
+
+    def __init__(self) -> None:
+        self.shapes = ColumnDataSource(
+            {"xs": [], "ys": [], "color": [], "label": [], "dash": []},
+            name="sidewall_shape_source",
+        )
+        self.shape = figure(
+            title="Inflated and deformed sidewall (Fig. 2.1)",
+            width=340,
+            height=380,
+            tools=TOOLS,
+            match_aspect=True,
+            x_axis_label="axial bulge [mm]",
+            y_axis_label="radial, from the bead [mm]",
+            name="fig_sidewall_shape",
+        )
+        self.shape.multi_line(
+            "xs",
+            "ys",
+            source=self.shapes,
+            line_color="color",
+            line_dash="dash",
+            line_width=2,
+            legend_field="label",
+        )
+        self.shape.legend.location = "bottom_right"
+        self.shape.legend.label_text_font_size = "10px"
+        self.shape.legend.background_fill_alpha = 0.75
+        self.shape.toolbar.autohide = True
+
+        self.cords = ColumnDataSource(
+            {"xs": [], "ys": [], "color": [], "label": []}, name="sidewall_cord_source"
+        )
+        self.cord = figure(
+            title="Rotated belt: the cord tilts (Fig. 2.3)",
+            width=300,
+            height=380,
+            tools=TOOLS,
+            match_aspect=True,
+            x_axis_label="circumferential [mm]",
+            y_axis_label="radial, from the rim [mm]",
+            name="fig_sidewall_cord",
+        )
+        self.cord.multi_line(
+            "xs", "ys", source=self.cords, line_color="color", line_width=2, legend_field="label"
+        )
+        self.cord.legend.location = "bottom_right"
+        self.cord.legend.label_text_font_size = "10px"
+        self.cord.legend.background_fill_alpha = 0.75
+        self.cord.toolbar.autohide = True
+
+        self.curve = ColumnDataSource({"d": [], "F": [], "fit": []}, name="sidewall_curve_source")
+        self.points = ColumnDataSource(
+            {"d": [], "F": [], "label": []}, name="sidewall_points_source"
+        )
+        self.load = figure(
+            title="Radial load on the belt vs displacement (Fig. 2.2)",
+            width=520,
+            height=380,
+            tools=TOOLS,
+            x_axis_label="displacement from the inflated position, u_r − u_r0 [mm]",
+            y_axis_label="sidewall load F = −q_r·b [kN/m] (tension +)",
+            name="fig_sidewall_load",
+        )
+        self.load.add_layout(Span(location=0, dimension="height", line_color="#aaa"))
+        self.load.add_layout(Span(location=0, dimension="width", line_color="#aaa"))
+        membrane = self.load.line(
+            "d",
+            "F",
+            source=self.curve,
+            line_color="#000000",
+            line_width=2.5,
+            legend_label="inextensible membrane (2.1.1–2.1.7)",
+        )
+        self.load.line(
+            "d",
+            "fit",
+            source=self.curve,
+            line_color="#ff7f0e",
+            line_width=2,
+            line_dash="dashed",
+            legend_label="bilinear fit: F_p + K_rT·Δ⁺ + K_rC·Δ⁻ (2.1.9)",
+        )
+        dots = self.load.scatter(
+            "d", "F", source=self.points, size=8, color="#1f77b4", legend_label="F_p; zero load"
+        )
+        self.load.add_tools(
+            HoverTool(
+                renderers=[membrane],
+                tooltips=[("Δ", "@d{0.00} mm"), ("membrane", "@F{0.000} kN/m"), ("fit", "@fit")],
+            ),
+            HoverTool(renderers=[dots], tooltips=[("", "@label")]),
+        )
+        self.load.legend.location = "top_left"
+        self.load.legend.label_text_font_size = "10px"
+        self.load.legend.background_fill_alpha = 0.75
+        self.load.toolbar.autohide = True
+        self.figs = (self.shape, self.cord, self.load)
+
+    def update(self, s: SidewallSummary) -> None:
+        """Redraw for a new summary (call inside ``pn.io.hold()``)."""
+        ch = s.characterization
+        lo, hi = s.fit_range
+        where = {"upper": hi, "zero": s.zero_load_displacement, "lower": lo}
+        shown = [(f"inflated: L = {s.L * 1e3:.4g}, W = {s.W * 1e3:.4g} mm", "#000000", 0.0)]
+        for label, color, key in _SHAPES:
+            d = where[key]
+            if lo <= d <= hi and d != 0.0:
+                shown.append((f"{label}, Δ = {d * 1e3:+.3g} mm", color, d))
+        xs, ys, colors, labels, dashes = [], [], [], [], []
+        for label, color, d in shown:
+            L1, W1, _, _ = deformed_sidewall(d, s.L, s.W)
+            x, y = arc_points(float(L1), float(W1))
+            xs.append(x * 1e3)
+            ys.append(y * 1e3)
+            colors.append(color)
+            labels.append(label)
+            dashes.append("solid" if d == 0.0 else "dashed")
+        self.shapes.data = {"xs": xs, "ys": ys, "color": colors, "label": labels, "dash": dashes}
+
+        SW = s.SW * 1e3
+        u = _ROTATION_SHOWN * SW
+        self.cords.data = {
+            "xs": [[0.0, 0.0], [0.0, u], [0.0, u]],
+            "ys": [[0.0, SW], [0.0, SW], [SW, SW]],
+            "color": ["#000000", "#d62728", "#bbbbbb"],
+            "label": [
+                f"inflated: cord end to end SW = {SW:.4g} mm",
+                "belt rotated by u_θ0 (exaggerated): the cord tension F_p gains a "
+                "circumferential part F_p·u_θ0/SW",
+                "u_θ0: the belt's circumferential displacement",
+            ],
+        }
+
+        d_mm = ch.displacement * 1e3
+        self.curve.data = {
+            "d": d_mm,
+            "F": ch.load * 1e-3,
+            "fit": np.asarray(ch.fit.load(ch.displacement)) * 1e-3,
+        }
+        self.points.data = {
+            "d": [0.0, s.zero_load_displacement * 1e3],
+            "F": [s.F_p * 1e-3, 0.0],
+            "label": [
+                f"F_p = {s.F_p * 1e-3:.4g} kN/m at the inflated position",
+                f"half circle at Δ = {s.zero_load_displacement * 1e3:.4g} mm: zero load",
+            ],
+        }

@@ -37,6 +37,14 @@ def arc_points(L1: float, W1: float, n: int = _N_ARC) -> tuple[np.ndarray, np.nd
     return W1 - R1 + R1 * np.cos(phi), L1 / 2.0 + R1 * np.sin(phi)
 
 
+def _legend_below(fig) -> None:
+    fig.legend.label_text_font_size = "10px"
+    fig.legend.spacing = 0
+    fig.legend.padding = 4
+    fig.add_layout(fig.legend[0], "below")
+    fig.toolbar.autohide = True
+
+
 class SidewallFigures:
     """The three figures of the tab, with :meth:`update` from a :class:`SidewallSummary`."""
 
@@ -48,7 +56,7 @@ class SidewallFigures:
         self.shape = figure(
             title="Inflated and deformed sidewall (Fig. 2.1)",
             width=340,
-            height=380,
+            height=470,
             tools=TOOLS,
             match_aspect=True,
             x_axis_label="axial bulge [mm]",
@@ -64,10 +72,7 @@ class SidewallFigures:
             line_width=2,
             legend_field="label",
         )
-        self.shape.legend.location = "bottom_right"
-        self.shape.legend.label_text_font_size = "10px"
-        self.shape.legend.background_fill_alpha = 0.75
-        self.shape.toolbar.autohide = True
+        _legend_below(self.shape)
 
         self.cords = ColumnDataSource(
             {"xs": [], "ys": [], "color": [], "label": []}, name="sidewall_cord_source"
@@ -75,7 +80,7 @@ class SidewallFigures:
         self.cord = figure(
             title="Rotated belt: the cord tilts (Fig. 2.3)",
             width=300,
-            height=380,
+            height=470,
             tools=TOOLS,
             match_aspect=True,
             x_axis_label="circumferential [mm]",
@@ -85,10 +90,7 @@ class SidewallFigures:
         self.cord.multi_line(
             "xs", "ys", source=self.cords, line_color="color", line_width=2, legend_field="label"
         )
-        self.cord.legend.location = "bottom_right"
-        self.cord.legend.label_text_font_size = "10px"
-        self.cord.legend.background_fill_alpha = 0.75
-        self.cord.toolbar.autohide = True
+        _legend_below(self.cord)
 
         self.curve = ColumnDataSource({"d": [], "F": [], "fit": []}, name="sidewall_curve_source")
         self.points = ColumnDataSource(
@@ -97,7 +99,7 @@ class SidewallFigures:
         self.load = figure(
             title="Radial load on the belt vs displacement (Fig. 2.2)",
             width=520,
-            height=380,
+            height=470,
             tools=TOOLS,
             x_axis_label="displacement from the inflated position, u_r − u_r0 [mm]",
             y_axis_label="sidewall load F = −q_r·b [kN/m] (tension +)",
@@ -167,9 +169,8 @@ class SidewallFigures:
             "color": ["#000000", "#d62728", "#bbbbbb"],
             "label": [
                 f"inflated: cord end to end SW = {SW:.4g} mm",
-                "belt rotated by u_θ0 (exaggerated): the cord tension F_p gains a "
-                "circumferential part F_p·u_θ0/SW",
-                "u_θ0: the belt's circumferential displacement",
+                "belt rotated by u_θ0 (exaggerated): cord tilted",
+                "u_θ0: the tilted tension pulls back F_p·u_θ0/SW",
             ],
         }
 

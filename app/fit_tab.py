@@ -1,10 +1,13 @@
-"""The "Fit to data" tab: stiffness parameters from measured load–deflection data.
+"""The "Fit to data" tab: stiffness parameters from measured load–deflection data, and
+optionally the thesis's other two tests (inflation pressure vs expansion, torque vs rotation).
 
 Upload a CSV (``pressure_bar, deflection_mm, load_kN[, counter_deflection_mm]``, at most
-1 MB), choose the free parameters and their bounds (engineering units, from the ParamSpecs),
-run :func:`tire2d_core.studies.fit.fit` — in a worker thread in a server session, with the number of
-model evaluations shown as it goes and a Cancel button — then see the fitted curves over the
-data at each pressure, the values ± standard errors, the warnings, and apply the fitted set
+1 MB) and, optionally, an inflation CSV (``pressure_bar, expansion_mm``) and a torsion CSV
+(``pressure_bar, rotation_deg, torque_Nm``), choose the free parameters and their bounds
+(engineering units, from the ParamSpecs), run :func:`tire2d_core.studies.fit.fit` — in a
+worker thread in a server session, with the number of model evaluations shown as it goes and
+a Cancel button — then see the fitted curves over the data at each pressure (and the tests'
+data with their model), the values ± standard errors, the warnings, and apply the fitted set
 at a chosen pressure to the sidebar's sliders. Start values and every fixed parameter are the
 sidebar's design (and its model options: m, P* correction, sidewall law).
 """
@@ -31,15 +34,31 @@ from tire2d_core.studies.fit import (
     STIFFNESS_NAMES,
     FitResult,
     fit,
+    synthetic_inflation,
     synthetic_measurements,
+    synthetic_torsion,
 )
-from tire2d_core.studies.measurements import MAX_BYTES, Measurements, read_measurements
+from tire2d_core.studies.measurements import (
+    MAX_BYTES,
+    InflationMeasurements,
+    Measurements,
+    TorsionMeasurements,
+    read_inflation,
+    read_measurements,
+    read_torsion,
+)
 
 from .design import DesignSource
-from .fit_plots import FitFigures
+from .fit_plots import FitFigures, InflationTorsionFigures
 from .jobs import Job, JobContext, Outcome
 
-__all__ = ["FitTab", "EXAMPLE_TRUE", "example_measurements"]
+__all__ = [
+    "FitTab",
+    "EXAMPLE_TRUE",
+    "example_measurements",
+    "example_inflation",
+    "example_torsion",
+]
 
 DEFAULT_FREE = ("EI", "GA", "K_rT")
 MAX_NFEV = 100
@@ -61,6 +80,20 @@ def example_measurements() -> Measurements:
         seed=1,
     )
     return dataclasses.replace(m, source="example data (synthetic)")
+
+
+def example_inflation() -> InflationMeasurements:
+    """Synthetic inflation test of :data:`EXAMPLE_TRUE`: 0.5–3 bar in 6 steps, 1 % noise."""
+    m = synthetic_inflation(EXAMPLE_TRUE, np.linspace(0.5e5, 3e5, 6), noise=0.01, seed=2)
+    return dataclasses.replace(m, source="example inflation test (synthetic)")
+
+
+def example_torsion() -> TorsionMeasurements:
+    """Synthetic torsion test of :data:`EXAMPLE_TRUE`: 0.5–2° at 1, 2 and 3 bar, 1 % noise."""
+    m = synthetic_torsion(
+        EXAMPLE_TRUE, [1e5, 2e5, 3e5], np.radians([0.5, 1.0, 1.5, 2.0]), noise=0.01, seed=3
+    )
+    return dataclasses.replace(m, source="example torsion test (synthetic)")
 
 
 class _ParamRow:
@@ -150,10 +183,13 @@ class FitTab(pn.viewable.Viewer):
         super().__init__(**params)
         self.source = source
         self.data: Measurements | None = None
+        self.inflation: InflationMeasurements | None = None
+        self.torsion: TorsionMeasurements | None = None
         self.result: FitResult | None = None
         self.job = Job("tire2d-fit", "the fit")
         self.run_count = 0
         self.figs = FitFigures()
+        self.test_figs = InflationTorsionFigures()
         self._build_widgets()
 
     # ------------------------------------------------------------------------------ widgets
@@ -168,6 +204,31 @@ class FitTab(pn.viewable.Viewer):
             margin=(8, 10),
         )
         self.upload.param.watch(self._on_upload, "value")
+        self.uploads = {}
+        for kind in ("inflation", "torsion"):
+            w = pn.widgets.FileDropper(
+                accepted_filetypes=[".csv", ".txt", "text/csv", "text/plain"],
+                multiple=False,
+                max_file_size=f"{MAX_BYTES // 1000}KB",
+                layout="compact",
+                width=330,
+                css_classes=[f"fit-upload-{kind}"],
+                margin=(8, 10),
+            )
+            w.param.watch(partial(self._on_test_upload, kind), "value")
+            self.uploads[kind] = w
+        self.example_tests_button = pn.widgets.Button(
+            label="Use example inflation + torsion tests",
+            color="default",
+            width=270,
+            css_classes=["fit-example-tests"],
+            description="Synthetic inflation (0.5–3 bar) and torsion (0.5–2° at 1, 2, 3 bar) "
+            "tests of the example data's tire (EA = 10 MN, K_θ = 60 kPa), 1 % noise.",
+        )
+        self.example_tests_button.on_click(self.use_example_tests)
+        self.tests_summary = pn.pane.HTML(
+            "", width=1060, margin=(0, 10), css_classes=["fit-tests-summary"]
+        )
         self.example_button = pn.widgets.Button(
             label="Use example data",
             color="default",
@@ -321,9 +382,27 @@ class FitTab(pn.viewable.Viewer):
             f"`counter_deflection_mm` (at most {MAX_BYTES // 1_000_000} MB; an empty cell "
             "means not measured). Tick the parameters to fit and their bounds; the others, "
             "and the start values, are the **sidebar's design**. Parameters are shared by all "
-            "pressures unless *per pressure* is ticked.",
+            "pressures unless *per pressure* is ticked. Optionally add the thesis's other "
+            "two tests (3.2, 5.2–5.3): an **inflation** test (`pressure_bar, expansion_mm`, "
+            "the growth of the belt radius from 0 bar: it determines EA) and a **torsion** "
+            "test (`pressure_bar, rotation_deg, torque_Nm`: it determines K_θ, and C and D "
+            "with K_θ = C·P + D at several pressures).",
             width=1060,
             margin=(5, 10),
+        )
+        tests_row = pn.Row(
+            pn.Column(
+                pn.pane.HTML("<b>Inflation test</b> (optional)", margin=(0, 10)),
+                self.uploads["inflation"],
+                margin=0,
+            ),
+            pn.Column(
+                pn.pane.HTML("<b>Torsion test</b> (optional)", margin=(0, 10)),
+                self.uploads["torsion"],
+                margin=0,
+            ),
+            pn.Column(pn.Spacer(height=18), self.example_tests_button, margin=0),
+            margin=(0, 5),
         )
         head = pn.Row(
             pn.pane.HTML("<b>free</b>", width=34, margin=(0, 0, 0, 8)),
@@ -335,8 +414,10 @@ class FitTab(pn.viewable.Viewer):
         return pn.Column(
             intro,
             pn.Row(self.upload, self.example_button, self.example_download, margin=(0, 5)),
+            tests_row,
             self.data_status,
             self.data_summary,
+            self.tests_summary,
             pn.Row(
                 pn.Column(
                     head,
@@ -360,6 +441,7 @@ class FitTab(pn.viewable.Viewer):
             self.warnings,
             self.result_html,
             pn.Row(*(pn.pane.Bokeh(f, margin=(5, 10)) for f in self.figs.figs)),
+            pn.Row(*(pn.pane.Bokeh(f, margin=(5, 10)) for f in self.test_figs.figs)),
             pn.Row(self.apply_select, self.apply_button, self.apply_note, margin=(0, 5)),
             pn.pane.HTML("<b>Data</b> (first lines)", margin=(5, 10)),
             self.table,
@@ -387,6 +469,58 @@ class FitTab(pn.viewable.Viewer):
             return
         self.set_data(data)
 
+    def _on_test_upload(self, kind: str, event) -> None:
+        if not event.new:  # the file was removed from the dropper
+            self.set_tests(**{kind: None})
+            return
+        name, value = next(iter(event.new.items()))
+        reader = read_inflation if kind == "inflation" else read_torsion
+        try:
+            data = reader(value if isinstance(value, bytes) else value.encode(), name=name)
+        except ValueError as e:
+            self.set_tests(**{kind: None}, error=str(e))
+            return
+        self.set_tests(**{kind: data})
+
+    def use_example_tests(self, event=None) -> None:
+        """Load the example inflation and torsion tests (their button)."""
+        self.set_tests(inflation=example_inflation(), torsion=example_torsion())
+
+    _KEEP = object()
+
+    def set_tests(self, inflation: Any = _KEEP, torsion: Any = _KEEP, error: str = "") -> None:
+        """Set the inflation and/or torsion test (None: none; not given: kept), with
+        ``error`` said; a running fit is dropped."""
+        self.job.drop()
+        with pn.io.hold():
+            if inflation is not self._KEEP:
+                self.inflation = inflation
+            if torsion is not self._KEEP:
+                self.torsion = torsion
+            self.cancel_button.disabled = True
+            self.progress.visible = False
+            self.result = None
+            self._clear_result()
+            self.data_status.object = error
+            self.data_status.visible = bool(error)
+            self.test_figs.show_data(self.inflation, self.torsion)
+            if self.data is not None:
+                self.figs.show_data(self.data)
+            parts = []
+            if self.inflation is not None:
+                n0 = int((self.inflation.pressure > 0).sum())
+                parts.append(
+                    f"<b>{html.escape(self.inflation.source)}</b>: {len(self.inflation)} "
+                    f"inflation points ({n0} above 0 bar)"
+                )
+            if self.torsion is not None:
+                ps = ", ".join(f"{P * 1e-5:g}" for P in self.torsion.pressures)
+                parts.append(
+                    f"<b>{html.escape(self.torsion.source)}</b>: {len(self.torsion)} torsion "
+                    f"points at {ps} bar"
+                )
+            self.tests_summary.object = "; ".join(parts) + ("." if parts else "")
+
     def use_example(self, event=None) -> None:
         """Load the example data set (the "Use example data" button)."""
         self.set_data(example_measurements())
@@ -403,6 +537,7 @@ class FitTab(pn.viewable.Viewer):
             self.data_status.visible = bool(error)
             self.run_button.disabled = data is None
             self._clear_result()
+            self.test_figs.show_data(self.inflation, self.torsion)
             if data is None:
                 self.figs.clear()
                 self.data_summary.object = ""
@@ -444,6 +579,8 @@ class FitTab(pn.viewable.Viewer):
             bounds=bounds,
             per_pressure=per_pressure,
             k_theta_linear_in_pressure=linear,
+            inflation=self.inflation,
+            torsion=self.torsion,
             max_nfev=MAX_NFEV,
             m=design.m,
             corrected=design.corrected,
@@ -520,6 +657,7 @@ class FitTab(pn.viewable.Viewer):
             + f" ({r.message})"
         )
         self.figs.show_fit(r)
+        self.test_figs.show_fit(r)
         self.result_html.object = _result_html(r)
         lines = [*r.warnings, *(f"note: {n}" for n in r.notes)]
         self.warnings.object = "<br>".join(html.escape(x) for x in lines)
@@ -588,6 +726,16 @@ def _result_html(r: FitResult) -> str:
         if math.isfinite(r.rms_counter_deflection_m)
         else ""
     )
+    if math.isfinite(r.rms_expansion_m):
+        rms_c += f", expansion {r.rms_expansion_m * 1e3:.4g} mm"
+    if math.isfinite(r.rms_torque_Nm):
+        rms_c += f", torque {r.rms_torque_Nm:.4g} N·m"
+    implied = "".join(
+        f"<div style='font-size:13px'>F_p implied by C at {P * 1e-5:g} bar (C·P·SW, 2.1.21, "
+        f"SW = {r.SW * 1e3:g} mm): <b data-q='Fp-implied'>{F * 1e-3:.4g}</b> kN/m, 95 % "
+        f"interval [{lo * 1e-3:.4g}, {hi * 1e-3:.4g}]</div>"
+        for P, F, (lo, hi) in r.implied_F_p
+    )
     style = "border-collapse:collapse;font-size:13px"
     return (
         f"<table style='{style}' cellpadding='4'><tr style='background:#eef'>"
@@ -595,7 +743,7 @@ def _result_html(r: FitResult) -> str:
         "<th>95 % interval</th></tr>" + "".join(rows) + "</table>"
         f"<div style='font-size:13px;margin-top:4px'>RMS residual: load "
         f"<b data-q='rms'>{r.rms_load_N * 1e-3:.4g}</b> kN{rms_c}; condition number "
-        f"{r.condition_number:.3g}.</div>"
+        f"{r.condition_number:.3g}.</div>" + implied
     )
 
 

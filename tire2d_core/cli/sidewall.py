@@ -137,9 +137,9 @@ def run(args: argparse.Namespace) -> int:
         "circle); the fit holds over the range above; K_θ needs R·rotation ≪ SW"
     )
     print(
-        "note: membrane values of thesis 2.1; Table 3.1's sidewall values are effective "
-        "parameters of the corrected model (model notes §9); put into the model these give a "
-        "stiffer tire"
+        "note: membrane values of thesis 2.1, for one sidewall membrane (2.1.7), as the thesis "
+        "lumps it; Table 3.1's sidewall values are effective parameters of the corrected "
+        "model (model notes §9); put into the model these give a stiffer tire"
     )
     for w in s.warnings:
         print(f"warning: {w}")

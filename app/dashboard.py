@@ -37,6 +37,7 @@ from .fe_check import FECheck
 from .fit_tab import FitTab
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
 from .sensitivity_tab import SensitivityTab
+from .sidewall_tab import SidewallTab
 from .state import (
     CONVERGED,
     DEFAULT_PRESET,
@@ -228,6 +229,7 @@ class Dashboard(pn.viewable.Viewer):
             "Sensitivity": SensitivityTab(st, shown=False),
             "Fit to data": FitTab(st),
             "Design space": DesignSpace(st, shown=False),
+            "Sidewall": SidewallTab(st, shown=False),
         }
 
     # ------------------------------------------------------------------------------ layout

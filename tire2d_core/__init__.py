@@ -6,6 +6,7 @@ The public API::
 
     sol = solve(preset("thesis-2bar"), theta_L_deg=10.0)
     sol.deflection, sol.load          # [m], [N]
+    solve(preset("thesis-2bar"), load=4000.0)   # or deflection=0.02: the θ_L that gives it
     curve = load_curve(preset("thesis-2bar"))
 
 All quantities are SI inside the core. See ``README.md`` and ``docs/`` for the model.
@@ -22,7 +23,15 @@ from .model.params import (
     preset,
 )
 from .model.results import REGION_CODES, Fields, LoadCurve, Region, Solution
-from .model.solver import DEFAULT_CURVE_DEG, M_CHOICES, SIDEWALL_LAWS, fields_at, load_curve, solve
+from .model.solver import (
+    DEFAULT_CURVE_DEG,
+    M_CHOICES,
+    SIDEWALL_LAWS,
+    fields_at,
+    load_curve,
+    solve,
+    theta_L_for,
+)
 
 __all__ = [
     "ConvergenceError",
@@ -44,4 +53,5 @@ __all__ = [
     "parameter_specs",
     "preset",
     "solve",
+    "theta_L_for",
 ]

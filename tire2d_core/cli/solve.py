@@ -1,10 +1,12 @@
-"""``tire2d solve``: one loaded tire at a contact half-angle, as a table or JSON."""
+"""``tire2d solve``: one loaded tire at a contact half-angle, a load or a deflection, as a
+table or JSON."""
 
 from __future__ import annotations
 
 import argparse
 import json
 
+from ..model.inverse import THETA_L_RANGE_DEG
 from ..model.params import THETA_L_MAX_DEG
 from ..model.solver import solve
 from .options import add_model_options, add_param_options, model_kwargs, params_from_args
@@ -15,15 +17,30 @@ __all__ = ["register"]
 
 def register(commands: argparse._SubParsersAction) -> None:
     """Add ``solve`` to the ``tire2d`` parser."""
-    p = commands.add_parser("solve", help="solve one loaded tire for a contact half-angle")
+    p = commands.add_parser(
+        "solve", help="solve one loaded tire for a contact half-angle, a load or a deflection"
+    )
     add_param_options(p)
     add_model_options(p)
-    p.add_argument(
+    given = p.add_mutually_exclusive_group(required=True)
+    given.add_argument(
         "--theta-L-deg",
         type=float,
-        required=True,
         metavar="X",
         help=f"contact half-angle θ_L [deg], 0 < X ≤ {THETA_L_MAX_DEG:g}",
+    )
+    lo, hi = THETA_L_RANGE_DEG
+    given.add_argument(
+        "--load-kN",
+        type=float,
+        metavar="F",
+        help=f"prescribed vertical load F [kN] (the θ_L in [{lo:g}, {hi:g}] deg that gives it)",
+    )
+    given.add_argument(
+        "--deflection-mm",
+        type=float,
+        metavar="D",
+        help="prescribed deflection D from the inflated tire [mm] (found like --load-kN)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.set_defaults(run=run)
@@ -31,7 +48,13 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     params = params_from_args(args)
-    sol = solve(params, args.theta_L_deg, n_theta=73, **model_kwargs(args))
+    if args.load_kN is not None:
+        given = {"load": args.load_kN * 1e3}
+    elif args.deflection_mm is not None:
+        given = {"deflection": args.deflection_mm * 1e-3}
+    else:
+        given = {"theta_L_deg": args.theta_L_deg}
+    sol = solve(params, **given, n_theta=73, **model_kwargs(args))
     out = sol.scalars()
     if args.json:
         out["params"] = params.to_dict()

@@ -1,7 +1,8 @@
 """Loaded tire: contact family, regions, P* correction and results (thesis 2.4–2.6).
 
-Public entry points are :func:`solve` (one contact half-angle) and :func:`load_curve`
-(a sweep).  Both are cached: :class:`TireParams` is hashable and results are immutable.
+Public entry points are :func:`solve` (one contact half-angle, or the one that gives a
+prescribed load or deflection) and :func:`load_curve` (a sweep).  Both are cached:
+:class:`TireParams` is hashable and results are immutable.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, InputError
 from .contact import ContactFamily, exact_contact_families, exact_contact_family
+from .inverse import BRACKET_DEG, check_prescribed, find_theta_L
 from .params import THETA_L_MAX_DEG, TireParams, validate_theta_L_deg
 from .regions import check_regions, refine_roots, sidewall_regions
 from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
@@ -26,6 +28,7 @@ __all__ = [
     "solve",
     "load_curve",
     "fields_at",
+    "theta_L_for",
     "clear_caches",
     "DEFAULT_CURVE_DEG",
     "M_CHOICES",
@@ -231,21 +234,30 @@ def _validate_params(params: TireParams) -> None:
 
 def solve(
     params: TireParams,
-    theta_L_deg: float = 10.0,
+    theta_L_deg: float | None = None,
     *,
+    load: float | None = None,
+    deflection: float | None = None,
     m: int | None = None,
     corrected: bool = True,
     sidewall_law: str = "bilinear",
     n_theta: int = 361,
 ) -> Solution:
-    """Solve the loaded tire for a prescribed contact half-angle.
+    """Solve the loaded tire for a prescribed contact half-angle, load or deflection.
+
+    Give at most one of ``theta_L_deg``, ``load`` and ``deflection`` (none: θ_L = 10°).
 
     Parameters
     ----------
     params : TireParams
         Model inputs [SI].
-    theta_L_deg : float
+    theta_L_deg : float or None
         Contact half-angle θ_L [deg], 0 < θ_L ≤ 30.
+    load : float or None
+        Prescribed vertical load F [N]: the solution is at the θ_L ∈ [0.5°, 30°] that gives
+        it, to a relative 1e-9 (:mod:`tire2d_core.model.inverse`).
+    deflection : float or None
+        Prescribed deflection D from the inflated tire [m], found in the same way.
     m : int or None
         None (default): the converged m → ∞ solution. An integer: the thesis's finite
         series with m + 1 cosine pressure terms matched by Taylor series at θ = 0
@@ -265,18 +277,70 @@ def solve(
     Raises
     ------
     ValueError
-        Invalid input (the message names the parameter and the allowed range).
+        Invalid input (the message names the parameter and the allowed range); a load or
+        deflection that no θ_L ∈ [0.5°, 30°] gives (the message names the reachable range).
     ConvergenceError
         The solve did not converge (the message says where).
     """
     _validate_params(params)
-    theta_L = validate_theta_L_deg(theta_L_deg)
+    given = {
+        k: v
+        for k, v in (("theta_L_deg", theta_L_deg), ("load", load), ("deflection", deflection))
+        if v is not None
+    }
+    if len(given) > 1:
+        raise InputError(f"give one of theta_L_deg, load and deflection, not {' and '.join(given)}")
     _check_options(m, sidewall_law)
     if not isinstance(n_theta, (int, np.integer)) or not 3 <= n_theta <= 100_001:
         raise InputError(f"n_theta = {n_theta!r} is out of range; allowed 3…100001")
-    return _solve_cached(
-        params, theta_L, None if m is None else int(m), bool(corrected), sidewall_law, int(n_theta)
-    )
+    m = None if m is None else int(m)
+    if load is not None or deflection is not None:
+        quantity = "load" if load is not None else "deflection"
+        target = check_prescribed(quantity, given[quantity])
+        theta_L = _theta_for(params, quantity, target, m, bool(corrected), sidewall_law)
+    else:
+        theta_L = validate_theta_L_deg(10.0 if theta_L_deg is None else theta_L_deg)
+    return _solve_cached(params, theta_L, m, bool(corrected), sidewall_law, int(n_theta))
+
+
+def theta_L_for(
+    params: TireParams,
+    *,
+    load: float | None = None,
+    deflection: float | None = None,
+    m: int | None = None,
+    corrected: bool = True,
+    sidewall_law: str = "bilinear",
+) -> float:
+    """The contact half-angle θ_L [deg] at which the tire carries ``load`` [N] or has
+    deflected by ``deflection`` [m] (give one); errors as in :func:`solve`."""
+    _validate_params(params)
+    if (load is None) == (deflection is None):
+        raise InputError("give one of load and deflection")
+    _check_options(m, sidewall_law)
+    quantity = "load" if load is not None else "deflection"
+    target = check_prescribed(quantity, load if load is not None else deflection)
+    m = None if m is None else int(m)
+    return math.degrees(_theta_for(params, quantity, target, m, bool(corrected), sidewall_law))
+
+
+@lru_cache(maxsize=512)
+def _theta_for(
+    params: TireParams, quantity: str, target: float, m: int | None, corrected: bool, law: str
+) -> float:
+    """θ_L [rad] giving ``target`` of ``quantity`` ("load" [N] or "deflection" [m])."""
+    curves = [
+        load_curve(params, a, m=m, corrected=corrected, sidewall_law=law) for a in BRACKET_DEG
+    ]
+    theta_deg = np.concatenate([c.theta_L_deg for c in curves])
+    values = np.concatenate([getattr(c, quantity) for c in curves])
+    # the iterates of the root find are not cached (_internal's cache keeps useful solves)
+    compute = _internal.__wrapped__
+
+    def evaluate(theta_L: float) -> float:
+        return getattr(compute(params, theta_L, m, corrected, law)[4], quantity)
+
+    return find_theta_L(quantity, target, theta_deg, values, evaluate)
 
 
 @lru_cache(maxsize=512)
@@ -491,5 +555,5 @@ def clear_caches() -> None:
     solves, or to free memory after a long parameter study."""
     from .ring import loaded_ring
 
-    for cached in (_solve_cached, _internal, _curve_cached, loaded_ring):
+    for cached in (_solve_cached, _internal, _curve_cached, _theta_for, loaded_ring):
         cached.cache_clear()

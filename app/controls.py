@@ -1,8 +1,9 @@
 """Input controls generated from the core's parameter metadata (never retyped here).
 
 One :class:`ParamControl` per :class:`tire2d_core.ParamSpec`: a slider (logarithmic when
-``spec.log``) plus a number box for typing an exact value, both in the spec's display unit,
-bound to one parameter of a :class:`param.Parameterized` state (:class:`app.state.DesignState`):
+``spec.log``) plus a number box for typing an exact value, both in a display unit (the spec's
+own by default; :meth:`ParamControl.set_unit` switches it, e.g. to US units), bound to one
+parameter of a :class:`param.Parameterized` state (:class:`app.state.DesignState`):
 a user change sets the parameter, a change of the parameter (preset, reset, URL, fitted
 values) moves both widgets. The slider reports only on release (``value_throttled``), so
 dragging never queues solves.
@@ -17,6 +18,8 @@ import panel as pn
 import param
 
 from tire2d_core.model.params import ParamSpec
+
+from .units import Unit
 
 __all__ = ["ParamControl", "round_sig", "fmt_display"]
 
@@ -41,9 +44,11 @@ class ParamControl:
     """Slider + exact-value box for one parameter of ``state``.
 
     The parameter is ``name`` (default ``spec.name``); ``from_state`` / ``to_state`` convert
-    its value to SI and back (default: it is SI). A user change (slider release or a committed
-    number) sets the parameter; the sibling widget follows with the next redraw (:meth:`flush`,
-    the same message). A change of the parameter from elsewhere shows in both widgets.
+    its value to SI and back (default: it is SI). ``minimum`` / ``maximum`` [SI] narrow the
+    slider's range (default the spec's); ``unit`` is the display unit (default the spec's).
+    A user change (slider release or a committed number) sets the parameter; the sibling
+    widget follows with the next redraw (:meth:`flush`, the same message). A change of the
+    parameter from elsewhere shows in both widgets.
     """
 
     def __init__(
@@ -54,8 +59,9 @@ class ParamControl:
         *,
         from_state: Callable[[float], float] = _identity,
         to_state: Callable[[float], float] = _identity,
-        minimum_display: float | None = None,
-        maximum_display: float | None = None,
+        minimum: float | None = None,
+        maximum: float | None = None,
+        unit: Unit | None = None,
         width: int = 300,
     ):
         self.spec = spec
@@ -66,9 +72,9 @@ class ParamControl:
         self._silent = False
         self._writing = False
         self._pending: tuple | None = None
-        lo = spec.to_display(spec.minimum) if minimum_display is None else minimum_display
-        hi = spec.to_display(spec.maximum) if maximum_display is None else maximum_display
-        self.lo_display, self.hi_display = lo, hi
+        self.minimum = spec.minimum if minimum is None else minimum
+        self.maximum = spec.maximum if maximum is None else maximum
+        self.unit = unit or Unit(spec.display_unit, spec.display_scale)
         self.log = spec.log
         scale_note = " · log scale" if self.log else ""
         self.label = pn.pane.HTML(
@@ -78,46 +84,20 @@ class ParamControl:
             width=width - 105,
             css_classes=[f"label-{spec.name}"],
         )
-        common = dict(
+        self.slider = pn.widgets.FloatSlider(
             label="",
             show_value=False,
             width=width - 105,
             margin=(2, 8),
             css_classes=[f"slider-{spec.name}"],
         )
-        if self.log:
-            floor = lo if lo > 0 else spec.to_display(spec.log_floor)
-            self._log_lo, self._log_hi = math.log10(floor), math.log10(hi)
-            self.slider = pn.widgets.FloatSlider(
-                start=self._log_lo,
-                end=self._log_hi,
-                step=0.01,
-                value=self._to_slider(spec.to_display(si_value)),
-                **common,
-            )
-        else:
-            span = hi - lo
-            step = 10 ** math.floor(math.log10(span / 200)) if span > 0 else 1.0
-            self.slider = pn.widgets.FloatSlider(
-                start=lo,
-                end=hi,
-                step=step,
-                value=min(max(spec.to_display(si_value), lo), hi),
-                **common,
-            )
-        tip = f"{spec.label} ({spec.symbol}): {spec.description}"
-        tip += f" Allowed: {lo:g} to {hi:g} {spec.display_unit}." if spec.display_unit else ""
-        if self.log:
-            tip += " The slider is logarithmic; type an exact value (0 too, where allowed) here."
         self.input = pn.widgets.FloatInput(
-            label=f"{spec.symbol} [{spec.display_unit}]" if spec.display_unit else spec.symbol,
-            value=spec.to_display(si_value),
             width=95,
             margin=(0, 5, 4, 0),
-            description=tip,
             css_classes=[f"input-{spec.name}"],
             format="0[.][000000]",
         )
+        self.set_unit(self.unit, si_value)
         self.slider.param.watch(self._slider_released, "value_throttled")
         self.input.param.watch(self._input_committed, "value")
         state.param.watch(self._state_changed, self.name)
@@ -128,6 +108,39 @@ class ParamControl:
             width=width,
             css_classes=[f"control-{spec.name}"],
         )
+
+    def set_unit(self, unit: Unit, si_value: float | None = None) -> None:
+        """Show the control in another display unit (the state's value is not touched): the
+        slider's range and step, the box's label and tooltip, and both values."""
+        spec = self.spec
+        self.unit = unit
+        if si_value is None:
+            si_value = self._from_state(getattr(self.state, self.name))
+        lo, hi = unit.to_display(self.minimum), unit.to_display(self.maximum)
+        self.lo_display, self.hi_display = lo, hi
+        self._silent = True
+        try:
+            if self.log:
+                floor = lo if lo > 0 else unit.to_display(spec.log_floor)
+                self._log_lo, self._log_hi = math.log10(floor), math.log10(hi)
+                self.slider.param.update(start=self._log_lo, end=self._log_hi, step=0.01)
+            else:
+                span = hi - lo
+                step = 10 ** math.floor(math.log10(span / 200)) if span > 0 else 1.0
+                self.slider.param.update(start=lo, end=hi, step=step)
+            tip = f"{spec.label} ({spec.symbol}): {spec.description}"
+            tip += f" Allowed: {lo:.4g} to {hi:.4g} {unit.label}." if unit.label else ""
+            if self.log:
+                tip += (
+                    " The slider is logarithmic; type an exact value (0 too, where allowed) here."
+                )
+            self.input.param.update(
+                label=f"{spec.symbol} [{unit.label}]" if unit.label else spec.symbol,
+                description=tip,
+            )
+        finally:
+            self._silent = False
+        self.set_si(si_value)
 
     # --- conversions -------------------------------------------------------------------------
     def _to_slider(self, display: float) -> float:
@@ -146,7 +159,7 @@ class ParamControl:
             return
         display = self._from_slider(event.new)
         self._pending = (self.input, display)  # shown with the next redraw, same message
-        self._write(round_sig(self.spec.from_display(display), 12))
+        self._write(round_sig(self.unit.from_display(display), 12))
 
     def _input_committed(self, event) -> None:
         if self._silent:
@@ -156,7 +169,7 @@ class ParamControl:
             return
         if math.isfinite(display):
             self._pending = (self.slider, self._to_slider(display))
-        self._write(round_sig(self.spec.from_display(display), 12))
+        self._write(round_sig(self.unit.from_display(display), 12))
 
     def _write(self, si_value: float) -> None:
         """Set the state's parameter (a user change); an unchanged value still counts as a
@@ -190,7 +203,7 @@ class ParamControl:
 
     def set_si(self, si_value: float) -> None:
         """Show a value (from a preset, reset or the URL) without reporting a change."""
-        display = self.spec.to_display(si_value)
+        display = self.unit.to_display(si_value)
         self._pending = None
         self._silent = True
         try:
@@ -202,4 +215,4 @@ class ParamControl:
     @property
     def si_value(self) -> float:
         v = self.input.value
-        return self.spec.from_display(v) if v is not None else float("nan")
+        return self.unit.from_display(v) if v is not None else float("nan")

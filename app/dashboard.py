@@ -1,8 +1,9 @@
 """The tire2d dashboard: a thin Panel view over ``tire2d_core``.
 
-All physics lives in the core; this module turns widget values (engineering units) into a
-:class:`tire2d_core.TireParams` (SI), asks the core for a solution and a load curve, and
-pushes the results into Bokeh sources inside one ``pn.io.hold()`` (one message per update).
+All physics lives in the core; this module turns widget values (engineering units, SI or US:
+:mod:`app.units`) into a :class:`tire2d_core.TireParams` (SI), asks the core for a solution
+and a load curve, and pushes the results into Bokeh sources inside one ``pn.io.hold()`` (one
+message per update). Switching the units changes only what is shown: the state stays SI.
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ from panel.io.resources import CDN_DIST, LOCAL_DIST
 
 from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import (
+    DEFLECTION_SPEC,
+    LOAD_SPEC,
     PRESETS,
     THETA_L_MAX_DEG,
     THETA_L_SPEC,
@@ -31,7 +34,7 @@ from tire2d_core.model.params import (
 from tire2d_core.model.results import REGION_CODES
 
 from .controls import ParamControl, round_sig
-from .design import Design, cached_curve, cached_solve, m_choices
+from .design import Design, cached_curve, cached_solve, m_choices, reachable_range
 from .design_space import DesignSpace
 from .fe_check import FECheck
 from .fit_tab import FitTab
@@ -41,11 +44,13 @@ from .state import (
     CONVERGED,
     DEFAULT_PRESET,
     DEFAULTS,
+    PRESCRIBED_INPUTS,
     SIDEWALL_LAWS,
     THETA_L_MIN_DEG,
     DesignState,
 )
 from .teaching import teaching_markdown
+from .units import UNIT_SYSTEMS, csv_suffix, spec_unit, unit
 
 __all__ = [
     "Dashboard",
@@ -89,15 +94,16 @@ def _json_safe(x: Any) -> Any:
     return x
 
 
-def diff_text(pin: Design, current: Design) -> str:
+def diff_text(pin: Design, current: Design, units: str = "si") -> str:
     """What differs between a pinned design and the current one, in display units."""
     parts = []
     for spec in parameter_specs():
         a, b = getattr(pin.params, spec.name), getattr(current.params, spec.name)
         if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300):
+            u = spec_unit(spec, units)
             parts.append(
-                f"{spec.symbol} = {_fmt(spec.to_display(a), 3)} "
-                f"(now {_fmt(spec.to_display(b), 3)}) {spec.display_unit}"
+                f"{spec.symbol} = {_fmt(u.to_display(a), 3)} "
+                f"(now {_fmt(u.to_display(b), 3)}) {u.label}"
             )
     if pin.m != current.m:
         parts.append(f"m = {'conv.' if pin.m is None else pin.m}")
@@ -140,6 +146,8 @@ class Dashboard(pn.viewable.Viewer):
         self._build_widgets()
         self.state.param.watch(self._on_state, list(DesignState.DESIGN_PARAMETERS))
         self.state.param.watch(self._on_preset, "preset")
+        self.state.param.watch(self._on_prescribe, "prescribe")
+        self.state.param.watch(self._on_units, "units")
         self.refresh(notices=notices)
         if in_server:
             pn.state.onload(self.local_stylesheets)
@@ -159,16 +167,38 @@ class Dashboard(pn.viewable.Viewer):
             description="Back to the selected preset, θ_L = 10°, converged series.",
         )
         self.reset_button.on_click(self.reset)
-        self.controls = {spec.name: ParamControl(spec, st, width=w) for spec in self._specs}
+        self.units_select = pn.widgets.RadioButtonGroup.from_param(
+            st.param.units, width=w, css_classes=["units-select"], color="default"
+        )
+        self.controls = {
+            spec.name: ParamControl(spec, st, unit=spec_unit(spec, st.units), width=w)
+            for spec in self._specs
+        }
         self.theta_control = ParamControl(
             THETA_L_SPEC,
             st,
             "theta_L_deg",
             from_state=math.radians,
             to_state=lambda rad: round_sig(math.degrees(rad), 10),
-            minimum_display=THETA_L_MIN_DEG,
+            minimum=math.radians(THETA_L_MIN_DEG),
+            unit=unit("rad", st.units),
             width=w,
         )
+        #: the controls of the prescribed input, by :attr:`DesignState.prescribe` key
+        self.prescribed_controls = {
+            "theta_L": self.theta_control,
+            "load": ParamControl(LOAD_SPEC, st, "load", unit=unit("N", st.units), width=w),
+            "deflection": ParamControl(
+                DEFLECTION_SPEC, st, "deflection", unit=unit("m", st.units), width=w
+            ),
+        }
+        self.prescribe_select = pn.widgets.RadioButtonGroup.from_param(
+            st.param.prescribe, width=w, css_classes=["prescribe-select"], color="default"
+        )
+        self.reach_note = pn.pane.HTML(
+            "", width=w, margin=(0, 5), css_classes=["reach-note"], visible=False
+        )
+        self._show_prescribed()
         self.mag_select = pn.widgets.Select.from_param(
             st.param.mag, width=w, css_classes=["mag-select"]
         )
@@ -212,6 +242,10 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["download-curve"],
             embed=False,
         )
+        self.downloads_head = pn.pane.HTML(self._downloads_head(), margin=(0, 5))
+        self.teaching_text = pn.pane.Markdown(
+            teaching_markdown(st.units), width=1040, css_classes=["teaching"]
+        )
         self.download_json = pn.widgets.FileDownload(
             callback=self.design_json,
             filename="tire2d_design.json",
@@ -246,8 +280,12 @@ class Dashboard(pn.viewable.Viewer):
         sidebar = pn.Column(
             self.preset_select,
             pn.Row(self.reset_button, self.pin_button, margin=0),
-            head("Contact half-angle (the prescribed input)"),
-            self.theta_control.panel,
+            head("Units"),
+            self.units_select,
+            head("Prescribed input (θ_L, or the deflection or load you know)"),
+            self.prescribe_select,
+            *(ctl.panel for ctl in self.prescribed_controls.values()),
+            self.reach_note,
             head("Belt and sidewall stiffnesses"),
             *stiff,
             head("Pressure and size"),
@@ -279,14 +317,14 @@ class Dashboard(pn.viewable.Viewer):
             width=460,
         )
         downloads = pn.Column(
-            pn.pane.HTML("<b>Downloads</b> (SI units)", margin=(0, 5)),
+            self.downloads_head,
             pn.Row(self.download_fields, self.download_curve, margin=0),
             self.download_json,
             margin=(5, 10),
             width=460,
         )
         teaching = pn.Card(
-            pn.pane.Markdown(teaching_markdown(), width=1040, css_classes=["teaching"]),
+            self.teaching_text,
             title="About the model: inputs, regions, P* — read me first",
             collapsed=True,
             width=1060,
@@ -405,6 +443,7 @@ class Dashboard(pn.viewable.Viewer):
         values = st.si_values()
         options: dict[str, Any] = {}
         known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset"}
+        known |= {"prescribe", "load", "deflection", "units"}
         for key, text in query.items():
             if key not in known:
                 notices.append(f"unknown URL parameter {key!r} ignored")
@@ -475,8 +514,48 @@ class Dashboard(pn.viewable.Viewer):
                 options["mag"] = mag
             else:
                 notices.append(f"mag={query['mag']!r} is not one of {MAGNIFICATIONS}; using 1")
-        st.param.update(**values, **options)
+        if "units" in query:
+            if query["units"] in UNIT_SYSTEMS.values():
+                options["units"] = query["units"]
+            else:
+                notices.append(f"units={query['units']!r} is not si or us; using si")
+        prescribed = self._prescribed_query(query, notices)
+        st.param.update(**values, **options, **prescribed)
+        if st.prescribe != "theta_L":
+            try:
+                st.current_design()
+            except ValueError as e:
+                notices.append(f"{e}; prescribing θ_L instead")
+                st.prescribe = "theta_L"
         return ["URL: " + n for n in notices]
+
+    @staticmethod
+    def _prescribed_query(query: dict[str, str], notices: list[str]) -> dict[str, Any]:
+        """``prescribe=theta_L|load|deflection`` and the ``load`` [N] / ``deflection`` [m]."""
+        out: dict[str, Any] = {}
+        for key in ("load", "deflection"):
+            if key in query:
+                try:
+                    v = float(query[key])
+                except ValueError:
+                    v = float("nan")
+                if math.isfinite(v) and v > 0:
+                    out[key] = v
+                else:
+                    unit_si = LOAD_SPEC.unit if key == "load" else DEFLECTION_SPEC.unit
+                    notices.append(
+                        f"{key}={query[key]!r} is not a positive number of {unit_si}; using "
+                        f"{DEFAULTS[key]:g} {unit_si}"
+                    )
+        if "prescribe" in query:
+            if query["prescribe"] in PRESCRIBED_INPUTS.values():
+                out["prescribe"] = query["prescribe"]
+            else:
+                notices.append(
+                    f"prescribe={query['prescribe']!r} is not one of "
+                    f"{', '.join(PRESCRIBED_INPUTS.values())}; using theta_L"
+                )
+        return out
 
     def query(self) -> dict[str, str]:
         """The URL query of the current design (SI values, as in the JSON download)."""
@@ -488,6 +567,10 @@ class Dashboard(pn.viewable.Viewer):
         q["corrected"] = "true" if st.corrected else "false"
         q["law"] = st.sidewall_law
         q["mag"] = str(st.mag)
+        q["prescribe"] = st.prescribe
+        if st.prescribe != "theta_L":
+            q[st.prescribe] = f"{getattr(st, st.prescribe):.12g}"
+        q["units"] = st.units
         return q
 
     def _push_url(self) -> None:
@@ -505,6 +588,41 @@ class Dashboard(pn.viewable.Viewer):
 
     def _on_preset(self, event) -> None:
         self._request_refresh()  # the preset's values have been loaded (DesignState)
+
+    def _on_prescribe(self, event) -> None:
+        """Another prescribed input: it starts at the value the design shown has (the design
+        does not move), and its control replaces the previous one."""
+        self._show_prescribed()
+        name = "theta_L_deg" if event.new == "theta_L" else event.new
+        if self.last_result is not None:
+            sol = self.last_result[1]
+            value = sol.theta_L_deg if event.new == "theta_L" else getattr(sol, event.new)
+            if float(value) != getattr(self.state, name):
+                setattr(self.state, name, float(value))  # redraws (DESIGN_PARAMETERS)
+                return
+        self._request_refresh()
+
+    def _show_prescribed(self) -> None:
+        for key, ctl in self.prescribed_controls.items():
+            ctl.panel.visible = key == self.state.prescribe
+        self.reach_note.visible = self.state.prescribe != "theta_L"
+
+    def _on_units(self, event) -> None:
+        """Every number in the other units; the state (SI) and so the design do not change."""
+        units = event.new
+        for spec in self._specs:
+            self.controls[spec.name].set_unit(spec_unit(spec, units))
+        self.theta_control.set_unit(unit("rad", units))
+        self.prescribed_controls["load"].set_unit(unit("N", units))
+        self.prescribed_controls["deflection"].set_unit(unit("m", units))
+        self.plots.set_units(units)
+        self.teaching_text.object = teaching_markdown(units)
+        self.downloads_head.object = self._downloads_head()
+        self._request_refresh()
+
+    def _downloads_head(self) -> str:
+        csv_units = "m, N, Pa" if self.state.units == "si" else "in, lbf, psi"
+        return f"<b>Downloads</b> (CSV in {csv_units}; JSON in SI units)"
 
     def reset(self, event=None) -> None:
         """Back to the selected preset, θ_L = 10°, converged series (the Reset button)."""
@@ -575,7 +693,7 @@ class Dashboard(pn.viewable.Viewer):
             pin_curves = [
                 (
                     cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
-                    f"pin {k + 1}: {diff_text(p, design)}",
+                    f"pin {k + 1}: {diff_text(p, design, self.state.units)}",
                 )
                 for k, p in enumerate(self.pins)
             ]
@@ -596,6 +714,7 @@ class Dashboard(pn.viewable.Viewer):
                 design, sol, update=self.update_count + 1, compute_ms=compute_ms
             )
             self._update_pins_list(design)
+            self._update_reach_note(design, sol)
             cautions = [
                 f"Outside the model's assumptions: {w}" for w in getattr(sol, "warnings", ())
             ]
@@ -611,8 +730,26 @@ class Dashboard(pn.viewable.Viewer):
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
 
     def _flush_controls(self) -> None:
-        for ctl in (*self.controls.values(), self.theta_control):
+        for ctl in (*self.controls.values(), *self.prescribed_controls.values()):
             ctl.flush()
+
+    def _update_reach_note(self, design: Design, sol) -> None:
+        """Under a prescribed load or deflection: the θ_L found and the range reachable."""
+        quantity = self.state.prescribe
+        if quantity == "theta_L":
+            return
+        spec = LOAD_SPEC if quantity == "load" else DEFLECTION_SPEC
+        u = unit(spec.unit, self.state.units)
+        lo, hi = reachable_range(
+            design.params, quantity, design.m, design.corrected, design.sidewall_law
+        )
+        self.reach_note.object = (
+            f"<div style='font-size:12px;color:#444'>θ_L = <span data-q='reach_theta'>"
+            f"{sol.theta_L_deg:.4f}</span>° gives {spec.symbol} = "
+            f"{_fmt(u.to_display(getattr(sol, quantity)))} {u.label}. Reachable for this "
+            f"design (θ_L 0.5°–30°): {_fmt(u.to_display(lo))} – {_fmt(u.to_display(hi))} "
+            f"{u.label}</div>"
+        )
 
     def _error(self, text: str, notices: list[str] | None) -> None:
         msg = text
@@ -633,7 +770,7 @@ class Dashboard(pn.viewable.Viewer):
         out the page); otherwise only their labels' text is updated."""
         labels = [
             f"<span style='color:{PIN_COLORS[k]};font-weight:700'>— — pin {k + 1}</span>"
-            f": {diff_text(p, current)}"
+            f": {diff_text(p, current, self.state.units)}"
             for k, p in enumerate(self.pins)
         ]
         if tuple(self.pins) == getattr(self, "_pins_shown", None):
@@ -676,31 +813,29 @@ class Dashboard(pn.viewable.Viewer):
         compute_ms: float = float("nan"),
     ) -> str:
         p = design.params
+        units = self.state.units
+        L, F, P, ang = (unit(si, units) for si in ("m", "N", "Pa", "rad"))
         kinds = [k for k in sol.region_kinds]
         region_text = ", ".join(
             f"<span style='color:{REGION_STYLE[k][0]}'>{k}</span>" for k in kinds
         )
         n_switch = len(sol.switch_angles)
         rows = [
-            ("deflection", "Deflection D", _fmt(sol.deflection * 1e3), "mm"),
-            ("load", "Vertical load F", _fmt(sol.load * 1e-3), "kN"),
-            ("load_structural", "Structural load F_s", _fmt(sol.load_structural * 1e-3), "kN"),
-            ("p_star", "P* (N(θ_L) = 0)", _fmt(sol.p_star * 1e-5), "bar"),
-            ("theta_s", "Bifurcation angle θ_S", _fmt(sol.theta_s_deg), "deg"),
-            ("contact_length", "Contact length", _fmt(sol.contact_length * 1e3), "mm"),
-            (
-                "counter_deflection",
-                "Counter-deflection (top)",
-                _fmt(sol.counter_deflection * 1e3),
-                "mm",
-            ),
-            ("mean_pressure", "Mean contact pressure", _fmt(sol.mean_pressure * 1e-5), "bar"),
-            ("peak_pressure", "Peak contact pressure", _fmt(sol.peak_pressure * 1e-5), "bar"),
-            ("N_edge", "Edge belt force N(θ_L)", _fmt(sol.N_edge * 1e-3), "kN"),
+            ("deflection", "Deflection D", sol.deflection, L),
+            ("load", "Vertical load F", sol.load, F),
+            ("load_structural", "Structural load F_s", sol.load_structural, F),
+            ("p_star", "P* (N(θ_L) = 0)", sol.p_star, P),
+            ("theta_s", "Bifurcation angle θ_S", sol.theta_s, ang),
+            ("contact_length", "Contact length", sol.contact_length, L),
+            ("counter_deflection", "Counter-deflection (top)", sol.counter_deflection, L),
+            ("mean_pressure", "Mean contact pressure", sol.mean_pressure, P),
+            ("peak_pressure", "Peak contact pressure", sol.peak_pressure, P),
+            ("N_edge", "Edge belt force N(θ_L)", sol.N_edge, F),
         ]
         body = "".join(
-            f"<tr><td>{label}</td><td class='v' data-q='{key}'>{value}</td><td>{unit}</td></tr>"
-            for key, label, value, unit in rows
+            f"<tr><td>{label}</td><td class='v' data-q='{key}'>{_fmt(u.to_display(value))}</td>"
+            f"<td data-q='{key}_unit'>{u.label}</td></tr>"
+            for key, label, value, u in rows
         )
         body += (
             f"<tr><td>Sidewall regions</td><td class='v' data-q='regions' colspan=2>"
@@ -719,11 +854,14 @@ class Dashboard(pn.viewable.Viewer):
             "table.res td.v{text-align:right;font-family:monospace;font-size:13px}</style>"
             f"<div style='font-weight:700;font-size:15px'>Results at θ_L = "
             f"<span data-q='theta_L'>{design.theta_L_deg:.2f}</span>°, "
-            f"P = {_fmt(p.P * 1e-5, 3)} bar</div>"
+            f"P = {_fmt(P.to_display(p.P), 3)} {P.label}</div>"
             f"<div style='color:#555;font-size:12px'>{design.model_text()}</div>{stale_note}"
             f"<table class='res'>{body}</table>"
             f"<span data-q='update' style='display:none'>{update}</span>"
             f"<span data-q='compute_ms' style='display:none'>{compute_ms:.1f}</span>"
+            # the solved numbers exactly [SI], whatever the units shown (tests compare them)
+            f"<span data-q='exact_si' style='display:none'>{float(sol.theta_L)!r} "
+            f"{float(sol.deflection)!r} {float(sol.load)!r}</span>"
         )
 
     # ------------------------------------------------------------------------------ downloads
@@ -737,16 +875,20 @@ class Dashboard(pn.viewable.Viewer):
         cols = {
             "theta_rad": f.theta,
             "theta_deg": np.degrees(f.theta),
-            "u_r_m": f.u_r,
-            "u_theta_m": f.u_theta,
-            "phi_rad": f.phi,
-            "N_N": f.N,
-            "V_N": f.V,
-            "M_Nm": f.M,
-            "pressure_Pa": f.pressure,
-            "x_m": f.x,
-            "y_m": f.y,
-            "curvature_1_per_m": f.curvature,
+            **self._csv_columns(
+                [
+                    ("u_r", "m", f.u_r),
+                    ("u_theta", "m", f.u_theta),
+                    ("phi", "rad", f.phi),
+                    ("N", "N", f.N),
+                    ("V", "N", f.V),
+                    ("M", "N·m", f.M),
+                    ("pressure", "Pa", f.pressure),
+                    ("x", "m", f.x),
+                    ("y", "m", f.y),
+                    ("curvature", "1/m", f.curvature),
+                ]
+            ),
         }
         out = io.StringIO()
         w = csv.writer(out, lineterminator="\n")
@@ -763,13 +905,17 @@ class Dashboard(pn.viewable.Viewer):
         c = self.last_result[2]
         cols = {
             "theta_L_deg": c.theta_L_deg,
-            "deflection_m": c.deflection,
-            "load_N": c.load,
-            "load_structural_N": c.load_structural,
-            "counter_deflection_m": c.counter_deflection,
-            "p_star_Pa": c.p_star,
+            **self._csv_columns(
+                [
+                    ("deflection", "m", c.deflection),
+                    ("load", "N", c.load),
+                    ("load_structural", "N", c.load_structural),
+                    ("counter_deflection", "m", c.counter_deflection),
+                    ("p_star", "Pa", c.p_star),
+                ]
+            ),
             "theta_s_deg": np.degrees(c.theta_s),
-            "contact_length_m": c.contact_length,
+            **self._csv_columns([("contact_length", "m", c.contact_length)]),
         }
         out = io.StringIO()
         w = csv.writer(out, lineterminator="\n")
@@ -777,6 +923,21 @@ class Dashboard(pn.viewable.Viewer):
         for i in range(len(c.theta_L)):
             w.writerow([f"{cols[k][i]:.10g}" for k in cols])
         out.seek(0)
+        return out
+
+    #: column suffix of each SI unit in the CSV downloads in SI units (as they have always been)
+    _SI_SUFFIX = {"m": "m", "N": "N", "Pa": "Pa", "N·m": "Nm", "1/m": "1_per_m", "rad": "rad"}
+
+    def _csv_columns(self, columns: list[tuple[str, str, np.ndarray]]) -> dict[str, np.ndarray]:
+        """CSV columns ``name_unit`` in the units shown: SI base units (m, N, Pa) or US (in,
+        lbf, psi, lbf·in, 1/in); angles stay in rad and deg."""
+        out = {}
+        for name, si, data in columns:
+            if self.state.units == "si" or si == "rad":
+                out[f"{name}_{self._SI_SUFFIX[si]}"] = data
+            else:
+                u = unit(si, self.state.units)
+                out[f"{name}_{csv_suffix(u)}"] = u.to_display(data)
         return out
 
     def design_dict(self) -> dict[str, Any]:

@@ -10,9 +10,18 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from tire2d_core.model import solver
+from tire2d_core.model.inverse import BRACKET_DEG
 from tire2d_core.model.params import TireParams
 
-__all__ = ["Design", "DesignSource", "cached_solve", "cached_curve", "m_choices"]
+__all__ = [
+    "Design",
+    "DesignSource",
+    "cached_solve",
+    "cached_curve",
+    "m_choices",
+    "prescribed_theta_L",
+    "reachable_range",
+]
 
 
 def m_choices() -> tuple[int, ...]:
@@ -32,6 +41,36 @@ def cached_solve(
 @functools.lru_cache(maxsize=256)
 def cached_curve(params: TireParams, m: int | None, corrected: bool, sidewall_law: str):
     return solver.load_curve(params, None, m=m, corrected=corrected, sidewall_law=sidewall_law)
+
+
+def prescribed_theta_L(
+    params: TireParams,
+    quantity: str,
+    value: float,
+    m: int | None,
+    corrected: bool,
+    sidewall_law: str,
+) -> float:
+    """The θ_L [deg] that gives a prescribed ``"load"`` [N] or ``"deflection"`` [m] (the
+    core caches it); ``ValueError`` naming the reachable range when no θ_L gives it."""
+    return solver.theta_L_for(
+        params, **{quantity: value}, m=m, corrected=corrected, sidewall_law=sidewall_law
+    )
+
+
+def reachable_range(
+    params: TireParams, quantity: str, m: int | None, corrected: bool, sidewall_law: str
+) -> tuple[float, float]:
+    """Smallest and largest ``"load"`` [N] or ``"deflection"`` [m] over θ_L ∈ [0.5°, 30°]
+    (the curves the root find brackets with; the core caches them)."""
+    values = [
+        getattr(
+            solver.load_curve(params, a, m=m, corrected=corrected, sidewall_law=sidewall_law),
+            quantity,
+        )
+        for a in BRACKET_DEG
+    ]
+    return float(min(v.min() for v in values)), float(max(v.max() for v in values))
 
 
 @dataclass(frozen=True)

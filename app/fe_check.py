@@ -183,9 +183,10 @@ class FECheck(pn.viewable.Viewer):
     def _show(self, curve: FECurve, seconds: float) -> None:
         with pn.io.hold():
             self._plots.set_fe_curve(curve)
+            L, F = self._plots.u["length"], self._plots.u["force"]  # the units shown
             self.message.object = (
                 f"Nonlinear FE ({curve.n_elements} elements on the half ring, {len(curve.load)}"
                 f" deflections, {seconds:.1f} s): squares on the load curves. At D = "
-                f"{curve.deflection[-1] * 1e3:.1f} mm the FE load is "
-                f"{curve.load[-1] * 1e-3:.3f} kN."
+                f"{L.to_display(curve.deflection[-1]):.4g} {L.label} the FE load is "
+                f"{F.to_display(curve.load[-1]):.4g} {F.label}."
             )

@@ -1,7 +1,9 @@
 """Bokeh figures of the dashboard, built once and updated in place (``source.data = ...``).
 
 Every figure reads from named ColumnDataSources (``name=`` is how the browser tests and the
-benchmark find them).  Engineering units on every axis: mm, kN, bar, N·m, deg.
+benchmark find them).  Engineering units on every axis, in the system chosen with
+:meth:`Plots.set_units` (:mod:`app.units`): mm, kN, bar, N·m, deg or in, lbf, psi, lbf·in, deg.
+Axis labels and hover texts are templates filled with the units' names.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from bokeh.models import ColumnDataSource, DataRange1d, HoverTool, Legend, Range
 from bokeh.plotting import figure
 
 from tire2d_core.model.results import REGION_CODES
+
+from .units import unit
 
 __all__ = ["REGION_STYLE", "PIN_COLORS", "MAX_PINS", "MAGNIFICATIONS", "Plots"]
 
@@ -41,15 +45,44 @@ def _region_runs(mask: np.ndarray) -> np.ndarray:
     return ext
 
 
+#: the quantities the figures show, by their SI unit (the template keys of the labels)
+_QUANTITIES = {"length": "m", "force": "N", "pressure": "Pa", "moment": "N·m"}
+
+
 class Plots:
     """All figures and their sources; :meth:`update` redraws them from one solution."""
 
-    def __init__(self) -> None:
+    def __init__(self, units: str = "si") -> None:
+        self._labels: list[tuple[object, str, str]] = []  # (model, attribute, template)
+        self._set_scales(units)
         self._build_shape()
         self._build_pressure()
         self._build_fields()
         self._build_curves()
         self._autohide()
+        self.set_units(units)
+
+    # ------------------------------------------------------------------------------ units
+    def _set_scales(self, units: str) -> None:
+        self.units = units
+        self.u = {q: unit(si, units) for q, si in _QUANTITIES.items()}
+
+    def _templated(self, model: object, attr: str, template: str) -> None:
+        """Fill ``model.attr`` from ``template`` ({length}, {force}, ...) at every units change."""
+        self._labels.append((model, attr, template))
+
+    def set_units(self, units: str) -> None:
+        """Show every axis label and hover text in ``units`` ("si" or "us"); the data follow
+        with the next :meth:`update_solution` / :meth:`update_curves`."""
+        self._set_scales(units)
+        names = {q: u.label for q, u in self.u.items()}
+        for model, attr, template in self._labels:
+            if isinstance(template, str):
+                setattr(model, attr, template.format(**names))
+            else:  # hover tooltips: a list of (name, template)
+                setattr(model, attr, [(k, t.format(**names)) for k, t in template])
+        if getattr(self, "_fe", None) is not None:
+            self.set_fe_curve(self._fe)
 
     # ------------------------------------------------------------------------------ building
     def _build_shape(self) -> None:
@@ -58,11 +91,13 @@ class Plots:
             width=560,
             height=560,
             match_aspect=True,
-            x_axis_label="horizontal position from the wheel centre x [mm]",
-            y_axis_label="height above the wheel centre y [mm]",
             tools=TOOLS,
             name="fig_shape",
         )
+        self._templated(
+            f.xaxis[0], "axis_label", "horizontal position from the wheel centre x [{length}]"
+        )
+        self._templated(f.yaxis[0], "axis_label", "height above the wheel centre y [{length}]")
         self.ground = ColumnDataSource(_empty("left", "right", "top", "bottom"), name="ground")
         f.quad(
             left="left",
@@ -130,11 +165,13 @@ class Plots:
             title="Contact pressure along the patch",
             width=520,
             height=300,
-            x_axis_label="position along the ground from the patch centre x [mm]",
-            y_axis_label="contact pressure [bar]",
             tools=TOOLS,
             name="fig_pressure",
         )
+        self._templated(
+            f.xaxis[0], "axis_label", "position along the ground from the patch centre x [{length}]"
+        )
+        self._templated(f.yaxis[0], "axis_label", "contact pressure [{pressure}]")
         self.pressure = ColumnDataSource(_empty("x", "p"), name="pressure_source")
         r = f.line(
             "x",
@@ -164,8 +201,12 @@ class Plots:
             line_width=1.5,
             legend_label="mean contact pressure",
         )
-        f.add_tools(
-            HoverTool(renderers=[r], tooltips=[("x", "@x{0.0} mm"), ("pressure", "@p{0.000} bar")])
+        hover = HoverTool(renderers=[r])
+        f.add_tools(hover)
+        self._templated(
+            hover,
+            "tooltips",
+            [("x", "@x{{0.0}} {length}"), ("pressure", "@p{{0.000}} {pressure}")],
         )
         f.y_range.start = 0
         f.legend.location = "bottom_center"
@@ -181,9 +222,9 @@ class Plots:
         x_range = Range1d(-180, 180, bounds=(-180, 180))
         figs = []
         specs = [
-            ("N", "normal force N [kN]", "#000000"),
-            ("V", "shear force V [kN]", "#000000"),
-            ("M", "moment M [N·m]", "#000000"),
+            ("N", "normal force N [{force}]", "#000000"),
+            ("V", "shear force V [{force}]", "#000000"),
+            ("M", "moment M [{moment}]", "#000000"),
         ]
         for i, (col, ylabel, color) in enumerate(specs):
             f = figure(
@@ -191,7 +232,6 @@ class Plots:
                 height=170 if i < 2 else 200,
                 x_range=x_range,
                 tools=TOOLS,
-                y_axis_label=ylabel,
                 name=f"fig_{col}",
                 title=(
                     "Belt forces around the tire (θ = 0 at the contact centre)" if i == 0 else None
@@ -208,6 +248,7 @@ class Plots:
                     line_color=None,
                     **kw,
                 )
+            self._templated(f.yaxis[0], "axis_label", ylabel)
             r = f.line("theta", col, source=self.fields, color=color, line_width=2)
             f.y_range = DataRange1d(renderers=[r], range_padding=0.08)
             f.add_tools(
@@ -241,10 +282,10 @@ class Plots:
         figs = []
         for j, (xcol, xlabel, title) in enumerate(
             [
-                ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
+                ("D", "deflection D (from the inflated tire) [{length}]", "Load vs deflection"),
                 (
                     "c",
-                    "counter-deflection at the top, u_r(π) − u_r0 [mm]",
+                    "counter-deflection at the top, u_r(π) − u_r0 [{length}]",
                     "Load vs counter-deflection",
                 ),
             ]
@@ -253,11 +294,11 @@ class Plots:
                 title=title + " (θ_L from 0.5° to 20°)",
                 width=520,
                 height=340,
-                x_axis_label=xlabel,
-                y_axis_label="vertical load F [kN]",
                 tools=TOOLS,
                 name=f"fig_curve_{xcol}",
             )
+            self._templated(f.xaxis[0], "axis_label", xlabel)
+            self._templated(f.yaxis[0], "axis_label", "vertical load F [{force}]")
             legend = Legend(
                 location="top_left",
                 label_text_font_size="10px",
@@ -275,16 +316,17 @@ class Plots:
                 line_width=2.5,
                 legend_label="current design",
             )
-            f.add_tools(
-                HoverTool(
-                    renderers=[r],
-                    tooltips=[
-                        ("θ_L", "@t{0.0}°"),
-                        ("D", "@D{0.00} mm"),
-                        ("counter", "@c{0.000} mm"),
-                        ("F", "@F{0.000} kN"),
-                    ],
-                )
+            hover = HoverTool(renderers=[r])
+            f.add_tools(hover)
+            self._templated(
+                hover,
+                "tooltips",
+                [
+                    ("θ_L", "@t{{0.0}}°"),
+                    ("D", "@D{{0.000}} {length}"),
+                    ("counter", "@c{{0.0000}} {length}"),
+                    ("F", "@F{{0.000}} {force}"),
+                ],
             )
             f.scatter(
                 xcol, "F", source=self.point, size=11, color="#d62728", legend_label="current θ_L"
@@ -325,6 +367,8 @@ class Plots:
         fl = sol.fields
         R_i = sol.R_i
         th = fl.theta
+        L, P_u = self.u["length"].scale, self.u["pressure"].scale
+        F_u, M_u = self.u["force"].scale, self.u["moment"].scale
         xr, yr = R_i * np.sin(th), -R_i * np.cos(th)
         # a magnification that would push the belt past the wheel centre is reduced to the
         # largest one that keeps every displacement below a quarter of the radius
@@ -333,22 +377,22 @@ class Plots:
         if biggest > 0 and mag * biggest > 0.25 * R_i:
             allowed = [m for m in MAGNIFICATIONS if m * biggest <= 0.25 * R_i]
             mag = max(allowed) if allowed else 1
-        x = (xr + mag * (fl.x - xr)) * 1e3
-        y = (yr + mag * (fl.y - yr)) * 1e3
+        x = (xr + mag * (fl.x - xr)) * L
+        y = (yr + mag * (fl.y - yr)) * L
         data = {"x": x}
         for kind, code in REGION_CODES.items():
             m = _region_runs(fl.region == code)
             data[kind] = np.where(m, y, np.nan)
         self.shape.data = data
         circ = np.linspace(-math.pi, math.pi, 241)
-        self.circle.data = {"x": R_i * np.sin(circ) * 1e3, "y": -R_i * np.cos(circ) * 1e3}
-        yg = (-R_i + mag * (sol.ground_y + R_i)) * 1e3
-        half = 1.15 * R_i * 1e3
+        self.circle.data = {"x": R_i * np.sin(circ) * L, "y": -R_i * np.cos(circ) * L}
+        yg = (-R_i + mag * (sol.ground_y + R_i)) * L
+        half = 1.15 * R_i * L
         self.ground.data = {
             "left": [-half],
             "right": [half],
             "top": [yg],
-            "bottom": [yg - 0.06 * R_i * 1e3],
+            "bottom": [yg - 0.06 * R_i * L],
         }
         # rays from the wheel centre to the belt at ±θ_L and ±θ_S
         x0, y0, x1, y1, lx, ly, lt, la = [], [], [], [], [], [], [], []
@@ -363,7 +407,7 @@ class Plots:
                 y0.append(0.0)
                 x1.append(x[k])
                 y1.append(y[k])
-            lx.append(x[i] * 1.08 + 4)
+            lx.append(x[i] * 1.08 + 0.004 * L)
             ly.append(y[i] * 1.08)
             lt.append(f"{name} = {math.degrees(ang):.2f}°")
             la.append("left")
@@ -376,19 +420,25 @@ class Plots:
 
         # contact pressure along the patch (true scale)
         c = np.abs(th) <= sol.theta_L + 1e-12
-        xs = fl.x[c] * 1e3
-        ps = fl.pressure[c] * 1e-5
+        xs = fl.x[c] * L
+        ps = fl.pressure[c] * P_u
         self.pressure.data = {"x": xs, "p": ps}
-        half_patch = 0.5 * sol.contact_length * 1e3
+        half_patch = 0.5 * sol.contact_length * L
         ext = [-1.15 * half_patch, 1.15 * half_patch]
-        P = sol.params.P * 1e-5
+        P = sol.params.P * P_u
         self.p_ref.data = {"x": ext, "p": [P, P]}
-        self.p_mean.data = {"x": [-half_patch, half_patch], "p": [sol.mean_pressure * 1e-5] * 2}
+        self.p_mean.data = {"x": [-half_patch, half_patch], "p": [sol.mean_pressure * P_u] * 2}
         self.fig_pressure.title.text = (
-            f"Contact pressure along the patch (length {sol.contact_length * 1e3:.1f} mm)"
+            f"Contact pressure along the patch (length {sol.contact_length * L:.4g} "
+            f"{self.u['length'].label})"
         )
 
-        self.fields.data = {"theta": np.degrees(th), "N": fl.N * 1e-3, "V": fl.V * 1e-3, "M": fl.M}
+        self.fields.data = {
+            "theta": np.degrees(th),
+            "N": fl.N * F_u,
+            "V": fl.V * F_u,
+            "M": fl.M * M_u,
+        }
         strips = {k: ([], []) for k in REGION_CODES}
         for r in sol.regions:
             a, b = math.degrees(r.start), math.degrees(r.end)
@@ -404,25 +454,26 @@ class Plots:
 
     def update_curves(self, curve, sol, pins: list[tuple[object, str]]) -> None:
         """Current load curve, the θ_L marker, and the pinned designs' curves."""
+        L, F = self.u["length"].scale, self.u["force"].scale
         self.curve.data = {
-            "D": curve.deflection * 1e3,
-            "c": curve.counter_deflection * 1e3,
-            "F": curve.load * 1e-3,
+            "D": curve.deflection * L,
+            "c": curve.counter_deflection * L,
+            "F": curve.load * F,
             "t": curve.theta_L_deg,
         }
         self.point.data = {
-            "D": [sol.deflection * 1e3],
-            "c": [sol.counter_deflection * 1e3],
-            "F": [sol.load * 1e-3],
+            "D": [sol.deflection * L],
+            "c": [sol.counter_deflection * L],
+            "F": [sol.load * F],
             "t": [sol.theta_L_deg],
         }
         for k, src in enumerate(self.pins):
             if k < len(pins):
                 pc, label = pins[k]
                 src.data = {
-                    "D": pc.deflection * 1e3,
-                    "c": pc.counter_deflection * 1e3,
-                    "F": pc.load * 1e-3,
+                    "D": pc.deflection * L,
+                    "c": pc.counter_deflection * L,
+                    "F": pc.load * F,
                     "t": pc.theta_L_deg,
                 }
             else:
@@ -434,13 +485,15 @@ class Plots:
 
     def set_fe_curve(self, curve) -> None:
         """Overlay a :class:`tire2d_core.fe.FECurve` on the load curves (None clears it)."""
+        self._fe = curve  # kept to redraw it in other units
+        L, F = self.u["length"].scale, self.u["force"].scale
         if curve is None:
             self.fe_curve.data = _empty("D", "c", "F")
         else:
             self.fe_curve.data = {
-                "D": curve.deflection * 1e3,
-                "c": curve.counter_deflection * 1e3,
-                "F": curve.load * 1e-3,
+                "D": curve.deflection * L,
+                "c": curve.counter_deflection * L,
+                "F": curve.load * F,
             }
         for item in self.fe_items:
             item.visible = curve is not None

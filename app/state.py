@@ -2,8 +2,10 @@
 
 The ten model inputs are declared from the core's :class:`~tire2d_core.model.params.ParamSpec`
 metadata (name, range, label, unit and description are never retyped here), plus the contact
-half-angle θ_L [deg], the model options, the display magnification and the preset. Values are
-SI, as in :class:`~tire2d_core.TireParams`. Widgets are made from these parameters and the
+half-angle θ_L [deg] or, instead of it, a prescribed load [N] or deflection [m]
+(:attr:`DesignState.prescribe`), the model options, the display magnification, the display
+units and the preset. Values are SI, as in :class:`~tire2d_core.TireParams`, whatever the
+display units. Widgets are made from these parameters and the
 dashboard watches them; tabs use the :class:`~app.design.DesignSource` methods.
 
 The ranges are ``softbounds`` (slider ends), not hard bounds: the state holds whatever the user
@@ -21,6 +23,8 @@ import param
 
 from tire2d_core.errors import InputError
 from tire2d_core.model.params import (
+    DEFLECTION_SPEC,
+    LOAD_SPEC,
     PRESET_TITLES,
     PRESETS,
     THETA_L_MAX_DEG,
@@ -30,8 +34,9 @@ from tire2d_core.model.params import (
     parameter_specs,
 )
 
-from .design import Design, m_choices
+from .design import Design, m_choices, prescribed_theta_L
 from .plots import MAGNIFICATIONS
+from .units import UNIT_SYSTEMS
 
 __all__ = [
     "DesignState",
@@ -42,12 +47,20 @@ __all__ = [
     "THETA_L_MIN_DEG",
     "THETA_L_MAX_DEG",
     "CONVERGED",
+    "PRESCRIBED_INPUTS",
 ]
 
 #: Smallest θ_L the dashboard offers [deg] (the load curves start there).
 THETA_L_MIN_DEG = 0.5
 #: Value of :attr:`DesignState.m` for the converged (exact) series.
 CONVERGED = "converged"
+#: What the sidebar prescribes (label -> key; the key is the URL's ``prescribe=`` value): the
+#: thesis's contact half-angle, or the load or deflection an engineer knows.
+PRESCRIBED_INPUTS = {
+    "angle θ_L": "theta_L",
+    "deflection D": "deflection",
+    "load F": "load",
+}
 SIDEWALL_LAWS = {
     "true bilinear law (default)": "bilinear",
     "thesis three-region law": "three-region",
@@ -60,6 +73,10 @@ DEFAULTS: dict[str, Any] = {
     "sidewall_law": "bilinear",
     "mag": 1,
     "preset": DEFAULT_PRESET,
+    "prescribe": "theta_L",
+    "load": 4000.0,
+    "deflection": 0.02,
+    "units": "si",
 }
 #: Names of the ten model inputs (the TireParams fields, in declaration order).
 INPUT_NAMES: tuple[str, ...] = tuple(s.name for s in parameter_specs())
@@ -125,6 +142,31 @@ class DesignState(ModelInputs):
         label="Preset (thesis parameter sets)",
         doc="Load one of the thesis's parameter sets (Tables 3.1 and 3.2).",
     )
+    prescribe = param.Selector(
+        objects=PRESCRIBED_INPUTS,
+        default=DEFAULTS["prescribe"],
+        label="Prescribed input",
+        doc="What the design is solved for: the thesis prescribes θ_L; prescribe the load or "
+        "the deflection instead and the θ_L that gives it is solved for.",
+    )
+    load = param.Number(
+        default=DEFAULTS["load"],
+        softbounds=(LOAD_SPEC.minimum, LOAD_SPEC.maximum),
+        label=f"{LOAD_SPEC.label} ({LOAD_SPEC.symbol}) [{LOAD_SPEC.unit}]",
+        doc=LOAD_SPEC.description,
+    )
+    deflection = param.Number(
+        default=DEFAULTS["deflection"],
+        softbounds=(DEFLECTION_SPEC.minimum, DEFLECTION_SPEC.maximum),
+        label=f"{DEFLECTION_SPEC.label} ({DEFLECTION_SPEC.symbol}) [{DEFLECTION_SPEC.unit}]",
+        doc=DEFLECTION_SPEC.description,
+    )
+    units = param.Selector(
+        objects=UNIT_SYSTEMS,
+        default=DEFAULTS["units"],
+        label="Units",
+        doc="Units of every number shown (the state, the core and the JSON download stay SI).",
+    )
     last_design = param.ClassSelector(
         class_=Design,
         default=None,
@@ -134,8 +176,19 @@ class DesignState(ModelInputs):
         doc="The last design solved and shown (set by the dashboard after each redraw).",
     )
 
-    #: the parameters that change what is computed or shown (the preset loads inputs)
-    DESIGN_PARAMETERS = (*INPUT_NAMES, "theta_L_deg", "m", "corrected", "sidewall_law", "mag")
+    #: the parameters that change what is computed or shown (the preset loads inputs; the
+    #: dashboard watches ``prescribe``, which carries the current value over, and ``units``,
+    #: which changes only what is shown, on their own)
+    DESIGN_PARAMETERS = (
+        *INPUT_NAMES,
+        "theta_L_deg",
+        "load",
+        "deflection",
+        "m",
+        "corrected",
+        "sidewall_law",
+        "mag",
+    )
 
     @param.depends("preset", watch=True)
     def _load_preset(self) -> None:
@@ -152,8 +205,20 @@ class DesignState(ModelInputs):
         return None if self.m == CONVERGED else int(self.m)
 
     def current_design(self) -> Design:
-        """The design the state describes; raises ValueError naming a bad input."""
+        """The design the state describes; raises ValueError naming a bad input (or a load or
+        deflection out of reach, naming the reachable range)."""
         params = TireParams(**self.si_values())
+        if self.prescribe != "theta_L":
+            quantity = self.prescribe
+            t = prescribed_theta_L(
+                params,
+                quantity,
+                getattr(self, quantity),
+                self.series_m,
+                self.corrected,
+                self.sidewall_law,
+            )
+            return Design(params, t, self.series_m, self.corrected, self.sidewall_law)
         t = self.theta_L_deg
         if not (math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG):
             raise InputError(
@@ -168,9 +233,11 @@ class DesignState(ModelInputs):
         self.param.update(**params.to_dict())
 
     def reset(self) -> None:
-        """Back to the selected preset, θ_L = 10°, converged series, ×1 (one update)."""
+        """Back to the selected preset, θ_L = 10° prescribed, converged series, ×1 (one
+        update; the units stay)."""
         self.param.update(
             **PRESETS[self.preset].to_dict(),
+            prescribe=DEFAULTS["prescribe"],
             theta_L_deg=DEFAULTS["theta_L_deg"],
             m=CONVERGED,
             corrected=DEFAULTS["corrected"],

@@ -1,11 +1,14 @@
 """The teaching panel: what the model is, what each input means, the regions, and P*.
 
-Parameter names, units and descriptions come from the core's metadata.
+Parameter names, units and descriptions come from the core's metadata; the numbers are in the
+display units chosen in the sidebar (:mod:`app.units`).
 """
 
 from __future__ import annotations
 
 from tire2d_core.model.params import THETA_L_SPEC, parameter_specs
+
+from .units import PSI, spec_unit, unit
 
 __all__ = ["teaching_markdown"]
 
@@ -27,7 +30,8 @@ frictionless ground. Pressures act over the belt width b; forces and loads are f
 tire. The equations are
 linear in each region and are solved exactly (no meshing), which is why every change redraws
 in milliseconds. You choose the **contact half-angle θ_L** (half the angle the flat patch
-subtends at the wheel centre); the deflection and the load follow from it.
+subtends at the wheel centre); the deflection and the load follow from it. Or prescribe the
+load or the deflection you know ("Prescribed input"): the θ_L that gives it is solved for.
 """
 
 _REGIONS = """
@@ -70,33 +74,53 @@ The **number of pressure terms m** selects the thesis's finite series for the co
 
 The thesis validated this two-step procedure against a geometrically nonlinear finite-element
 model of a non-pneumatic tire, and compared load–deflection curves with measurements on a
-pneumatic tire from 0 to 4 bar.
+pneumatic tire from 0 to {four_bar}.
 """
 
 _UNITS = """
 ### Results and units
 
 D is the vertical deflection measured from the inflated, unloaded tire; F the total vertical
-load; contact length the length of the flat patch. Lengths are in mm, forces in kN, pressures in
-bar (1 bar = 100 kPa), angles in degrees. Downloads are in SI units.
+load; contact length the length of the flat patch. {units_sentence} Angles are in degrees. The
+CSV downloads are in {csv_units} (each column's name carries its unit); the JSON download is
+in SI units (m, N, Pa).
 """
+_UNITS_TEXT = {
+    "si": (
+        "Lengths are in mm, forces in kN, pressures in bar (1 bar = 100 kPa); the inputs in "
+        "the units of the table above.",
+        "SI units (m, N, Pa)",
+    ),
+    "us": (
+        "Lengths are in inches (1 in = 25.4 mm), forces in pound-force (1 lbf = 4.448 N), "
+        f"pressures in psi (1 psi = {PSI * 1e-3:.4g} kPa); the inputs in the units of the "
+        "table above.",
+        "US units (in, lbf, psi)",
+    ),
+}
 
 
-def teaching_markdown() -> str:
-    """The whole teaching text (Markdown), the parameter table generated from the metadata."""
+def teaching_markdown(units: str = "si") -> str:
+    """The whole teaching text (Markdown) in ``units`` ("si" or "us"), the parameter table
+    generated from the metadata."""
     rows = ["| input | unit here | range | what it is |", "|---|---|---|---|"]
     for spec in (*parameter_specs(), THETA_L_SPEC):
-        lo = spec.to_display(spec.minimum)
-        hi = spec.to_display(spec.maximum)
+        u = unit("rad", units) if spec is THETA_L_SPEC else spec_unit(spec, units)
+        lo = u.to_display(spec.minimum)
+        hi = u.to_display(spec.maximum)
         if spec is THETA_L_SPEC:
             lo = 0.5
         rows.append(
-            f"| **{spec.symbol}** {spec.label.lower()} | {spec.display_unit} | "
-            f"{lo:g} – {hi:g} | {spec.description} |"
+            f"| **{spec.symbol}** {spec.label.lower()} | {u.label} | "
+            f"{lo:.4g} – {hi:.4g} | {spec.description} |"
         )
     params = (
         "### The inputs\n\n" + "\n".join(rows) + "\n\nF_p cannot exceed P·b. The "
         "sliders of inputs spanning several decades are logarithmic; type an exact value "
         "(0 included where allowed) in the box next to a slider.\n"
     )
-    return _INTRO + "\n" + params + "\n" + _REGIONS + "\n" + _PSTAR + "\n" + _UNITS
+    four_bar = "4 bar" if units == "si" else f"{unit('Pa', units).to_display(4e5):.0f} psi"
+    pstar = _PSTAR.format(four_bar=four_bar)
+    sentence, csv_units = _UNITS_TEXT[units]
+    units_text = _UNITS.format(units_sentence=sentence, csv_units=csv_units)
+    return _INTRO + "\n" + params + "\n" + _REGIONS + "\n" + pstar + "\n" + units_text

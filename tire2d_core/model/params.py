@@ -23,6 +23,8 @@ __all__ = [
     "parameter_specs",
     "THETA_L_SPEC",
     "THETA_L_MAX_DEG",
+    "LOAD_SPEC",
+    "DEFLECTION_SPEC",
     "validate_theta_L_deg",
 ]
 
@@ -355,6 +357,37 @@ THETA_L_SPEC = ParamSpec(
     log=False,
     description="Half of the angle the flat contact patch subtends at the wheel centre; "
     "the solver's prescribed input (the load and deflection follow from it).",
+)
+
+
+# The two inputs that can be prescribed instead of θ_L (solve(p, load=F) / deflection=D). The
+# range a design reaches is its own (θ_L from 0.5° to 30°, tire2d_core.model.inverse); these
+# ranges are what a slider offers and cover the presets and the stiff and soft corners.
+LOAD_SPEC = ParamSpec(
+    name="load",
+    symbol="F",
+    label="Vertical load",
+    unit="N",
+    display_unit="kN",
+    display_scale=1e-3,
+    minimum=10.0,
+    maximum=2e5,
+    log=True,
+    description="Total vertical load on the tire, prescribed: the contact half-angle θ_L "
+    "that carries it is solved for.",
+)
+DEFLECTION_SPEC = ParamSpec(
+    name="deflection",
+    symbol="D",
+    label="Deflection",
+    unit="m",
+    display_unit="mm",
+    display_scale=1e3,
+    minimum=1e-4,
+    maximum=0.3,
+    log=True,
+    description="Vertical deflection from the inflated, unloaded tire, prescribed: the "
+    "contact half-angle θ_L that gives it is solved for.",
 )
 
 

@@ -143,6 +143,7 @@ class Dashboard(pn.viewable.Viewer):
             self._local_dist_url(doc)
         self.plots = Plots()
         notices = self._apply_query(self._session_query() if query is None else query)
+        self.plots.set_units(self.state.units)
         self._build_widgets()
         self.state.param.watch(self._on_state, list(DesignState.DESIGN_PARAMETERS))
         self.state.param.watch(self._on_preset, "preset")

@@ -1,0 +1,91 @@
+"""The dashboard in headless Chromium: US units from the URL and the selector, and a
+prescribed load (issue 16). Numbers in the page are checked against the core."""
+
+from __future__ import annotations
+
+import os
+import urllib.parse
+
+import pytest
+from playwright.sync_api import expect
+
+from app.controls import round_sig
+from app.dashboard import _fmt
+from app.units import INCH, LBF, PSI
+from tire2d_core import preset, solve
+
+pytestmark = [pytest.mark.browser, pytest.mark.timeout(240)]
+
+#: screenshots of these tests, to look at (kept after the run)
+SHOTS = os.environ.get("TIRE2D_SCREENSHOTS", "/tmp/tire2d-screenshots")
+
+
+def _shot(app, name: str) -> None:
+    os.makedirs(SHOTS, exist_ok=True)
+    app.page.screenshot(path=os.path.join(SHOTS, name), full_page=True)
+
+
+def test_us_units_show_psi_and_lbf_with_identical_solved_values(app):
+    app.open()
+    exact_si = app.card("exact_si")
+    app.open("units=us")
+    sol = solve(preset("thesis-2bar"), 10.0)
+    assert app.card("exact_si") == exact_si  # the same design, solved identically
+    assert app.card("load_unit") == "lbf" and app.card("load") == _fmt(sol.load / LBF)
+    assert app.card("deflection_unit") == "in"
+    assert app.card("deflection") == _fmt(sol.deflection / INCH)
+    assert app.card("peak_pressure_unit") == "psi"
+    # the box shows 6 decimals: 2 bar = 29.007548 psi
+    assert float(app.input_value("P")) == pytest.approx(2e5 / PSI, abs=5e-7)
+    body = app.text()
+    for text in ("P [psi]", "EA [lbf]", "EI [lbf·in²]", "K_θ [psi]", "F_p [lbf/in]", "R [in]"):
+        assert text in body, text
+    labels = app.page.evaluate(
+        "() => ['fig_curve_D', 'fig_pressure', 'fig_M'].map(n => "
+        "Bokeh.documents[0].get_model_by_name(n).left[0].axis_label)"
+    )
+    assert labels == ["vertical load F [lbf]", "contact pressure [psi]", "moment M [lbf·in]"]
+    F = app.source("point_source", "F")[0]
+    assert F == pytest.approx(sol.load / LBF, rel=1e-12)
+    _shot(app, "units-us.png")
+
+    # back to SI with the selector: the same solved numbers, kN again, kept in the URL
+    app.page.locator(".units-select button", has_text="SI (mm, kN, bar)").click()
+    app.page.locator(".results-card [data-q=load_unit]").filter(has_text="kN").wait_for()
+    assert app.card("exact_si") == exact_si
+    assert app.card("load") == _fmt(sol.load * 1e-3)
+    expect(app.page.locator(".input-P input")).to_have_value("2", timeout=30_000)
+    app.page.wait_for_function("() => window.location.search.includes('units=si')")
+    assert app.errors == []
+
+
+def test_prescribed_load_slider_changes_theta_L(app):
+    app.open("prescribe=load&load=4000")
+    p = preset("thesis-2bar")
+    theta0 = app.card("theta_L")
+    assert theta0 == f"{solve(p, load=4000.0).theta_L_deg:.2f}"  # 9.12
+    assert app.card("load") == "4.000"
+    expect(app.page.locator(".input-load input")).to_have_value("4", timeout=30_000)
+    # the load slider (log, 0.01 decade a step) moved with the keyboard
+    handle = app.page.locator(".slider-load .noUi-handle")
+    handle.focus()
+    for _ in range(5):
+        handle.press("ArrowRight")
+    theta1 = app.wait_card_change("theta_L", theta0)
+    position = app.widget_value("slider-load", "value_throttled")
+    F = round_sig(10**position, 3) * 1e3
+    assert F > 4000.0
+    app.page.locator(".results-card [data-q=theta_L]").filter(
+        has_text=f"{solve(p, load=F).theta_L_deg:.2f}"
+    ).wait_for()
+    assert float(app.card("theta_L")) > float(theta0) and theta1 != theta0
+    assert app.card("load") == _fmt(F * 1e-3)
+    assert "Reachable for this design" in app.text()
+    _shot(app, "prescribed-load.png")
+    # a load no θ_L reaches: the message names the reachable range
+    app.type_value("load", "50")
+    msg = app.wait_status("out of reach")
+    assert "13.58 kN" in msg and "0.2222 kN" in msg
+    url = urllib.parse.unquote(app.page.url)
+    assert "prescribe=load" in url
+    assert app.errors == []

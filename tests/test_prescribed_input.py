@@ -14,10 +14,13 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from test_solver_ranges import tire_params
 
 from tire2d_core import preset, solve
 from tire2d_core.cli import main
-from tire2d_core.errors import InputError
+from tire2d_core.errors import ConvergenceError, InputError
 from tire2d_core.model.inverse import find_theta_L
 from tire2d_core.model.solver import theta_L_for
 
@@ -41,6 +44,32 @@ def test_round_trip_returns_the_angle(name, options, theta_deg, quantity):
     assert sol.theta_L_deg == pytest.approx(theta_deg, rel=1e-9, abs=0)
     assert getattr(sol, quantity) == pytest.approx(target, rel=1e-9, abs=0)
     assert theta_L_for(p, **{quantity: target}, **options) == sol.theta_L_deg
+
+
+@pytest.mark.slow
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(params=tire_params(), theta_deg=st.floats(0.5, 30.0), corrected=st.booleans())
+def test_property_round_trip_over_the_parameter_ranges(params, theta_deg, corrected):
+    """Any design: back from its load and deflection at θ_L to that θ_L, or a clear refusal
+    (a curve that is not monotone reaches the value twice; a solve that fails says where)."""
+    try:
+        at_angle = solve(params, theta_deg, corrected=corrected, n_theta=73)
+    except ConvergenceError:
+        return
+    for quantity in ("load", "deflection"):
+        target = float(getattr(at_angle, quantity))
+        if target <= 0.0:  # the corrected load can be negative: refused as a prescribed load
+            continue
+        try:
+            sol = solve(params, **{quantity: target}, corrected=corrected, n_theta=73)
+        except InputError as e:
+            assert "more than one θ_L" in str(e) and "not monotone" in str(e)
+            continue
+        except ConvergenceError as e:
+            assert "θ_L" in str(e)
+            continue
+        assert getattr(sol, quantity) == pytest.approx(target, rel=1e-9, abs=0)
+        assert sol.theta_L_deg == pytest.approx(theta_deg, rel=1e-8, abs=0)
 
 
 def test_thesis_load_gives_thesis_angle():

@@ -120,14 +120,17 @@ class ParamControl:
         self.lo_display, self.hi_display = lo, hi
         self._silent = True
         try:
+            # range and value in one update: a value outside the new range for a moment
+            # could be clamped by the browser and sent back as a user change
             if self.log:
                 floor = lo if lo > 0 else unit.to_display(spec.log_floor)
                 self._log_lo, self._log_hi = math.log10(floor), math.log10(hi)
-                self.slider.param.update(start=self._log_lo, end=self._log_hi, step=0.01)
+                ends = dict(start=self._log_lo, end=self._log_hi, step=0.01)
             else:
                 span = hi - lo
                 step = 10 ** math.floor(math.log10(span / 200)) if span > 0 else 1.0
-                self.slider.param.update(start=lo, end=hi, step=step)
+                ends = dict(start=lo, end=hi, step=step)
+            self.slider.param.update(**ends, value=self._to_slider(unit.to_display(si_value)))
             tip = f"{spec.label} ({spec.symbol}): {spec.description}"
             tip += f" Allowed: {lo:.4g} to {hi:.4g} {unit.label}." if unit.label else ""
             if self.log:

@@ -28,6 +28,15 @@ def _shot(app, name: str) -> None:
 def test_us_units_show_psi_and_lbf_with_identical_solved_values(app):
     app.open()
     exact_si = app.card("exact_si")
+    # SI -> US with the selector: the state (the URL's SI values) and the numbers stay
+    app.page.locator(".units-select button", has_text="US (in, lbf, psi)").click()
+    app.page.locator(".results-card [data-q=load_unit]").filter(has_text="lbf").wait_for()
+    app.page.wait_for_function("() => window.location.search.includes('units=us')")
+    assert app.card("exact_si") == exact_si
+    url = urllib.parse.unquote(app.page.url)
+    assert "R=0.3263" in url and "P=200000" in url and "EA=10000000" in url
+    assert float(app.input_value("R")) == pytest.approx(0.3263 / INCH, abs=5e-7)
+    # the shared link opens in US units
     app.open("units=us")
     sol = solve(preset("thesis-2bar"), 10.0)
     assert app.card("exact_si") == exact_si  # the same design, solved identically

@@ -1,11 +1,12 @@
 """Dashboard latency in headless Chromium: time from a slider change (a key press on a slider
 handle, i.e. a released move) to the updated plots and numbers on screen.
 
-    python benchmarks/bench_dashboard.py [--url URL] [--n 40]
+    python benchmarks/bench_dashboard.py [--url URL] [--n 40] [--prescribe load] [--units us]
 
 Starts ``tire2d serve`` on a free port unless --url is given. Each change is a new design (no
 cache hits). Prints the median, the 90th percentile and the server's compute share.
-Target: median <= 250 ms.
+Target: median <= 250 ms. ``--prescribe load`` (or ``deflection``) times the page with a
+prescribed load: its slider replaces θ_L's, and every change solves for θ_L.
 """
 
 from __future__ import annotations
@@ -46,9 +47,10 @@ DONE_JS = """(needCurve) => {
 }"""
 
 
-def run(url: str, n: int) -> dict[str, float]:
+def run(url: str, n: int, prescribe: str = "theta_L") -> dict[str, float]:
     from playwright.sync_api import sync_playwright
 
+    sliders = tuple(prescribe if s == "theta_L" else s for s in SLIDERS)
     times, computes = [], []
     with sync_playwright() as pw:
         browser = launch_chromium(pw)
@@ -57,13 +59,13 @@ def run(url: str, n: int) -> dict[str, float]:
         wait_for_dashboard(page)
         page.evaluate(INSTALL_JS)
         for i in range(n + 2):
-            name = SLIDERS[i % len(SLIDERS)]
+            name = sliders[i % len(sliders)]
             handle = page.locator(f".slider-{name} .noUi-handle")
             handle.focus()
             page.evaluate("() => { window.__bench.t0 = 0; }")
             handle.press("ArrowRight")
             ms = page.wait_for_function(
-                DONE_JS, arg=name != "theta_L", polling="raf", timeout=30_000
+                DONE_JS, arg=name != prescribe, polling="raf", timeout=30_000
             ).json_value()
             if i >= 2:  # the first two warm up the session
                 times.append(float(ms))
@@ -86,11 +88,17 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--url", help="a running dashboard (default: start one)")
     ap.add_argument("--n", type=int, default=40, help="number of slider changes timed")
+    ap.add_argument("--prescribe", choices=("theta_L", "load", "deflection"), default="theta_L")
+    ap.add_argument("--units", choices=("si", "us"), default="si")
     args = ap.parse_args()
     ctx = contextlib.nullcontext((args.url, None)) if args.url else running_server()
+    query = f"?prescribe={args.prescribe}&units={args.units}"
     with ctx as (url, _proc):
-        r = run(url, args.n)
-    print(f"slider change -> updated plots and numbers, headless Chromium, n = {r['n']}")
+        r = run(url.rstrip("/") + "/" + query, args.n, args.prescribe)
+    print(
+        f"slider change -> updated plots and numbers, headless Chromium, n = {r['n']}, "
+        f"prescribed {args.prescribe}, units {args.units}"
+    )
     print(
         f"  median {r['median_ms']:.0f} ms   p90 {r['p90_ms']:.0f} ms   "
         f"min {r['min_ms']:.0f} ms   max {r['max_ms']:.0f} ms"

@@ -6,6 +6,8 @@ With every solver cache cleared before each repetition, on one core: ``solve(p, 
 ``solve(p, load=F)`` and ``solve(p, deflection=D)`` (bracketing curves over 0.5°–30°, then
 Brent's method); and the dashboard's case, the load with the default 40-angle curve already
 computed (the page draws it anyway). For each preset, with the ratio to the θ_L solve.
+Medians of this process's CPU time (what one core spends; less sensitive than wall time to
+the other jobs on a shared machine).
 """
 
 from __future__ import annotations
@@ -29,9 +31,9 @@ def _median_ms(fn, repeat: int, setup=None) -> float:
         clear_caches()
         if setup is not None:
             setup()
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return statistics.median(times) * 1e3
 
 
@@ -39,7 +41,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args()
-    print(f"{'preset':<15}{'θ_L':>9}{'load':>10}{'defl.':>10}{'load, curve cached':>21}  [ms]")
+    print(f"{'preset':<15}{'θ_L':>9}{'load':>10}{'defl.':>10}{'load, curve cached':>21}  [ms CPU]")
     for name in ("thesis-2bar", "thesis-0bar", "non-pneumatic"):
         p = preset(name)
         ref = solve(p, 9.37)

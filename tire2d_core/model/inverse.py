@@ -4,7 +4,7 @@ The thesis prescribes θ_L; an engineer knows the load ("at 4 kN") or the deflec
 are functions of θ_L (load and deflection grow with θ_L for the designs of the thesis), so
 the θ_L that gives a prescribed value is a 1-D root on θ_L ∈ [0.5°, 30°]:
 
-* a bracket from the values on a grid of angles (a load curve, :data:`BRACKET_DEG`), which
+* a bracket from the values on a grid of 50 angles (load curves, :data:`BRACKET_DEG`), which
   also gives the reachable range and tells whether the value is reached once, several times
   (not monotone: the P*-corrected load can fall, or be negative, for some designs) or not at
   all;
@@ -41,11 +41,11 @@ PRESCRIBED: dict[str, tuple[str, str, str, float]] = {
 }
 #: The contact half-angles a prescribed load or deflection is looked for in [deg].
 THETA_L_RANGE_DEG = (0.5, 30.0)
-#: The bracketing grid [deg]: the default load curve's 40 angles (0.5°–20°, so its solves are
-#: shared with the dashboard's curve) and 20 more up to 30° in steps of 0.5°.
+#: The bracketing grid [deg]: the default load curve's 40 angles (0.5°–20° in steps of 0.5°,
+#: so its solves are shared with the dashboard's curve) and 10 more up to 30° in steps of 1°.
 BRACKET_DEG: tuple[tuple[float, ...], tuple[float, ...]] = (
     tuple(np.linspace(0.5, 20.0, 40).tolist()),
-    tuple(np.linspace(20.0, 30.0, 21)[1:].tolist()),
+    tuple(np.linspace(20.0, 30.0, 11)[1:].tolist()),
 )
 #: |value(θ_L) − prescribed| / prescribed after the root find (as consistent as a θ_L solve).
 RELATIVE_TOLERANCE = 1e-9
@@ -122,40 +122,49 @@ def find_theta_L(
     """
     th = np.asarray(theta_deg, dtype=float)
     g = np.array(values, dtype=float)
-    # the ends as a single solve gives them (the grid agrees to round-off), so that the range
-    # named in the message is exactly what solve reaches, ends included
-    g[0], g[-1] = evaluate(math.radians(th[0])), evaluate(math.radians(th[-1]))
-    lo_deg, hi_deg = THETA_L_RANGE_DEG
-    note = _shape_note(quantity, th, g)
-    r = g - target
-    below = r < 0.0
-    crossings = [i for i in range(len(g) - 1) if below[i] != below[i + 1]]
-    if r[0] == 0.0 and crossings[:1] != [0]:
-        crossings.insert(0, 0)  # the target is the value at 0.5° itself
+    memo: dict[float, float] = {}
+
+    def residual(theta_L: float) -> float:
+        """value(θ_L) − target, each angle [rad] solved once."""
+        if theta_L not in memo:
+            memo[theta_L] = evaluate(theta_L) - target
+        return memo[theta_L]
+
+    crossings = _crossings(g - target)
     if not crossings:
+        # the grid comes from a warm-started sweep that agrees with single solves to
+        # round-off: the ends as solve gives them, so that the range named is exactly what
+        # solve reaches, ends included
+        g[0] = residual(math.radians(th[0])) + target
+        g[-1] = residual(math.radians(th[-1])) + target
+        crossings = _crossings(g - target)
+    lo_deg, hi_deg = THETA_L_RANGE_DEG
+    if not crossings:
+        note = _shape_note(quantity, th, g)
         raise InputError(
             f"{quantity} = {_text(quantity, target)} is out of reach: θ_L from {lo_deg:g}° to "
             f"{hi_deg:g}° gives {_text(quantity, float(np.min(g)))} to "
             f"{_text(quantity, float(np.max(g)))} for this design" + (f" ({note})" if note else "")
         )
     if len(crossings) > 1:
+        r = g - target
         where = ", ".join(
             f"{th[i] + (th[min(i + 1, len(g) - 1)] - th[i]) * _fraction(r, i):.3g}°"
             for i in crossings
         )
+        note = _shape_note(quantity, th, g)
         raise InputError(
             f"{quantity} = {_text(quantity, target)} is reached at more than one θ_L "
             f"(≈ {where}): {note or 'the curve is not monotone'}; prescribe θ_L instead"
         )
     i = crossings[0]
     a, b = math.radians(th[i]), math.radians(th[min(i + 1, len(g) - 1)])
-    fa, fb = evaluate(a) - target, evaluate(b) - target
-    # the grid comes from a load curve (warm-started sweep); its values agree with single
-    # solves to round-off, so a target within round-off of a grid value may need a wider bracket
+    fa, fb = residual(a), residual(b)
+    # a target within round-off of a grid value may need a wider bracket (see above)
     if fa != 0.0 and fb != 0.0 and (fa < 0.0) == (fb < 0.0):
         a = math.radians(th[max(i - 1, 0)])
         b = math.radians(th[min(i + 2, len(g) - 1)])
-        fa, fb = evaluate(a) - target, evaluate(b) - target
+        fa, fb = residual(a), residual(b)
     if fa == 0.0:
         root = a
     elif fb == 0.0:
@@ -166,16 +175,24 @@ def find_theta_L(
             f"{math.degrees(a):.4g}° and {math.degrees(b):.4g}°"
         )
     else:
-        root = brentq(
-            lambda t: evaluate(t) - target, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps
-        )
-    miss = abs(evaluate(root) - target) / target
+        root = brentq(residual, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+    miss = abs(residual(root)) / target
     if not miss <= RELATIVE_TOLERANCE:
         raise ConvergenceError(
             f"the θ_L for {quantity} = {_text(quantity, target)} was found only to a relative "
             f"error of {miss:.2g} (θ_L ≈ {math.degrees(root):.6g}°)"
         )
     return float(root)
+
+
+def _crossings(r: np.ndarray) -> list[int]:
+    """Grid cells [i, i + 1] over which the residual r changes sign (cell 0 also when r is 0
+    at the first point)."""
+    below = r < 0.0
+    out = [i for i in range(len(r) - 1) if below[i] != below[i + 1]]
+    if r[0] == 0.0 and out[:1] != [0]:
+        out.insert(0, 0)  # the target is the value at 0.5° itself
+    return out
 
 
 def _fraction(r: np.ndarray, i: int) -> float:

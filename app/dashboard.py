@@ -46,6 +46,7 @@ from .state import (
     DesignState,
 )
 from .teaching import teaching_markdown
+from .text import TextAlert, literal
 
 __all__ = [
     "Dashboard",
@@ -62,6 +63,11 @@ __all__ = [
 log = logging.getLogger("tire2d.app")
 
 SIDEBAR_WIDTH = 330
+#: Longest URL query the page reads [characters of names and values]: a full design is about
+#: 400; a longer link is refused whole (``tire2d serve`` refuses it before the page, HTTP 414).
+MAX_QUERY_CHARS = 2000
+#: Most URL problems listed one by one; the rest are counted.
+MAX_URL_NOTICES = 12
 
 
 def _fmt(x: float, digits: int = 4) -> str:
@@ -180,7 +186,7 @@ class Dashboard(pn.viewable.Viewer):
             st.param.sidewall_law, width=w, css_classes=["law-select"]
         )
 
-        self.status = pn.pane.Alert(
+        self.status = TextAlert(
             "", alert_type="info", visible=False, width=1060, css_classes=["status"], margin=(5, 10)
         )
         self.card = pn.pane.HTML("", width=460, css_classes=["results-card"], margin=(5, 10))
@@ -390,6 +396,12 @@ class Dashboard(pn.viewable.Viewer):
         notices: list[str] = []
         if not query:
             return notices
+        size = sum(len(k) + len(v) + 2 for k, v in query.items())
+        if size > MAX_QUERY_CHARS:
+            return [
+                f"URL: the link's query is {size} characters, more than the {MAX_QUERY_CHARS} "
+                "this page reads; it was ignored and the default design is shown"
+            ]
         specs = {s.name: s for s in self._specs}
         st = self.state
         preset_key = query.get("preset")
@@ -476,6 +488,9 @@ class Dashboard(pn.viewable.Viewer):
             else:
                 notices.append(f"mag={query['mag']!r} is not one of {MAGNIFICATIONS}; using 1")
         st.param.update(**values, **options)
+        if len(notices) > MAX_URL_NOTICES:
+            rest = len(notices) - MAX_URL_NOTICES
+            notices = [*notices[:MAX_URL_NOTICES], f"… and {rest} more problems in the link"]
         return ["URL: " + n for n in notices]
 
     def query(self) -> dict[str, str]:
@@ -600,7 +615,7 @@ class Dashboard(pn.viewable.Viewer):
                 f"Outside the model's assumptions: {w}" for w in getattr(sol, "warnings", ())
             ]
             if notices or cautions:
-                self._show("warning", "<br>".join([*(notices or []), *cautions]))
+                self._show("warning", "\n".join([*(notices or []), *cautions]))
             else:
                 self._show("info", "")
             self._push_url()
@@ -619,7 +634,7 @@ class Dashboard(pn.viewable.Viewer):
         if self.last_result is not None:
             msg += " — the plots and numbers still show the last valid design."
         if notices:
-            msg = "<br>".join([*notices, msg])
+            msg = "\n".join([*notices, msg])
         with pn.io.hold():
             self._flush_controls()
             self._show("danger", msg)
@@ -633,7 +648,7 @@ class Dashboard(pn.viewable.Viewer):
         out the page); otherwise only their labels' text is updated."""
         labels = [
             f"<span style='color:{PIN_COLORS[k]};font-weight:700'>— — pin {k + 1}</span>"
-            f": {diff_text(p, current)}"
+            f": {literal(diff_text(p, current))}"
             for k, p in enumerate(self.pins)
         ]
         if tuple(self.pins) == getattr(self, "_pins_shown", None):

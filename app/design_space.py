@@ -26,6 +26,7 @@ from bokeh.plotting import figure
 from tire2d_core.model.params import TireParams, parameter_specs
 
 from .design import Design, DesignSource
+from .text import TextAlert, literal, plain
 
 __all__ = ["DesignSpace", "MAX_UPLOAD_BYTES", "MAX_POINTS", "column_info"]
 
@@ -116,6 +117,7 @@ class DesignSpace(pn.viewable.Viewer):
         self._data: dict[str, np.ndarray] | None = None
         self._info: dict[str, ColumnInfo] = {}
         self._settings: Any = None
+        self._name = ""
         self._notes: list[str] = []
         self._design: Any = None
         self._stale = False
@@ -143,7 +145,7 @@ class DesignSpace(pn.viewable.Viewer):
         self.logy = pn.widgets.Checkbox(label="log y", css_classes=["ds-logy"], disabled=True)
         for w in (self.x_select, self.y_select, self.c_select, self.logx, self.logy):
             w.param.watch(self._on_axes, "value")
-        self.message = pn.pane.Alert(
+        self.message = TextAlert(
             "", alert_type="danger", visible=False, width=1040, css_classes=["ds-message"]
         )
         self.summary = pn.pane.HTML(
@@ -300,7 +302,8 @@ class DesignSpace(pn.viewable.Viewer):
             keep = np.sort(np.random.default_rng(0).choice(n, MAX_POINTS, replace=False))
             data = {k: v[keep] for k, v in data.items()}
         self._data, self._info, self._settings = data, info, settings
-        self._notes = [f"<b>{name}</b>: {n:,} designs".replace(",", " ")]
+        self._name = name
+        self._notes = [f"{n:,} designs".replace(",", " ")]
         if n > MAX_POINTS:
             self._notes.append(f"showing a random sample of {MAX_POINTS:,}".replace(",", " "))
         if n_err:
@@ -376,15 +379,16 @@ class DesignSpace(pn.viewable.Viewer):
         with pn.io.hold():
             self.points.data = {"x": x, "y": y, "c": c, "design": d["design"]}
             self.mapper.update(low=lo, high=hi)
-            self.colorbar.title = self._info[cn].title()
-            self.figure.xaxis.axis_label = self._info[xn].title(self.logx.value)
-            self.figure.yaxis.axis_label = self._info[yn].title(self.logy.value)
-            self.figure.title.text = f"{self._info[yn].label} against {self._info[xn].label}"
+            self.colorbar.title = plain(self._info[cn].title())
+            self.figure.xaxis.axis_label = plain(self._info[xn].title(self.logx.value))
+            self.figure.yaxis.axis_label = plain(self._info[yn].title(self.logy.value))
+            self.figure.title.text = plain(f"{self._info[yn].label} against {self._info[xn].label}")
             note = self._update_marker()
             notes = [*self._notes, f"{shown} points on this plot"]
             if note:
                 notes.append(note)
-            self.summary.object = "; ".join(notes) + "."
+            text = "; ".join(notes) + "."
+            self.summary.object = f"<b>{literal(self._name)}</b>: {literal(text)}"
 
     # ------------------------------------------------------------------------------ marker
     def _on_design(self, design: Design) -> None:

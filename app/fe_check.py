@@ -21,6 +21,7 @@ from tire2d_core.fe import DEFAULT_ELEMENTS, FECurve, fe_load_curve
 
 from .design import DesignSource
 from .jobs import Job, JobContext, Outcome
+from .text import literal
 
 __all__ = ["FECheck", "FE_POINTS", "fe_elements"]
 
@@ -100,7 +101,9 @@ class FECheck(pn.viewable.Viewer):
         try:
             params = self.source.current_design().params
         except ValueError as e:
-            self.message.object = f"<span style='color:#b00'>Cannot run the FE: {e}</span>"
+            self.message.object = (
+                f"<span style='color:#b00'>{literal(f'Cannot run the FE: {e}')}</span>"
+            )
             return
         if params in self._cache:
             self._params = params
@@ -162,13 +165,14 @@ class FECheck(pn.viewable.Viewer):
                 self.message.object = "The FE check was cancelled."
             elif isinstance(outcome.error, (ValueError, ConvergenceError)):
                 self.message.object = (
-                    f"<span style='color:#b00'>The FE did not finish: {outcome.error}</span>"
+                    f"<span style='color:#b00'>"
+                    f"{literal(f'The FE did not finish: {outcome.error}')}</span>"
                 )
             elif outcome.error is not None:  # never a traceback in the page
                 e = outcome.error
                 self.message.object = (
-                    f"<span style='color:#b00'>Unexpected error in the FE "
-                    f"({type(e).__name__}: {e})</span>"
+                    f"<span style='color:#b00'>"
+                    f"{literal(f'Unexpected error in the FE ({type(e).__name__}: {e})')}</span>"
                 )
             else:
                 params, curve = outcome.value

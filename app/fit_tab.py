@@ -12,7 +12,6 @@ sidebar's design (and its model options: m, P* correction, sidewall law).
 from __future__ import annotations
 
 import dataclasses
-import html
 import io
 import math
 import time
@@ -38,6 +37,7 @@ from tire2d_core.studies.measurements import MAX_BYTES, Measurements, read_measu
 from .design import DesignSource
 from .fit_plots import FitFigures
 from .jobs import Job, JobContext, Outcome
+from .text import TextAlert, literal
 
 __all__ = ["FitTab", "EXAMPLE_TRUE", "example_measurements"]
 
@@ -186,7 +186,7 @@ class FitTab(pn.viewable.Viewer):
             embed=False,
             css_classes=["fit-example-download"],
         )
-        self.data_status = pn.pane.Alert(
+        self.data_status = TextAlert(
             "",
             alert_type="danger",
             visible=False,
@@ -274,7 +274,7 @@ class FitTab(pn.viewable.Viewer):
         self.progress_text = pn.pane.HTML(
             "", width=420, margin=(8, 10), css_classes=["fit-progress-text"]
         )
-        self.status = pn.pane.Alert(
+        self.status = TextAlert(
             "",
             alert_type="danger",
             visible=False,
@@ -282,7 +282,7 @@ class FitTab(pn.viewable.Viewer):
             margin=(5, 10),
             css_classes=["fit-status"],
         )
-        self.warnings = pn.pane.Alert(
+        self.warnings = TextAlert(
             "",
             alert_type="warning",
             visible=False,
@@ -412,7 +412,7 @@ class FitTab(pn.viewable.Viewer):
             pressures = ", ".join(f"{P * 1e-5:g}" for P in data.pressures)
             n_c = int(np.isfinite(data.counter_deflection).sum())
             self.data_summary.object = (
-                f"<b>{html.escape(data.source)}</b>: {len(data)} points at {pressures} bar"
+                f"<b>{literal(data.source)}</b>: {len(data)} points at {pressures} bar"
                 + (f", {n_c} with counter-deflection" if n_c else "")
                 + "."
             )
@@ -517,12 +517,12 @@ class FitTab(pn.viewable.Viewer):
         self.progress_text.object = (
             f"done: {r.nfev} model evaluations, "
             + ("converged" if r.success else "<b>not converged</b>")
-            + f" ({r.message})"
+            + f" ({literal(r.message)})"
         )
         self.figs.show_fit(r)
         self.result_html.object = _result_html(r)
         lines = [*r.warnings, *(f"note: {n}" for n in r.notes)]
-        self.warnings.object = "<br>".join(html.escape(x) for x in lines)
+        self.warnings.object = "\n".join(lines)
         self.warnings.alert_type = "warning" if r.warnings else "info"
         self.warnings.visible = bool(lines)
         opts = {f"{P * 1e-5:g} bar": P for P, _ in r.params_by_pressure}
@@ -546,7 +546,7 @@ class FitTab(pn.viewable.Viewer):
 
     def _show_error(self, text: str, kind: str = "danger") -> None:
         self.status.alert_type = kind
-        self.status.object = html.escape(text)
+        self.status.object = text
         self.status.visible = True
 
     def apply(self, event=None) -> None:
@@ -579,8 +579,8 @@ def _result_html(r: FitResult) -> str:
         v, se = r.values[label] * scale, r.stderr[label] * scale
         lo, hi = (x * scale for x in r.ci95[label])
         rows.append(
-            f"<tr><td>{html.escape(label)}</td><td data-v='{label}'>{_fmt(v)}</td>"
-            f"<td>± {_fmt(se)}</td><td>{html.escape(unit)}</td>"
+            f"<tr><td>{literal(label)}</td><td data-v='{literal(label)}'>{_fmt(v)}</td>"
+            f"<td>± {_fmt(se)}</td><td>{literal(unit)}</td>"
             f"<td>[{_fmt(lo)}, {_fmt(hi)}]</td></tr>"
         )
     rms_c = (

@@ -29,6 +29,7 @@ from tire2d_core.studies.sensitivity import (
 from .design import Design, DesignSource, cached_solve
 from .jobs import Job, JobContext, Outcome
 from .sensitivity_plots import SweepFigures, TornadoFigure
+from .text import TextAlert
 
 __all__ = ["SensitivityTab", "study_levels"]
 
@@ -120,7 +121,7 @@ class SensitivityTab(pn.viewable.Viewer):
         self.spinner = pn.indicators.LoadingSpinner(
             value=False, size=28, margin=(22, 10), visible=False, css_classes=["sens-busy"]
         )
-        self.status = pn.pane.Alert(
+        self.status = TextAlert(
             "",
             alert_type="danger",
             visible=False,

@@ -24,7 +24,7 @@ def _axis_label(app, which: str) -> str:
     return app.page.evaluate(
         """(which) => { const f = Bokeh.documents[0].get_model_by_name('ds_figure');
                         const ax = which === 'x' ? f.below[0] : f.left[0];
-                        return ax.axis_label; }""",
+                        return ax.axis_label.text; }""",
         which,
     )
 
@@ -57,7 +57,7 @@ def test_upload_change_axes_current_design_marked(app, small_sweep, tmp_path):
     # another output on y, another input on x: the plot follows
     page.locator(".ds-y select").select_option(label="Vertical stiffness at F = 2 kN [kN/mm]")
     page.wait_for_function("""() => Bokeh.documents[0].get_model_by_name('ds_figure')
-        .left[0].axis_label.startsWith('Vertical stiffness')""")
+        .left[0].axis_label.text.startsWith('Vertical stiffness')""")
     ks = app.source("ds_points", "y")
     assert finite(ks) == pytest.approx(
         finite(v * 1e-6 for v in table["stiffness_N_per_m_at_F_2000N"])
@@ -65,7 +65,7 @@ def test_upload_change_axes_current_design_marked(app, small_sweep, tmp_path):
     page.locator(".ds-x select").select_option(label="Inflation pressure P [bar]")
     page.locator(".ds-logx input").uncheck()
     page.wait_for_function("""() => Bokeh.documents[0].get_model_by_name('ds_figure')
-        .below[0].axis_label === 'Inflation pressure P [bar]'""")
+        .below[0].axis_label.text === 'Inflation pressure P [bar]'""")
     assert sorted(app.source("ds_points", "x")) == pytest.approx(
         sorted(v * 1e-5 for v in table["P"])
     )

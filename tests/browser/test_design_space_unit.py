@@ -47,8 +47,8 @@ def test_load_shows_designs_in_engineering_units_and_marks_current(sweep_file, s
     assert np.allclose(xs, np.array(table["P"]) * 1e-5)  # Pa → bar
     ys = np.array(view.points.data["y"])
     assert np.allclose(ys, np.array(table["load_N_at_D_0.01m"]) * 1e-3, equal_nan=True)
-    assert view.figure.xaxis[0].axis_label == "Inflation pressure P [bar]"
-    assert view.figure.yaxis[0].axis_label == "Load at D = 10 mm [kN]"
+    assert view.figure.xaxis[0].axis_label.text == "Inflation pressure P [bar]"
+    assert view.figure.yaxis[0].axis_label.text == "Load at D = 10 mm [kN]"
     n_err = table["status"].count("error")
     assert n_err > 0 and f"{n_err} with errors" in view.summary.object
     # the current design (the 2 bar preset) is marked where the sweep's settings put it
@@ -66,11 +66,11 @@ def test_axes_change_and_log_scale(sweep_file, dash):
     view.logx.value = True
     table = pq.read_table(sweep_file).to_pydict()
     assert np.allclose(view.points.data["x"], np.log10(table["EI"]))
-    assert view.figure.xaxis[0].axis_label == "log₁₀ Belt bending stiffness EI [N·m²]"
-    assert view.figure.yaxis[0].axis_label.startswith("Vertical stiffness at F = 2 kN [kN/mm]")
+    assert view.figure.xaxis[0].axis_label.text == "log₁₀ Belt bending stiffness EI [N·m²]"
+    assert view.figure.yaxis[0].axis_label.text.startswith("Vertical stiffness at F = 2 kN [kN/mm]")
     assert view.current.data["x"] == [pytest.approx(math.log10(6.0))]
     view.c_select.value = "p_star_Pa_at_F_2000N"
-    assert view.colorbar.title == "P* at F = 2 kN [bar]"
+    assert view.colorbar.title.text == "P* at F = 2 kN [bar]"
     finite = [c for c in view.points.data["c"] if math.isfinite(c)]
     assert view.mapper.low == pytest.approx(min(finite))
 

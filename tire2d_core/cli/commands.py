@@ -16,6 +16,7 @@ from importlib.metadata import entry_points
 
 from ..errors import Tire2dError
 from . import curve, fe, fe_curve, fit, solve, sweep
+from .output import one_line
 
 __all__ = ["main", "build_parser", "PLUGIN_GROUP"]
 
@@ -72,7 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.run(args)
     except (Tire2dError, ValueError) as e:
-        print(f"tire2d {args.command}: error: {e}", file=sys.stderr)
+        print(f"tire2d {args.command}: error: {one_line(e)}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # e.g. `tire2d curve --csv | head`
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -8,7 +8,15 @@ import math
 import sys
 from collections.abc import Sequence
 
-__all__ = ["print_table", "print_columns", "json_default"]
+__all__ = ["print_table", "print_columns", "json_default", "one_line"]
+
+
+def one_line(text: object) -> str:
+    """``str(text)`` on one line with nothing in it a terminal acts on: line breaks, tabs,
+    escape sequences and other control or invisible formatting characters (a file name, a
+    CSV header or a ``--set`` value quoted in a message may hold any) are written as Python
+    escapes (``\\n``, ``\\x1b``, ``\\u202e``)."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
 
 
 def json_default(x: object) -> object:

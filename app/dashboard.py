@@ -66,8 +66,8 @@ SIDEBAR_WIDTH = 330
 #: Longest URL query the page reads [characters of names and values]: a full design is about
 #: 400; a longer link is refused whole (``tire2d serve`` refuses it before the page, HTTP 414).
 MAX_QUERY_CHARS = 2000
-#: Most URL problems listed one by one; the rest are counted.
-MAX_URL_NOTICES = 12
+#: Most URL problems listed one by one (one per parameter the page reads); the rest are counted.
+MAX_URL_NOTICES = 20
 
 
 def _fmt(x: float, digits: int = 4) -> str:

@@ -2,6 +2,10 @@
 
 The command joins the core's ``tire2d`` parser through the entry point ``serve`` of the group
 ``tire2d.commands`` (pyproject.toml): the app depends on the core's CLI, never the reverse.
+
+Limits of a shared server (docs/security.md): at most ``--max-sessions`` sessions (else a new
+visitor gets a plain-text "server busy" page, HTTP 503) and a URL query of at most
+:data:`app.dashboard.MAX_QUERY_CHARS` characters (else HTTP 414, plain text).
 """
 
 from __future__ import annotations
@@ -11,10 +15,28 @@ import logging
 import os
 from collections.abc import Sequence
 
-__all__ = ["register", "serve", "websocket_origins", "ORIGIN_ENV"]
+from tire2d_core.errors import UsageError
+
+__all__ = [
+    "register",
+    "serve",
+    "websocket_origins",
+    "session_limit",
+    "refusal",
+    "ORIGIN_ENV",
+    "MAX_SESSIONS_ENV",
+    "DEFAULT_MAX_SESSIONS",
+]
 
 #: comma-separated websocket origins used when none are given on the command line
 ORIGIN_ENV = "TIRE2D_ALLOW_WEBSOCKET_ORIGIN"
+#: most concurrent sessions when --max-sessions is not given
+MAX_SESSIONS_ENV = "TIRE2D_MAX_SESSIONS"
+#: A class of about 30 with two tabs each (docs/security.md: why 60).
+DEFAULT_MAX_SESSIONS = 60
+#: Seconds a refused visitor is asked to wait (Retry-After): about the time Bokeh takes to
+#: discard the session of a closed page (unused for 15 s, checked every 17 s).
+RETRY_AFTER_S = 30
 TITLE = "tire2d — 2-D tire model"
 #: Largest websocket message: an upload in the Design space tab arrives base64-encoded in one
 #: message (files up to app.design_space.MAX_UPLOAD_BYTES, 100 MB; Bokeh's default is 20 MB)
@@ -33,6 +55,77 @@ def websocket_origins(port: int, allow_websocket_origin: Sequence[str] | None = 
     return origins or [f"localhost:{port}", f"127.0.0.1:{port}"]
 
 
+def session_limit(value: int | None = None) -> int:
+    """The session cap: ``value``, else $TIRE2D_MAX_SESSIONS, else
+    :data:`DEFAULT_MAX_SESSIONS`; UsageError unless a whole number ≥ 1."""
+    source = "--max-sessions"
+    if value is None:
+        text = os.environ.get(MAX_SESSIONS_ENV, "").strip()
+        if not text:
+            return DEFAULT_MAX_SESSIONS
+        source = MAX_SESSIONS_ENV
+        try:
+            value = int(text)
+        except ValueError:
+            raise UsageError(f"{source}={text!r} is not a whole number of sessions") from None
+    if value < 1:
+        raise UsageError(f"{source}={value} must be at least 1 session")
+    return value
+
+
+def refusal(query_chars: int, sessions: int, limit: int) -> tuple[int, str] | None:
+    """``(HTTP status, plain text)`` for a page request that must be refused, else None:
+    a URL query over :data:`app.dashboard.MAX_QUERY_CHARS` characters, or ``limit`` sessions
+    already open."""
+    from .dashboard import MAX_QUERY_CHARS  # here: `tire2d` loads this module for any command
+
+    if query_chars > MAX_QUERY_CHARS:
+        return 414, (
+            f"tire2d: this link's query is {query_chars} characters; the dashboard reads at "
+            f"most {MAX_QUERY_CHARS}. Open the page without it (/) and set the design there.\n"
+        )
+    if sessions >= limit:
+        return 503, (
+            f"tire2d: the server is busy ({sessions} of {limit} sessions in use). "
+            "Please try again in a minute.\n"
+        )
+    return None
+
+
+def _install_limits(limit: int) -> None:
+    """Put the limits in front of the page handler of every app this process serves.
+
+    Bokeh builds each app's routes from ``bokeh.server.urls.per_app_patterns`` (Panel puts
+    its own page handler there too); the page handler is replaced by a subclass that answers
+    :func:`refusal`'s status and text instead of making a session."""
+    import panel.io.server  # noqa: F401  (installs Panel's handlers first)
+    from bokeh.server import urls
+    from bokeh.server.views.doc_handler import DocHandler
+
+    (index, route, base), *_ = (
+        (i, p[0], p[1]) for i, p in enumerate(urls.per_app_patterns) if issubclass(p[1], DocHandler)
+    )
+
+    class LimitedDocHandler(getattr(base, "_tire2d_base", base)):
+        _tire2d_base = getattr(base, "_tire2d_base", base)
+
+        async def get(self, *args, **kwargs):
+            refused = refusal(
+                len(self.request.query), len(self.application_context.sessions), limit
+            )
+            if refused is None:
+                return await super().get(*args, **kwargs)
+            status, text = refused
+            self.set_status(status)
+            self.set_header("Content-Type", "text/plain; charset=utf-8")
+            self.set_header("Cache-Control", "no-store")
+            if status == 503:
+                self.set_header("Retry-After", str(RETRY_AFTER_S))
+            self.finish(text)
+
+    urls.per_app_patterns[index] = (route, LimitedDocHandler)
+
+
 def _session():
     from .dashboard import Dashboard
 
@@ -44,17 +137,22 @@ def serve(
     address: str | None = None,
     allow_websocket_origin: Sequence[str] | None = None,
     show: bool = False,
+    max_sessions: int | None = None,
 ) -> int:
-    """Serve the dashboard at http://ADDRESS:PORT/ until interrupted; returns the exit code."""
+    """Serve the dashboard at http://ADDRESS:PORT/ until interrupted; returns the exit code.
+    ``max_sessions``: the session cap (default: see :func:`session_limit`)."""
     import panel as pn
 
+    limit = session_limit(max_sessions)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
     logging.getLogger("tornado.access").setLevel(logging.WARNING)
     origins = websocket_origins(port, allow_websocket_origin)
     pn.extension(notifications=False)
+    _install_limits(limit)
     print(
         f"tire2d dashboard: http://{address or 'localhost'}:{port}/  "
-        f"(liveness: /liveness; websocket origins: {', '.join(origins)})",
+        f"(liveness: /liveness; websocket origins: {', '.join(origins)}; "
+        f"at most {limit} sessions)",
         flush=True,
     )
     try:
@@ -91,6 +189,14 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="allowed websocket origin; repeatable (default: localhost:PORT, or "
         f"the {ORIGIN_ENV} environment variable, comma-separated)",
     )
+    p.add_argument(
+        "--max-sessions",
+        type=int,
+        default=None,
+        metavar="N",
+        help="most concurrent sessions; a visitor beyond them gets a 'server busy' page "
+        f"(default: the {MAX_SESSIONS_ENV} environment variable, else {DEFAULT_MAX_SESSIONS})",
+    )
     p.add_argument("--show", action="store_true", help="open a browser")
     p.set_defaults(run=_run)
 
@@ -101,4 +207,5 @@ def _run(args: argparse.Namespace) -> int:
         address=args.address,
         allow_websocket_origin=args.allow_websocket_origin,
         show=args.show,
+        max_sessions=args.max_sessions,
     )

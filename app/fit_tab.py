@@ -377,7 +377,8 @@ class FitTab(pn.viewable.Viewer):
     def _on_upload(self, event) -> None:
         if not event.new:
             return
-        name, value = next(iter(event.new.items()))
+        # the newest file: a replaced one may still be in the dict until its delete arrives
+        name, value = list(event.new.items())[-1]
         try:
             data = read_measurements(
                 value if isinstance(value, bytes) else value.encode(), name=name

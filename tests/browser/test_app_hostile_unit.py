@@ -114,3 +114,19 @@ def test_session_limit_from_option_then_environment(monkeypatch, capsys):
     )
     assert main(["serve", "--max-sessions", "0"]) == 2
     assert capsys.readouterr().err.endswith("--max-sessions=0 must be at least 1 session\n")
+
+
+def test_dependency_floors_refuse_the_vulnerable_versions():
+    """pyproject.toml's requirements exclude pyarrow < 14.0.1 (CVE-2023-47248) and Bokeh
+    < 3.8.2 (CVE-2026-21883), and the installed versions meet them (docs/security.md)."""
+    tomllib = pytest.importorskip("tomllib")
+    from importlib.metadata import version
+    from pathlib import Path
+
+    from packaging.requirements import Requirement
+
+    meta = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())
+    reqs = {r.name: r.specifier for r in map(Requirement, meta["project"]["dependencies"])}
+    for name, last_vulnerable in (("pyarrow", "14.0.0"), ("bokeh", "3.8.1")):
+        assert last_vulnerable not in reqs[name], name
+        assert version(name) in reqs[name], name

@@ -1,11 +1,11 @@
 """Hostile input in headless Chromium: HTML/JS and Markdown payloads in every URL parameter
 the page reads, in an uploaded CSV's header, cells and file name (Fit tab) and in a Parquet
-file's column names, string cells and file name (Design space tab). For each: no script ran
-(the payloads set ``window.__pwned`` and open a dialog; no element of the page, shadow roots
-included, carries a handler, a ``javascript:`` address or a script from them), the page shows
-the value literally in its message, and the session still works (a slider move updates the
-numbers). Then the limits of a shared server: a plain-text 503 page beyond --max-sessions, a
-414 for too long a link, and a place freed when a page closes.
+file's column names, string cells (shown in the plot's tooltips) and file name (Design space
+tab). For each: no script ran (the payloads set ``window.__pwned`` and open a dialog; no
+element of the page, shadow roots included, carries a handler, a ``javascript:`` address or a
+script from them), the page shows the value literally, and the session still works (a slider
+move updates the numbers). Then the limits of a shared server: a plain-text 503 page beyond
+--max-sessions, a 414 for too long a link, and a place freed when a page closes.
 
 One page per payload for the URL (a link is read when the page opens, so all parameters hold
 the payload at once); one page for all the uploads of each tab."""
@@ -160,6 +160,17 @@ def test_payloads_in_a_fit_csv_header_cells_and_file_name(app):
     _no_script_ran(app, dialogs)
 
 
+#: Page coordinates and index of a plotted point of the Design space figure (the middle one).
+POINT_ON_SCREEN_JS = """() => { const doc = Bokeh.documents[0];
+  const view = Bokeh.index.find_one(doc.get_model_by_name('ds_figure'));
+  const d = doc.get_model_by_name('ds_points').data;
+  const shown = [...d.x.keys()].filter(k => Number.isFinite(d.x[k]) && Number.isFinite(d.y[k]));
+  const i = shown.sort((a, b) => d.x[a] - d.x[b])[Math.floor(shown.length / 2)];
+  const box = view.canvas_view.el.getBoundingClientRect();
+  return [box.left + view.frame.x_scale.compute(d.x[i]),
+          box.top + view.frame.y_scale.compute(d.y[i]), i]; }"""
+
+
 def _parquet_bytes(table: pa.Table, payload: str) -> bytes:
     """``table`` (a sweep's output) with a numeric column named ``payload`` and the payload in
     the string cells of ``design`` (shown in the plot's tooltips)."""
@@ -188,6 +199,10 @@ def test_payloads_in_a_parquet_column_names_cells_and_file_name(app, small_sweep
             {"name": name, "mimeType": "application/octet-stream", "buffer": data}
         )
         _shown(page, ".ds-summary", f"{name}: 12 designs")
+        x, y, i = page.evaluate(POINT_ON_SCREEN_JS)  # the tooltip of a point: its design
+        page.mouse.move(x, y)
+        page.get_by_text(f"{payload} {i}", exact=True).wait_for(timeout=30_000)
+        page.mouse.move(5, 5)
         page.locator(".ds-x select").select_option(label=payload)  # the column, as an axis
         page.wait_for_function(
             """(p) => { const f = Bokeh.documents[0].get_model_by_name('ds_figure');

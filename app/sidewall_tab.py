@@ -12,7 +12,6 @@ into the sidebar. Everything is computed in the page's own tick (a few ms: no wo
 
 from __future__ import annotations
 
-import html
 import math
 from typing import Any
 
@@ -24,6 +23,7 @@ from tire2d_core.sidewall import L_REFERENCE, W_REFERENCE, SidewallSummary, side
 
 from .design import Design, DesignSource
 from .sidewall_plots import SidewallFigures
+from .text import TextAlert, literal
 
 __all__ = ["SidewallTab", "tab_inputs"]
 
@@ -143,7 +143,7 @@ class SidewallTab(pn.viewable.Viewer):
             "sidebar's design.",
         )
         self.apply_button.on_click(self.apply)
-        self.status = pn.pane.Alert(
+        self.status = TextAlert(
             "",
             alert_type="danger",
             visible=False,
@@ -262,7 +262,7 @@ class SidewallTab(pn.viewable.Viewer):
         )
 
     def _show_error(self, text: str) -> None:
-        self.status.object = html.escape(text) + " — the plots still show the last valid sidewall."
+        self.status.object = text + " — the plots still show the last valid sidewall."
         self.status.visible = True
 
 
@@ -281,7 +281,7 @@ def _numbers_html(s: SidewallSummary) -> str:
         if math.isfinite(s.relative_rms_error)
         else ""
     )
-    warn = "".join(f"<div style='color:#a00'>warning: {html.escape(w)}</div>" for w in s.warnings)
+    warn = "".join(f"<div style='color:#a00'>warning: {literal(w)}</div>" for w in s.warnings)
     style = "border-collapse:collapse;font-size:13px"
     return (
         f"<table style='{style}' cellpadding='3'>"

@@ -7,7 +7,8 @@ contact with the rigid flat ground found by an active set.  ``linear=True`` swit
 geometric nonlinearity off (the thesis's linear model).  See ``docs/fe.md``.
 """
 
-from .results import FECurve, FESolution
+from .membrane import DEFAULT_SIDEWALLS, SIDEWALL_LAWS, MembraneSidewall, membrane_sidewall
+from .results import FECurve, FESolution, SidewallInfo
 from .solve import (
     DEFAULT_ELEMENTS,
     default_deflections,
@@ -18,6 +19,11 @@ from .solve import (
 
 __all__ = [
     "DEFAULT_ELEMENTS",
+    "DEFAULT_SIDEWALLS",
+    "SIDEWALL_LAWS",
+    "MembraneSidewall",
+    "SidewallInfo",
+    "membrane_sidewall",
     "FECurve",
     "FESolution",
     "default_deflections",

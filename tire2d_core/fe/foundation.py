@@ -25,6 +25,8 @@ in which P enters the loaded solution only through the inflated radius, notes §
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from .mesh import RingMesh
@@ -40,6 +42,14 @@ def radial_stiffness(stretch: np.ndarray, K_rT: float, K_rC: float) -> np.ndarra
     return np.where(stretch > 0.0, K_rT, np.where(stretch < 0.0, K_rC, 0.5 * (K_rT + K_rC)))
 
 
+def _radial(stretch, F_p, K_rT, K_rC, radial):
+    """Inward radial pull per unit length [N/m] and its derivative [Pa] per node."""
+    if radial is not None:
+        return radial(stretch)
+    K_r = radial_stiffness(stretch, K_rT, K_rC)
+    return F_p + K_r * stretch, K_r
+
+
 def spring_forces(
     mesh: RingMesh,
     u: np.ndarray,
@@ -50,8 +60,13 @@ def spring_forces(
     K_rC: float,
     K_theta: float,
     linear: bool,
+    radial: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """External sidewall forces on the nodes and d(force)/d(position).
+
+    ``radial`` replaces the bilinear radial law (F_p, K_rT, K_rC then unused): a function of
+    the stretch r − r_inf [m] returning the inward pull per unit length [N/m] and its
+    derivative [Pa] (the membrane sidewall, :meth:`MembraneSidewall.pull`).
 
     Returns ``(f, dfdx, stretch)``: f of shape (n + 1, 2) [N], dfdx of shape (n + 1, 2, 2)
     [N/m], and the radial stretch r − r_inf per node [m].
@@ -67,8 +82,8 @@ def spring_forces(
         disp = np.column_stack([ux, uy])
         stretch = mesh.r_ref + np.einsum("ij,ij->i", disp, er) - r_inf
         s = np.einsum("ij,ij->i", disp, et)
-        K_r = radial_stiffness(stretch, K_rT, K_rC)
-        f = -wgt[:, None] * ((F_p + K_r * stretch)[:, None] * er + (K_theta * s)[:, None] * et)
+        fr, K_r = _radial(stretch, F_p, K_rT, K_rC, radial)
+        f = -wgt[:, None] * (fr[:, None] * er + (K_theta * s)[:, None] * et)
         dfdx = -wgt[:, None, None] * (
             K_r[:, None, None] * np.einsum("ni,nj->nij", er, er)
             + K_theta * np.einsum("ni,nj->nij", et, et)
@@ -81,8 +96,7 @@ def spring_forces(
     vartheta = np.arctan2(x[:, 0], -x[:, 1])
     dth = np.angle(np.exp(1j * (vartheta - th)))  # ϑ − Θ wrapped to (−π, π]
     stretch = r - r_inf
-    K_r = radial_stiffness(stretch, K_rT, K_rC)
-    fr = F_p + K_r * stretch
+    fr, K_r = _radial(stretch, F_p, K_rT, K_rC, radial)
     ft = K_theta * r_inf * dth
     f = -wgt[:, None] * (fr[:, None] * er + ft[:, None] * et)
     eet = np.einsum("ni,nj->nij", et, et)

@@ -8,7 +8,51 @@ import numpy as np
 
 from ..model.params import TireParams
 
-__all__ = ["FESolution", "FECurve"]
+__all__ = ["FESolution", "FECurve", "SidewallInfo"]
+
+
+@dataclass(frozen=True)
+class SidewallInfo:
+    """The sidewall law an FE result used.
+
+    Attributes
+    ----------
+    law : str
+        ``"springs"`` (the entered F_p, K_r^T, K_r^C) or ``"membrane"`` (thesis 2.1).
+    F_p : float
+        Inflated sidewall pull on the belt [N/m] (the membrane's: sidewalls·P(L² − 4W²)/(8W)).
+    K_theta : float
+        Circumferential stiffness used [Pa] (membrane: entered K_θ + F_p/L, (2.1.20)).
+    L, W : float
+        Chord and sagitta of the inflated membrane sidewall [m] (nan for springs).
+    count : int
+        Membrane sidewalls lumped (0 for springs).
+    """
+
+    law: str = "springs"
+    F_p: float = 0.0
+    K_theta: float = 0.0
+    L: float = float("nan")
+    W: float = float("nan")
+    count: int = 0
+
+    def text(self) -> str:
+        """Short description for legends and tables (mm)."""
+        if self.law == "springs":
+            return "sidewall springs as entered"
+        n = "one sidewall" if self.count == 1 else f"{self.count} sidewalls"
+        return f"membrane sidewall ({n}, L = {self.L * 1e3:g} mm, W = {self.W * 1e3:g} mm)"
+
+    def scalars(self) -> dict[str, float | int | str]:
+        """SI values under stable names (the CLI's ``--json``)."""
+        out: dict[str, float | int | str] = {
+            "sidewall": self.law,
+            "sidewall_F_p_N_per_m": self.F_p,
+            "sidewall_K_theta_Pa": self.K_theta,
+        }
+        if self.law == "membrane":
+            out.update(sidewall_L_m=self.L, sidewall_W_m=self.W, sidewalls=self.count)
+        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -29,6 +73,8 @@ class FESolution:
         Finite-strain law of the belt (``"centre-line"`` or ``"reissner"``).
     n_elements : int
         Elements on the half ring.
+    sidewall : SidewallInfo
+        The sidewall law used.
     deflection : float
         D, ground displacement from the inflated unloaded tire [m] (the prescribed input).
     load : float
@@ -71,6 +117,7 @@ class FESolution:
     linear: bool
     beam_law: str
     n_elements: int
+    sidewall: SidewallInfo
     deflection: float
     load: float
     counter_deflection: float
@@ -110,6 +157,7 @@ class FESolution:
             "linear": self.linear,
             "beam_law": self.beam_law,
             "n_elements": self.n_elements,
+            **self.sidewall.scalars(),
             "residual": self.residual,
             "iterations": self.iterations,
         }
@@ -129,6 +177,8 @@ class FECurve:
         Finite-strain law of the belt.
     n_elements : int
         Elements on the half ring.
+    sidewall : SidewallInfo
+        The sidewall law used.
     deflection : ndarray
         D [m].
     load : ndarray
@@ -145,6 +195,7 @@ class FECurve:
     linear: bool
     beam_law: str
     n_elements: int
+    sidewall: SidewallInfo
     deflection: np.ndarray
     load: np.ndarray
     counter_deflection: np.ndarray

@@ -26,14 +26,32 @@ from ..model.params import TireParams
 from ..model.ring import inflation_displacement
 from .beam import BEAM_LAWS, beam_forces
 from .foundation import pressure_forces, spring_forces
+from .membrane import (
+    DEFAULT_SIDEWALLS,
+    L_REFERENCE,
+    SIDEWALL_LAWS,
+    W_REFERENCE,
+    MembraneSidewall,
+    membrane_sidewall,
+    normalized_pull,
+)
 from .mesh import RingMesh, ring_mesh
-from .results import FECurve, FESolution
+from .results import FECurve, FESolution, SidewallInfo
 
-__all__ = ["fe_solve", "fe_load_curve", "DEFAULT_ELEMENTS", "default_deflections", "max_deflection"]
+__all__ = [
+    "fe_solve",
+    "fe_load_curve",
+    "DEFAULT_ELEMENTS",
+    "default_deflections",
+    "max_deflection",
+]
 
 #: Elements on the half ring by default (0.5° each).
 DEFAULT_ELEMENTS = 360
 _MAX_NEWTON = 40
+# the membrane's pull grows like 1/√(s0 − L − Δ) towards straight cords: Newton needs more
+# (damped) iterations there when the sidewall is nearly flat (small W)
+_MAX_NEWTON_MEMBRANE = 100
 _MAX_CONTACT_PASSES = 60
 _MAX_HALVINGS = 12
 _MAX_STEP = 0.02
@@ -78,11 +96,25 @@ def _check_law(beam_law: str) -> str:
     return beam_law
 
 
+def _sidewall(
+    params: TireParams, sidewall: str, L: float, W: float, count: int
+) -> MembraneSidewall | None:
+    """The membrane sidewall of ``sidewall="membrane"`` (checked), None for the springs."""
+    if sidewall not in SIDEWALL_LAWS:
+        raise InputError(f"sidewall = {sidewall!r}; choose one of {', '.join(SIDEWALL_LAWS)}")
+    if sidewall == "springs":
+        return None
+    return membrane_sidewall(params.P, params.b, params.R, L, W, count)
+
+
 @dataclass(frozen=True, eq=False)
 class _Model:
     params: TireParams
     linear: bool
     beam_law: str
+    sidewall: MembraneSidewall | None  # None: the entered springs
+    F_p: float  # inflated sidewall pull [N/m]: params.F_p, or the membrane's
+    K_theta: float  # circumferential stiffness [Pa]: params.K_theta (+ the membrane's C·P)
     mesh: RingMesh
     r_inf: float
     u_inf: np.ndarray  # inflated state
@@ -97,20 +129,29 @@ class _Model:
 
 
 def _build(
-    params: TireParams, linear: bool, n_elements: int, beam_law: str = "centre-line"
+    params: TireParams,
+    linear: bool,
+    n_elements: int,
+    beam_law: str = "centre-line",
+    sidewall: MembraneSidewall | None = None,
 ) -> _Model:
     p = params
-    if p.K_rT == 0.0 and p.K_theta == 0.0:
-        raise InputError(
-            "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
-            "outward (tension side); make K_rT or K_theta positive"
-        )
+    if sidewall is None:
+        if p.K_rT == 0.0 and p.K_theta == 0.0:
+            raise InputError(
+                "K_rT = 0 and K_theta = 0: the belt has no sidewall support where it moves "
+                "outward (tension side); make K_rT or K_theta positive"
+            )
+        F_p, K_theta, K_r = p.F_p, p.K_theta, max(p.K_rT, p.K_rC)
+    else:  # F_p from P and the geometry (2.1.7); K_θ = entered + C·P (2.1.20)
+        F_p, K_theta = sidewall.F_p, p.K_theta + sidewall.K_theta_pressure
+        K_r = sidewall.count * sidewall.P * float(normalized_pull(0.0, sidewall.L, sidewall.W)[1])
     # linear: the thesis's loaded problem on the inflated ring R_i (notes §6); nonlinear:
     # the stress-free uninflated ring R, inflated by the follower pressure.
-    r_ref = p.R + inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) if linear else p.R
+    r_ref = p.R + inflation_displacement(p.R, p.P, p.b, F_p, p.EA) if linear else p.R
     mesh = ring_mesh(r_ref, n_elements)
     h = 0.5 * mesh.delta
-    q = p.P * p.b * math.cos(h) - p.F_p * h / math.sin(h)
+    q = p.P * p.b * math.cos(h) - F_p * h / math.sin(h)
     if linear:  # uniform expansion of the polygon under the dead pressure (2.4.3)
         r_inf = r_ref + r_ref * r_ref * q / p.EA
     else:  # EA(λ − 1) = λ r_ref q: the follower pressure on the expanded polygon
@@ -143,13 +184,16 @@ def _build(
             (Ke.ravel(), (beam_r, beam_c)), shape=(mesh.n_dofs,) * 2
         ).tocsr()
     scale = (
-        max(p.GA, p.EI / r_ref**2, p.P * p.b * r_ref, p.K_rT * r_ref**2, p.K_theta * r_ref**2, 1.0)
+        max(p.GA, p.EI / r_ref**2, p.P * p.b * r_ref, K_r * r_ref**2, K_theta * r_ref**2, 1.0)
         * mesh.delta
     )
     return _Model(
         params=p,
         linear=linear,
         beam_law=beam_law,
+        sidewall=sidewall,
+        F_p=F_p,
+        K_theta=K_theta,
         mesh=mesh,
         r_inf=r_inf,
         u_inf=u_inf,
@@ -176,11 +220,12 @@ def _assemble(m: _Model, u: np.ndarray, tangent: bool = True):
         mesh,
         u,
         r_inf=m.r_inf,
-        F_p=p.F_p,
+        F_p=m.F_p,
         K_rT=p.K_rT,
         K_rC=p.K_rC,
-        K_theta=p.K_theta,
+        K_theta=m.K_theta,
         linear=m.linear,
+        radial=None if m.sidewall is None else m.sidewall.pull,
     )
     res[0::3] -= fs[:, 0]
     res[1::3] -= fs[:, 1]
@@ -214,7 +259,48 @@ def _check_cancel(cancel: threading.Event | None) -> None:
 
 
 class _NotConverged(Exception):
-    pass
+    """A Newton solve or contact set failed; ``limit`` says which membrane limit a node was
+    at (a dict of _near_limit) when that is why."""
+
+    def __init__(self, message: str, limit: dict | None = None) -> None:
+        super().__init__(message)
+        self.limit = limit
+
+
+def _stretch(m: _Model, u: np.ndarray) -> np.ndarray:
+    """Radial displacement r − r_inf of every node [m] (as the sidewall law sees it)."""
+    mesh = m.mesh
+    if m.linear:
+        th = mesh.theta
+        return mesh.r_ref + u[0::3] * np.sin(th) - u[1::3] * np.cos(th) - m.r_inf
+    return np.hypot(mesh.X[:, 0] + u[0::3], mesh.X[:, 1] + u[1::3]) - m.r_inf
+
+
+def _inside(m: _Model, u: np.ndarray) -> bool:
+    """All nodes strictly inside the membrane's range (−L, s0 − L)."""
+    lo, hi = m.sidewall.limits
+    d = _stretch(m, u)
+    return bool(np.all(d > lo) and np.all(d < hi))
+
+
+def _near_limit(m: _Model, u: np.ndarray) -> dict | None:
+    """The node nearest a membrane limit if it is within 0.1 % of the range from it."""
+    if m.sidewall is None:
+        return None
+    lo, hi = m.sidewall.limits
+    d = _stretch(m, u)
+    gap_lo, gap_hi = (d - lo) / (hi - lo), (hi - d) / (hi - lo)
+    i_lo, i_hi = int(np.argmin(gap_lo)), int(np.argmin(gap_hi))
+    if min(gap_lo[i_lo], gap_hi[i_hi]) > 1e-3:
+        return None
+    collapse = gap_lo[i_lo] <= gap_hi[i_hi]
+    i = i_lo if collapse else i_hi
+    return dict(
+        collapse=collapse,
+        theta_deg=float(np.degrees(m.mesh.theta[i])),
+        stretch=float(d[i]),
+        limit=lo if collapse else hi,
+    )
 
 
 def _newton(m: _Model, u: np.ndarray, fixed: np.ndarray, cancel) -> tuple[np.ndarray, int]:
@@ -223,7 +309,10 @@ def _newton(m: _Model, u: np.ndarray, fixed: np.ndarray, cancel) -> tuple[np.nda
     free = np.ones(n, dtype=bool)
     free[fixed] = False
     tol = 1e-10 * m.mesh.r_ref  # about 1e3 × round-off of the positions
-    for it in range(1, _MAX_NEWTON + 1):
+    if m.sidewall is not None and not _inside(m, u):
+        raise _NotConverged("the start is outside the membrane's range", _near_limit(m, u))
+    n_max = _MAX_NEWTON if m.sidewall is None else _MAX_NEWTON_MEMBRANE
+    for it in range(1, n_max + 1):
         _check_cancel(cancel)
         res, K = _assemble(m, u)
         Kff = K[free][:, free].tocsc()
@@ -233,14 +322,24 @@ def _newton(m: _Model, u: np.ndarray, fixed: np.ndarray, cancel) -> tuple[np.nda
             raise _NotConverged(str(e)) from None
         if not np.all(np.isfinite(du)):
             raise _NotConverged("non-finite Newton step")
-        u = u.copy()
         step = np.max(np.abs(du)) if du.size else 0.0
         if not m.linear and step > _MAX_STEP * m.mesh.r_ref:
             du *= _MAX_STEP * m.mesh.r_ref / step  # damped: a step moves < 2 % of R
-        u[free] += du
+        un = u.copy()
+        un[free] += du
+        if m.sidewall is not None:  # a membrane has a shape only on (−L, s0 − L): stay in
+            for _ in range(60):
+                if _inside(m, un):
+                    break
+                du *= 0.5
+                un = u.copy()
+                un[free] += du
+            else:
+                raise _NotConverged("a Newton step left the membrane's range", _near_limit(m, u))
+        u = un
         if step <= tol:
             return u, it
-    raise _NotConverged(f"Newton did not converge in {_MAX_NEWTON} iterations")
+    raise _NotConverged(f"Newton did not converge in {n_max} iterations", _near_limit(m, u))
 
 
 def _equilibrium(
@@ -322,6 +421,8 @@ def _march(
                 if len(history) > 1 and last.D > history[-2].D:  # secant predictor
                     prev = history[-2]
                     u0 += (last.u - prev.u) * (Dn - last.D) / (last.D - prev.D)
+                    if m.sidewall is not None and not _inside(m, u0):
+                        u0 = last.u.copy()  # the prediction left the membrane's range
                 # the contact set grows from the last one (a first guess from the
                 # penetration of the predicted shape over-constrains a pressurized ring)
                 active = last.active.copy()
@@ -332,6 +433,8 @@ def _march(
                 except _NotConverged as e:
                     halvings += 1
                     if halvings > _MAX_HALVINGS:
+                        if e.limit is not None:
+                            raise InputError(_limit_message(m, target, last.D, e.limit)) from None
                         raise ConvergenceError(
                             f"the finite-element solve did not converge at D = {Dn:.5g} m "
                             f"({e}); try more elements or a smaller deflection"
@@ -345,6 +448,24 @@ def _march(
         if progress is not None:
             progress(k + 1, len(targets))
     return out, iters
+
+
+def _limit_message(m: _Model, target: float, reached: float, at: dict) -> str:
+    """One line: the deflection asked for, the one reached and the membrane limit there."""
+    sw = m.sidewall
+    what = (
+        f"the sidewall chord at Θ = {at['theta_deg']:.1f}° collapses (r − r_inf = "
+        f"{at['stretch']:.5g} m, limit −L = {at['limit']:.5g} m; a longer sidewall_L takes more)"
+        if at["collapse"]
+        else f"the sidewall cords at Θ = {at['theta_deg']:.1f}° are straight (r − r_inf = "
+        f"{at['stretch']:.5g} m, limit s0 − L = {at['limit']:.5g} m; a larger sidewall_W "
+        "takes more)"
+    )
+    return (
+        f"deflection = {target:.5g} m is beyond what the membrane sidewall (L = {sw.L:g} m, "
+        f"W = {sw.W:g} m) can take: the solve reached D = {reached:.5g} m, where {what}; "
+        f"allowed range (0, {reached:.5g}] m for this design"
+    )
 
 
 def _edge(m: _Model, st: _State, x: np.ndarray, pressure: np.ndarray) -> tuple[float, float]:
@@ -412,6 +533,7 @@ def _solution(m: _Model, st: _State, iters: int) -> FESolution:
         linear=m.linear,
         beam_law=m.beam_law,
         n_elements=mesh.n_elements,
+        sidewall=_sidewall_info(m),
         deflection=st.D,
         load=load,
         counter_deflection=float(y[-1] - m.r_inf),
@@ -423,6 +545,13 @@ def _solution(m: _Model, st: _State, iters: int) -> FESolution:
         iterations=iters,
         **arrays,
     )
+
+
+def _sidewall_info(m: _Model) -> SidewallInfo:
+    sw = m.sidewall
+    if sw is None:
+        return SidewallInfo("springs", m.F_p, m.K_theta)
+    return SidewallInfo("membrane", m.F_p, m.K_theta, L=sw.L, W=sw.W, count=sw.count)
 
 
 def _linear_resultants(m: _Model, u: np.ndarray):
@@ -449,6 +578,10 @@ def fe_solve(
     linear: bool = False,
     n_elements: int = DEFAULT_ELEMENTS,
     beam_law: str = "centre-line",
+    sidewall: str = "springs",
+    sidewall_L: float = L_REFERENCE,
+    sidewall_W: float = W_REFERENCE,
+    sidewalls: int = DEFAULT_SIDEWALLS,
     cancel: threading.Event | None = None,
 ) -> FESolution:
     """Finite-element solution of the tire pressed on flat ground by D.
@@ -469,6 +602,17 @@ def fe_solve(
         Finite-strain law of the belt: ``"centre-line"`` (default; normal force along the
         centre line, the cords) or ``"reissner"`` (along the section normal; unstable under
         an inflation tension above GA).  They differ only at finite shear (docs/fe.md).
+    sidewall : str
+        Radial sidewall law: ``"springs"`` (default; the entered F_p, K_r^T, K_r^C of the
+        notes' §3 law) or ``"membrane"`` (the exact inflated inextensible membrane of thesis
+        2.1: pull ``sidewalls·P·g(Δ; L, W)``, F_p = sidewalls·P(L² − 4W²)/(8W), and K_θ plus
+        its pressure part F_p/L of (2.1.20); the entered F_p, K_r^T, K_r^C are not used).
+        The membrane needs P > 0.
+    sidewall_L, sidewall_W : float
+        Chord and sagitta of the inflated membrane sidewall [m], 0 < W < L/2, L < R
+        (default the thesis's reference sidewall (2.1.8), 90 mm and 20 mm).
+    sidewalls : int
+        Membrane sidewalls the 2-D model lumps, 1 or 2 (default 2: a tire has two).
     cancel : threading.Event or None
         Set it to stop the computation (raises :class:`Cancelled`).
 
@@ -479,14 +623,16 @@ def fe_solve(
     Raises
     ------
     ValueError
-        Invalid input (names the parameter and the allowed range).
+        Invalid input (names the parameter and the allowed range), also a deflection beyond
+        what the membrane sidewall can take (names the deflection reached and the limit).
     ConvergenceError
         Newton or the contact set did not converge.
     """
     if not isinstance(params, TireParams):
         raise InputError(f"params must be a TireParams, got {type(params).__name__}")
     D = _check_deflection(params, deflection)
-    m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law))
+    sw = _sidewall(params, sidewall, sidewall_L, sidewall_W, sidewalls)
+    m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law), sw)
     first = D if linear else min(D, 0.02 * params.R)
     states, iters = _march(m, [D], cancel, None, first)
     return _solution(m, states[-1], iters)
@@ -508,6 +654,10 @@ def fe_load_curve(
     linear: bool = False,
     n_elements: int = DEFAULT_ELEMENTS,
     beam_law: str = "centre-line",
+    sidewall: str = "springs",
+    sidewall_L: float = L_REFERENCE,
+    sidewall_W: float = W_REFERENCE,
+    sidewalls: int = DEFAULT_SIDEWALLS,
     n_points: int = 20,
     progress: Callable[[int, int], None] | None = None,
     cancel: threading.Event | None = None,
@@ -521,7 +671,7 @@ def fe_load_curve(
     deflections : sequence of float or None
         Ground displacements D [m] (each in (0, R/4]; solved in increasing order); None:
         :func:`default_deflections` with ``n_points``.
-    linear, n_elements, beam_law, cancel
+    linear, n_elements, beam_law, sidewall, sidewall_L, sidewall_W, sidewalls, cancel
         As in :func:`fe_solve`.
     n_points : int
         Number of points when ``deflections`` is None.
@@ -534,6 +684,7 @@ def fe_load_curve(
     """
     if not isinstance(params, TireParams):
         raise InputError(f"params must be a TireParams, got {type(params).__name__}")
+    sw = _sidewall(params, sidewall, sidewall_L, sidewall_W, sidewalls)
     if deflections is None:
         if (
             isinstance(n_points, bool)
@@ -545,7 +696,7 @@ def fe_load_curve(
     Ds = np.array([_check_deflection(params, d, "deflections") for d in deflections])
     if Ds.size == 0:
         raise InputError("deflections is empty; give at least one value in (0, R/4] m")
-    m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law))
+    m = _build(params, bool(linear), _check_elements(n_elements), _check_law(beam_law), sw)
     order = np.argsort(Ds)
     first = float(Ds[order[0]]) if linear else min(float(Ds[order[0]]), 0.02 * params.R)
     states, _ = _march(m, [float(Ds[i]) for i in order], cancel, progress, first)
@@ -560,6 +711,7 @@ def fe_load_curve(
         linear=bool(linear),
         beam_law=m.beam_law,
         n_elements=m.mesh.n_elements,
+        sidewall=_sidewall_info(m),
         deflection=cols[0],
         load=cols[1],
         counter_deflection=cols[2],

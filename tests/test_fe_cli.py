@@ -63,9 +63,67 @@ def test_fe_curve_csv():
     assert {"load_N", "counter_deflection_m", "contact_length_m"} <= set(rows[0])
 
 
+def test_fe_membrane_json_matches_the_api():
+    r = run(
+        "fe", "--deflection-mm", "15", "--elements", "90", "--sidewall", "membrane",
+        "--sidewall-L-mm", "80", "--sidewall-W-mm", "18", "--sidewalls", "1", "--json",
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    ref = fe_solve(
+        preset("thesis-2bar"), 0.015, n_elements=90, sidewall="membrane",
+        sidewall_L=0.08, sidewall_W=0.018, sidewalls=1,
+    )  # fmt: skip
+    assert out["load_N"] == pytest.approx(ref.load, rel=1e-12)
+    assert out["sidewall"] == "membrane" and out["sidewalls"] == 1
+    assert out["sidewall_L_m"] == pytest.approx(0.08) and out["sidewall_W_m"] == pytest.approx(
+        0.018
+    )
+    assert out["sidewall_F_p_N_per_m"] == pytest.approx(2e5 * (0.08**2 - 4 * 0.018**2) / 0.144)
+
+
+def test_fe_curve_membrane_table_and_csv():
+    r = run("fe", "--deflection-mm", "10", "--elements", "90", "--sidewall", "membrane")
+    assert r.returncode == 0, r.stderr
+    assert "membrane sidewall (2 sidewalls, L = 90 mm, W = 20 mm)" in r.stdout
+    assert "16250 N/m" in r.stdout
+    r = run("fe-curve", "--deflection-mm", "5", "10", "--elements", "90", "--sidewall", "membrane")
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.DictReader(io.StringIO(r.stdout)))
+    two = fe_solve(preset("thesis-2bar"), 0.01, n_elements=90, sidewall="membrane")
+    assert float(rows[1]["load_N"]) == pytest.approx(two.load, rel=1e-9)
+
+
 @pytest.mark.parametrize(
     "args, text",
     [
+        (
+            ("fe", "--deflection-mm", "5", "--sidewall", "membrane", "--sidewall-W-mm", "0"),
+            "--sidewall-W-mm = 0 mm is out of range; allowed range (0, 45) mm",
+        ),
+        (
+            ("fe", "--deflection-mm", "5", "--sidewall", "membrane", "--sidewall-W-mm", "50"),
+            "--sidewall-W-mm = 50 mm is out of range; allowed range (0, 45) mm (0 < W < L/2",
+        ),
+        (
+            ("fe", "--deflection-mm", "5", "--sidewall", "membrane", "--sidewall-L-mm", "-4"),
+            "--sidewall-L-mm = -4 mm is out of range; allowed range (0, 326.3) mm",
+        ),
+        (
+            ("fe-curve", "--sidewall", "membrane", "--sidewalls", "3"),
+            "--sidewalls = 3 is out of range; allowed 1 or 2",
+        ),
+        (
+            ("fe", "--preset", "thesis-0bar", "--deflection-mm", "5", "--sidewall", "membrane"),
+            "P = 0 Pa: the membrane sidewall needs an inflation pressure P > 0",
+        ),
+        (
+            tuple(
+                "fe --deflection-mm 50 --elements 90 --sidewall membrane "
+                "--sidewall-L-mm 30 --sidewall-W-mm 5".split()
+            ),
+            "deflection = 0.05 m is beyond what the membrane sidewall",
+        ),
         (
             ("fe", "--deflection-mm", "-1"),
             "--deflection-mm = -1 is out of range; allowed range (0, 81.575] mm",

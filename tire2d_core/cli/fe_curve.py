@@ -6,7 +6,7 @@ import argparse
 
 from ..errors import UsageError
 from ..fe.solve import fe_load_curve
-from .fe import add_fe_options, deflection_m
+from .fe import add_fe_options, deflection_m, fe_kwargs
 from .options import add_param_options, params_from_args
 from .output import print_columns
 
@@ -49,14 +49,7 @@ def run(args: argparse.Namespace) -> int:
         Ds = [deflection_m(params, d) for d in args.deflection_mm]
     elif not 1 <= args.points <= 1000:
         raise UsageError(f"--points = {args.points} is out of range; allowed 1…1000")
-    curve = fe_load_curve(
-        params,
-        Ds,
-        linear=args.linear,
-        n_elements=args.elements,
-        beam_law=args.beam_law,
-        n_points=args.points,
-    )
+    curve = fe_load_curve(params, Ds, n_points=args.points, **fe_kwargs(args, params))
     columns = {
         "deflection_m": curve.deflection,
         "load_N": curve.load,

@@ -52,6 +52,8 @@ _MAX_NEWTON = 40
 # the membrane's pull grows like 1/√(s0 − L − Δ) towards straight cords: Newton needs more
 # (damped) iterations there when the sidewall is nearly flat (small W)
 _MAX_NEWTON_MEMBRANE = 100
+#: A deflection increment below this × R that fails at a membrane limit ends the solve there.
+_LIMIT_RESOLUTION = 1e-4
 _MAX_CONTACT_PASSES = 60
 _MAX_HALVINGS = 12
 _MAX_STEP = 0.02
@@ -297,6 +299,7 @@ def _near_limit(m: _Model, u: np.ndarray) -> dict | None:
     i = i_lo if collapse else i_hi
     return dict(
         collapse=collapse,
+        node=i,
         theta_deg=float(np.degrees(m.mesh.theta[i])),
         stretch=float(d[i]),
         limit=lo if collapse else hi,
@@ -432,9 +435,13 @@ def _march(
                     break
                 except _NotConverged as e:
                     halvings += 1
+                    # at a membrane limit the increments would shrink towards it forever
+                    # (each one halving the gap): stop within _LIMIT_RESOLUTION·R of it
+                    if e.limit is not None and (
+                        halvings > _MAX_HALVINGS or Dn - last.D < _LIMIT_RESOLUTION * m.p.R
+                    ):
+                        raise InputError(_limit_message(m, target, last, e.limit)) from None
                     if halvings > _MAX_HALVINGS:
-                        if e.limit is not None:
-                            raise InputError(_limit_message(m, target, last.D, e.limit)) from None
                         raise ConvergenceError(
                             f"the finite-element solve did not converge at D = {Dn:.5g} m "
                             f"({e}); try more elements or a smaller deflection"
@@ -450,9 +457,12 @@ def _march(
     return out, iters
 
 
-def _limit_message(m: _Model, target: float, reached: float, at: dict) -> str:
-    """One line: the deflection asked for, the one reached and the membrane limit there."""
+def _limit_message(m: _Model, target: float, last: _State, at: dict) -> str:
+    """One line: the deflection asked for, the one reached and the membrane limit there
+    (the node's stretch in the last converged state)."""
     sw = m.sidewall
+    reached = last.D
+    at = {**at, "stretch": float(_stretch(m, last.u)[at["node"]])}
     what = (
         f"the sidewall chord at Θ = {at['theta_deg']:.1f}° collapses (r − r_inf = "
         f"{at['stretch']:.5g} m, limit −L = {at['limit']:.5g} m; a longer sidewall_L takes more)"

@@ -1,5 +1,7 @@
 """The "Check with nonlinear FE" action in headless Chromium: click, progress, overlay,
-responsiveness while it runs, clearing on a design change, cancel.
+responsiveness while it runs, clearing on a design change, cancel; the sidewall law
+(membrane by default at 2 bar, the legend says which), the 1.5× explanation with the
+springs, bad sidewall input (one line, the last curve stays).
 
 A server of its own with ``TIRE2D_FE_ELEMENTS=2880`` (a run then takes several seconds,
 long enough to watch the progress bar, move a control and cancel); the overlay's numbers
@@ -61,20 +63,55 @@ def test_fe_check_progress_overlay_responsive(app, tmp_path):
     app.type_value("theta_L", "12")
     app.wait_card_change("load", old, timeout=15_000)
     assert 1 <= _progress(app) < 20  # still running
-    # the overlay appears when it finishes
-    page.locator(".fe-message").filter(has_text="on the half ring").wait_for(timeout=120_000)
+    # the overlay appears when it finishes: the membrane sidewall, the default at 2 bar
+    page.locator(".fe-message").filter(has_text="on the half ring").wait_for(timeout=240_000)
     F = app.source("fe_curve_source", "F")
-    ref = fe_load_curve(preset("thesis-2bar"), n_points=20, n_elements=ELEMENTS)
+    ref = fe_load_curve(
+        preset("thesis-2bar"), n_points=20, n_elements=ELEMENTS, sidewall="membrane"
+    )
     assert np.allclose(F, ref.load * 1e-3, rtol=1e-9)
     assert np.allclose(app.source("fe_curve_source", "c"), ref.counter_deflection * 1e3, rtol=1e-9)
     shown = [label for label, visible in app.legend("legend_curve_D") if visible]
-    assert "nonlinear FE (check)" in shown
+    assert "nonlinear FE, membrane sidewall (2×, L = 90 mm, W = 20 mm)" in shown
+    assert app.widget_value("fe-why", "visible") is False  # within 1.5× of the analytical
     page.locator(".fe-check").scroll_into_view_if_needed()
     page.screenshot(path=str(tmp_path / "fe_done.png"), full_page=True)
     # a parameter change clears it
     app.type_value("GA", "1.6")
     page.locator(".fe-message").filter(has_text="cleared").wait_for()
     assert app.source("fe_curve_source", "F") == []
+    assert app.errors == []
+
+
+def test_fe_check_springs_explained_and_bad_sidewall_input(app, tmp_path):
+    """The springs as entered at 2 bar carry about a third of the corrected load: the page
+    says why; then a bad bulge W gives one line and the curve stays."""
+    app.open("GA=1000")  # a design of its own (no result cached from the test above)
+    page = app.page
+    page.locator(".fe-sidewall-law select").select_option(label="sidewall springs as entered")
+    page.locator(".fe-check-button button").click()
+    page.locator(".fe-message").filter(has_text="on the half ring").wait_for(timeout=240_000)
+    why = page.locator(".fe-why")
+    why.filter(has_text="carry no membrane load").wait_for()
+    shown = [label for label, visible in app.legend("legend_curve_D") if visible]
+    assert "nonlinear FE, sidewall springs as entered" in shown
+    page.locator(".fe-check").scroll_into_view_if_needed()
+    page.mouse.move(5, 5)
+    page.screenshot(path=str(tmp_path / "fe_springs_why.png"), full_page=True)
+    F = app.source("fe_curve_source", "F")
+    assert len(F) == 20
+    # bad sidewall input: the membrane with W = 0
+    page.locator(".fe-sidewall-law select").select_option(label="membrane sidewall (thesis 2.1)")
+    box = page.locator(".fe-sidewall-W input")
+    box.fill("0")
+    box.press("Enter")
+    page.locator(".fe-check-button button").click()
+    msg = page.locator(".fe-message").filter(has_text="Cannot run the FE")
+    msg.wait_for()
+    text = msg.inner_text()
+    assert "W = 0 mm is out of range; allowed range (0, 45) mm" in text
+    assert "still show the last good FE curve" in text
+    assert app.source("fe_curve_source", "F") == F
     assert app.errors == []
 
 

@@ -3,9 +3,10 @@ nonlinear finite-element model of the same 2-D tire (tire2d_core.fe).
 
 The thesis reports that the corrected load matches a nonlinear FE model of the
 non-pneumatic tire (Fig. 3.15) and, at 22.6 mm, that P* with N(θ_L) = 0 gives the FE load
-precisely (Fig. 3.17).  Where the thesis claims agreement the tolerance is stated; elsewhere
-the tests pin down what the FE finds (docs/fe.md, "Findings"), so a change to either model
-that moves these numbers is noticed.
+precisely (Fig. 3.17).  For the inflated tire the FE is run with the springs as entered and
+with the membrane sidewall of thesis 2.1 (issue 13).  Where the thesis claims agreement the
+tolerance is stated; elsewhere the tests pin down what the FE finds (docs/fe.md, "Findings"),
+so a change to either model that moves these numbers is noticed.
 """
 
 from __future__ import annotations
@@ -73,14 +74,35 @@ def test_deflated_tire_correction_good_at_small_angles_only(rows):
     assert -0.25 < _rel(r20.load_corrected, r20.load_fe) < -0.10
 
 
-def test_inflated_tire_load_must_pass_through_the_sidewall_springs(rows):
+def test_inflated_tire_springs_as_entered_carry_no_membrane_load(rows):
     """Finding (thesis-2bar): in the 2-D model the pressure on the closed belt has no
-    resultant, so the ground load reaches the rim only through the sidewall springs; the
-    membrane part (P − P*)·A of the corrected load has no such path.  The FE carries about
-    a third of the corrected load at the same deflection, with a counter-deflection 6–8
-    times larger and a much shorter patch."""
+    resultant, so the ground load reaches the rim only through the sidewall.  The Table 3.1
+    springs carry no membrane part (P − P*)·A: the FE with them carries about a third of the
+    corrected load at the same deflection, with a counter-deflection 6–8 times larger and a
+    much shorter patch."""
     for r in rows["thesis-2bar"]:
         assert 0.25 < r.load_fe / r.load_corrected < 0.45
         assert r.load_fe > 3.0 * r.load_linear
         assert r.counter_fe > 5.0 * r.counter_corrected
         assert r.length_fe < 0.5 * r.length_corrected
+
+
+def test_inflated_tire_membrane_sidewall_carries_the_membrane_load(rows):
+    """Finding (issue 13): with the membrane sidewall of thesis 2.1 (the "non-linear
+    inextensible membrane" of section 2.6, step 3) the FE carries the corrected load's
+    magnitude: one sidewall within 10 % of it at 5–20°, two sidewalls (the default) 20–45 %
+    above it; counter-deflections within a factor 2 of the analytical ones (springs: 6–8×), a
+    vertical stiffness in 150–300 N/mm (springs: about 64 N/mm)."""
+    r2 = rows["thesis-2bar"]
+    for r in r2:
+        assert abs(r.load_membrane_1 / r.load_corrected - 1.0) < 0.10
+        assert 1.20 < r.load_membrane / r.load_corrected < 1.45
+        assert 1.0 < r.counter_membrane / r.counter_corrected < 1.35
+        assert r.counter_membrane < r.counter_membrane_1 < 2.1 * r.counter_corrected
+    dD = (r2[-1].deflection - r2[0].deflection) * 1e3  # mm
+    for attr, lo, hi in (("load_membrane", 200, 270), ("load_membrane_1", 150, 210)):
+        k = (getattr(r2[-1], attr) - getattr(r2[0], attr)) / dD
+        assert lo < k < hi, (attr, k)
+    assert (r2[-1].load_fe - r2[0].load_fe) / dD < 80.0
+    # no membrane law at P = 0
+    assert all(r.load_membrane != r.load_membrane for r in rows["non-pneumatic"])

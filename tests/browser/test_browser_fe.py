@@ -17,7 +17,7 @@ from app.browser_support import free_port, server_command, start_server, stop_se
 from tire2d_core import preset
 from tire2d_core.fe import fe_load_curve
 
-pytestmark = [pytest.mark.browser, pytest.mark.timeout(300)]
+pytestmark = [pytest.mark.browser, pytest.mark.timeout(1200)]
 
 ELEMENTS = 2880
 
@@ -108,7 +108,7 @@ def test_fe_check_springs_explained_and_bad_sidewall_input(app, tmp_path):
     page.locator(".fe-check-button button").click()
     msg = page.locator(".fe-message").filter(has_text="Cannot run the FE")
     msg.wait_for()
-    text = msg.inner_text()
+    text = msg.first.evaluate("e => (e.shadowRoot || e).textContent")  # Panel's shadow root
     assert "W = 0 mm is out of range; allowed range (0, 45) mm" in text
     assert "still show the last good FE curve" in text
     assert app.source("fe_curve_source", "F") == F

@@ -15,7 +15,9 @@ Both act on a node with its tributary length r_inf·weight (r_ref·weight when l
 lengths of the reference ring, as in the thesis's linear equations); at small displacement they are
 q_r = P − F_p/b − K_r(u_r − u_r0)/b and q_θ = −K_θ u_θ/b of the thesis.  With geometric
 nonlinearity off the same springs act along the reference e_r(Θ), e_θ(Θ) on the
-displacement components (w, u).
+displacement components (w, u).  With ``sidewall="membrane"`` the radial law
+F_p + K_r (r − r_inf) is replaced by the membrane's pull (``radial``, :mod:`.membrane`), along
+the same line and with the same tangent structure.
 
 **Pressure** P: a follower load on each deformed element chord, P b times the chord length
 along its outward normal (exact for straight elements), half to each node.  With geometric

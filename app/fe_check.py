@@ -20,6 +20,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from functools import partial
+from html import escape  # the why-box is the app's own text; outside text goes through literal
 from typing import Any
 
 import numpy as np
@@ -381,7 +382,7 @@ class FECheck(pn.viewable.Viewer):
             )
             self.why.object = (
                 "<div style='background:#fff4e5;border-left:4px solid #e6550d;padding:4px 8px;"
-                f"font-size:13px'><b>Why they differ ({ratio:.2f}×):</b> {literal(why)}</div>"
+                f"font-size:13px'><b>Why they differ ({ratio:.2f}×):</b> {escape(why)}</div>"
                 if why
                 else ""
             )

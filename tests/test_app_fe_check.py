@@ -5,7 +5,7 @@ sidewall law (membrane by default when P > 0), the legend, the 1.5× explanation
 from __future__ import annotations
 
 import re
-from html import escape
+from html import escape, unescape
 
 import numpy as np
 
@@ -99,13 +99,13 @@ def test_bad_sidewall_input_gives_one_line_and_keeps_the_last_curve(monkeypatch)
     good = list(dash.plots.fe_curve.data["F"])
     for field, value, text in [
         ("W_mm", 0.0, "W = 0 mm is out of range; allowed range (0, 45) mm"),
-        ("W_mm", 50.0, "W = 50 mm is out of range; allowed range (0, 45) mm (0 &lt; W &lt; L/2"),
+        ("W_mm", 50.0, "W = 50 mm is out of range; allowed range (0, 45) mm (0 < W < L/2"),
         ("L_mm", -3.0, "L = -3 mm is out of range; allowed range (0, 326.3) mm"),
     ]:
         getattr(check, field).value = value
         check.start()
         assert not check.running
-        assert f"Cannot run the FE: {text}" in check.message.object
+        assert f"Cannot run the FE: {text}" in unescape(check.message.object)
         assert "still show the last good FE curve" in check.message.object
         assert list(dash.plots.fe_curve.data["F"]) == good
         check.L_mm.value, check.W_mm.value = 90.0, 20.0
@@ -113,7 +113,7 @@ def test_bad_sidewall_input_gives_one_line_and_keeps_the_last_curve(monkeypatch)
     check.L_mm.value, check.W_mm.value = 30.0, 5.0
     check.start()
     _wait(check)
-    assert "The FE did not finish: deflection = " in check.message.object
+    assert "The FE did not finish: deflection = " in unescape(check.message.object)
     assert "beyond what the membrane sidewall" in check.message.object
     assert "collapses" in check.message.object
     assert list(dash.plots.fe_curve.data["F"]) == good
@@ -126,7 +126,9 @@ def test_membrane_at_zero_pressure_is_refused():
     check.law.value = "membrane"
     check.start()
     assert not check.running
-    assert "Cannot run the FE: P = 0 Pa: the membrane sidewall needs" in check.message.object
+    assert "Cannot run the FE: P = 0 Pa: the membrane sidewall needs" in unescape(
+        check.message.object
+    )
 
 
 def test_cancel_stops_the_worker(monkeypatch):

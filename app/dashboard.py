@@ -8,6 +8,7 @@ pushes the results into Bokeh sources inside one ``pn.io.hold()`` (one message p
 from __future__ import annotations
 
 import csv
+import html
 import io
 import json
 import logging
@@ -34,8 +35,19 @@ from .controls import ParamControl, round_sig
 from .design import Design, cached_curve, cached_solve, m_choices
 from .design_space import DesignSpace
 from .fe_check import FECheck
+from .figure_access import describe_figures
 from .fit_tab import FitTab
+from .player import ThetaPlayer
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
+from .present import (
+    PRESENT,
+    collapsible,
+    fit_narrow_screens,
+    mode_from_query,
+    projector_grid,
+    projector_style,
+)
+from .report import report_filename, report_html
 from .sensitivity_tab import SensitivityTab
 from .state import (
     CONVERGED,
@@ -136,7 +148,15 @@ class Dashboard(pn.viewable.Viewer):
         if in_server:
             self._local_dist_url(doc)
         self.plots = Plots()
-        notices = self._apply_query(self._session_query() if query is None else query)
+        describe_figures(self.plots)
+        query = self._session_query() if query is None else query
+        #: "present" (projector mode, ``?mode=present``) or "" (the normal layout)
+        self.mode, mode_notices = mode_from_query(query)
+        if self.mode == PRESENT:
+            projector_style(self.plots)
+        notices = ["URL: " + html.escape(n, quote=False) for n in mode_notices] + self._apply_query(
+            query
+        )
         self._build_widgets()
         self.state.param.watch(self._on_state, list(DesignState.DESIGN_PARAMETERS))
         self.state.param.watch(self._on_preset, "preset")
@@ -169,6 +189,7 @@ class Dashboard(pn.viewable.Viewer):
             minimum_display=THETA_L_MIN_DEG,
             width=w,
         )
+        self.player = ThetaPlayer(st, width=w)
         self.mag_select = pn.widgets.Select.from_param(
             st.param.mag, width=w, css_classes=["mag-select"]
         )
@@ -193,6 +214,7 @@ class Dashboard(pn.viewable.Viewer):
             description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).",
         )
         self.pin_button.on_click(self.pin)
+        self.pin_button.on_click(lambda event: self.player.stop())
         self.pins_column = pn.Column(margin=0, css_classes=["pins"])
         self.download_fields = pn.widgets.FileDownload(
             callback=self.fields_csv,
@@ -221,6 +243,17 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["download-json"],
             embed=False,
         )
+        self.download_report = pn.widgets.FileDownload(
+            callback=self.report,
+            filename=report_filename(),
+            label="Report (HTML: plots, results, parameters)",
+            color="default",
+            width=310,
+            css_classes=["download-report"],
+            embed=False,
+            description="One self-contained HTML file of this design: the plots, the results "
+            "table, the parameters and the model options; opens offline.",
+        )
         self.fe_check = FECheck(st, self.plots)
         #: the tabs after "Design": studies that start from the design in the sidebar
         self.studies: dict[str, Any] = {
@@ -248,6 +281,7 @@ class Dashboard(pn.viewable.Viewer):
             pn.Row(self.reset_button, self.pin_button, margin=0),
             head("Contact half-angle (the prescribed input)"),
             self.theta_control.panel,
+            self.player,
             head("Belt and sidewall stiffnesses"),
             *stiff,
             head("Pressure and size"),
@@ -282,6 +316,7 @@ class Dashboard(pn.viewable.Viewer):
             pn.pane.HTML("<b>Downloads</b> (SI units)", margin=(0, 5)),
             pn.Row(self.download_fields, self.download_curve, margin=0),
             self.download_json,
+            self.download_report,
             margin=(5, 10),
             width=460,
         )
@@ -293,15 +328,25 @@ class Dashboard(pn.viewable.Viewer):
             margin=(5, 10),
             css_classes=["teaching-card"],
         )
-        design_tab = pn.Column(
-            self.status,
-            pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
-            pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
-            pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
-            self.fe_check,
-            teaching,
-            margin=0,
-        )
+        if self.mode == PRESENT:  # the four main plots first, on one 1280 x 720 screen
+            design_tab = pn.Column(
+                self.status,
+                projector_grid(figs),
+                pn.Row(pn.Column(self.card, pins_box, downloads), bokeh(figs["curve_c"])),
+                self.fe_check,
+                teaching,
+                margin=0,
+            )
+        else:
+            design_tab = pn.Column(
+                self.status,
+                pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
+                pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
+                pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
+                self.fe_check,
+                teaching,
+                margin=0,
+            )
         self.tabs = pn.Tabs(
             ("Design", design_tab),
             *self.studies.items(),
@@ -310,8 +355,19 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["main-tabs"],
         )
         self.tabs.param.watch(self._on_tab, "active")
+        self.tabs.param.watch(lambda event: self.player.stop(), "active")
         self._on_tab()
-        self._layout = pn.Row(sidebar, pn.Column(header, self.tabs, margin=0), margin=0)
+        toggle = collapsible(sidebar, closed=self.mode == PRESENT)
+        if self.mode == PRESENT:
+            header.object = "<div style='font-size:18px;font-weight:700'>tire2d</div>"
+            header.width = 100
+        self._layout = pn.Row(
+            sidebar,
+            pn.Column(pn.Row(toggle, header, margin=0), self.tabs, margin=0),
+            margin=0,
+            css_classes=["page"],
+        )
+        fit_narrow_screens(self._layout)
         return self._layout
 
     def tab(self, title: str) -> Any:
@@ -404,7 +460,7 @@ class Dashboard(pn.viewable.Viewer):
         base = PRESETS[st.preset].to_dict()
         values = st.si_values()
         options: dict[str, Any] = {}
-        known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset"}
+        known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset", "mode"}
         for key, text in query.items():
             if key not in known:
                 notices.append(f"unknown URL parameter {key!r} ignored")
@@ -476,7 +532,7 @@ class Dashboard(pn.viewable.Viewer):
             else:
                 notices.append(f"mag={query['mag']!r} is not one of {MAGNIFICATIONS}; using 1")
         st.param.update(**values, **options)
-        return ["URL: " + n for n in notices]
+        return ["URL: " + html.escape(n, quote=False) for n in notices]  # link text shown as text
 
     def query(self) -> dict[str, str]:
         """The URL query of the current design (SI values, as in the JSON download)."""
@@ -799,3 +855,20 @@ class Dashboard(pn.viewable.Viewer):
     def design_json(self) -> io.StringIO:
         """The "Parameters + results JSON" download."""
         return io.StringIO(json.dumps(self.design_dict(), indent=2, allow_nan=False))
+
+    def report(self) -> io.StringIO:
+        """The "Report" download: one self-contained HTML file (app/report.py)."""
+        if self.last_result is None:
+            return io.StringIO("")
+        design, sol, curve = self.last_result
+        pins = [
+            (
+                cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
+                f"pin {k + 1}: {diff_text(p, design)}",
+            )
+            for k, p in enumerate(self.pins)
+        ]
+        self.download_report.filename = report_filename()
+        return io.StringIO(
+            report_html(design, sol, curve, self.state.preset, mag=self.state.mag, pins=pins)
+        )

@@ -15,14 +15,26 @@ from bokeh.plotting import figure
 
 from tire2d_core.model.results import REGION_CODES
 
-__all__ = ["REGION_STYLE", "PIN_COLORS", "MAX_PINS", "MAGNIFICATIONS", "Plots"]
+__all__ = [
+    "REGION_STYLE",
+    "REGION_DASH",
+    "REGION_HATCH",
+    "PIN_COLORS",
+    "MAX_PINS",
+    "MAGNIFICATIONS",
+    "Plots",
+]
 
-#: colour and legend label of each region kind (same colours in every plot)
+#: colour and legend label of each region kind (same colours in every plot): Okabe–Ito
+#: vermillion, blue and bluish green, distinct under red–green colour blindness
 REGION_STYLE = {
-    "contact": ("#d62728", "contact patch (on the ground)"),
-    "compression": ("#1f77b4", "compression support (u_r < u_r0, K_r^C)"),
-    "tension": ("#2ca02c", "tension support (u_r > u_r0, K_r^T)"),
+    "contact": ("#D55E00", "contact patch (on the ground)"),
+    "compression": ("#0072B2", "compression support (u_r < u_r0, K_r^C)"),
+    "tension": ("#009E73", "tension support (u_r > u_r0, K_r^T)"),
 }
+#: line dash and band hatch of each region kind (told apart without colour too)
+REGION_DASH = {"contact": "solid", "compression": "dashed", "tension": "dotdash"}
+REGION_HATCH = {"contact": " ", "compression": "/", "tension": "."}
 #: display magnifications offered for the deformed shape
 MAGNIFICATIONS = (1, 2, 5, 10, 20, 50, 100)
 PIN_COLORS = ("#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf")
@@ -87,7 +99,15 @@ class Plots:
         )
         self.shape = ColumnDataSource(_empty("x", *REGION_CODES), name="shape_source")
         for kind, (color, label) in REGION_STYLE.items():
-            f.line("x", kind, source=self.shape, color=color, line_width=3.5, legend_label=label)
+            f.line(
+                "x",
+                kind,
+                source=self.shape,
+                color=color,
+                line_width=3.5,
+                line_dash=REGION_DASH[kind],
+                legend_label=label,
+            )
         self.marks = ColumnDataSource(_empty("x0", "y0", "x1", "y1"), name="marks")
         f.segment(
             "x0",
@@ -205,6 +225,10 @@ class Plots:
                     source=self.bands[kind],
                     fill_color=bcolor,
                     fill_alpha=0.12,
+                    hatch_pattern=REGION_HATCH[kind],
+                    hatch_color=bcolor,
+                    hatch_alpha=0.25,
+                    hatch_weight=0.8,
                     line_color=None,
                     **kw,
                 )
@@ -287,7 +311,12 @@ class Plots:
                 )
             )
             f.scatter(
-                xcol, "F", source=self.point, size=11, color="#d62728", legend_label="current θ_L"
+                xcol,
+                "F",
+                source=self.point,
+                size=11,
+                color=REGION_STYLE["contact"][0],
+                legend_label="current θ_L",
             )
             for k, src in enumerate(self.pins):
                 pr = f.line(

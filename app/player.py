@@ -1,0 +1,155 @@
+"""Play θ_L: animate the contact half-angle from 0.5° to 20° and back, every plot following.
+
+:class:`ThetaPlayer` steps ``state.theta_L_deg`` through :data:`FRAMES_DEG` on a periodic
+callback of the server session (Panel's ``Player`` widget is not used: its buttons carry only
+icons, no accessible names, and it runs its clock in the browser, which keeps sending frames
+to a server that may lag). Each frame is one state change, so the dashboard redraws it like a
+slider move (one solve, one message; a frame that arrives while the last is being drawn
+merges into it). Any change of the state that the player did not make (a slider, a number
+box, a select, the preset, Reset, applied fitted values) stops it, and so does :meth:`stop`,
+which the dashboard calls for its other controls (pin, tabs).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import panel as pn
+import param
+
+__all__ = ["ThetaPlayer", "FRAMES_DEG", "SPEEDS_FPS", "LOOPS"]
+
+#: θ_L of the frames [deg]: 0.5° to 20° in steps of 0.5° (the load curves' range)
+FRAMES_DEG: tuple[float, ...] = tuple(float(x) for x in np.round(np.arange(0.5, 20.01, 0.5), 6))
+#: frame rates offered [frames per second]
+SPEEDS_FPS = {"2 frames/s (slow)": 2, "5 frames/s": 5, "10 frames/s": 10, "20 frames/s (fast)": 20}
+#: what happens at the ends of the range
+LOOPS = {
+    "there and back, repeat": "reflect",
+    "0.5° → 20°, repeat": "loop",
+    "there and back once": "once",
+}
+
+
+class ThetaPlayer(pn.viewable.Viewer):
+    """Play/Pause button, speed and loop selects, driving ``state.theta_L_deg``.
+
+    Outside a server session (scripts, tests, the benchmark) nothing runs on its own:
+    :meth:`step` advances one frame."""
+
+    fps = param.Selector(objects=SPEEDS_FPS, default=10, label="Speed")
+    loop = param.Selector(objects=LOOPS, default="reflect", label="At the ends")
+    playing = param.Boolean(default=False, doc="Whether the animation runs.")
+
+    def __init__(self, state: param.Parameterized, width: int = 310, **params: Any) -> None:
+        super().__init__(**params)
+        self.state = state
+        self.index = 0
+        self.direction = 1
+        self.frames_played = 0
+        self._driving = False
+        self._callback = None
+        self.button = pn.widgets.Toggle.from_param(
+            self.param.playing,
+            label="▶ Play θ_L",
+            color="primary",
+            width=width // 2 - 5,
+            css_classes=["play-button"],
+        )
+        self.speed_select = pn.widgets.Select.from_param(
+            self.param.fps, width=width // 2 - 5, css_classes=["play-speed"]
+        )
+        self.loop_select = pn.widgets.Select.from_param(
+            self.param.loop, width=width - 10, css_classes=["play-loop"]
+        )
+        self.param.watch(self._on_playing, "playing")
+        self.param.watch(self._on_fps, "fps")
+        state.param.watch(self._on_state, [p for p in state.param if p not in ("name",)])
+        self._layout = pn.Column(
+            pn.Row(self.button, self.speed_select, margin=0),
+            self.loop_select,
+            margin=0,
+            css_classes=["theta-player"],
+        )
+
+    def __panel__(self) -> pn.viewable.Viewable:
+        return self._layout
+
+    # ------------------------------------------------------------------------------ control
+    def play(self) -> None:
+        self.playing = True
+
+    def stop(self) -> None:
+        """Stop after the frame shown (θ_L stays where it is)."""
+        self.playing = False
+
+    def _on_playing(self, event) -> None:
+        self.button.label = "⏸ Pause" if event.new else "▶ Play θ_L"
+        if event.new:
+            self._start_from(self.state.theta_L_deg)
+            self._schedule()
+        else:
+            self._unschedule()
+
+    def _on_fps(self, event) -> None:
+        if self.playing:
+            self._unschedule()
+            self._schedule()
+
+    def _on_state(self, *events) -> None:
+        if self._driving or not self.playing:
+            return
+        if all(e.name == "last_design" for e in events):  # a redraw, not a control
+            return
+        self.stop()
+
+    def _start_from(self, theta_deg: float) -> None:
+        """Continue from the frame nearest the current θ_L, upwards (down from the top)."""
+        t = theta_deg if math.isfinite(theta_deg) else FRAMES_DEG[0]
+        self.index = int(np.argmin(np.abs(np.asarray(FRAMES_DEG) - t)))
+        at_top = self.index == len(FRAMES_DEG) - 1
+        self.direction = -1 if at_top and self.loop != "loop" else 1
+
+    def _schedule(self) -> None:
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None or self._callback is not None:
+            return
+        self._callback = pn.state.add_periodic_callback(self.step, period=int(1000 / self.fps))
+
+    def _unschedule(self) -> None:
+        cb, self._callback = self._callback, None
+        if cb is not None:
+            cb.stop()
+
+    # ------------------------------------------------------------------------------ frames
+    def next_index(self) -> int | None:
+        """The frame after the current one under the loop policy; None: the end (once)."""
+        last = len(FRAMES_DEG) - 1
+        i = self.index + self.direction
+        if 0 <= i <= last:
+            return i
+        if self.loop == "loop":
+            return 0 if self.direction > 0 else last
+        if self.loop == "once" and self.direction < 0:
+            return None
+        self.direction = -self.direction
+        return self.index + self.direction
+
+    def step(self) -> None:
+        """Show the next frame (or stop at the end of a single run)."""
+        if not self.playing:
+            self._unschedule()
+            return
+        i = self.next_index()
+        if i is None:
+            self.stop()
+            return
+        self.index = i
+        self._driving = True
+        try:
+            self.state.theta_L_deg = FRAMES_DEG[i]
+        finally:
+            self._driving = False
+        self.frames_played += 1

@@ -1,0 +1,221 @@
+"""The "Report" download: one self-contained HTML file of the design shown.
+
+It holds the Design tab's plots (a fresh :class:`~app.plots.Plots` drawn from the same
+solution, so the live session's figures are never moved into another document), the results
+table, the parameters against the preset's, the model options and the model's cautions;
+its title is the date and what differs from the preset. BokehJS is inlined (``INLINE``
+resources), so the file opens offline; every text is HTML-escaped. Units: mm, kN, bar, deg.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import html
+import math
+from collections.abc import Sequence
+
+from bokeh.embed import file_html
+from bokeh.resources import INLINE
+from jinja2 import Template
+
+from tire2d_core.model.params import PRESET_TITLES, PRESETS, parameter_specs
+
+from .design import Design
+from .figure_access import describe_figures
+from .plots import Plots
+
+__all__ = ["report_html", "preset_differences", "report_filename", "RESULT_ROWS"]
+
+#: results table: (label, Solution attribute, factor from SI, unit)
+RESULT_ROWS: tuple[tuple[str, str, float, str], ...] = (
+    ("Deflection D", "deflection", 1e3, "mm"),
+    ("Vertical load F", "load", 1e-3, "kN"),
+    ("Structural load F_s", "load_structural", 1e-3, "kN"),
+    ("P* (N(θ_L) = 0)", "p_star", 1e-5, "bar"),
+    ("Bifurcation angle θ_S", "theta_s_deg", 1.0, "deg"),
+    ("Contact length", "contact_length", 1e3, "mm"),
+    ("Counter-deflection (top)", "counter_deflection", 1e3, "mm"),
+    ("Mean contact pressure", "mean_pressure", 1e-5, "bar"),
+    ("Peak contact pressure", "peak_pressure", 1e-5, "bar"),
+    ("Edge belt force N(θ_L)", "N_edge", 1e-3, "kN"),
+)
+#: the model options of a preset as loaded (Reset)
+DEFAULT_OPTIONS = {"theta_L_deg": 10.0, "m": None, "corrected": True, "sidewall_law": "bilinear"}
+
+_TEMPLATE = Template(
+    """{% from macros import embed %}<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{{ title | e }}</title>
+<style>
+body{font-family:system-ui,sans-serif;margin:16px 24px;color:#222}
+h1{font-size:20px;margin:0 0 4px} h2{font-size:16px;margin:18px 0 6px}
+table{border-collapse:collapse;font-size:13px} td,th{padding:2px 8px;border-bottom:1px solid #ddd;
+text-align:left} td.v{text-align:right;font-family:monospace}
+.figs{display:flex;flex-wrap:wrap;gap:12px} .note{color:#555;font-size:12px}
+</style>
+{{ bokeh_css }}{{ bokeh_js }}</head><body>
+{{ header }}
+<div class="figs">
+{% for root in roots %}<div class="fig">{{ embed(root) }}</div>{% endfor %}
+</div>
+{{ tables }}
+{{ plot_script }}
+</body></html>"""
+)
+
+
+def _e(text: object) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _num(x: float, digits: int = 4) -> str:
+    """``digits`` significant digits, plain notation for everyday sizes."""
+    if x is None or not math.isfinite(x):
+        return "—"
+    if x == 0:
+        return "0"
+    mag = math.floor(math.log10(abs(x)))
+    if -4 <= mag < 7:
+        return f"{x:.{max(digits - 1 - mag, 0)}f}"
+    return f"{x:.{digits - 1}e}"
+
+
+def _series(m: int | None) -> str:
+    return "converged" if m is None else f"m = {m}"
+
+
+def preset_differences(design: Design, preset_key: str) -> list[str]:
+    """What differs from the preset as loaded (θ_L = 10°, converged, corrected, bilinear),
+    in display units; empty when nothing does."""
+    base = PRESETS[preset_key]
+    out = []
+    for spec in parameter_specs():
+        a, b = getattr(design.params, spec.name), getattr(base, spec.name)
+        if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300):
+            unit = f" {spec.display_unit}" if spec.display_unit else ""
+            out.append(
+                f"{spec.symbol} = {_num(spec.to_display(a), 4)}{unit} "
+                f"(preset {_num(spec.to_display(b), 4)})"
+            )
+    if not math.isclose(design.theta_L_deg, DEFAULT_OPTIONS["theta_L_deg"]):
+        out.append(f"θ_L = {_num(design.theta_L_deg, 4)}°")
+    if design.m != DEFAULT_OPTIONS["m"]:
+        out.append(f"series {_series(design.m)}")
+    if design.corrected != DEFAULT_OPTIONS["corrected"]:
+        out.append("P* correction off")
+    if design.sidewall_law != DEFAULT_OPTIONS["sidewall_law"]:
+        out.append(f"{design.sidewall_law} sidewall law")
+    return out
+
+
+def report_title(design: Design, preset_key: str, day: dt.date) -> str:
+    diffs = preset_differences(design, preset_key)
+    what = f"{preset_key}" + (f" with {', '.join(diffs)}" if diffs else " (as preset)")
+    return f"tire2d report {day.isoformat()}: {what}"
+
+
+def report_filename(day: dt.date | None = None) -> str:
+    return f"tire2d_report_{(day or dt.date.today()).isoformat()}.html"
+
+
+def _table(head: Sequence[str], rows: Sequence[Sequence[str]], css: str) -> str:
+    """An HTML table of already-escaped cells: a name, values, a unit."""
+    th = "".join(f"<th>{h}</th>" for h in head)
+    body = "".join(
+        "<tr>"
+        + "".join(
+            f"<td{' class=v' if 0 < k < len(r) - 1 else ''}>{c}</td>" for k, c in enumerate(r)
+        )
+        + "</tr>"
+        for r in rows
+    )
+    return f"<table class='{css}'><tr>{th}</tr>{body}</table>"
+
+
+def report_html(
+    design: Design,
+    sol,
+    curve,
+    preset_key: str,
+    *,
+    mag: int = 1,
+    pins: Sequence[tuple[object, str]] = (),
+    notes: Sequence[str] = (),
+    day: dt.date | None = None,
+) -> str:
+    """The whole report as one HTML document (inline BokehJS; opens offline).
+
+    ``sol``/``curve`` are the design's :class:`~tire2d_core.Solution` and load curve,
+    ``pins`` the pinned designs' ``(curve, label)``, ``notes`` further cautions to list."""
+    day = day or dt.date.today()
+    plots = Plots()
+    plots.update_solution(sol, mag)
+    plots.update_curves(curve, sol, list(pins))
+    describe_figures(plots)
+    plots.fields_column.name = "fields_column"
+    roots = [
+        plots.fig_shape,
+        plots.fig_pressure,
+        plots.fields_column,
+        plots.fig_curve_D,
+        plots.fig_curve_c,
+    ]
+    title = report_title(design, preset_key, day)
+    diffs = preset_differences(design, preset_key)
+    header = (
+        f"<h1 data-q='title'>{_e(title)}</h1>"
+        f"<div class='note'>Preset: {_e(PRESET_TITLES.get(preset_key, preset_key))}. "
+        f"Made with the tire2d dashboard on {_e(day.isoformat())}; analytical 2-D model "
+        "after T. R. Lewis. Units: mm, kN, bar, deg.</div>"
+        "<h2>Differences from the preset</h2>"
+        + (
+            "<ul>" + "".join(f"<li>{_e(d)}</li>" for d in diffs) + "</ul>"
+            if diffs
+            else "<p>None: the preset as loaded.</p>"
+        )
+    )
+    results = [
+        (_e(label), _e(_num(getattr(sol, attr) * k)), _e(unit))
+        for label, attr, k, unit in RESULT_ROWS
+    ]
+    results.append(("Sidewall regions", _e(", ".join(sol.region_kinds)), ""))
+    base = PRESETS[preset_key]
+    params = []
+    for spec in parameter_specs():
+        v, b = getattr(design.params, spec.name), getattr(base, spec.name)
+        params.append(
+            (
+                _e(f"{spec.label} ({spec.symbol})"),
+                _e(_num(spec.to_display(v), 6)),
+                _e(_num(spec.to_display(b), 6)),
+                _e(spec.display_unit),
+            )
+        )
+    options = [
+        (_e("Contact half-angle θ_L"), _e(_num(design.theta_L_deg, 6)), _e("deg")),
+        (_e("Contact-pressure series"), _e(_series(design.m)), ""),
+        (_e("P* correction (thesis §2.6)"), "on" if design.corrected else "off", ""),
+        (_e("Sidewall law"), _e(design.sidewall_law), ""),
+        (_e("Display magnification (deformed belt)"), _e(f"×{mag}"), ""),
+    ]
+    cautions = [*getattr(sol, "warnings", ()), *notes]
+    tables = (
+        f"<h2>Results at θ_L = {_e(_num(design.theta_L_deg, 4))}°</h2>"
+        + _table(("quantity", "value", "unit"), results, "results")
+        + "<h2>Parameters</h2>"
+        + _table(("parameter", "value", "preset", "unit"), params, "params")
+        + "<h2>Model options</h2>"
+        + _table(("option", "value", ""), options, "options")
+        + "<h2>Cautions</h2>"
+        + (
+            "<ul class='cautions'>" + "".join(f"<li>{_e(c)}</li>" for c in cautions) + "</ul>"
+            if cautions
+            else "<p>None: the solution is within the model's assumptions.</p>"
+        )
+    )
+    return file_html(
+        roots,
+        resources=INLINE,
+        title=title,
+        template=_TEMPLATE,
+        template_variables={"header": header, "tables": tables},
+    )

@@ -358,6 +358,7 @@ class Dashboard(pn.viewable.Viewer):
         self.tabs.param.watch(lambda event: self.player.stop(), "active")
         self._on_tab()
         toggle = collapsible(sidebar, closed=self.mode == PRESENT)
+        header.width -= toggle.width + 20  # the button sits before it
         if self.mode == PRESENT:
             header.object = "<div style='font-size:18px;font-weight:700'>tire2d</div>"
             header.width = 100
@@ -367,7 +368,7 @@ class Dashboard(pn.viewable.Viewer):
             margin=0,
             css_classes=["page"],
         )
-        fit_narrow_screens(self._layout)
+        fit_narrow_screens(self._layout, keep=[sidebar])
         return self._layout
 
     def tab(self, title: str) -> Any:

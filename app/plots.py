@@ -34,7 +34,7 @@ REGION_STYLE = {
 }
 #: line dash and band hatch of each region kind (told apart without colour too)
 REGION_DASH = {"contact": "solid", "compression": "dashed", "tension": "dotdash"}
-REGION_HATCH = {"contact": " ", "compression": "/", "tension": "."}
+REGION_HATCH = {"contact": " ", "compression": "/", "tension": "\\"}
 #: display magnifications offered for the deformed shape
 MAGNIFICATIONS = (1, 2, 5, 10, 20, 50, 100)
 PIN_COLORS = ("#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf")

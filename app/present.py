@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import panel as pn
@@ -78,11 +79,18 @@ def projector_style(plots: Any) -> None:
     legend.update(ncols=1, location="top_left", label_text_font_size=f"{LEGEND_PX - 2}px")
     shape.add_layout(legend, "right")
     _enlarge(plots.fig_pressure, GRID_H)
-    n_h = (GRID_H - 40) // 3
+    n_h = (GRID_H - 50) // 3
+    short = ("N [kN]", "V [kN]", "M [N·m]")
     for k, f in enumerate((plots.fig_N, plots.fig_V, plots.fig_M)):
-        _enlarge(f, n_h + (40 if k == 2 else 0))
-        f.yaxis.axis_label_text_font_size = f"{TICK_PX - 1}px"
+        _enlarge(f, n_h + (20 if k == 0 else 30 if k == 2 else 0))
+        f.yaxis.axis_label = short[k]
+        f.min_border_left = 70
+        if k < 2:  # one θ axis, under M
+            f.xaxis.major_label_text_font_size = "0px"
+            f.xaxis.major_tick_line_width = 1
+        f.yaxis.axis_label_text_font_size = f"{TICK_PX - 3}px"
         f.yaxis.major_label_text_font_size = f"{TICK_PX - 3}px"
+        f.yaxis.ticker.desired_num_ticks = 3
     plots.fig_N.title.text_font_size = f"{TITLE_PX - 3}px"
     plots.fig_N.legend.visible = False  # the bands' colours are the belt plot's legend
     _enlarge(plots.fig_curve_D, GRID_H)
@@ -136,14 +144,49 @@ def collapsible(sidebar: pn.viewable.Viewable, closed: bool = False) -> pn.widge
     return button
 
 
-_WRAP_CSS = ":host { flex-wrap: wrap; max-width: 100%; }"
-_FIT_CSS = ":host { max-width: 100%; }"
+def _side_margins(obj: Any) -> int:
+    """Left + right margin of a Panel object [px] (``margin`` is 1, 2 or 4 numbers)."""
+    m = getattr(obj, "margin", 0) or 0
+    if isinstance(m, (int, float)):
+        return int(2 * m)
+    m = tuple(m)
+    return int(2 * m[1]) if len(m) == 2 else int(m[1] + m[3])
 
 
-def fit_narrow_screens(layout: pn.viewable.Viewable, wide_px: int = 600) -> None:
-    """Rows wrap, and elements wider than ``wide_px`` shrink to their container's width."""
-    for row in layout.select(pn.Row):
-        row.stylesheets = [*row.stylesheets, _WRAP_CSS]
-    for obj in layout.select(lambda o: (getattr(o, "width", None) or 0) > wide_px):
-        if isinstance(obj, (pn.pane.HTML, pn.pane.Markdown, pn.pane.Alert, pn.Card, pn.Column)):
-            obj.stylesheets = [*obj.stylesheets, _FIT_CSS]
+def _fit_css(obj: Any, extra: str = "") -> str:
+    """Below :data:`NARROW_PX`: Panel writes a fixed width and min-width on an element (and
+    on a pane's inner div); let it shrink to its container's width less its own margins."""
+    return (
+        f"@media (max-width: {NARROW_PX}px) {{ "
+        f":host {{ max-width: calc(100% - {_side_margins(obj)}px) !important; "
+        f"min-width: 0 !important; {extra} }} "
+        ":host > div { max-width: 100%; min-width: 0 !important; } }"
+    )
+
+
+def _width(obj: Any) -> int:
+    if isinstance(obj, pn.pane.Bokeh):
+        return getattr(obj.object, "width", None) or 0
+    return getattr(obj, "width", None) or 0
+
+
+def fit_narrow_screens(
+    layout: pn.viewable.Viewable, keep: Sequence[Any] = (), wide_px: int = 600
+) -> None:
+    """Below :data:`NARROW_PX` of window width, rows wrap and columns shrink to their
+    container's width; wide text shrinks and wide figures scroll inside their box (a canvas
+    cannot shrink), so the page never overflows the window. ``keep``: parts left as they are
+    (the sidebar, narrow already)."""
+    kept = {id(o) for part in keep for o in part.select()}
+    for obj in layout.select(lambda o: isinstance(o, pn.layout.ListPanel)):
+        if id(obj) in kept:
+            continue
+        wrap = "flex-wrap: wrap;" if isinstance(obj, pn.Row) else ""
+        obj.stylesheets = [*obj.stylesheets, _fit_css(obj, wrap)]
+    for obj in layout.select(lambda o: _width(o) > wide_px):
+        if id(obj) in kept:
+            continue
+        if isinstance(obj, pn.pane.Bokeh):
+            obj.stylesheets = [*obj.stylesheets, _fit_css(obj, "overflow-x: auto;")]
+        elif isinstance(obj, (pn.pane.HTML, pn.pane.Markdown, pn.Card, pn.Tabs)):
+            obj.stylesheets = [*obj.stylesheets, _fit_css(obj)]

@@ -3,8 +3,8 @@
 It holds the Design tab's plots (a fresh :class:`~app.plots.Plots` drawn from the same
 solution, so the live session's figures are never moved into another document), the results
 table, the parameters against the preset's, the model options and the model's cautions;
-its title is the date and what differs from the preset. BokehJS is inlined (``INLINE``
-resources), so the file opens offline; every text is HTML-escaped. Units: mm, kN, bar, deg.
+its title is the date and what differs from the preset. BokehJS is inlined, so the file
+opens offline; every text is HTML-escaped. Units: mm, kN, bar, deg.
 """
 
 from __future__ import annotations
@@ -14,9 +14,8 @@ import html
 import math
 from collections.abc import Sequence
 
-from bokeh.embed import file_html
-from bokeh.resources import INLINE
-from jinja2 import Template
+from bokeh.embed import components
+from bokeh.resources import Resources
 
 from tire2d_core.model.params import PRESET_TITLES, PRESETS, parameter_specs
 
@@ -42,25 +41,23 @@ RESULT_ROWS: tuple[tuple[str, str, float, str], ...] = (
 #: the model options of a preset as loaded (Reset)
 DEFAULT_OPTIONS = {"theta_L_deg": 10.0, "m": None, "corrected": True, "sidewall_law": "bilinear"}
 
-_TEMPLATE = Template(
-    """{% from macros import embed %}<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{{ title | e }}</title>
-<style>
+#: BokehJS itself, inline (the figures use no widget, table or MathJax models). Only its raw
+#: code: with Panel imported, Bokeh's resources also list Panel's models' external scripts
+#: (a module shim on the server), which an offline file cannot load.
+_BOKEH_JS = Resources(mode="inline", components=["bokeh"])
+
+
+def _inline_bokeh_js() -> str:
+    return "".join(f"<script>{js}</script>" for js in _BOKEH_JS.js_raw)
+
+
+_STYLE = """
 body{font-family:system-ui,sans-serif;margin:16px 24px;color:#222}
 h1{font-size:20px;margin:0 0 4px} h2{font-size:16px;margin:18px 0 6px}
 table{border-collapse:collapse;font-size:13px} td,th{padding:2px 8px;border-bottom:1px solid #ddd;
 text-align:left} td.v{text-align:right;font-family:monospace}
 .figs{display:flex;flex-wrap:wrap;gap:12px} .note{color:#555;font-size:12px}
-</style>
-{{ bokeh_css }}{{ bokeh_js }}</head><body>
-{{ header }}
-<div class="figs">
-{% for root in roots %}<div class="fig">{{ embed(root) }}</div>{% endfor %}
-</div>
-{{ tables }}
-{{ plot_script }}
-</body></html>"""
-)
+"""
 
 
 def _e(text: object) -> str:
@@ -212,10 +209,11 @@ def report_html(
             else "<p>None: the solution is within the model's assumptions.</p>"
         )
     )
-    return file_html(
-        roots,
-        resources=INLINE,
-        title=title,
-        template=_TEMPLATE,
-        template_variables={"header": header, "tables": tables},
+    script, divs = components(roots)
+    return (
+        "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
+        f"<title>{_e(title)}</title><style>{_STYLE}</style>{_inline_bokeh_js()}</head>"
+        f"<body>{header}<div class='figs'>"
+        + "".join(f"<div class='fig'>{d}</div>" for d in divs)
+        + f"</div>{tables}{script}</body></html>"
     )

@@ -73,7 +73,7 @@ class ParamControl:
         scale_note = " · log scale" if self.log else ""
         self.label = pn.pane.HTML(
             f"<span style='font-size:12.5px'>{spec.label}</span>"
-            f"<span style='font-size:11px;color:#777'>{scale_note}</span>",
+            f"<span style='font-size:11px;color:#555'>{scale_note}</span>",
             margin=(4, 5, 0, 5),
             width=width - 105,
             css_classes=[f"label-{spec.name}"],

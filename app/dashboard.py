@@ -31,11 +31,11 @@ from tire2d_core.model.params import (
 )
 from tire2d_core.model.results import REGION_CODES
 
+from .accessibility import describe_figures, install_page_access, readable_code
 from .controls import ParamControl, round_sig
 from .design import Design, cached_curve, cached_solve, m_choices
 from .design_space import DesignSpace
 from .fe_check import FECheck
-from .figure_access import describe_figures
 from .fit_tab import FitTab
 from .player import ThetaPlayer
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
@@ -163,6 +163,7 @@ class Dashboard(pn.viewable.Viewer):
         self.refresh(notices=notices)
         if in_server:
             pn.state.onload(self.local_stylesheets)
+            install_page_access(doc, self.slider_names())
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -369,7 +370,15 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["page"],
         )
         fit_narrow_screens(self._layout, keep=[sidebar])
+        readable_code(self._layout)
         return self._layout
+
+    def slider_names(self) -> dict[str, str]:
+        """Accessible name of each sidebar slider, by its CSS class."""
+        return {
+            f"slider-{ctl.spec.name}": f"{ctl.spec.label} ({ctl.spec.symbol})"
+            for ctl in (*self.controls.values(), self.theta_control)
+        }
 
     def tab(self, title: str) -> Any:
         """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space")."""
@@ -734,8 +743,10 @@ class Dashboard(pn.viewable.Viewer):
     ) -> str:
         p = design.params
         kinds = [k for k in sol.region_kinds]
-        region_text = ", ".join(
-            f"<span style='color:{REGION_STYLE[k][0]}'>{k}</span>" for k in kinds
+        region_text = ", ".join(  # a colour swatch, the name in dark text (contrast)
+            f"<span style='display:inline-block;width:9px;height:9px;margin-right:3px;"
+            f"background:{REGION_STYLE[k][0]}'></span>{k}"
+            for k in kinds
         )
         n_switch = len(sol.switch_angles)
         rows = [

@@ -19,8 +19,8 @@ from bokeh.resources import Resources
 
 from tire2d_core.model.params import PRESET_TITLES, PRESETS, parameter_specs
 
+from .accessibility import describe_figures
 from .design import Design
-from .figure_access import describe_figures
 from .plots import Plots
 
 __all__ = ["report_html", "preset_differences", "report_filename", "RESULT_ROWS"]

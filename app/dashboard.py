@@ -191,6 +191,7 @@ class Dashboard(pn.viewable.Viewer):
             width=w,
         )
         self.player = ThetaPlayer(st, width=w)
+        self.player.pace_by(self.plots.point)  # the θ_L marker moves with every frame
         self.mag_select = pn.widgets.Select.from_param(
             st.param.mag, width=w, css_classes=["mag-select"]
         )

@@ -1,25 +1,37 @@
 """Play θ_L: animate the contact half-angle from 0.5° to 20° and back, every plot following.
 
-:class:`ThetaPlayer` steps ``state.theta_L_deg`` through :data:`FRAMES_DEG` on a periodic
-callback of the server session (Panel's ``Player`` widget is not used: its buttons carry only
-icons, no accessible names, and it runs its clock in the browser, which keeps sending frames
-to a server that may lag). Each frame is one state change, so the dashboard redraws it like a
-slider move (one solve, one message; a frame that arrives while the last is being drawn
-merges into it). Any change of the state that the player did not make (a slider, a number
-box, a select, the preset, Reset, applied fitted values) stops it, and so does :meth:`stop`,
-which the dashboard calls for its other controls (pin, tabs).
+:class:`ThetaPlayer` steps ``state.theta_L_deg`` through :data:`FRAMES_DEG` from the server
+session (Panel's ``Player`` widget is not used: its buttons carry only icons, no accessible
+names, and it runs its clock in the browser, which keeps sending frames to a server that may
+lag). Each frame is one state change, so the dashboard redraws it like a slider move (one
+solve, one message). The next frame is scheduled once the browser has applied the last one
+(:meth:`ThetaPlayer.pace_by`: a figure source that every frame changes reports back), one frame
+interval after the last began but never sooner than :data:`IDLE_MS` after that report. So a
+slow machine or browser gets fewer frames per second instead of a growing queue of frames,
+and the page answers the user's next input at once. (Without a browser to report, e.g. under
+a test, the next frame follows the server's redraw.)
+
+Any change of the state that the player did not make (a slider, a number box, a select, the
+preset, Reset, applied fitted values) stops it, and so does :meth:`stop`, which the dashboard
+calls for its other controls (pin, tabs). A frame whose design cannot be drawn (an invalid
+input) is the last: no redraw, no next frame.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from typing import Any
 
 import numpy as np
 import panel as pn
 import param
+from bokeh.models import ColumnDataSource, CustomJS
 
-__all__ = ["ThetaPlayer", "FRAMES_DEG", "SPEEDS_FPS", "LOOPS"]
+__all__ = ["ThetaPlayer", "FRAMES_DEG", "SPEEDS_FPS", "LOOPS", "IDLE_MS"]
+
+#: least time between a frame's redraw and the next frame [ms]
+IDLE_MS = 40
 
 #: θ_L of the frames [deg]: 0.5° to 20° in steps of 0.5° (the load curves' range)
 FRAMES_DEG: tuple[float, ...] = tuple(float(x) for x in np.round(np.arange(0.5, 20.01, 0.5), 6))
@@ -51,6 +63,12 @@ class ThetaPlayer(pn.viewable.Viewer):
         self.frames_played = 0
         self._driving = False
         self._callback = None
+        self._doc = None
+        self._t_frame = 0.0
+        self._paced = False
+        #: the browser's count of frames applied (see pace_by)
+        self.ack = ColumnDataSource(data={"frame": [0]}, name="player_ack")
+        self.ack.on_change("data", self._on_ack)
         self.button = pn.widgets.Toggle.from_param(
             self.param.playing,
             label="▶ Play θ_L",
@@ -65,7 +83,6 @@ class ThetaPlayer(pn.viewable.Viewer):
             self.param.loop, width=width - 10, css_classes=["play-loop"]
         )
         self.param.watch(self._on_playing, "playing")
-        self.param.watch(self._on_fps, "fps")
         state.param.watch(self._on_state, [p for p in state.param if p not in ("name",)])
         self._layout = pn.Column(
             pn.Row(self.button, self.speed_select, margin=0),
@@ -89,21 +106,35 @@ class ThetaPlayer(pn.viewable.Viewer):
         self.button.label = "⏸ Pause" if event.new else "▶ Play θ_L"
         if event.new:
             self._start_from(self.state.theta_L_deg)
-            self._schedule()
+            self._schedule(0)
         else:
             self._unschedule()
-
-    def _on_fps(self, event) -> None:
-        if self.playing:
-            self._unschedule()
-            self._schedule()
 
     def _on_state(self, *events) -> None:
         if self._driving or not self.playing:
             return
-        if all(e.name == "last_design" for e in events):  # a redraw, not a control
+        if all(e.name == "last_design" for e in events):  # a frame was drawn
+            if not self._paced:
+                self._next_frame()
             return
         self.stop()
+
+    def pace_by(self, source: Any) -> None:
+        """Take the next frame only once the browser has applied the last: ``source`` (a
+        Bokeh ColumnDataSource that every frame changes) reports each change back."""
+        source.js_on_change(
+            "data",
+            CustomJS(args={"ack": self.ack}, code="ack.data = {frame: [ack.data.frame[0] + 1]};"),
+        )
+        self._paced = True
+
+    def _on_ack(self, attr, old, new) -> None:
+        if self.playing and self._callback is None:
+            self._next_frame()
+
+    def _next_frame(self) -> None:
+        elapsed = (time.perf_counter() - self._t_frame) * 1e3
+        self._schedule(max(1000 / self.fps - elapsed, IDLE_MS))
 
     def _start_from(self, theta_deg: float) -> None:
         """Continue from the frame nearest the current θ_L, upwards (down from the top)."""
@@ -112,16 +143,25 @@ class ThetaPlayer(pn.viewable.Viewer):
         at_top = self.index == len(FRAMES_DEG) - 1
         self.direction = -1 if at_top and self.loop != "loop" else 1
 
-    def _schedule(self) -> None:
-        doc = pn.state.curdoc
-        if doc is None or doc.session_context is None or self._callback is not None:
+    def _schedule(self, delay_ms: float) -> None:
+        doc = pn.state.curdoc or self._doc
+        if doc is None or doc.session_context is None:
             return
-        self._callback = pn.state.add_periodic_callback(self.step, period=int(1000 / self.fps))
+        self._unschedule()
+        self._doc = doc
+        self._callback = doc.add_timeout_callback(self._timed_step, int(delay_ms))
 
     def _unschedule(self) -> None:
         cb, self._callback = self._callback, None
         if cb is not None:
-            cb.stop()
+            try:
+                self._doc.remove_timeout_callback(cb)
+            except ValueError:  # it has run already
+                pass
+
+    def _timed_step(self) -> None:
+        self._callback = None
+        self.step()
 
     # ------------------------------------------------------------------------------ frames
     def next_index(self) -> int | None:
@@ -140,13 +180,13 @@ class ThetaPlayer(pn.viewable.Viewer):
     def step(self) -> None:
         """Show the next frame (or stop at the end of a single run)."""
         if not self.playing:
-            self._unschedule()
             return
         i = self.next_index()
         if i is None:
             self.stop()
             return
         self.index = i
+        self._t_frame = time.perf_counter()
         self._driving = True
         try:
             self.state.theta_L_deg = FRAMES_DEG[i]

@@ -13,9 +13,9 @@ import panel as pn
 import pytest
 from bokeh.models import SaveTool
 
+from app.accessibility import FIGURE_LABELS, figures_of
 from app.dashboard import Dashboard
 from app.design import Design, cached_curve, cached_solve
-from app.accessibility import FIGURE_LABELS, figures_of
 from app.player import FRAMES_DEG
 from app.plots import REGION_DASH, REGION_STYLE
 from app.present import GRID_W

@@ -3,10 +3,10 @@
 Bokeh draws titles and axes on a canvas, which a screen reader cannot read, so each figure's
 element gets ``role="img"`` and an ``aria-label`` naming what it shows (:func:`describe_figures`).
 Some of Bokeh's and Panel's widgets render elements without an accessible name (the slider
-handles, the number boxes' spin buttons, checkboxes) and tab headers that the keyboard cannot
-reach; :func:`install_page_access` adds a small script to the session's page that names them
-(from :data:`SLIDER_NAMES` and the widget's own label), takes the spin buttons out of the Tab
-order (the arrow keys step the box) and makes the tab headers focusable (Enter/Space opens).
+handles, the number boxes' spin buttons, checkboxes) and tab headers that Enter does not open;
+:func:`install_page_access` adds a small script to the session's page that names them
+(slider names from the dashboard, else the widget's own label), takes the spin buttons
+out of the Tab order (the arrow keys step the box) and opens a focused tab header with Enter.
 The region colours are Okabe–Ito's vermillion, blue and bluish green (distinct under red–green
 colour blindness, checked in the tests) and the regions also differ by dash
 (:data:`app.plots.REGION_DASH`).
@@ -96,7 +96,8 @@ function fix(el) {
   } else if (el.tagName === 'INPUT' && el.type === 'checkbox' && !el.hasAttribute('aria-label')) {
     const text = (el.parentElement && el.parentElement.textContent || '').trim();
     el.setAttribute('aria-label', text || 'checkbox');
-  } else if (el.classList && el.classList.contains('bk-tab') && !el.hasAttribute('tabindex')) {
+  } else if (el.classList && el.classList.contains('bk-tab') && !el.dataset.keys) {
+    el.dataset.keys = 'enter';
     el.setAttribute('tabindex', '0');
     el.setAttribute('role', 'tab');
     el.addEventListener('keydown', (ev) => {

@@ -370,7 +370,9 @@ class Plots:
             data[kind] = np.where(m, y, np.nan)
         self.shape.data = data
         circ = np.linspace(-math.pi, math.pi, 241)
-        self.circle.data = {"x": R_i * np.sin(circ) * 1e3, "y": -R_i * np.cos(circ) * 1e3}
+        if getattr(self, "_circle_R", None) != R_i:  # unchanged while only θ_L moves
+            self._circle_R = R_i
+            self.circle.data = {"x": R_i * np.sin(circ) * 1e3, "y": -R_i * np.cos(circ) * 1e3}
         yg = (-R_i + mag * (sol.ground_y + R_i)) * 1e3
         half = 1.15 * R_i * 1e3
         self.ground.data = {
@@ -432,18 +434,24 @@ class Plots:
             src.data = {"x0": strips[kind][0], "x1": strips[kind][1]}
 
     def update_curves(self, curve, sol, pins: list[tuple[object, str]]) -> None:
-        """Current load curve, the θ_L marker, and the pinned designs' curves."""
-        self.curve.data = {
-            "D": curve.deflection * 1e3,
-            "c": curve.counter_deflection * 1e3,
-            "F": curve.load * 1e-3,
-            "t": curve.theta_L_deg,
-        }
+        """Current load curve, the θ_L marker, and the pinned designs' curves. Curves already
+        shown (the same cached curve objects: only θ_L moved, e.g. playing θ_L) are not sent
+        again."""
         self.point.data = {
             "D": [sol.deflection * 1e3],
             "c": [sol.counter_deflection * 1e3],
             "F": [sol.load * 1e-3],
             "t": [sol.theta_L_deg],
+        }
+        shown = (curve, tuple(pins))
+        if shown == getattr(self, "_curves_shown", None):
+            return
+        self._curves_shown = shown
+        self.curve.data = {
+            "D": curve.deflection * 1e3,
+            "c": curve.counter_deflection * 1e3,
+            "F": curve.load * 1e-3,
+            "t": curve.theta_L_deg,
         }
         for k, src in enumerate(self.pins):
             if k < len(pins):

@@ -96,13 +96,16 @@ function fix(el) {
   } else if (el.tagName === 'INPUT' && el.type === 'checkbox' && !el.hasAttribute('aria-label')) {
     const text = (el.parentElement && el.parentElement.textContent || '').trim();
     el.setAttribute('aria-label', text || 'checkbox');
-  } else if (el.classList && el.classList.contains('bk-tab') && !el.dataset.keys) {
-    el.dataset.keys = 'enter';
-    el.setAttribute('tabindex', '0');
-    el.setAttribute('role', 'tab');
-    el.addEventListener('keydown', (ev) => {
-      if (ev.key === 'Enter' || ev.key === ' ') { ev.preventDefault(); el.click(); }
-    });
+  } else if (el.classList && el.classList.contains('bk-tab')) {
+    el.setAttribute('aria-selected', String(el.classList.contains('bk-active')));
+    if (!el.dataset.keys) {
+      el.dataset.keys = 'enter';
+      if (el.parentElement) el.parentElement.setAttribute('role', 'tablist');
+      el.setAttribute('role', 'tab');
+      el.addEventListener('keydown', (ev) => {
+        if (ev.key === 'Enter' || ev.key === ' ') { ev.preventDefault(); el.click(); }
+      });
+    }
   }
 }
 function walk(node) {

@@ -33,12 +33,23 @@ from tire2d_core.model.params import (
 )
 from tire2d_core.model.results import REGION_CODES
 
+from .accessibility import describe_figures, install_page_access, readable_code
 from .controls import ParamControl, round_sig
 from .design import Design, cached_curve, cached_solve, m_choices, reachable_range
 from .design_space import DesignSpace
 from .fe_check import FECheck
 from .fit_tab import FitTab
+from .player import ThetaPlayer
 from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
+from .present import (
+    PRESENT,
+    collapsible,
+    fit_narrow_screens,
+    mode_from_query,
+    projector_grid,
+    projector_style,
+)
+from .report import report_filename, report_html
 from .sensitivity_tab import SensitivityTab
 from .sidewall_tab import SidewallTab
 from .state import (
@@ -149,7 +160,13 @@ class Dashboard(pn.viewable.Viewer):
         if in_server:
             self._local_dist_url(doc)
         self.plots = Plots()
-        notices = self._apply_query(self._session_query() if query is None else query)
+        describe_figures(self.plots)
+        query = self._session_query() if query is None else query
+        #: "present" (projector mode, ``?mode=present``) or "" (the normal layout)
+        self.mode, mode_notices = mode_from_query(query)
+        if self.mode == PRESENT:
+            projector_style(self.plots)
+        notices = ["URL: " + n for n in mode_notices] + self._apply_query(query)
         self.plots.set_units(self.state.units)
         self._build_widgets()
         self.state.param.watch(self._on_state, list(DesignState.DESIGN_PARAMETERS))
@@ -159,6 +176,7 @@ class Dashboard(pn.viewable.Viewer):
         self.refresh(notices=notices)
         if in_server:
             pn.state.onload(self.local_stylesheets)
+            install_page_access(doc, self.slider_names())
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -207,6 +225,8 @@ class Dashboard(pn.viewable.Viewer):
             "", width=w, margin=(0, 5), css_classes=["reach-note"], visible=False
         )
         self._show_prescribed()
+        self.player = ThetaPlayer(st, width=w)
+        self.player.pace_by(self.plots.point)  # the θ_L marker moves with every frame
         self.mag_select = pn.widgets.Select.from_param(
             st.param.mag, width=w, css_classes=["mag-select"]
         )
@@ -231,6 +251,7 @@ class Dashboard(pn.viewable.Viewer):
             description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).",
         )
         self.pin_button.on_click(self.pin)
+        self.pin_button.on_click(lambda event: self.player.stop())
         self.pins_column = pn.Column(margin=0, css_classes=["pins"])
         self.download_fields = pn.widgets.FileDownload(
             callback=self.fields_csv,
@@ -262,6 +283,17 @@ class Dashboard(pn.viewable.Viewer):
             width=200,
             css_classes=["download-json"],
             embed=False,
+        )
+        self.download_report = pn.widgets.FileDownload(
+            callback=self.report,
+            filename=report_filename(),
+            label="Report (HTML: plots, results, parameters)",
+            color="default",
+            width=310,
+            css_classes=["download-report"],
+            embed=False,
+            description="One self-contained HTML file of this design: the plots, the results "
+            "table, the parameters and the model options; opens offline.",
         )
         self.fe_check = FECheck(st, self.plots)
         #: the tabs after "Design": studies that start from the design in the sidebar
@@ -296,6 +328,7 @@ class Dashboard(pn.viewable.Viewer):
             self.prescribe_select,
             *(ctl.panel for ctl in self.prescribed_controls.values()),
             self.reach_note,
+            self.player,
             head("Belt and sidewall stiffnesses"),
             *stiff,
             head("Pressure and size"),
@@ -330,6 +363,7 @@ class Dashboard(pn.viewable.Viewer):
             self.downloads_head,
             pn.Row(self.download_fields, self.download_curve, margin=0),
             self.download_json,
+            self.download_report,
             margin=(5, 10),
             width=460,
         )
@@ -341,15 +375,25 @@ class Dashboard(pn.viewable.Viewer):
             margin=(5, 10),
             css_classes=["teaching-card"],
         )
-        design_tab = pn.Column(
-            self.status,
-            pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
-            pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
-            pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
-            self.fe_check,
-            teaching,
-            margin=0,
-        )
+        if self.mode == PRESENT:  # the four main plots first, on one 1280 x 720 screen
+            design_tab = pn.Column(
+                self.status,
+                projector_grid(figs),
+                pn.Row(pn.Column(self.card, pins_box, downloads), bokeh(figs["curve_c"])),
+                self.fe_check,
+                teaching,
+                margin=0,
+            )
+        else:
+            design_tab = pn.Column(
+                self.status,
+                pn.Row(bokeh(figs["shape"]), pn.Column(self.card, pins_box, downloads)),
+                pn.Row(bokeh(figs["pressure"]), bokeh(figs["fields"])),
+                pn.Row(bokeh(figs["curve_D"]), bokeh(figs["curve_c"])),
+                self.fe_check,
+                teaching,
+                margin=0,
+            )
         self.tabs = pn.Tabs(
             ("Design", design_tab),
             *self.studies.items(),
@@ -358,9 +402,29 @@ class Dashboard(pn.viewable.Viewer):
             css_classes=["main-tabs"],
         )
         self.tabs.param.watch(self._on_tab, "active")
+        self.tabs.param.watch(lambda event: self.player.stop(), "active")
         self._on_tab()
-        self._layout = pn.Row(sidebar, pn.Column(header, self.tabs, margin=0), margin=0)
+        toggle = collapsible(sidebar, closed=self.mode == PRESENT)
+        header.width -= toggle.width + 20  # the button sits before it
+        if self.mode == PRESENT:
+            header.object = "<div style='font-size:18px;font-weight:700'>tire2d</div>"
+            header.width = 100
+        self._layout = pn.Row(
+            sidebar,
+            pn.Column(pn.Row(toggle, header, margin=0), self.tabs, margin=0),
+            margin=0,
+            css_classes=["page"],
+        )
+        fit_narrow_screens(self._layout, keep=[sidebar])
+        readable_code(self._layout)
         return self._layout
+
+    def slider_names(self) -> dict[str, str]:
+        """Accessible name of each sidebar slider, by its CSS class."""
+        return {
+            f"slider-{ctl.spec.name}": f"{ctl.spec.label} ({ctl.spec.symbol})"
+            for ctl in (*self.controls.values(), self.theta_control)
+        }
 
     def tab(self, title: str) -> Any:
         """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space")."""
@@ -458,7 +522,7 @@ class Dashboard(pn.viewable.Viewer):
         base = PRESETS[st.preset].to_dict()
         values = st.si_values()
         options: dict[str, Any] = {}
-        known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset"}
+        known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset", "mode"}
         known |= {"prescribe", "load", "deflection", "units"}
         for key, text in query.items():
             if key not in known:
@@ -835,8 +899,10 @@ class Dashboard(pn.viewable.Viewer):
         units = self.state.units
         L, F, P, ang = (unit(si, units) for si in ("m", "N", "Pa", "rad"))
         kinds = [k for k in sol.region_kinds]
-        region_text = ", ".join(
-            f"<span style='color:{REGION_STYLE[k][0]}'>{k}</span>" for k in kinds
+        region_text = ", ".join(  # a colour swatch, the name in dark text (contrast)
+            f"<span style='display:inline-block;width:9px;height:9px;margin-right:3px;"
+            f"background:{REGION_STYLE[k][0]}'></span>{k}"
+            for k in kinds
         )
         n_switch = len(sol.switch_angles)
         rows = [
@@ -979,3 +1045,20 @@ class Dashboard(pn.viewable.Viewer):
     def design_json(self) -> io.StringIO:
         """The "Parameters + results JSON" download."""
         return io.StringIO(json.dumps(self.design_dict(), indent=2, allow_nan=False))
+
+    def report(self) -> io.StringIO:
+        """The "Report" download: one self-contained HTML file (app/report.py)."""
+        if self.last_result is None:
+            return io.StringIO("")
+        design, sol, curve = self.last_result
+        pins = [
+            (
+                cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
+                f"pin {k + 1}: {diff_text(p, design)}",
+            )
+            for k, p in enumerate(self.pins)
+        ]
+        self.download_report.filename = report_filename()
+        return io.StringIO(
+            report_html(design, sol, curve, self.state.preset, mag=self.state.mag, pins=pins)
+        )

@@ -9,7 +9,6 @@ import itertools
 import re
 
 import numpy as np
-import panel as pn
 import pytest
 from bokeh.models import SaveTool
 
@@ -20,6 +19,7 @@ from app.player import FRAMES_DEG
 from app.plots import REGION_DASH, REGION_STYLE
 from app.present import GRID_W
 from app.report import preset_differences, report_html
+from app.text import TextAlert
 from tire2d_core import preset, solve
 
 pytestmark = pytest.mark.timeout(300)
@@ -247,5 +247,6 @@ def test_projector_mode_four_plots_on_1280_by_720():
 def test_bad_mode_reported_as_text():
     d = Dashboard(query={"mode": "<b>big</b>"})
     assert d.mode == ""
-    assert "mode='&lt;b&gt;big&lt;/b&gt;' is not 'present'" in d.status.object
-    assert isinstance(d.status, pn.pane.Alert)
+    # the status box holds plain text and shows it as text (app.text.TextAlert)
+    assert "mode='<b>big</b>' is not 'present'" in d.status.object
+    assert isinstance(d.status, TextAlert)

@@ -101,7 +101,7 @@ def test_bad_inputs_are_messages_naming_the_box(dash, box, value, text):
     tab = dash.tab("Sidewall")
     before = tab.summary
     getattr(tab, box).value = value
-    assert tab.status.visible and text.replace(">", "&gt;") in tab.status.object
+    assert tab.status.visible and text in tab.status.object  # plain text (TextAlert)
     assert tab.summary is before
 
 

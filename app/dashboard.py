@@ -84,7 +84,7 @@ SIDEBAR_WIDTH = 330
 #: 400; a longer link is refused whole (``tire2d serve`` refuses it before the page, HTTP 414).
 MAX_QUERY_CHARS = 2000
 #: Most URL problems listed one by one (one per parameter the page reads); the rest are counted.
-MAX_URL_NOTICES = 20
+MAX_URL_NOTICES = 30  # more than the 21 keys the page reads, each with its own message
 
 
 def _fmt(x: float, digits: int = 4) -> str:

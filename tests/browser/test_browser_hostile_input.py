@@ -47,6 +47,7 @@ PAYLOADS = {
 URL_KEYS = [
     *(s.name for s in parameter_specs()),
     *("theta_L_deg", "m", "corrected", "law", "mag", "preset"),
+    *("prescribe", "load", "deflection", "units", "mode"),
 ]
 
 #: Elements that would run a payload: an event handler mentioning it, an address (href, src)

@@ -62,6 +62,12 @@ __all__ = [
 log = logging.getLogger("tire2d.app")
 
 SIDEBAR_WIDTH = 330
+#: the tabs after "Design": studies that start from the design in the sidebar, by title
+STUDY_TABS: dict[str, type] = {
+    "Sensitivity": SensitivityTab,
+    "Fit to data": FitTab,
+    "Design space": DesignSpace,
+}
 
 
 def _fmt(x: float, digits: int = 4) -> str:
@@ -222,12 +228,11 @@ class Dashboard(pn.viewable.Viewer):
             embed=False,
         )
         self.fe_check = FECheck(st, self.plots)
-        #: the tabs after "Design": studies that start from the design in the sidebar
-        self.studies: dict[str, Any] = {
-            "Sensitivity": SensitivityTab(st),
-            "Fit to data": FitTab(st),
-            "Design space": DesignSpace(st),
-        }
+        #: the study tabs built so far (a tab is built when first opened, or asked for by
+        #: :meth:`tab`): a session that never opens one never pays for its widgets and figures
+        self.studies: dict[str, Any] = {}
+        #: what the tabs hold: one column per study, empty until the study is built
+        self._study_slots = {title: pn.Column(margin=0) for title in STUDY_TABS}
 
     # ------------------------------------------------------------------------------ layout
     def __panel__(self):
@@ -304,7 +309,7 @@ class Dashboard(pn.viewable.Viewer):
         )
         self.tabs = pn.Tabs(
             ("Design", design_tab),
-            *self.studies.items(),
+            *self._study_slots.items(),
             dynamic=False,
             margin=0,
             css_classes=["main-tabs"],
@@ -315,16 +320,26 @@ class Dashboard(pn.viewable.Viewer):
         return self._layout
 
     def tab(self, title: str) -> Any:
-        """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space")."""
-        return self.studies[title]
+        """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space"),
+        built now if it has not been opened yet."""
+        study = self.studies.get(title)
+        if study is None:
+            study = STUDY_TABS[title](self.state)
+            study.shown = False  # _on_tab shows it: it then catches up with the sidebar
+            self.studies[title] = study
+            self._study_slots[title].objects = [study]
+        return study
 
     def tab_index(self, title: str) -> int:
         """Position of the tab called ``title`` in :attr:`tabs`."""
-        return ["Design", *self.studies].index(title)
+        return ["Design", *STUDY_TABS].index(title)
 
     def _on_tab(self, event=None) -> None:
-        """Tell every study tab whether it is shown (the one selected catches up)."""
+        """Build the selected study tab on its first opening; tell every built one whether
+        it is shown (the one selected catches up)."""
         active = self.tabs.active
+        if active > 0:
+            self.tab(list(STUDY_TABS)[active - 1])
         order = sorted(self.studies.items(), key=lambda kv: self.tab_index(kv[0]) == active)
         for title, study in order:  # the hidden ones first, then the one shown
             study.shown = self.tab_index(title) == active

@@ -10,7 +10,21 @@ import math
 
 import numpy as np
 from bokeh.layouts import column
-from bokeh.models import ColumnDataSource, DataRange1d, HoverTool, Legend, Range1d
+from bokeh.models import (
+    ColumnDataSource,
+    DataRange1d,
+    GlyphRenderer,
+    HoverTool,
+    Legend,
+    LegendItem,
+    Line,
+    Quad,
+    Range1d,
+    Scatter,
+    Segment,
+    Text,
+    VStrip,
+)
 from bokeh.plotting import figure
 
 from tire2d_core.model.results import REGION_CODES
@@ -32,6 +46,26 @@ TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
 def _empty(*cols: str) -> dict[str, list]:
     return {c: [] for c in cols}
+
+
+def _glyph(
+    fig, glyph, source: ColumnDataSource, legend_label: str | None = None
+) -> tuple[GlyphRenderer, LegendItem | None]:
+    """Add ``glyph`` drawn from ``source`` to ``fig``, with its legend entry if labelled.
+
+    Unlike ``figure.line`` & co., the renderer holds only its glyph: no copies for selected,
+    non-selected and muted points (nothing on these plots is ever selected or muted; the
+    browser makes default ones if asked). Three Bokeh models fewer per renderer, which is
+    most of a session's build time spent in the plots."""
+    r = GlyphRenderer(data_source=source, glyph=glyph)
+    fig.renderers.append(r)
+    item = None
+    if legend_label is not None:
+        if not fig.legend:
+            fig.add_layout(Legend())
+        item = LegendItem(label=legend_label, renderers=[r])
+        fig.legend[0].items.append(item)
+    return r, item
 
 
 def _region_runs(mask: np.ndarray) -> np.ndarray:
@@ -64,53 +98,64 @@ class Plots:
             name="fig_shape",
         )
         self.ground = ColumnDataSource(_empty("left", "right", "top", "bottom"), name="ground")
-        f.quad(
-            left="left",
-            right="right",
-            top="top",
-            bottom="bottom",
-            source=self.ground,
-            fill_color="#d9c7a7",
-            fill_alpha=0.6,
-            line_color="#7a6a4f",
-            legend_label="ground (rigid, flat)",
+        _glyph(
+            f,
+            Quad(
+                left="left",
+                right="right",
+                top="top",
+                bottom="bottom",
+                fill_color="#d9c7a7",
+                fill_alpha=0.6,
+                line_color="#7a6a4f",
+            ),
+            self.ground,
+            "ground (rigid, flat)",
         )
         self.circle = ColumnDataSource(_empty("x", "y"), name="circle")
-        f.line(
-            "x",
-            "y",
-            source=self.circle,
-            line_dash="dashed",
-            color="#888888",
-            line_width=1.5,
-            legend_label="unloaded inflated belt",
+        _glyph(
+            f,
+            Line(x="x", y="y", line_dash="dashed", line_color="#888888", line_width=1.5),
+            self.circle,
+            "unloaded inflated belt",
         )
         self.shape = ColumnDataSource(_empty("x", *REGION_CODES), name="shape_source")
         for kind, (color, label) in REGION_STYLE.items():
-            f.line("x", kind, source=self.shape, color=color, line_width=3.5, legend_label=label)
+            _glyph(f, Line(x="x", y=kind, line_color=color, line_width=3.5), self.shape, label)
         self.marks = ColumnDataSource(_empty("x0", "y0", "x1", "y1"), name="marks")
-        f.segment(
-            "x0",
-            "y0",
-            "x1",
-            "y1",
-            source=self.marks,
-            color="#444444",
-            line_dash="dotted",
-            line_width=1.2,
+        _glyph(
+            f,
+            Segment(
+                x0="x0",
+                y0="y0",
+                x1="x1",
+                y1="y1",
+                line_color="#444444",
+                line_dash="dotted",
+                line_width=1.2,
+            ),
+            self.marks,
         )
         self.mark_labels = ColumnDataSource(_empty("x", "y", "text", "align"), name="mark_labels")
-        f.text(
-            "x",
-            "y",
-            text="text",
-            source=self.mark_labels,
-            text_font_size="11px",
-            text_align="align",
-            text_baseline="middle",
-            text_color="#222222",
+        _glyph(
+            f,
+            Text(
+                x="x",
+                y="y",
+                text="text",
+                text_font_size="11px",
+                text_align="align",
+                text_baseline="middle",
+                text_color="#222222",
+            ),
+            self.mark_labels,
         )
-        f.scatter([0], [0], marker="cross", size=12, color="black", legend_label="wheel centre")
+        _glyph(
+            f,
+            Scatter(x="x", y="y", marker="cross", size=12, line_color="black"),
+            ColumnDataSource({"x": [0], "y": [0]}),
+            "wheel centre",
+        )
         legend = f.legend[0]
         f.center = [r for r in f.center if r is not legend]
         legend.update(
@@ -136,33 +181,25 @@ class Plots:
             name="fig_pressure",
         )
         self.pressure = ColumnDataSource(_empty("x", "p"), name="pressure_source")
-        r = f.line(
-            "x",
-            "p",
-            source=self.pressure,
-            color=REGION_STYLE["contact"][0],
-            line_width=3,
-            legend_label="ground contact pressure",
+        r, _ = _glyph(
+            f,
+            Line(x="x", y="p", line_color=REGION_STYLE["contact"][0], line_width=3),
+            self.pressure,
+            "ground contact pressure",
         )
         self.p_ref = ColumnDataSource(_empty("x", "p"), name="p_ref")
-        f.line(
-            "x",
-            "p",
-            source=self.p_ref,
-            color="black",
-            line_dash="dashed",
-            line_width=1.5,
-            legend_label="inflation pressure P",
+        _glyph(
+            f,
+            Line(x="x", y="p", line_color="black", line_dash="dashed", line_width=1.5),
+            self.p_ref,
+            "inflation pressure P",
         )
         self.p_mean = ColumnDataSource(_empty("x", "p"), name="p_mean")
-        f.line(
-            "x",
-            "p",
-            source=self.p_mean,
-            color="#555555",
-            line_dash="dotted",
-            line_width=1.5,
-            legend_label="mean contact pressure",
+        _glyph(
+            f,
+            Line(x="x", y="p", line_color="#555555", line_dash="dotted", line_width=1.5),
+            self.p_mean,
+            "mean contact pressure",
         )
         f.add_tools(
             HoverTool(renderers=[r], tooltips=[("x", "@x{0.0} mm"), ("pressure", "@p{0.000} bar")])
@@ -198,17 +235,13 @@ class Plots:
                 ),
             )
             for kind, (bcolor, label) in REGION_STYLE.items():
-                kw = {"legend_label": label.split(" (")[0]} if i == 0 else {}
-                f.vstrip(
-                    x0="x0",
-                    x1="x1",
-                    source=self.bands[kind],
-                    fill_color=bcolor,
-                    fill_alpha=0.12,
-                    line_color=None,
-                    **kw,
+                _glyph(
+                    f,
+                    VStrip(x0="x0", x1="x1", fill_color=bcolor, fill_alpha=0.12, line_color=None),
+                    self.bands[kind],
+                    label.split(" (")[0] if i == 0 else None,
                 )
-            r = f.line("theta", col, source=self.fields, color=color, line_width=2)
+            r, _ = _glyph(f, Line(x="theta", y=col, line_color=color, line_width=2), self.fields)
             f.y_range = DataRange1d(renderers=[r], range_padding=0.08)
             f.add_tools(
                 HoverTool(
@@ -267,13 +300,11 @@ class Plots:
                 click_policy="hide",
             )
             f.add_layout(legend)
-            r = f.line(
-                xcol,
-                "F",
-                source=self.curve,
-                color="#000000",
-                line_width=2.5,
-                legend_label="current design",
+            r, _ = _glyph(
+                f,
+                Line(x=xcol, y="F", line_color="#000000", line_width=2.5),
+                self.curve,
+                "current design",
             )
             f.add_tools(
                 HoverTool(
@@ -286,33 +317,37 @@ class Plots:
                     ],
                 )
             )
-            f.scatter(
-                xcol, "F", source=self.point, size=11, color="#d62728", legend_label="current θ_L"
+            _glyph(
+                f,
+                Scatter(x=xcol, y="F", size=11, fill_color="#d62728", line_color="#d62728"),
+                self.point,
+                "current θ_L",
             )
             for k, src in enumerate(self.pins):
-                pr = f.line(
-                    xcol,
-                    "F",
-                    source=src,
-                    color=PIN_COLORS[k],
-                    line_width=2,
-                    line_dash="dashed",
-                    legend_label=f"pin {k + 1}",
+                _, item = _glyph(
+                    f,
+                    Line(
+                        x=xcol, y="F", line_color=PIN_COLORS[k], line_width=2, line_dash="dashed"
+                    ),
+                    src,
+                    f"pin {k + 1}",
                 )
-                item = next(it for it in f.legend[0].items if pr in it.renderers)
                 item.visible = False
                 self.pin_items[j].append(item)
-            fr = f.scatter(
-                xcol,
-                "F",
-                source=self.fe_curve,
-                marker="square",
-                size=7,
-                color="#e6550d",
-                legend_label="nonlinear FE (check)",
+            _, item = _glyph(
+                f,
+                Scatter(
+                    x=xcol,
+                    y="F",
+                    marker="square",
+                    size=7,
+                    fill_color="#e6550d",
+                    line_color="#e6550d",
+                ),
+                self.fe_curve,
+                "nonlinear FE (check)",
             )
-            f.line(xcol, "F", source=self.fe_curve, color="#e6550d", line_width=1.2)
-            item = next(it for it in f.legend[0].items if fr in it.renderers)
+            _glyph(f, Line(x=xcol, y="F", line_color="#e6550d", line_width=1.2), self.fe_curve)
             item.visible = False
             self.fe_items.append(item)
             legend.name = f"legend_curve_{xcol}"  # after legend_label has found it

@@ -1,0 +1,114 @@
+"""Cost of one dashboard session on the server: build time and Bokeh models, old tree vs new.
+
+    git worktree add /tmp/before <REV>
+    python benchmarks/bench_session.py [/tmp/before] [--rounds 6] [--sessions 8]
+
+A session is what a bare ``GET /`` makes the server do: ``Dashboard()`` (the URL's design,
+the widgets, the first solve and load curve) and its Bokeh models (``get_root`` on a fresh
+document). Each tree is measured in fresh processes pinned to one core, alternating old/new
+every round (these machines are shared; only figures from one run compare). In each process
+the first session is reported apart (it fills the per-process caches: imports, the preset's
+solution and curve, the teaching text); the median is over the sessions after it. Prints CPU
+medians, the models per session and the ratios new / old. Opening a study tab for the first
+time is timed too (new tree: built then; old tree: built with the page, so ~0 here).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+MEASURE = r"""
+import json, sys, time
+import panel as pn
+from bokeh.document import Document
+pn.extension(notifications=False)
+from app.dashboard import Dashboard
+n = int(sys.argv[1])
+def one():
+    c0 = time.process_time()
+    d = Dashboard(query={})
+    doc = Document()
+    root = d.__panel__().get_root(doc)
+    doc.add_root(root)
+    build = time.process_time() - c0
+    models = len(doc.models)
+    c0 = time.process_time()
+    for title in ("Sensitivity", "Fit to data", "Design space"):
+        d.tabs.active = d.tab_index(title)
+    tabs = time.process_time() - c0
+    return build * 1e3, models, tabs * 1e3, len(doc.models)
+first = one()
+rest = [one() for _ in range(n)]
+print(json.dumps({"first": first, "rest": rest}))
+"""
+
+
+def _run(tree: Path, core: int, sessions: int) -> dict:
+    env = {"PYTHONPATH": str(tree), "PATH": os.environ.get("PATH", "/usr/bin:/bin")}
+    env.update({k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")})
+    out = subprocess.run(
+        ["taskset", "-c", str(core), sys.executable, "-c", MEASURE, str(sessions)],
+        cwd=tree,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("old", type=Path, nargs="?", help="the tree before (optional)")
+    parser.add_argument("new", type=Path, nargs="?", default=Path("."))
+    parser.add_argument("--rounds", type=int, default=6)
+    parser.add_argument("--sessions", type=int, default=8, help="sessions per process")
+    parser.add_argument("--core", type=int, default=max(os.sched_getaffinity(0)))
+    args = parser.parse_args()
+    trees = {"new": args.new.resolve()}
+    if args.old:
+        trees = {"old": args.old.resolve(), **trees}
+    results: dict[str, list[dict]] = {n: [] for n in trees}
+    for k in range(args.rounds):
+        order = list(trees) if k % 2 == 0 else list(reversed(trees))
+        for name in order:
+            results[name].append(_run(trees[name], args.core, args.sessions))
+    print(
+        f"{args.rounds} rounds x {args.sessions} sessions, alternating, core {args.core}; "
+        f"load average {os.getloadavg()[0]:.2f}"
+    )
+    summary = {}
+    for name, runs in results.items():
+        rest = [s for r in runs for s in r["rest"]]
+        summary[name] = {
+            "build": statistics.median(s[0] for s in rest),
+            "first": statistics.median(r["first"][0] for r in runs),
+            "models": statistics.median(s[1] for s in rest),
+            "tabs": statistics.median(s[2] for s in rest),
+            "models_all_tabs": statistics.median(s[3] for s in rest),
+        }
+        print(f"{name}: {trees[name]}")
+    rows = [
+        ("session build, CPU median [ms]", "build"),
+        ("first session of a process [ms]", "first"),
+        ("Bokeh models per session", "models"),
+        ("opening the 3 study tabs [ms]", "tabs"),
+        ("models with all tabs opened", "models_all_tabs"),
+    ]
+    head = f"{'':<34}" + "".join(f"{n:>10}" for n in trees)
+    print(head + ("   new/old" if "old" in trees else ""))
+    for label, key in rows:
+        line = f"{label:<34}" + "".join(f"{summary[n][key]:10.1f}" for n in trees)
+        if "old" in trees and summary["old"][key]:
+            line += f"{summary['new'][key] / summary['old'][key]:10.3f}"
+        print(line)
+
+
+if __name__ == "__main__":
+    main()

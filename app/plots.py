@@ -326,9 +326,7 @@ class Plots:
             for k, src in enumerate(self.pins):
                 _, item = _glyph(
                     f,
-                    Line(
-                        x=xcol, y="F", line_color=PIN_COLORS[k], line_width=2, line_dash="dashed"
-                    ),
+                    Line(x=xcol, y="F", line_color=PIN_COLORS[k], line_width=2, line_dash="dashed"),
                     src,
                     f"pin {k + 1}",
                 )

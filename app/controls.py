@@ -4,8 +4,10 @@ One :class:`ParamControl` per :class:`tire2d_core.ParamSpec`: a slider (logarith
 ``spec.log``) plus a number box for typing an exact value, both in the spec's display unit,
 bound to one parameter of a :class:`param.Parameterized` state (:class:`app.state.DesignState`):
 a user change sets the parameter, a change of the parameter (preset, reset, URL, fitted
-values) moves both widgets. The slider reports only on release (``value_throttled``), so
-dragging never queues solves.
+values) moves both widgets. A held slider reports as it moves (``value``, with
+:attr:`ParamControl.dragging` set: the page redraws what is cheap, at a bounded rate, see
+:meth:`app.dashboard.Dashboard._request_refresh`) and again on release (``value_throttled``:
+everything is redrawn for exactly the released value).
 """
 
 from __future__ import annotations
@@ -66,6 +68,8 @@ class ParamControl:
         self._silent = False
         self._writing = False
         self._pending: tuple | None = None
+        #: True while the change being reported comes from a slider still held
+        self.dragging = False
         lo = spec.to_display(spec.minimum) if minimum_display is None else minimum_display
         hi = spec.to_display(spec.maximum) if maximum_display is None else maximum_display
         self.lo_display, self.hi_display = lo, hi
@@ -118,6 +122,7 @@ class ParamControl:
             css_classes=[f"input-{spec.name}"],
             format="0[.][000000]",
         )
+        self.slider.param.watch(self._slider_moved, "value")
         self.slider.param.watch(self._slider_released, "value_throttled")
         self.input.param.watch(self._input_committed, "value")
         state.param.watch(self._state_changed, self.name)
@@ -141,6 +146,18 @@ class ParamControl:
         return round_sig(10**pos if self.log else pos, 3 if self.log else 6)
 
     # --- events ------------------------------------------------------------------------------
+    def _slider_moved(self, event) -> None:
+        """The hand moved a held slider (the browser reports every move)."""
+        if self._silent or event.new is None:
+            return
+        display = self._from_slider(event.new)
+        self._pending = (self.input, display)
+        self.dragging = True
+        try:
+            self._write(round_sig(self.spec.from_display(display), 12), force=False)
+        finally:
+            self.dragging = False
+
     def _slider_released(self, event) -> None:
         if self._silent or event.new is None:
             return
@@ -158,14 +175,15 @@ class ParamControl:
             self._pending = (self.slider, self._to_slider(display))
         self._write(round_sig(self.spec.from_display(display), 12))
 
-    def _write(self, si_value: float) -> None:
+    def _write(self, si_value: float, force: bool = True) -> None:
         """Set the state's parameter (a user change); an unchanged value still counts as a
-        change (the page redraws, as for any committed input)."""
+        change (the page redraws, as for any committed input) unless not ``force``."""
         value = self._to_state(si_value)
         self._writing = True
         try:
             if value == getattr(self.state, self.name):
-                self.state.param.trigger(self.name)
+                if force:
+                    self.state.param.trigger(self.name)
             else:
                 setattr(self.state, self.name, value)
         finally:

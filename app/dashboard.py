@@ -62,6 +62,12 @@ __all__ = [
 log = logging.getLogger("tire2d.app")
 
 SIDEBAR_WIDTH = 330
+#: a held slider redraws at most once per LIVE_INTERVAL_S [s], the first time LIVE_DELAY_S [s]
+#: after the hand moved (a click or key press, whose release follows at once, then costs one
+#: redraw, not two), and its load curves at most once per LIVE_CURVE_INTERVAL_S [s]
+LIVE_INTERVAL_S = 0.06
+LIVE_DELAY_S = 0.02
+LIVE_CURVE_INTERVAL_S = 0.3
 #: the tabs after "Design": studies that start from the design in the sidebar, by title
 STUDY_TABS: dict[str, type] = {
     "Sensitivity": SensitivityTab,
@@ -134,6 +140,10 @@ class Dashboard(pn.viewable.Viewer):
         self.last_result: tuple[Design, Any, Any] | None = None
         self._dirty = False
         self._scheduled = False
+        self._full = False  # a pending redraw must be a full one (not only a held slider's)
+        self._live_at = -math.inf  # when the last held slider's redraw began [monotonic s]
+        self._curve_key: tuple | None = None  # what the load curves shown were computed for
+        self._curve_at = -math.inf
         self.update_count = 0
         self.last_update_ms = float("nan")
 
@@ -516,7 +526,7 @@ class Dashboard(pn.viewable.Viewer):
 
     # ------------------------------------------------------------------------------ events
     def _on_state(self, *events) -> None:
-        self._request_refresh()
+        self._request_refresh(live=self._dragging())
 
     def _on_preset(self, event) -> None:
         self._request_refresh()  # the preset's values have been loaded (DesignState)
@@ -559,41 +569,75 @@ class Dashboard(pn.viewable.Viewer):
         self.status.object = text
         self.status.visible = bool(text)
 
-    def _request_refresh(self) -> None:
+    def _dragging(self) -> bool:
+        """Whether the change being handled comes from a slider still held."""
+        return any(ctl.dragging for ctl in (*self.controls.values(), self.theta_control))
+
+    def _request_refresh(self, live: bool = False) -> None:
         """Redraw soon. In a server session the work runs on the next tick of the event loop,
         so widget events that arrive meanwhile (fast key presses, several programmatic
-        changes) collapse into one solve and one message: the latest state wins."""
+        changes) collapse into one solve and one message: the latest state wins.
+
+        ``live``: the change comes from a held slider. Its redraw waits until
+        :data:`LIVE_INTERVAL_S` after the previous live one began (at least
+        :data:`LIVE_DELAY_S`), so a held slider costs at most one solve per interval however
+        fast the browser reports the hand, and one pending redraw at most: changes never
+        queue, the newest wins. A release or any other change makes it a full redraw."""
         doc = pn.state.curdoc
         if doc is None or doc.session_context is None:
-            self.refresh()
+            self.refresh(live=live)
             return
         self._dirty = True
-        if not self._scheduled:
-            self._scheduled = True
+        if not live:
+            self._full = True
+        if self._scheduled:
+            return
+        self._scheduled = True
+        if live:
+            wait = max(LIVE_DELAY_S, self._live_at + LIVE_INTERVAL_S - time.monotonic())
+            doc.add_timeout_callback(self._run_scheduled, int(wait * 1e3))
+        else:
             pn.state.execute(self._run_scheduled, schedule=True)
 
     def _run_scheduled(self) -> None:
         self._scheduled = False
         if self._dirty:
             self._dirty = False
-            self.refresh()
+            live, self._full = not self._full, False
+            if live:
+                self._live_at = time.monotonic()
+            self.refresh(live=live)
 
-    def refresh(self, notices: list[str] | None = None) -> None:
-        """Solve the current design and redraw everything in one message (now)."""
+    def refresh(self, notices: list[str] | None = None, live: bool = False) -> None:
+        """Solve the current design and redraw everything in one message (now).
+
+        ``live`` (a held slider): the deformed shape, the numbers and the other plots of the
+        solution follow; the load curves follow too if they are those of the last curve
+        (θ_L moved: only the marker moves), else at most every :data:`LIVE_CURVE_INTERVAL_S`
+        (a curve costs about ten solves); the release redraws everything. The study tabs
+        and the downloads follow the released design only."""
         t0 = time.perf_counter()
         try:
             design = self.current_design()
             sol = cached_solve(
                 design.params, design.theta_L_deg, design.m, design.corrected, design.sidewall_law
             )
-            curve = cached_curve(design.params, design.m, design.corrected, design.sidewall_law)
-            pin_curves = [
-                (
-                    cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
-                    f"pin {k + 1}: {diff_text(p, design)}",
-                )
-                for k, p in enumerate(self.pins)
-            ]
+            key = (design.params, design.m, design.corrected, design.sidewall_law)
+            with_curves = (
+                not live
+                or key == self._curve_key
+                or time.monotonic() - self._curve_at >= LIVE_CURVE_INTERVAL_S
+            )
+            curve, pin_curves = None, []
+            if with_curves:
+                curve = cached_curve(*key)
+                pin_curves = [
+                    (
+                        cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
+                        f"pin {k + 1}: {diff_text(p, design)}",
+                    )
+                    for k, p in enumerate(self.pins)
+                ]
             compute_ms = (time.perf_counter() - t0) * 1e3
         except (ValueError, ConvergenceError) as e:
             kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
@@ -606,7 +650,8 @@ class Dashboard(pn.viewable.Viewer):
         with pn.io.hold():
             self._flush_controls()
             self.plots.update_solution(sol, self.state.mag)
-            self.plots.update_curves(curve, sol, pin_curves)
+            if with_curves:
+                self.plots.update_curves(curve, sol, pin_curves)
             self.card.object = self._card_html(
                 design, sol, update=self.update_count + 1, compute_ms=compute_ms
             )
@@ -618,11 +663,16 @@ class Dashboard(pn.viewable.Viewer):
                 self._show("warning", "<br>".join([*(notices or []), *cautions]))
             else:
                 self._show("info", "")
-            self._push_url()
-            self.fe_check.design_changed(design.params)
-        self.last_result = (design, sol, curve)
+            if not live:  # the address follows the released value
+                self._push_url()
+            if with_curves:
+                self.fe_check.design_changed(design.params)
         self.update_count += 1
-        self.state.set_last_design(design)  # tells the tabs (DesignState.on_design)
+        if with_curves:
+            self.last_result = (design, sol, curve)
+            self._curve_key, self._curve_at = key, time.monotonic()
+        if not live:
+            self.state.set_last_design(design)  # tells the tabs (DesignState.on_design)
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
 
     def _flush_controls(self) -> None:

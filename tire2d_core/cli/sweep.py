@@ -146,6 +146,14 @@ def register(commands: argparse._SubParsersAction) -> None:
         action="store_true",
         help="keep FILE.parquet.parts/ (the finished chunks) after writing",
     )
+    run_g.add_argument(
+        "--design-timeout",
+        type=float,
+        default=None,
+        metavar="S",
+        help="stop a design still computing after S seconds and record it as an error row "
+        "(default 60; 0: no limit)",
+    )
     run_g.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
     p.set_defaults(run=run)
 
@@ -219,6 +227,14 @@ def run(args: argparse.Namespace) -> int:
             f"--deflection-mm {' '.join(f'{d:g}' for d in args.deflection_mm)}: "
             "deflections must be positive [mm]"
         )
+    timeout: dict[str, float | None] = {}
+    if args.design_timeout is not None:
+        if not (math.isfinite(args.design_timeout) and args.design_timeout >= 0):
+            raise UsageError(
+                f"--design-timeout {args.design_timeout:g}: give a number of seconds > 0 "
+                "(0: no limit)"
+            )
+        timeout["design_timeout_s"] = args.design_timeout or None
     if not (math.isfinite(args.load_kN) and args.load_kN > 0):
         raise UsageError(f"--load-kN {args.load_kN:g}: the reference load must be positive [kN]")
     try:
@@ -227,6 +243,7 @@ def run(args: argparse.Namespace) -> int:
             load_N=args.load_kN * 1e3,
             **({} if args.curve_deg is None else {"curve_deg": tuple(args.curve_deg)}),
             **model_kwargs(args),
+            **timeout,
         )
     except ValueError as e:
         raise UsageError(str(e)) from None

@@ -37,8 +37,18 @@ from scipy.interpolate import CubicSpline
 from ..errors import InputError
 from ..model.params import THETA_L_MAX_DEG, TireParams
 from ..model.solver import M_CHOICES, SIDEWALL_LAWS, load_curve
+from .time_limit import TimeLimitExceeded, call_with_time_limit
 
-__all__ = ["SweepSettings", "DEFAULT_SWEEP_CURVE_DEG", "evaluate_design", "output_names"]
+__all__ = [
+    "SweepSettings",
+    "DEFAULT_SWEEP_CURVE_DEG",
+    "DEFAULT_DESIGN_TIMEOUT_S",
+    "evaluate_design",
+    "output_names",
+]
+
+#: Default time limit of one design [s] (a design takes 20–50 ms on one core).
+DEFAULT_DESIGN_TIMEOUT_S = 60.0
 
 #: Default curve of a sweep: 20 angles θ_k = 20°·(k/20)^1.5 (0.22°, 0.63°, 1.16° … 20°),
 #: graded towards small θ_L where D(θ_L) bends most (D grows about like θ_L there, not θ_L²):
@@ -67,6 +77,12 @@ class SweepSettings:
         Contact half-angles of each design's curve [deg]: at least 4, increasing, in (0, 30].
     m, corrected, sidewall_law
         Model options, as in :func:`tire2d_core.solve`.
+    design_timeout_s : float or None
+        Time limit of one design [s] (> 0; None: none). A design still computing then is
+        stopped and recorded as an error row (``status`` "error", the limit in ``error``); the
+        sweep goes on. Default 60 s, about a thousand times what a design takes. A limit on
+        the run, not part of what is computed: not in :meth:`to_dict` (the output's metadata
+        and the sweep's identity), so changing it does not stop a rerun from resuming.
     """
 
     deflections_m: tuple[float, ...] = (0.01, 0.02)
@@ -75,6 +91,7 @@ class SweepSettings:
     m: int | None = None
     corrected: bool = True
     sidewall_law: str = "bilinear"
+    design_timeout_s: float | None = DEFAULT_DESIGN_TIMEOUT_S
 
     def __post_init__(self) -> None:
         d = tuple(float(x) for x in self.deflections_m)
@@ -111,10 +128,22 @@ class SweepSettings:
                 )
             object.__setattr__(self, "m", int(self.m))
         object.__setattr__(self, "corrected", bool(self.corrected))
+        if self.design_timeout_s is not None:
+            t = self.design_timeout_s
+            if (
+                isinstance(t, bool)
+                or not isinstance(t, (int, float))
+                or not (math.isfinite(t) and t > 0.0)
+            ):
+                raise InputError(
+                    f"design timeout = {t!r} s; give a positive number of seconds (or None)"
+                )
+            object.__setattr__(self, "design_timeout_s", float(t))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready (stored in the output's metadata)."""
         out = asdict(self)
+        del out["design_timeout_s"]  # a limit on the run, not on what is computed
         out["deflections_m"] = list(self.deflections_m)
         out["curve_deg"] = list(self.curve_deg)
         return out
@@ -232,8 +261,8 @@ def evaluate_rows(
     values: np.ndarray, names: Sequence[str], settings: SweepSettings
 ) -> dict[str, list]:
     """Outputs of a block of designs (rows of SI values in ``names`` order), never raising:
-    a design that is invalid or does not converge gets status ``"error"``, its message in
-    ``error`` and NaN outputs."""
+    a design that is invalid, does not converge or runs past ``settings.design_timeout_s``
+    gets status ``"error"``, its message in ``error`` and NaN outputs."""
     from ..errors import ConvergenceError
 
     cols = output_names(settings)
@@ -243,7 +272,16 @@ def evaluate_rows(
         result = dict.fromkeys(cols, math.nan)
         try:
             params = TireParams(**dict(zip(names, row.tolist(), strict=True)))
-            result, notes = evaluate_design(params, settings)
+            result, notes = call_with_time_limit(
+                lambda: evaluate_design(params, settings),  # noqa: B023 (called at once)
+                settings.design_timeout_s,
+            )
+        except TimeLimitExceeded:
+            status = "error"
+            error = (
+                f"timed out: the design was stopped after {settings.design_timeout_s:g} s "
+                "(the per-design time limit, SweepSettings.design_timeout_s / --design-timeout)"
+            )
         except ValueError as e:
             status, error = "error", f"invalid design: {e}"
         except ConvergenceError as e:

@@ -129,8 +129,16 @@ class DesignSpace(pn.viewable.Viewer):
 
     # ------------------------------------------------------------------------------ widgets
     def _build(self) -> None:
-        self.upload = pn.widgets.FileInput(
-            accept=".parquet", multiple=False, width=330, css_classes=["ds-upload"]
+        # a FileDropper, not a FileInput: it refuses a file over the limit in the browser,
+        # before sending it (with a message in the drop area), and sends a file in chunks
+        # (a FileInput sends one websocket message; past the server's largest message the
+        # session dropped without a word)
+        self.upload = pn.widgets.FileDropper(
+            multiple=False,
+            max_file_size=f"{MAX_UPLOAD_BYTES // 1000}KB",  # the browser counts 1 KB = 1000 B
+            layout="compact",
+            width=330,
+            css_classes=["ds-upload"],
         )
         self.upload.param.watch(self._on_upload, "value")
         common = dict(width=330, disabled=True)
@@ -228,7 +236,8 @@ class DesignSpace(pn.viewable.Viewer):
     # ------------------------------------------------------------------------------ loading
     def _on_upload(self, event) -> None:
         if event.new:
-            self.load_bytes(event.new, self.upload.filename or "upload")
+            name, value = next(iter(event.new.items()))
+            self.load_bytes(value if isinstance(value, bytes) else value.encode(), name)
 
     def load_path(self, path: str | Path) -> bool:
         """Load a sweep output from a file on this machine; False (and a message) if bad."""

@@ -51,7 +51,8 @@ def serve(
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
     logging.getLogger("tornado.access").setLevel(logging.WARNING)
     origins = websocket_origins(port, allow_websocket_origin)
-    pn.extension(notifications=False)
+    # the upload widgets' script is loaded with the page: their tabs are built later
+    pn.extension("filedropper", notifications=False)
     print(
         f"tire2d dashboard: http://{address or 'localhost'}:{port}/  "
         f"(liveness: /liveness; websocket origins: {', '.join(origins)})",

@@ -93,3 +93,24 @@ def test_bad_file_gives_a_message(app, tmp_path):
     ).wait_for()
     assert "Traceback" not in app.text()
     assert app.errors == []
+
+
+def test_too_large_a_file_is_refused_in_the_browser(app, tmp_path):
+    """Over the limit (100 MB): a message in the drop area, nothing sent, the session lives."""
+    _open_tab(app)
+    big = tmp_path / "big.parquet"
+    with open(big, "wb") as f:
+        f.truncate(120 * 2**20)  # sparse: no disk space used
+    sent: list[int] = []
+    app.page.on("websocket", lambda ws: ws.on("framesent", lambda p: sent.append(len(p))))
+    app.page.locator(".ds-upload input[type=file]").set_input_files(str(big))
+    app.page.locator(".ds-upload").filter(has_text="File is too large").wait_for()
+    assert "Maximum file size is 104.9 MB" in app.text()
+    assert max(sent, default=0) < 2**20  # no chunk of the file went to the server
+    # the session still answers
+    app.page.get_by_text("Design", exact=True).click()
+    load = app.card("load")
+    app.type_value("P", "2.5")
+    app.wait_card_change("load", load)
+    assert "Traceback" not in app.text()
+    assert app.errors == []

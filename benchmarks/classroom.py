@@ -1,0 +1,317 @@
+"""A classroom: N sessions opened at the same moment on one server, then slider changes.
+
+    python benchmarks/classroom.py [--sessions 30] [--browsers 3] [--changes 4] [--tree DIR]
+
+Starts ``tire2d serve`` (from ``--tree``, default this tree) pinned to one CPU with taskset
+(``--server-cpu``, default 0) and runs every client pinned to another (``--client-cpu``,
+default 1), so the clients' own work does not take the server's CPU. Most sessions are light
+websocket clients (``bokeh.client.pull_session``: the server builds the same session as for
+a browser, the client only keeps the document); ``--browsers`` of them are headless Chromium
+pages. All start at the same moment. Prints:
+
+* the server's session build time (median and max, from its log; the new tree logs it) and
+  the server's CPU time per session while they opened (from /proc: any tree);
+* the time until every session shows results (a light client: the document holds the
+  solved design; a browser: the plots hold data);
+* after all have opened, ``--changes`` slider changes (key presses on a slider handle) per
+  browser, all browsers at once with 0.3–1 s to look at each result, while every session
+  stays open: latency from the key press to the new numbers in that page (p50, p90, max;
+  end to end, so the browser's share is in it);
+* errors (browser console errors, failed requests, page errors, client exceptions);
+* the server's resident memory before the sessions, at the peak, and after they closed
+  (``--idle`` s later: Bokeh discards a closed session after 15–30 s).
+
+Targets (issue 11, at the README's solver speed): all showing results <= 10 s, changes
+p90 <= 300 ms, no errors, memory after within 10 % of before. Scale the figures by
+``benchmarks/bench_solver.py``'s solve time over 1.7 ms on a shared machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import os
+import random
+import re
+import statistics
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from app.browser_support import (  # noqa: E402
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    READY_JS,
+    free_port,
+    rss_kib,
+    start_server,
+    stop_server,
+)
+
+REPO = Path(__file__).resolve().parent.parent
+SLIDERS = ("EI", "GA", "K_rT", "P", "EA", "K_theta", "R", "b")
+UPDATE_JS = """() => { const doc = Bokeh.documents[0];
+  const models = doc.all_models ? [...doc.all_models] : [...doc._all_models.values()];
+  const card = models.find(m => m.css_classes && m.css_classes.includes('results-card'));
+  const t = document.createElement('textarea'); t.innerHTML = card.text;
+  const m = /data-q='update'[^>]*>(\\d+)</.exec(t.value); return m ? Number(m[1]) : -1; }"""
+
+
+def cpu_s(pid: int) -> float:
+    """User + system CPU time of a process [s] (Linux /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _pct(xs: list[float], q: float) -> float:
+    xs = sorted(xs)
+    return xs[min(len(xs) - 1, round(q * (len(xs) - 1)))] if xs else float("nan")
+
+
+class Run:
+    """Shared clock and barriers of one classroom run."""
+
+    def __init__(self, url: str, n: int, changes: int) -> None:
+        self.url = url
+        self.changes = changes
+        self.start = threading.Event()
+        self.t0 = 0.0
+        self.opened = threading.Barrier(n)
+        self.finished = threading.Barrier(n)
+
+
+def _by_class(doc, cls: str):
+    return next(m for m in doc.models if cls in (getattr(m, "css_classes", None) or []))
+
+
+def _import_panel_models() -> None:
+    """Every Bokeh model class of Panel, so that a client can read the session's document."""
+    import importlib
+    import pkgutil
+
+    import panel.models
+
+    for mod in pkgutil.iter_modules(panel.models.__path__):
+        importlib.import_module(f"panel.models.{mod.name}")
+
+
+def light_session(run: Run) -> dict:
+    """One websocket client: opens a session, holds it while the browsers make their changes.
+
+    It makes no changes itself: Panel's server does not act on widget changes sent from a
+    ``bokeh.client`` document (tried: the patch arrives, no redraw follows), so the slider
+    latencies come from the browsers."""
+    from bokeh.client import pull_session
+
+    out: dict = {"kind": "light", "ready_s": float("nan"), "latencies": [], "errors": []}
+    session = None
+    run.start.wait()
+    try:
+        session = pull_session(url=run.url, max_message_size=160 * 2**20)
+        doc = session.document
+        card = _by_class(doc, "results-card")
+        if "Deflection D" not in card.text:
+            out["errors"].append("light client: the document has no results")
+        out["ready_s"] = time.monotonic() - run.t0
+    except Exception as e:
+        out["errors"].append(f"light client open: {type(e).__name__}: {e}")
+    run.opened.wait()
+    run.finished.wait()  # held open while the browsers make their changes
+    if session is not None:
+        session.close()
+    return out
+
+
+async def _browser_session(browser, run: Run, seed: int) -> dict:
+    rng = random.Random(seed)
+    out: dict = {"kind": "browser", "ready_s": float("nan"), "latencies": [], "errors": []}
+    ctx = await browser.new_context(viewport={"width": 1420, "height": 1000})
+    page = await ctx.new_page()
+    page.on("pageerror", lambda e: out["errors"].append(f"pageerror: {e}"))
+    page.on("requestfailed", lambda r: out["errors"].append(f"request failed: {r.url}"))
+    page.on(
+        "console",
+        lambda m: out["errors"].append(f"console: {m.text}") if m.type == "error" else None,
+    )
+    try:
+        await page.goto(run.url, timeout=300_000)
+        await page.wait_for_function(READY_JS, timeout=300_000)
+        out["ready_s"] = time.monotonic() - run.t0
+    except Exception as e:
+        out["errors"].append(f"browser open: {type(e).__name__}: {e}")
+    await asyncio.get_running_loop().run_in_executor(None, run.opened.wait)
+    try:
+        if not out["errors"]:
+            for _ in range(run.changes):
+                handle = page.locator(f".slider-{rng.choice(SLIDERS)} .noUi-handle")
+                await handle.focus()
+                seen = await page.evaluate(UPDATE_JS)
+                t = time.monotonic()
+                await handle.press(rng.choice(("ArrowLeft", "ArrowRight")))
+                await page.wait_for_function(f"() => ({UPDATE_JS})() > {seen}", timeout=120_000)
+                out["latencies"].append(time.monotonic() - t)
+                await asyncio.sleep(rng.uniform(0.3, 1.0))
+    except Exception as e:
+        out["errors"].append(f"browser change: {type(e).__name__}: {e}")
+    finally:
+        await asyncio.get_running_loop().run_in_executor(None, run.finished.wait)
+        await ctx.close()
+    return out
+
+
+def browser_sessions(run: Run, n: int, results: list) -> None:
+    from playwright.async_api import async_playwright
+
+    async def main() -> None:
+        async with async_playwright() as pw:
+            browser = await pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+            try:
+                await asyncio.get_running_loop().run_in_executor(None, run.start.wait)
+                results.extend(
+                    await asyncio.gather(
+                        *(_browser_session(browser, run, 1000 + k) for k in range(n))
+                    )
+                )
+            finally:
+                await browser.close()
+
+    asyncio.run(main())
+
+
+def classroom(url: str, pid: int, sessions: int, browsers: int, changes: int, idle: float):
+    _import_panel_models()
+    run = Run(url, sessions, changes)
+    peak = [rss_kib(pid)]
+    sampling = threading.Event()
+
+    def sample() -> None:
+        while not sampling.is_set():
+            peak[0] = max(peak[0], rss_kib(pid))
+            time.sleep(0.1)
+
+    rss0, cpu0 = rss_kib(pid), cpu_s(pid)
+    sampler = threading.Thread(target=sample, daemon=True)
+    sampler.start()
+    results: list[dict] = []
+    light = [
+        threading.Thread(target=lambda k=k: results.append(light_session(run)), daemon=True)
+        for k in range(sessions - browsers)
+    ]
+    pages = threading.Thread(target=browser_sessions, args=(run, browsers, results), daemon=True)
+    for t in (*light, pages):
+        t.start()
+    time.sleep(3.0 if browsers else 0.5)  # Chromium started, every client waiting
+    run.t0 = time.monotonic()
+    wall0 = time.time()
+    run.start.set()
+    for t in (*light, pages):
+        t.join()
+    opened_cpu = cpu_s(pid) - cpu0  # includes the changes; the open part is reported apart
+    sampling.set()
+    time.sleep(idle)
+    return {
+        "results": results,
+        "rss_before": rss0,
+        "rss_peak": peak[0],
+        "rss_after": rss_kib(pid),
+        "server_cpu_s": opened_cpu,
+        "wall0": wall0,
+    }
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sessions", type=int, default=30)
+    ap.add_argument("--browsers", type=int, default=5, help="of the sessions, Chromium pages")
+    ap.add_argument("--changes", type=int, default=4, help="slider changes per session")
+    ap.add_argument("--tree", type=Path, default=REPO, help="source tree of the server")
+    ap.add_argument("--server-cpu", type=int, default=0)
+    ap.add_argument("--client-cpu", type=int, default=1)
+    ap.add_argument("--idle", type=float, default=45.0, help="s after closing, for memory")
+    args = ap.parse_args()
+    if args.browsers > args.sessions:
+        ap.error("--browsers cannot exceed --sessions")
+    tree = args.tree.resolve()
+    port = free_port()
+    log = Path(tempfile.mkdtemp(prefix="tire2d-classroom-")) / "server.log"
+    cmd = ["taskset", "-c", str(args.server_cpu), sys.executable, "-m", "tire2d_core", "serve"]
+    cmd += ["--port", str(port), "--address", "127.0.0.1"]
+    env = {"PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    proc = start_server(cmd, port, env=env, log_path=log)
+    os.sched_setaffinity(0, {args.client_cpu})  # the clients (and Chromium) on the other CPU
+    try:
+        r = classroom(
+            f"http://127.0.0.1:{port}/",
+            proc.pid,
+            args.sessions,
+            args.browsers,
+            args.changes,
+            args.idle,
+        )
+    finally:
+        stop_server(proc)
+    res = r["results"]
+    built = re.findall(
+        r"^(\S+ \S+) tire2d.app session built in ([0-9.]+) ms", log.read_text(), re.M
+    )
+    builds = [float(ms) for _, ms in built]
+    built_at = [
+        time.mktime(time.strptime(stamp.split(",")[0], "%Y-%m-%d %H:%M:%S"))
+        + int(stamp.split(",")[1]) / 1e3
+        - r["wall0"]
+        for stamp, _ in built
+    ]
+    ready = [x["ready_s"] for x in res]
+    errors = [e for x in res for e in x["errors"]]
+    print(
+        f"classroom: {args.sessions} sessions at once ({args.browsers} Chromium pages, "
+        f"{args.sessions - args.browsers} websocket clients), server from {tree}"
+    )
+    print(
+        f"  server on CPU {args.server_cpu}, clients on CPU {args.client_cpu}; "
+        f"load average {os.getloadavg()[0]:.2f}"
+    )
+    if builds:
+        print(
+            f"  server session build: median {statistics.median(builds):.0f} ms, "
+            f"max {max(builds):.0f} ms ({len(builds)} sessions; the last built "
+            f"{max(built_at):.1f} s after the start)"
+        )
+    else:
+        print("  server session build: not logged by this tree")
+    print(
+        f"  server CPU for the whole run: {r['server_cpu_s']:.1f} s "
+        f"({r['server_cpu_s'] / args.sessions * 1e3:.0f} ms per session, its changes included)"
+    )
+    done = [x for x in ready if x == x]
+    all_ready = max(done) if len(done) == len(ready) else float("nan")
+    print(
+        f"  every session showing results after {all_ready:.1f} s "
+        f"(median {statistics.median(done) if done else float('nan'):.1f} s; "
+        f"{len(done)} of {len(ready)} opened)"
+    )
+    for kind in ("light", "browser"):
+        lat = [t * 1e3 for x in res if x["kind"] == kind for t in x["latencies"]]
+        if lat:
+            print(
+                f"  slider change -> new numbers and curve ({kind}, n = {len(lat)}): "
+                f"p50 {_pct(lat, 0.5):.0f} ms, p90 {_pct(lat, 0.9):.0f} ms, max {max(lat):.0f} ms"
+            )
+    mib = 1 / 1024
+    print(
+        f"  server memory (RSS): before {r['rss_before'] * mib:.1f} MiB, peak "
+        f"{r['rss_peak'] * mib:.1f} MiB, {args.idle:g} s after closing "
+        f"{r['rss_after'] * mib:.1f} MiB ({(r['rss_after'] / r['rss_before'] - 1) * 100:+.0f} %)"
+    )
+    print(f"  errors: {len(errors)}")
+    for e in errors[:15]:
+        print(f"    {e[:300]}")
+    return 1 if errors else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

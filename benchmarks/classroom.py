@@ -184,6 +184,10 @@ def browser_sessions(run: Run, n: int, results: list) -> None:
 
 def classroom(url: str, pid: int, sessions: int, browsers: int, changes: int, idle: float):
     _import_panel_models()
+    from tornado.httpclient import HTTPRequest
+
+    # a class opening at once waits for the server longer than tornado's 20 s default
+    HTTPRequest._DEFAULTS.update(connect_timeout=600.0, request_timeout=600.0)
     run = Run(url, sessions, changes)
     peak = [rss_kib(pid)]
     sampling = threading.Event()
@@ -238,7 +242,9 @@ def main() -> int:
     tree = args.tree.resolve()
     port = free_port()
     log = Path(tempfile.mkdtemp(prefix="tire2d-classroom-")) / "server.log"
-    cmd = ["taskset", "-c", str(args.server_cpu), sys.executable, "-m", "tire2d_core", "serve"]
+    # -P: the tree comes from PYTHONPATH only, not from the working directory (this tree)
+    cmd = ["taskset", "-c", str(args.server_cpu), sys.executable, "-P", "-m", "tire2d_core"]
+    cmd += ["serve"]
     cmd += ["--port", str(port), "--address", "127.0.0.1"]
     env = {"PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     proc = start_server(cmd, port, env=env, log_path=log)

@@ -5,6 +5,8 @@ Parameter names, units and descriptions come from the core's metadata.
 
 from __future__ import annotations
 
+import functools
+
 from tire2d_core.model.params import THETA_L_SPEC, parameter_specs
 
 __all__ = ["teaching_markdown"]
@@ -82,8 +84,10 @@ bar (1 bar = 100 kPa), angles in degrees. Downloads are in SI units.
 """
 
 
+@functools.cache
 def teaching_markdown() -> str:
-    """The whole teaching text (Markdown), the parameter table generated from the metadata."""
+    """The whole teaching text (Markdown), the parameter table generated from the metadata
+    (made once per process: every session shows the same text)."""
     rows = ["| input | unit here | range | what it is |", "|---|---|---|---|"]
     for spec in (*parameter_specs(), THETA_L_SPEC):
         lo = spec.to_display(spec.minimum)

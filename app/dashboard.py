@@ -141,6 +141,7 @@ class Dashboard(pn.viewable.Viewer):
         self._dirty = False
         self._scheduled = False
         self._full = False  # a pending redraw must be a full one (not only a held slider's)
+        self._scheduled_live = False  # the pending redraw waits on a held slider's timer
         self._live_at = -math.inf  # when the last held slider's redraw began [monotonic s]
         self._curve_key: tuple | None = None  # what the load curves shown were computed for
         self._curve_at = -math.inf
@@ -591,8 +592,12 @@ class Dashboard(pn.viewable.Viewer):
         if not live:
             self._full = True
         if self._scheduled:
+            if not live and self._scheduled_live:  # a release: now, not when the timer fires
+                self._scheduled_live = False
+                pn.state.execute(self._run_scheduled, schedule=True)
             return
         self._scheduled = True
+        self._scheduled_live = live
         if live:
             wait = max(LIVE_DELAY_S, self._live_at + LIVE_INTERVAL_S - time.monotonic())
             doc.add_timeout_callback(self._run_scheduled, int(wait * 1e3))
@@ -600,7 +605,7 @@ class Dashboard(pn.viewable.Viewer):
             pn.state.execute(self._run_scheduled, schedule=True)
 
     def _run_scheduled(self) -> None:
-        self._scheduled = False
+        self._scheduled = self._scheduled_live = False
         if self._dirty:
             self._dirty = False
             live, self._full = not self._full, False

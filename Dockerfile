@@ -5,6 +5,8 @@
 # rewrites Host); the dashboard's own pages always connect (README, Container).
 # The Python packages are those of requirements-image.txt (hash-locked; README: how to refresh).
 # Without a registry: bash scripts/container-base makes the base image (README, Container).
+# TIRE2D_NUM_PROCS: server processes sharing the port (0: one per core); several containers
+# behind a proxy with session affinity: docs/deploy.md.
 
 # --- locked: a virtual environment in /opt/venv with exactly the locked packages -----------
 FROM docker.io/library/python:3.11-slim AS locked
@@ -53,7 +55,8 @@ ENV PATH=/opt/tire2d/bin:/opt/venv/bin:$PATH \
     PYTHONPATH=/opt/tire2d \
     PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
-    TIRE2D_ALLOW_WEBSOCKET_ORIGIN=localhost:5006,127.0.0.1:5006
+    TIRE2D_ALLOW_WEBSOCKET_ORIGIN=localhost:5006,127.0.0.1:5006 \
+    TIRE2D_NUM_PROCS=1
 
 RUN useradd --create-home --uid 10001 --shell /usr/sbin/nologin tire2d
 COPY --from=deps /opt/venv /opt/venv

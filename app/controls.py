@@ -5,8 +5,10 @@ One :class:`ParamControl` per :class:`tire2d_core.ParamSpec`: a slider (logarith
 own by default; :meth:`ParamControl.set_unit` switches it, e.g. to US units), bound to one
 parameter of a :class:`param.Parameterized` state (:class:`app.state.DesignState`):
 a user change sets the parameter, a change of the parameter (preset, reset, URL, fitted
-values) moves both widgets. The slider reports only on release (``value_throttled``), so
-dragging never queues solves.
+values) moves both widgets. A held slider reports as it moves (``value``, with
+:attr:`ParamControl.dragging` set: the page redraws what is cheap, at a bounded rate, see
+:meth:`app.dashboard.Dashboard._request_refresh`) and again on release (``value_throttled``:
+everything is redrawn for exactly the released value).
 """
 
 from __future__ import annotations
@@ -75,6 +77,8 @@ class ParamControl:
         self.minimum = spec.minimum if minimum is None else minimum
         self.maximum = spec.maximum if maximum is None else maximum
         self.unit = unit or Unit(spec.display_unit, spec.display_scale)
+        #: True while the change being reported comes from a slider still held
+        self.dragging = False
         self.log = spec.log
         scale_note = " · log scale" if self.log else ""
         self.label = pn.pane.HTML(
@@ -98,6 +102,7 @@ class ParamControl:
             format="0[.][000000]",
         )
         self.set_unit(self.unit, si_value)
+        self.slider.param.watch(self._slider_moved, "value")
         self.slider.param.watch(self._slider_released, "value_throttled")
         self.input.param.watch(self._input_committed, "value")
         state.param.watch(self._state_changed, self.name)
@@ -157,6 +162,18 @@ class ParamControl:
         return round_sig(10**pos if self.log else pos, 3 if self.log else 6)
 
     # --- events ------------------------------------------------------------------------------
+    def _slider_moved(self, event) -> None:
+        """The hand moved a held slider (the browser reports every move)."""
+        if self._silent or event.new is None:
+            return
+        display = self._from_slider(event.new)
+        self._pending = (self.input, display)
+        self.dragging = True
+        try:
+            self._write(round_sig(self.unit.from_display(display), 12), force=False)
+        finally:
+            self.dragging = False
+
     def _slider_released(self, event) -> None:
         if self._silent or event.new is None:
             return
@@ -174,14 +191,15 @@ class ParamControl:
             self._pending = (self.slider, self._to_slider(display))
         self._write(round_sig(self.unit.from_display(display), 12))
 
-    def _write(self, si_value: float) -> None:
+    def _write(self, si_value: float, force: bool = True) -> None:
         """Set the state's parameter (a user change); an unchanged value still counts as a
-        change (the page redraws, as for any committed input)."""
+        change (the page redraws, as for any committed input) unless not ``force``."""
         value = self._to_state(si_value)
         self._writing = True
         try:
             if value == getattr(self.state, self.name):
-                self.state.param.trigger(self.name)
+                if force:
+                    self.state.param.trigger(self.name)
             else:
                 setattr(self.state, self.name, value)
         finally:

@@ -1,5 +1,13 @@
 """``tire2d serve``: start the dashboard with Panel's server (liveness at /liveness).
 
+``--num-procs N`` (or ``$TIRE2D_NUM_PROCS``) forks N server processes that share the
+listening socket (Bokeh's multi-process mode; Linux/macOS). The kernel hands each new
+connection to any of them, so a page's websocket often lands on another process than the one
+that answered its ``GET``: that process builds the session afresh from the session token,
+which carries the page's URL arguments, so the page works and shows the design of its URL —
+at the cost of building it twice (the unused first copy is dropped after Bokeh's
+unused-session lifetime). Tested with 2 processes (tests/browser/test_browser_procs.py).
+
 The command joins the core's ``tire2d`` parser through the entry point ``serve`` of the group
 ``tire2d.commands`` (pyproject.toml): the app depends on the core's CLI, never the reverse.
 
@@ -28,6 +36,8 @@ __all__ = [
     "ORIGIN_ENV",
     "MAX_SESSIONS_ENV",
     "DEFAULT_MAX_SESSIONS",
+    "num_procs",
+    "PROCS_ENV",
 ]
 
 #: comma-separated websocket origins used when none are given on the command line
@@ -39,6 +49,8 @@ DEFAULT_MAX_SESSIONS = 60
 #: Seconds a refused visitor is asked to wait (Retry-After): about the time Bokeh takes to
 #: discard the session of a closed page (unused for 15 s, checked every 17 s).
 RETRY_AFTER_S = 30
+#: number of server processes used when --num-procs is not given (default 1)
+PROCS_ENV = "TIRE2D_NUM_PROCS"
 TITLE = "tire2d — 2-D tire model"
 #: Largest websocket message: an upload in the Design space tab arrives base64-encoded in one
 #: message (files up to app.design_space.MAX_UPLOAD_BYTES, 100 MB; Bokeh's default is 20 MB)
@@ -131,10 +143,37 @@ def _install_limits(limit: int) -> None:
     urls.per_app_patterns[index] = (route, LimitedDocHandler)
 
 
+def num_procs(value: int | None = None) -> int:
+    """Server processes: ``value``, else $TIRE2D_NUM_PROCS, else 1 (0: one per core).
+    Raises ``UsageError`` naming the bad value."""
+    source = "--num-procs"
+    if value is None:
+        text = os.environ.get(PROCS_ENV, "").strip()
+        if not text:
+            return 1
+        source = f"${PROCS_ENV}"
+        try:
+            value = int(text)
+        except ValueError:
+            raise UsageError(f"{source} = {text!r} is not a whole number of processes") from None
+    if value < 0:
+        raise UsageError(f"{source} = {value}: give a number of processes >= 1 (0: one per core)")
+    if value != 1 and not hasattr(os, "fork"):
+        raise UsageError(f"{source} = {value}: several processes need fork (not on Windows)")
+    return value
+
+
 def _session():
+    import time
+
     from .dashboard import Dashboard
 
-    return Dashboard()
+    t0 = time.perf_counter()
+    dash = Dashboard()
+    logging.getLogger("tire2d.app").info(
+        "session built in %.1f ms (process %d)", (time.perf_counter() - t0) * 1e3, os.getpid()
+    )
+    return dash
 
 
 def serve(
@@ -143,22 +182,31 @@ def serve(
     allow_websocket_origin: Sequence[str] | None = None,
     show: bool = False,
     max_sessions: int | None = None,
+    procs: int | None = None,
 ) -> int:
     """Serve the dashboard at http://ADDRESS:PORT/ until Ctrl-C or SIGTERM (sessions closed
-    first); returns the exit code. ``max_sessions``: the session cap (default: see
-    :func:`session_limit`)."""
+    first); returns the exit code. ``max_sessions``: the session cap of each process (default:
+    see :func:`session_limit`); ``procs``: server processes (see :func:`num_procs`)."""
     import panel as pn
 
     limit = session_limit(max_sessions)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
     logging.getLogger("tornado.access").setLevel(logging.WARNING)
     origins = websocket_origins(port, allow_websocket_origin)
-    pn.extension(notifications=False)
+    try:
+        n_procs = num_procs(procs)
+    except ValueError as e:
+        print(f"tire2d serve: error: {e}", flush=True)
+        return 2
+    # the upload widgets' script is loaded with the page: their tabs are built later
+    pn.extension("filedropper", notifications=False)
     _install_limits(limit)
     print(
         f"tire2d dashboard: http://{address or 'localhost'}:{port}/  "
         f"(liveness: /liveness; websocket origins: {', '.join(origins)}; "
-        f"at most {limit} sessions)",
+        f"at most {limit} sessions"
+        + (f" per process; {n_procs or 'one per core'} processes" if n_procs != 1 else "")
+        + ")",
         flush=True,
     )
     try:
@@ -174,6 +222,7 @@ def serve(
             threaded=False,
             start=False,
             websocket_max_message_size=WEBSOCKET_MAX_MESSAGE_BYTES,
+            num_procs=n_procs,
         )
         _stop_on_sigterm(server)
         server.start()
@@ -255,6 +304,15 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="most concurrent sessions; a visitor beyond them gets a 'server busy' page "
         f"(default: the {MAX_SESSIONS_ENV} environment variable, else {DEFAULT_MAX_SESSIONS})",
     )
+    p.add_argument(
+        "--num-procs",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"server processes sharing the port (default: ${PROCS_ENV}, else 1; 0: one "
+        "per core). A page's websocket may land on another process, which then builds the "
+        "session again from the page's URL: see docs/deploy.md",
+    )
     p.add_argument("--show", action="store_true", help="open a browser")
     p.set_defaults(run=_run)
 
@@ -266,4 +324,5 @@ def _run(args: argparse.Namespace) -> int:
         allow_websocket_origin=args.allow_websocket_origin,
         show=args.show,
         max_sessions=args.max_sessions,
+        procs=args.num_procs,
     )

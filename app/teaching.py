@@ -6,6 +6,8 @@ display units chosen in the sidebar (:mod:`app.units`).
 
 from __future__ import annotations
 
+import functools
+
 from tire2d_core.model.params import THETA_L_SPEC, parameter_specs
 
 from .units import PSI, spec_unit, unit
@@ -100,9 +102,11 @@ _UNITS_TEXT = {
 }
 
 
+@functools.cache
 def teaching_markdown(units: str = "si") -> str:
     """The whole teaching text (Markdown) in ``units`` ("si" or "us"), the parameter table
-    generated from the metadata."""
+    generated from the metadata (made once per process and unit system: every session shows
+    the same text)."""
     rows = ["| input | unit here | range | what it is |", "|---|---|---|---|"]
     for spec in (*parameter_specs(), THETA_L_SPEC):
         u = unit("rad", units) if spec is THETA_L_SPEC else spec_unit(spec, units)

@@ -442,7 +442,8 @@ class Dashboard(pn.viewable.Viewer):
         }
 
     def tab(self, title: str) -> Any:
-        """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space"),
+        """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space",
+        "Sidewall"),
         built now if it has not been opened yet."""
         study = self.studies.get(title)
         if study is None:

@@ -238,7 +238,8 @@ class DesignSpace(pn.viewable.Viewer):
     # ------------------------------------------------------------------------------ loading
     def _on_upload(self, event) -> None:
         if event.new:
-            name, value = next(iter(event.new.items()))
+            # the newest file: a replaced one may still be in the dict until its delete arrives
+            name, value = list(event.new.items())[-1]
             self.load_bytes(value if isinstance(value, bytes) else value.encode(), name)
 
     def load_path(self, path: str | Path) -> bool:

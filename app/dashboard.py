@@ -450,7 +450,9 @@ class Dashboard(pn.viewable.Viewer):
             study = STUDY_TABS[title](self.state)
             study.shown = False  # _on_tab shows it: it then catches up with the sidebar
             self.studies[title] = study
-            self._study_slots[title].objects = [study]
+            view = pn.panel(study)
+            fit_narrow_screens(view)  # before it is shown, as the page's own parts (tablets)
+            self._study_slots[title].objects = [view]
         return study
 
     def tab_index(self, title: str) -> int:

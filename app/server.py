@@ -19,13 +19,16 @@ visitor gets a plain-text "server busy" page, HTTP 503) and a URL query of at mo
 from __future__ import annotations
 
 import argparse
-import asyncio
 import logging
 import os
 import signal
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from tire2d_core.errors import UsageError
+
+if TYPE_CHECKING:
+    import asyncio  # imported in the stop itself: `tire2d sidewall` loads this module too
 
 __all__ = [
     "register",
@@ -260,6 +263,8 @@ async def _close_and_stop(server) -> None:
     uses its connection set and its session cleanup, as its own cleanup job does; the versions
     are locked (requirements-image.txt) and tests/browser/test_browser_container.py checks it.
     """
+    import asyncio
+
     tornado_app = server._tornado
     print(
         f"tire2d serve: SIGTERM: closing {len(tornado_app._clients)} websocket connection(s)",

@@ -12,26 +12,67 @@ The public API::
 All quantities are SI inside the core. See ``README.md`` and ``docs/`` for the model.
 """
 
-from .errors import ConvergenceError
-from .model.params import (
-    PRESET_TITLES,
-    PRESETS,
-    THETA_L_SPEC,
-    ParamSpec,
-    TireParams,
-    parameter_specs,
-    preset,
-)
-from .model.results import REGION_CODES, Fields, LoadCurve, Region, Solution
-from .model.solver import (
-    DEFAULT_CURVE_DEG,
-    M_CHOICES,
-    SIDEWALL_LAWS,
-    fields_at,
-    load_curve,
-    solve,
-    theta_L_for,
-)
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .errors import ConvergenceError
+    from .model.params import (
+        PRESET_TITLES,
+        PRESETS,
+        THETA_L_SPEC,
+        ParamSpec,
+        TireParams,
+        parameter_specs,
+        preset,
+    )
+    from .model.results import REGION_CODES, Fields, LoadCurve, Region, Solution
+    from .model.solver import (
+        DEFAULT_CURVE_DEG,
+        M_CHOICES,
+        SIDEWALL_LAWS,
+        fields_at,
+        load_curve,
+        solve,
+        theta_L_for,
+    )
+
+#: Where each public name lives. They are imported on first use (PEP 562), so that
+#: ``import tire2d_core.cli`` or ``tire2d sidewall`` does not pay for the solver's imports
+#: (scipy.fft, scipy.optimize: about half a second); ``from tire2d_core import solve`` works
+#: as before.
+_SOURCES = {
+    "ConvergenceError": ".errors",
+    **dict.fromkeys(
+        (
+            "PRESET_TITLES",
+            "PRESETS",
+            "THETA_L_SPEC",
+            "ParamSpec",
+            "TireParams",
+            "parameter_specs",
+            "preset",
+        ),
+        ".model.params",
+    ),
+    **dict.fromkeys(
+        ("REGION_CODES", "Fields", "LoadCurve", "Region", "Solution"), ".model.results"
+    ),
+    **dict.fromkeys(
+        (
+            "DEFAULT_CURVE_DEG",
+            "M_CHOICES",
+            "SIDEWALL_LAWS",
+            "fields_at",
+            "load_curve",
+            "solve",
+            "theta_L_for",
+        ),
+        ".model.solver",
+    ),
+}
 
 __all__ = [
     "ConvergenceError",
@@ -55,3 +96,17 @@ __all__ = [
     "solve",
     "theta_L_for",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """A public name, imported from its module on first use (then cached here)."""
+    source = _SOURCES.get(name)
+    if source is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(source, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

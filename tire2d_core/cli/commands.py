@@ -4,6 +4,12 @@ Every command is a module here with ``register(commands)``, which adds its subpa
 ``run`` (a function of the parsed arguments returning the exit code). Commands of layers
 above the core (the dashboard's ``serve``) register the same way through the entry-point
 group ``tire2d.commands``, so the core never imports them.
+
+Every invocation builds the whole parser, so a command module imports at its top only what
+its options need (the parameter specs, the sidewall package, numpy) and imports its heavy
+machinery (the solver, the fit, the FE: scipy) inside ``run``. ``tire2d sidewall`` and
+``import tire2d_core.cli`` then never import scipy (issue 14: the command in under 1 s;
+tests/test_cli_startup.py).
 """
 
 from __future__ import annotations

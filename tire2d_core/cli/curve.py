@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..model.solver import load_curve
 from .options import add_model_options, add_param_options, model_kwargs, params_from_args
 from .output import print_columns
 
@@ -32,6 +31,8 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..model.solver import load_curve  # here: the solver imports scipy (commands.py)
+
     params = params_from_args(args)
     curve = load_curve(params, args.theta_L_deg, **model_kwargs(args))
     columns = {

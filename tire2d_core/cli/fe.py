@@ -15,7 +15,7 @@ from ..fe.membrane import (
     W_REFERENCE,
     check_membrane_geometry,
 )
-from ..fe.solve import DEFAULT_ELEMENTS, fe_solve, max_deflection
+from ..fe.mesh import DEFAULT_ELEMENTS
 from ..model.params import TireParams
 from .options import add_param_options, params_from_args
 from .output import print_table
@@ -104,6 +104,8 @@ def fe_kwargs(args: argparse.Namespace, params: TireParams) -> dict[str, object]
 
 def deflection_m(params: TireParams, value_mm: float) -> float:
     """``--deflection-mm`` in metres, checked against 0 < D ≤ R/4."""
+    from ..fe.solve import max_deflection  # here: the FE solver imports scipy (commands.py)
+
     top = max_deflection(params) * 1e3
     if not math.isfinite(value_mm) or not 0.0 < value_mm <= top:
         raise UsageError(
@@ -132,6 +134,8 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..fe.solve import fe_solve  # here: the FE solver imports scipy (commands.py)
+
     params = params_from_args(args)
     D = deflection_m(params, args.deflection_mm)
     sol = fe_solve(params, D, **fe_kwargs(args, params))

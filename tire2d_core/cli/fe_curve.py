@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 
 from ..errors import UsageError
-from ..fe.solve import fe_load_curve
 from .fe import add_fe_options, deflection_m, fe_kwargs
 from .options import add_param_options, params_from_args
 from .output import print_columns
@@ -43,6 +42,8 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..fe.solve import fe_load_curve  # here: the FE solver imports scipy (commands.py)
+
     params = params_from_args(args)
     Ds = None
     if args.deflection_mm is not None:

@@ -11,8 +11,7 @@ from pathlib import Path
 
 from ..errors import UsageError
 from ..model.params import PRESETS, parameter_specs
-from ..studies.fit import STIFFNESS_NAMES, fit
-from ..studies.measurements import read_inflation, read_measurements, read_torsion
+from ..studies.fit_unknowns import STIFFNESS_NAMES
 from .options import add_model_options, model_kwargs, params_from_args
 
 __all__ = ["register"]
@@ -117,6 +116,10 @@ def _parse_bounds(items: Sequence[str]) -> dict[str, tuple[float, float]]:
 
 
 def run(args: argparse.Namespace) -> int:
+    # here: the fit imports scipy.optimize and the solver (commands.py)
+    from ..studies.fit import fit
+    from ..studies.measurements import read_inflation, read_measurements, read_torsion
+
     start = params_from_args(args)
     bounds = _parse_bounds(args.bound)
     data = read_measurements(Path(args.data))

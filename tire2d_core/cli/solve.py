@@ -8,7 +8,6 @@ import json
 
 from ..model.inverse import THETA_L_RANGE_DEG
 from ..model.params import THETA_L_MAX_DEG
-from ..model.solver import solve
 from .options import add_model_options, add_param_options, model_kwargs, params_from_args
 from .output import json_default, print_table
 
@@ -47,6 +46,8 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..model.solver import solve  # here: the solver imports scipy (commands.py)
+
     params = params_from_args(args)
     if args.load_kN is not None:
         given = {"load": args.load_kN * 1e3}

@@ -7,15 +7,31 @@ contact with the rigid flat ground found by an active set.  ``linear=True`` swit
 geometric nonlinearity off (the thesis's linear model).  See ``docs/fe.md``.
 """
 
-from .membrane import DEFAULT_SIDEWALLS, SIDEWALL_LAWS, MembraneSidewall, membrane_sidewall
-from .results import FECurve, FESolution, SidewallInfo
-from .solve import (
-    DEFAULT_ELEMENTS,
-    default_deflections,
-    fe_load_curve,
-    fe_solve,
-    max_deflection,
-)
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .membrane import DEFAULT_SIDEWALLS, SIDEWALL_LAWS, MembraneSidewall, membrane_sidewall
+    from .mesh import DEFAULT_ELEMENTS
+    from .results import FECurve, FESolution, SidewallInfo
+    from .solve import default_deflections, fe_load_curve, fe_solve, max_deflection
+
+#: Where each public name lives, imported on first use (PEP 562, as in ``tire2d_core``):
+#: the ``tire2d`` parser reads the FE's defaults from :mod:`.mesh` and :mod:`.membrane`
+#: without importing the solver and scipy.sparse.
+_SOURCES = {
+    "DEFAULT_ELEMENTS": ".mesh",
+    **dict.fromkeys(
+        ("DEFAULT_SIDEWALLS", "SIDEWALL_LAWS", "MembraneSidewall", "membrane_sidewall"),
+        ".membrane",
+    ),
+    **dict.fromkeys(("FECurve", "FESolution", "SidewallInfo"), ".results"),
+    **dict.fromkeys(
+        ("default_deflections", "fe_load_curve", "fe_solve", "max_deflection"), ".solve"
+    ),
+}
 
 __all__ = [
     "DEFAULT_ELEMENTS",
@@ -31,3 +47,17 @@ __all__ = [
     "fe_solve",
     "max_deflection",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """A public name, imported from its module on first use (then cached here)."""
+    source = _SOURCES.get(name)
+    if source is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(source, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

@@ -17,7 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RingMesh", "ring_mesh"]
+__all__ = ["DEFAULT_ELEMENTS", "RingMesh", "ring_mesh"]
+
+#: Elements on the half ring by default (0.5° each).
+DEFAULT_ELEMENTS = 360
 
 
 @dataclass(frozen=True, eq=False)

@@ -35,7 +35,7 @@ from .membrane import (
     membrane_sidewall,
     normalized_pull,
 )
-from .mesh import RingMesh, ring_mesh
+from .mesh import DEFAULT_ELEMENTS, RingMesh, ring_mesh
 from .results import FECurve, FESolution, SidewallInfo
 
 __all__ = [
@@ -46,8 +46,6 @@ __all__ = [
     "max_deflection",
 ]
 
-#: Elements on the half ring by default (0.5° each).
-DEFAULT_ELEMENTS = 360
 _MAX_NEWTON = 40
 # the membrane's pull grows like 1/√(s0 − L − Δ) towards straight cords: Newton needs more
 # (damped) iterations there when the sidewall is nearly flat (small W)

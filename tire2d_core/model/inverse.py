@@ -21,7 +21,6 @@ import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..errors import ConvergenceError, InputError
 
@@ -175,6 +174,10 @@ def find_theta_L(
             f"{math.degrees(a):.4g}° and {math.degrees(b):.4g}°"
         )
     else:
+        # here, not at the top: the `tire2d` parser reads THETA_L_RANGE_DEG from this module
+        # and scipy.optimize takes longer to import than `tire2d sidewall` to run
+        from scipy.optimize import brentq
+
         root = brentq(residual, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps)
     miss = abs(residual(root)) / target
     if not miss <= RELATIVE_TOLERANCE:

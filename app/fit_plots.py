@@ -90,7 +90,15 @@ class FitFigures:
                 "line": m.line[ok].tolist(),
             }
             self.curves[key].data = {"xs": [], "ys": [], "color": [], "fit_label": []}
-        self.figs[1].visible = m.has_counter_deflection
+        # the counter-deflection figure stays shown (empty without such data): hiding it in
+        # the update that changes the sources made BokehJS (3.9) repaint the load figure's
+        # legend before its new colours ("Offset is outside the bounds of the DataView"),
+        # which dropped the rest of the update, the upload's summary included
+        self.figs[1].title.text = (
+            "Load vs counter-deflection"
+            if m.has_counter_deflection
+            else "Load vs counter-deflection (none in the data)"
+        )
 
     def show_fit(self, result: FitResult) -> None:
         """Data and the fitted model at each pressure."""

@@ -534,6 +534,7 @@ class FitTab(pn.viewable.Viewer):
             self.cancel_button.disabled = True
             self.progress.visible = False
             self.result = None
+            self.data_status.alert_type = "danger"
             self.data_status.object = error
             self.data_status.visible = bool(error)
             self.run_button.disabled = data is None
@@ -548,11 +549,44 @@ class FitTab(pn.viewable.Viewer):
             pressures = ", ".join(f"{P * 1e-5:g}" for P in data.pressures)
             n_c = int(np.isfinite(data.counter_deflection).sum())
             self.data_summary.object = (
-                f"<b>{literal(data.source)}</b>: {len(data)} points at {pressures} bar"
-                + (f", {n_c} with counter-deflection" if n_c else "")
-                + "."
+                f"<b>{literal(data.source)}</b>: {len(data)} point{'s' * (len(data) != 1)} at "
+                f"{pressures} bar" + (f", {n_c} with counter-deflection" if n_c else "") + "."
             )
             self.table.object = _table_html(data)
+            too_few = self._too_few_points()
+            if too_few:
+                self.data_status.alert_type = "warning"
+                self.data_status.object = too_few
+                self.data_status.visible = True
+
+    def _too_few_points(self) -> str:
+        """What is missing when the data hold too few values for the ticked unknowns (a fit
+        of k unknowns needs more than k measured values, as the fit itself checks), else ""."""
+        m = self.data
+        try:
+            options = self._options()
+        except ValueError:
+            return ""  # no free parameter or a bad bound: Run fit says so
+        n_p = len(m.pressures)
+        per = set(options["per_pressure"])
+        k = sum(n_p if n in per else 1 for n in options["free"])
+        k += 2 * options["k_theta_linear_in_pressure"]
+        loads = int(np.isfinite(m.deflection).sum())
+        counters = int(np.isfinite(m.counter_deflection).sum())
+        tests = (int((self.inflation.pressure > 0).sum()) if self.inflation is not None else 0) + (
+            len(self.torsion) if self.torsion is not None else 0
+        )
+        have = loads + counters + tests
+        if have > k:
+            return ""
+        parts = [f"{loads} load value(s)", f"{counters} counter-deflection(s)"]
+        if tests:
+            parts.append(f"{tests} inflation/torsion value(s)")
+        return (
+            f"Too few points to fit: {m.source} gives {have} measured value(s) "
+            f"({', '.join(parts)}); the {k} unknown(s) ticked now need at least {k + 1}. "
+            "Add points (at least 2 per pressure) or free fewer parameters."
+        )
 
     # ------------------------------------------------------------------------------ fit
     def _options(self) -> dict[str, Any]:

@@ -50,3 +50,25 @@ def test_bad_inputs_are_messages(tab):
         tab.rows[n].free.value = False
     tab.run()
     assert "no free parameter" in tab.status.object
+
+
+def test_too_few_points_say_how_many_are_needed(tab):
+    """A header and one data row (or too few rows for the ticked unknowns): the upload says
+    what is wrong, with the count the fit itself requires (more values than unknowns)."""
+    tab.upload.value = {"two.csv": b"pressure_bar,deflection_mm,load_kN\n2,10,2.5\n"}
+    assert "</b>: 1 point at 2 bar." in tab.data_summary.object
+    assert tab.data_status.visible and tab.data_status.alert_type == "warning"
+    msg = tab.data_status.object
+    assert "gives 1 measured value(s)" in msg and "the 3 unknown(s) ticked now" in msg
+    assert "need at least 4" in msg
+    tab.run()  # the fit refuses the same data with the same count
+    assert "1 measured value(s) cannot determine 3 unknown(s)" in tab.status.object
+    # enough values for the ticked unknowns: no warning, and the fit runs
+    tab.upload.value = {
+        "four.csv": b"pressure_bar,deflection_mm,load_kN\n2,5,1.2\n2,10,2.5\n2,15,3.9\n2,20,5.4\n"
+    }
+    assert "4 points at 2 bar" in tab.data_summary.object
+    assert not tab.data_status.visible, tab.data_status.object
+    # a bad file is still an error (red), not the warning
+    tab.upload.value = {"bad.csv": b"pressure_bar,deflection_mm,load_kN\n2,10,-1\n"}
+    assert tab.data_status.visible and tab.data_status.alert_type == "danger"

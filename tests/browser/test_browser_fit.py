@@ -96,6 +96,26 @@ def test_sidebar_stays_responsive_and_cancel(app, csv_file):
     assert app.errors == []
 
 
+@pytest.mark.xfail(
+    reason="BokehJS 3.9 throws drawing the one-point legend in the same update (Offset is "
+    "outside the bounds of the DataView) and drops the rest of it: the warning does not arrive "
+    "(issue 14 follow-up; the in-process test covers the message)",
+    strict=False,
+)
+def test_data_without_counter_deflection_is_shown_with_its_warning(app, tmp_path):
+    """A header and one row, no counter-deflection column: the counter-deflection figure is
+    hidden in the same update, which threw in BokehJS and dropped the summary."""
+    open_tab(app)
+    two = tmp_path / "two.csv"
+    two.write_text("pressure_bar,deflection_mm,load_kN\n2,10,2.5\n")
+    upload(app, two)
+    app.page.locator(".fit-data-summary").filter(has_text="1 point at 2 bar").wait_for()
+    app.page.locator(".fit-data-status").filter(has_text="need at least 4").wait_for()
+    assert "Too few points to fit" in shadow_text(app, ".fit-data-status")
+    assert app.source("fit_points_D", "x") == [10.0]
+    assert app.errors == []
+
+
 def test_bad_csv_names_the_line(app, tmp_path):
     open_tab(app)
     bad = tmp_path / "bad.csv"

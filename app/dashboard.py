@@ -83,6 +83,12 @@ SIDEBAR_WIDTH = 330
 #: Longest URL query the page reads [characters of names and values]: a full design is about
 #: 400; a longer link is refused whole (``tire2d serve`` refuses it before the page, HTTP 414).
 MAX_QUERY_CHARS = 2000
+#: URL arguments Bokeh adds itself when the page is embedded (``server_document``, its
+#: autoload.js): ``bokeh-autoload-element``, ``bokeh-app-path``, ``bokeh-absolute-url`` (Bokeh
+#: reserves the ``bokeh-`` prefix: ``server_document`` drops the user's own arguments that
+#: have it) and ``resources=none``. The page ignores them without a notice.
+BOKEH_ARGUMENT_PREFIX = "bokeh-"
+BOKEH_ARGUMENTS = frozenset({"resources"})
 #: Most URL problems listed one by one (one per parameter the page reads); the rest are counted.
 MAX_URL_NOTICES = 30  # more than the 21 keys the page reads, each with its own message
 #: a held slider redraws at most once per LIVE_INTERVAL_S [s], the first time LIVE_DELAY_S [s]
@@ -528,6 +534,11 @@ class Dashboard(pn.viewable.Viewer):
     def _apply_query(self, query: dict[str, str]) -> list[str]:
         """Set the state from URL values; return the problems found (reported in the page)."""
         notices: list[str] = []
+        query = {
+            k: v
+            for k, v in query.items()
+            if not (k.startswith(BOKEH_ARGUMENT_PREFIX) or k in BOKEH_ARGUMENTS)
+        }
         if not query:
             return notices
         size = sum(len(k) + len(v) + 2 for k, v in query.items())

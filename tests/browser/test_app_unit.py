@@ -64,6 +64,24 @@ def test_bad_query_reported_and_defaults_used():
     assert d.current_design().params == preset("thesis-2bar")
 
 
+def test_bokeh_embedding_arguments_are_ignored_silently():
+    """server_document() (autoload.js) adds its own bokeh-* arguments and resources=none: no
+    notice for them, and the page's own keys beside them still apply; an unknown key is
+    still reported."""
+    bokeh_args = {
+        "bokeh-autoload-element": "p1002",
+        "bokeh-app-path": "/app",
+        "bokeh-absolute-url": "https://example.org/app",
+        "resources": "none",
+    }
+    d = Dashboard(query={**bokeh_args, "EI": "12"})
+    assert not d.status.visible, d.status.object
+    assert d.current_design().params == preset("thesis-2bar").replace(EI=12.0)
+    d = Dashboard(query={**bokeh_args, "bokehx": "1"})
+    assert d.status.visible and d.status.object.count("unknown URL parameter") == 1
+    assert "'bokehx'" in d.status.object
+
+
 def test_invalid_input_keeps_last_good(dash):
     good = dash.last_result
     dash.state.F_p = 1e6

@@ -3,6 +3,8 @@ Sidewall tab's redraw in headless Chromium after a change of its inputs. Prints 
 (not a test; these machines are shared and noisy).
 
     python benchmarks/bench_sidewall.py [--n 20] [--url URL]
+    git worktree add /tmp/old main   # the tree to compare the start with
+    python benchmarks/bench_sidewall.py --compare /tmp/old [--n 20]   # command starts only
 
 Targets: the command ≤ 1 s; the tab's update ≤ 250 ms after an input change (time from the
 Enter key in the sagitta box, each time a new value, to the changed load curve and numbers
@@ -58,6 +60,49 @@ def bench_command(n: int) -> tuple[float, float]:
     return statistics.median(wall), statistics.median(cpu)
 
 
+def _timed(cmd: list[str], tree: Path) -> tuple[float, float]:
+    """Wall and CPU (user + system, the child's) of one run of ``cmd`` in ``tree`` [s]."""
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True, cwd=tree, env=env)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+
+
+def compare_trees(old: Path, new: Path, n: int) -> None:
+    """The command and ``import tire2d_core`` in two trees, alternately (the order swapped
+    every round): medians of wall and CPU, and new / old."""
+    cmds = {
+        "tire2d sidewall --pressure-bar 2 --json": [
+            sys.executable,
+            "-m",
+            "tire2d_core",
+            "sidewall",
+            "--pressure-bar",
+            "2",
+            "--json",
+        ],
+        "python -c 'import tire2d_core'": [sys.executable, "-c", "import tire2d_core"],
+    }
+    for label, cmd in cmds.items():
+        times: dict[Path, list[tuple[float, float]]] = {old: [], new: []}
+        for tree in (old, new):
+            _timed(cmd, tree)  # warm the file cache
+        for i in range(n):
+            for tree in (old, new) if i % 2 == 0 else (new, old):
+                times[tree].append(_timed(cmd, tree))
+        med = {t: [statistics.median(x[j] for x in times[t]) for j in (0, 1)] for t in times}
+        print(f"{label}: median of {n}, old {old} vs new {new}")
+        for j, what in enumerate(("wall", "CPU")):
+            print(
+                f"  {what:4}  old {med[old][j]:.3f} s   new {med[new][j]:.3f} s   "
+                f"new/old {med[new][j] / med[old][j]:.2f}"
+            )
+    print(f"  load average {os.getloadavg()[0]:.1f}")
+
+
 def bench_compute(n: int) -> float:
     """Median server-side update of the tab (inputs → summary → Bokeh sources) [ms]."""
     from app.dashboard import Dashboard
@@ -105,7 +150,17 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--url", help="a running dashboard (default: start one)")
     ap.add_argument("--n", type=int, default=20, help="number of runs / input changes timed")
+    ap.add_argument(
+        "--compare",
+        type=Path,
+        metavar="OLD_TREE",
+        help="compare the command's "
+        "start with another source tree (alternately; nothing else is timed)",
+    )
     args = ap.parse_args()
+    if args.compare:
+        compare_trees(args.compare.resolve(), Path(__file__).resolve().parent.parent, args.n)
+        return 0
     wall, cpu = bench_command(max(5, args.n // 2))
     print(f"tire2d sidewall --pressure-bar 2 --json: median {wall:.2f} s wall, {cpu:.2f} s CPU")
     print(f"  target <= 1 s: {'met' if wall <= 1.0 else 'NOT met'} (wall)")

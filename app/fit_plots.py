@@ -75,6 +75,11 @@ class FitFigures:
             self.points[key] = pts
             self.curves[key] = cur
 
+    def show_counter_figure(self, shown: bool) -> None:
+        """Show or hide the load vs counter-deflection figure (set apart from the data: see
+        :meth:`app.fit_tab.FitTab.set_data`)."""
+        self.figs[1].visible = shown
+
     def show_data(self, m: Measurements) -> None:
         """Measured points, one colour per pressure; clears the fitted curves."""
         pressures = list(m.pressures)
@@ -90,15 +95,6 @@ class FitFigures:
                 "line": m.line[ok].tolist(),
             }
             self.curves[key].data = {"xs": [], "ys": [], "color": [], "fit_label": []}
-        # the counter-deflection figure stays shown (empty without such data): hiding it in
-        # the update that changes the sources made BokehJS (3.9) repaint the load figure's
-        # legend before its new colours ("Offset is outside the bounds of the DataView"),
-        # which dropped the rest of the update, the upload's summary included
-        self.figs[1].title.text = (
-            "Load vs counter-deflection"
-            if m.has_counter_deflection
-            else "Load vs counter-deflection (none in the data)"
-        )
 
     def show_fit(self, result: FitResult) -> None:
         """Data and the fitted model at each pressure."""

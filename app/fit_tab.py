@@ -545,7 +545,7 @@ class FitTab(pn.viewable.Viewer):
                 self.data_summary.object = ""
                 self.table.object = ""
                 return
-            self.figs.show_data(data)
+            self.figs.show_counter_figure(data.has_counter_deflection)
             pressures = ", ".join(f"{P * 1e-5:g}" for P in data.pressures)
             n_c = int(np.isfinite(data.counter_deflection).sum())
             self.data_summary.object = (
@@ -558,6 +558,18 @@ class FitTab(pn.viewable.Viewer):
                 self.data_status.alert_type = "warning"
                 self.data_status.object = too_few
                 self.data_status.visible = True
+        # the points on the next tick, in a message of their own: BokehJS (3.9) updates a
+        # glyph's data and its colours in steps (GlyphRendererView.update_data awaits between
+        # them); a layout change in the same message (a figure or a message box shown or
+        # hidden) repaints the legend in between, reads the new point's colour from the old,
+        # empty colours ("RangeError: Offset is outside the bounds of the DataView") and the
+        # rest of the message is lost: a file without counter-deflections showed no summary
+        pn.state.execute(partial(self._show_points, data), schedule=True)
+
+    def _show_points(self, data: Measurements) -> None:
+        if self.data is data:  # not replaced in the meantime
+            with pn.io.hold():
+                self.figs.show_data(data)
 
     def _too_few_points(self) -> str:
         """What is missing when the data hold too few values for the ticked unknowns (a fit

@@ -57,6 +57,8 @@ def test_too_few_points_say_how_many_are_needed(tab):
     what is wrong, with the count the fit itself requires (more values than unknowns)."""
     tab.upload.value = {"two.csv": b"pressure_bar,deflection_mm,load_kN\n2,10,2.5\n"}
     assert "</b>: 1 point at 2 bar." in tab.data_summary.object
+    assert list(tab.figs.points["D"].data["x"]) == [10.0]  # the points (next tick in a session)
+    assert not tab.figs.figs[1].visible  # no counter-deflections
     assert tab.data_status.visible and tab.data_status.alert_type == "warning"
     msg = tab.data_status.object
     assert "gives 1 measured value(s)" in msg and "the 3 unknown(s) ticked now" in msg

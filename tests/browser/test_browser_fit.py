@@ -96,15 +96,10 @@ def test_sidebar_stays_responsive_and_cancel(app, csv_file):
     assert app.errors == []
 
 
-@pytest.mark.xfail(
-    reason="BokehJS 3.9 throws drawing the one-point legend in the same update (Offset is "
-    "outside the bounds of the DataView) and drops the rest of it: the warning does not arrive "
-    "(issue 14 follow-up; the in-process test covers the message)",
-    strict=False,
-)
 def test_data_without_counter_deflection_is_shown_with_its_warning(app, tmp_path):
     """A header and one row, no counter-deflection column: the counter-deflection figure is
-    hidden in the same update, which threw in BokehJS and dropped the summary."""
+    hidden and the warning shown; with the new points in the same message BokehJS threw
+    (RangeError in the legend) and dropped the summary and the warning."""
     open_tab(app)
     two = tmp_path / "two.csv"
     two.write_text("pressure_bar,deflection_mm,load_kN\n2,10,2.5\n")
@@ -112,6 +107,9 @@ def test_data_without_counter_deflection_is_shown_with_its_warning(app, tmp_path
     app.page.locator(".fit-data-summary").filter(has_text="1 point at 2 bar").wait_for()
     app.page.locator(".fit-data-status").filter(has_text="need at least 4").wait_for()
     assert "Too few points to fit" in shadow_text(app, ".fit-data-status")
+    app.page.wait_for_function(  # the points come in the next message
+        "() => Bokeh.documents[0].get_model_by_name('fit_points_D').data.x.length === 1"
+    )
     assert app.source("fit_points_D", "x") == [10.0]
     assert app.errors == []
 

@@ -591,13 +591,15 @@ class FitTab(pn.viewable.Viewer):
         have = loads + counters + tests
         if have > k:
             return ""
-        parts = [f"{loads} load value(s)", f"{counters} counter-deflection(s)"]
+        parts = [f"{loads} load value(s)"]
+        if counters:
+            parts.append(f"{counters} counter-deflection(s)")
         if tests:
             parts.append(f"{tests} inflation/torsion value(s)")
         return (
             f"Too few points to fit: {m.source} gives {have} measured value(s) "
             f"({', '.join(parts)}); the {k} unknown(s) ticked now need at least {k + 1}. "
-            "Add points (at least 2 per pressure) or free fewer parameters."
+            "Add points or free fewer parameters."
         )
 
     # ------------------------------------------------------------------------------ fit

@@ -71,6 +71,14 @@ def test_too_few_points_say_how_many_are_needed(tab):
     }
     assert "4 points at 2 bar" in tab.data_summary.object
     assert not tab.data_status.visible, tab.data_status.object
+    # one value per pressure for a per-pressure unknown: 2 pressures make EI two unknowns
+    tab.rows["EI"].per_pressure.value = True
+    tab.upload.value = {
+        "2p.csv": b"pressure_bar,deflection_mm,load_kN\n1,10,1.5\n1,20,3.2\n2,10,2.5\n2,20,5.2\n"
+    }
+    assert "the 4 unknown(s) ticked now need at least 5" in tab.data_status.object
+    tab.run()
+    assert "4 measured value(s) cannot determine 4 unknown(s)" in tab.status.object
     # a bad file is still an error (red), not the warning
     tab.upload.value = {"bad.csv": b"pressure_bar,deflection_mm,load_kN\n2,10,-1\n"}
     assert tab.data_status.visible and tab.data_status.alert_type == "danger"

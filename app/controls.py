@@ -5,7 +5,8 @@ One :class:`ParamControl` per :class:`tire2d_core.ParamSpec`: a slider (logarith
 own by default; :meth:`ParamControl.set_unit` switches it, e.g. to US units), bound to one
 parameter of a :class:`param.Parameterized` state (:class:`app.state.DesignState`):
 a user change sets the parameter, a change of the parameter (preset, reset, URL, fitted
-values) moves both widgets. A held slider reports as it moves (``value``, with
+values) moves both widgets. The box shows a value to :attr:`Unit.digits` significant digits
+(5 in US units); the state keeps the exact SI value. A held slider reports as it moves (``value``, with
 :attr:`ParamControl.dragging` set: the page redraws what is cheap, at a bounded rate, see
 :meth:`app.dashboard.Dashboard._request_refresh`) and again on release (``value_throttled``:
 everything is redrawn for exactly the released value).
@@ -21,16 +22,10 @@ import param
 
 from tire2d_core.model.params import ParamSpec
 
-from .units import Unit
+from .units import Unit, fill, round_sig
+from .units import unit as unit_of
 
-__all__ = ["ParamControl", "round_sig", "fmt_display"]
-
-
-def round_sig(x: float, digits: int = 3) -> float:
-    """Round to ``digits`` significant digits (slider positions are not worth more)."""
-    if x == 0 or not math.isfinite(x):
-        return x
-    return round(x, digits - 1 - int(math.floor(math.log10(abs(x)))))
+__all__ = ["ParamControl", "UnitInput", "round_sig", "fmt_display"]
 
 
 def fmt_display(x: float) -> str:
@@ -228,7 +223,7 @@ class ParamControl:
         self._pending = None
         self._silent = True
         try:
-            self.input.value = round_sig(display, 10) if display else display
+            self.input.value = self.unit.shown(si_value) if display else display
             self.slider.value = self._to_slider(display)
         finally:
             self._silent = False
@@ -237,3 +232,70 @@ class ParamControl:
     def si_value(self) -> float:
         v = self.input.value
         return self.unit.from_display(v) if v is not None else float("nan")
+
+
+class UnitInput:
+    """A number box of a tab's input in display units, holding the exact SI value.
+
+    ``label`` is a :func:`app.units.fill` template (``"Chord L [{m}]"``); the box shows the
+    value in ``unit(si_unit, system, si)``. A number typed sets :attr:`si_value` exactly
+    (``None``: empty); :meth:`set_system` relabels and shows the same SI value in other units
+    without reporting a change, so switching units never changes what the tab computes.
+    ``on_change(si_value)`` is called for a value typed or set with :meth:`set_si`.
+    """
+
+    def __init__(
+        self,
+        label: str,
+        si_unit: str,
+        si_value: float | None,
+        system: str,
+        *,
+        si: str | None = None,
+        on_change: Callable[[float | None], None] | None = None,
+        **widget: object,
+    ) -> None:
+        self._template, self._si_unit, self._si = label, si_unit, si
+        self.si_value = si_value
+        self._on_change = on_change
+        self._silent = False
+        self.widget = pn.widgets.FloatInput(**widget)
+        self.widget.param.watch(self._typed, "value")
+        self.set_system(system)
+
+    def _typed(self, event) -> None:
+        if self._silent:
+            return
+        v = event.new
+        self.si_value = None if v is None else self.unit.from_display(v)
+        if self._on_change is not None:
+            self._on_change(self.si_value)
+
+    def _show(self) -> None:
+        v = self.si_value
+        self._silent = True
+        try:
+            if v is None or not math.isfinite(v):
+                self.widget.value = v
+            else:
+                self.widget.value = self.unit.shown(v)
+        finally:
+            self._silent = False
+
+    def set_system(self, system: str) -> None:
+        """Show the box in the units of ``system`` (the SI value stays)."""
+        self.unit = unit_of(self._si_unit, system, self._si)
+        self.widget.label = fill(self._template, system)
+        self._show()
+
+    def set_si(self, si_value: float | None) -> None:
+        """Set the value [SI] from elsewhere (the sidebar): shown, and reported."""
+        self.si_value = si_value
+        self._show()
+        if self._on_change is not None:
+            self._on_change(si_value)
+
+    @property
+    def display_value(self) -> float | None:
+        """The value as shown (display units), for messages."""
+        return self.widget.value

@@ -103,3 +103,11 @@ class DesignSource(Protocol):
     def on_design(self, callback: Callable[[Design], None]) -> None:
         """Call ``callback(design)`` after every successful redraw of the sidebar's design."""
         ...
+
+    #: the display units of the page, "si" or "us" (:mod:`app.units`)
+    units: str
+
+    def on_units(self, callback: Callable[[str], None]) -> None:
+        """Call ``callback(units)`` when the page's display units change (the design does
+        not change with them)."""
+        ...

@@ -1,7 +1,8 @@
 """Bokeh figures of the sensitivity tab: the Chapter 4 curve families and the tornado chart.
 
 Built once and updated in place (``source.data = ...``); sources carry ``name=`` so the
-browser tests can find them. Engineering units on every axis.
+browser tests can find them. Engineering units on every axis, in the page's units
+(:meth:`SweepFigures.set_units`: mm, kN or in, lbf; :mod:`app.units`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ from bokeh.transform import dodge
 
 from tire2d_core.model.params import ParamSpec, parameter_specs
 from tire2d_core.studies.sensitivity import ParameterSweep, Sensitivity
+
+from .units import Labels, Unit, spec_unit, unit
 
 __all__ = ["SweepFigures", "TornadoFigure", "level_colors", "level_label"]
 
@@ -34,25 +37,29 @@ def level_colors(n: int) -> list[str]:
     return [Viridis256[i] for i in idx]
 
 
-def level_label(spec: ParamSpec, factor: float, value: float) -> str:
-    """Legend text of one level, e.g. ``EI ×0.71 = 4.24 N·m²``."""
-    return f"{spec.symbol} ×{factor:.3g} = {spec.to_display(value):.4g} {spec.display_unit}"
+def level_label(spec: ParamSpec, factor: float, value: float, units: str = "si") -> str:
+    """Legend text of one level, e.g. ``EI ×0.71 = 4.24 N·m²``, in ``units``."""
+    u = spec_unit(spec, units)
+    return f"{spec.symbol} ×{factor:.3g} = {u.to_display(value):.4g} {u.label}"
 
 
 class SweepFigures:
     """Load vs deflection and load vs counter-deflection, one line per level (Figs. 4.1–4.13)."""
 
-    def __init__(self) -> None:
+    def __init__(self, units: str = "si") -> None:
+        self.units = units
+        self.labels = Labels()
+        self._sweep: ParameterSweep | None = None
         self.lines = ColumnDataSource(
             {"D": [], "c": [], "F": [], "color": [], "label": [], "width": []},
             name="sens_sweep_source",
         )
         self.figs = []
         for xcol, xlabel, title in (
-            ("D", "deflection D (from the inflated tire) [mm]", "Load vs deflection"),
+            ("D", "deflection D (from the inflated tire) [{m}]", "Load vs deflection"),
             (
                 "c",
-                "counter-deflection at the top, u_r(π) − u_r0 [mm]",
+                "counter-deflection at the top, u_r(π) − u_r0 [{m}]",
                 "Load vs counter-deflection",
             ),
         ):
@@ -61,10 +68,10 @@ class SweepFigures:
                 width=520,
                 height=360,
                 tools=TOOLS,
-                x_axis_label=xlabel,
-                y_axis_label="vertical load F [kN]",
                 name=f"fig_sens_{xcol}",
             )
+            self.labels.add(f.xaxis[0], "axis_label", xlabel)
+            self.labels.add(f.yaxis[0], "axis_label", "vertical load F [{N}]")
             r = f.multi_line(
                 xcol,
                 "F",
@@ -79,21 +86,32 @@ class SweepFigures:
             f.legend.background_fill_alpha = 0.75
             f.toolbar.autohide = True
             self.figs.append(f)
+        self.labels.apply(units)
+
+    def set_units(self, units: str) -> None:
+        """Labels and the sweep shown in ``units`` ("si" or "us"; call inside hold())."""
+        self.units = units
+        self.labels.apply(units)
+        if self._sweep is not None:
+            self.update(self._sweep)
 
     def update(self, sweep: ParameterSweep) -> None:
         """Show one :class:`ParameterSweep` (call inside ``pn.io.hold()``)."""
+        self._sweep = sweep
         spec = _SPECS[sweep.name]
+        L, F = unit("m", self.units), unit("N", self.units)
         colors = level_colors(len(sweep.factors))
         base = int(np.argmin(np.abs(np.log(sweep.factors))))
         if np.isclose(sweep.factors[base], 1.0):
             colors[base] = "#000000"
         self.lines.data = {
-            "D": [c.deflection * 1e3 for c in sweep.curves],
-            "c": [c.counter_deflection * 1e3 for c in sweep.curves],
-            "F": [c.load * 1e-3 for c in sweep.curves],
+            "D": [L.to_display(c.deflection) for c in sweep.curves],
+            "c": [L.to_display(c.counter_deflection) for c in sweep.curves],
+            "F": [F.to_display(c.load) for c in sweep.curves],
             "color": colors,
             "label": [
-                level_label(spec, f, v) for f, v in zip(sweep.factors, sweep.values, strict=True)
+                level_label(spec, f, v, self.units)
+                for f, v in zip(sweep.factors, sweep.values, strict=True)
             ],
             "width": [
                 3.0 if k == base and np.isclose(sweep.factors[k], 1.0) else 2.0
@@ -149,8 +167,9 @@ class TornadoFigure:
         f.toolbar.autohide = True
         self.fig = f
 
-    def update(self, sens: tuple[Sensitivity, ...], deflection_mm: float) -> None:
-        """Show the sensitivities, sorted so the largest |bar| is on top (call in hold())."""
+    def update(self, sens: tuple[Sensitivity, ...], deflection: float, length: Unit) -> None:
+        """Show the sensitivities at ``deflection`` [m] (its title in ``length``), sorted so
+        the largest |bar| is on top (call in hold())."""
         order = sorted(
             sens, key=lambda s: max(abs(s.load_at_deflection), abs(s.load_at_counter_deflection))
         )
@@ -169,5 +188,5 @@ class TornadoFigure:
         }
         self.fig.title.text = (
             "Tornado: normalized sensitivity of the load, ∂ln F/∂ln p, "
-            f"at D = {deflection_mm:.3g} mm"
+            f"at D = {length.to_display(deflection):.3g} {length.label}"
         )

@@ -4,7 +4,8 @@ One input varied over levels (the curve families of Figs. 4.1–4.13) and a torn
 the normalized sensitivities ∂ln F/∂ln p of the seven stiffnesses, P, R and b. The study
 follows the sidebar: when the design changes it is recomputed (in a worker thread in a
 server session, so the sidebar stays responsive), but only while the tab is shown; otherwise
-on the next visit.
+on the next visit. Its numbers, axes and messages are in the sidebar's units (SI or US,
+:mod:`app.units`); switching them redraws what is shown and computes nothing.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 import panel as pn
 import param
 
-from tire2d_core.errors import ConvergenceError, InputError
+from tire2d_core.errors import ConvergenceError, InputError, OutOfRangeError
 from tire2d_core.model.params import THETA_L_MAX_DEG, parameter_specs
 from tire2d_core.studies.sensitivity import (
     DEFAULT_FACTORS,
@@ -26,10 +27,12 @@ from tire2d_core.studies.sensitivity import (
     parameter_sweep,
 )
 
+from .controls import UnitInput
 from .design import Design, DesignSource, cached_solve
 from .jobs import Job, JobContext, Outcome
 from .sensitivity_plots import SweepFigures, TornadoFigure
 from .text import TextAlert
+from .units import error_text, spec_unit, unit
 
 __all__ = ["SensitivityTab", "study_levels"]
 
@@ -69,20 +72,19 @@ class SensitivityTab(pn.viewable.Viewer):
         self._pending_key: tuple | None = None  # of the run in flight
         self.job = Job("tire2d-sensitivity", "the sensitivity study")
         self.compute_count = 0
-        self.sweep_figs = SweepFigures()
+        self.units = source.units
+        self.sweep_figs = SweepFigures(self.units)
         self.tornado = TornadoFigure()
+        self._shown: tuple | None = None  # (sensitivities, D [m]) shown, to redraw in other units
         self._build_widgets()
         source.on_design(self._on_design)
+        source.on_units(self.set_units)
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
-        opts = {
-            f"{self._specs[n].label} ({self._specs[n].symbol}) [{self._specs[n].display_unit}]": n
-            for n in SENSITIVITY_NAMES
-        }
         self.name_select = pn.widgets.Select(
             label="Input to vary",
-            options=opts,
+            options=self._name_options(),
             value="GA",
             width=260,
             css_classes=["sens-name"],
@@ -110,14 +112,18 @@ class SensitivityTab(pn.viewable.Viewer):
             width=120,
             css_classes=["sens-n"],
         )
-        self.d_input = pn.widgets.FloatInput(
-            label="Deflection D for the tornado [mm]",
-            value=None,
+        self.d_box = UnitInput(
+            "Deflection D for the tornado [{m}]",
+            "m",
+            None,
+            self.units,
+            on_change=self._on_widget,
             width=230,
             placeholder="empty: the sidebar design's D",
             css_classes=["sens-d"],
         )
-        for w in (self.name_select, self.lo_input, self.hi_input, self.n_input, self.d_input):
+        self.d_input = self.d_box.widget
+        for w in (self.name_select, self.lo_input, self.hi_input, self.n_input):
             w.param.watch(self._on_widget, "value")
         self.spinner = pn.indicators.LoadingSpinner(
             value=False, size=28, margin=(22, 10), visible=False, css_classes=["sens-busy"]
@@ -161,6 +167,29 @@ class SensitivityTab(pn.viewable.Viewer):
             css_classes=["sensitivity-tab"],
         )
 
+    def _name_options(self) -> dict[str, str]:
+        return {
+            f"{s.label} ({s.symbol}) [{spec_unit(s, self.units).label}]": n
+            for n in SENSITIVITY_NAMES
+            for s in (self._specs[n],)
+        }
+
+    # ------------------------------------------------------------------------------ units
+    def set_units(self, units: str) -> None:
+        """Show everything in ``units`` ("si"/"us"): the same study, nothing recomputed."""
+        self.units = units
+        with pn.io.hold():
+            name = self.name_select.value
+            self.name_select.options = self._name_options()
+            self.name_select.value = name
+            self.d_box.set_system(units)
+            self.sweep_figs.set_units(units)
+            if self._shown is not None:
+                self._show_study(*self._shown)
+        if self.status.visible:  # the message again, in these units
+            self._shown_key = None
+            self.request()
+
     # ------------------------------------------------------------------------------ events
     def _on_design(self, design: Design) -> None:
         if self.shown:
@@ -182,23 +211,24 @@ class SensitivityTab(pn.viewable.Viewer):
     def _inputs(self) -> tuple[Any, np.ndarray, float | None]:
         design = self.source.current_design()
         levels = study_levels(self.lo_input.value, self.hi_input.value, self.n_input.value)
-        d_mm = self.d_input.value
-        if d_mm is not None and (not math.isfinite(d_mm) or d_mm <= 0.0):
+        d = self.d_box.si_value
+        if d is not None and (not math.isfinite(d) or d <= 0.0):
+            u = self.d_box.unit.label
             raise InputError(
-                f"Deflection D for the tornado = {d_mm} mm is not allowed; give "
-                f"D > 0 mm, or leave it empty for the sidebar design's D"
+                f"Deflection D for the tornado = {self.d_box.display_value} {u} is not "
+                f"allowed; give D > 0 {u}, or leave it empty for the sidebar design's D"
             )
-        return design, levels, d_mm
+        return design, levels, d
 
     def request(self) -> None:
         """Recompute for the current inputs unless they are already shown."""
         try:
-            design, levels, d_mm = self._inputs()
+            design, levels, d = self._inputs()
         except ValueError as e:
-            self._show_error(str(e))
+            self._show_error(error_text(e, self.units))
             return
         name = self.name_select.value
-        key = (design, name, tuple(levels), d_mm)
+        key = (design, name, tuple(levels), d)
         if key == self._shown_key and not self.job.running:
             return
         if key == self._pending_key and self.job.running:
@@ -206,42 +236,43 @@ class SensitivityTab(pn.viewable.Viewer):
         self._pending_key = key
         self.spinner.value = self.spinner.visible = True
         self.job.start(
-            partial(self._compute, design, name, levels, d_mm), partial(self._apply, key)
+            partial(self._compute, design, name, levels, d), partial(self._apply, key)
         )
 
     @staticmethod
     def _compute(
-        design: Design, name: str, levels: np.ndarray, d_mm: float | None, ctx: JobContext
+        design: Design, name: str, levels: np.ndarray, d: float | None, ctx: JobContext
     ) -> tuple[Any, Any, float]:
-        """(sweep, sensitivities, D [mm]); ValueError naming a bad input."""
+        """(sweep, sensitivities, D [m]); ValueError naming a bad input."""
         opts = {"m": design.m, "corrected": design.corrected, "sidewall_law": design.sidewall_law}
-        if d_mm is None:
-            d_mm = (
-                cached_solve(
-                    design.params,
-                    design.theta_L_deg,
-                    design.m,
-                    design.corrected,
-                    design.sidewall_law,
-                ).deflection
-                * 1e3
-            )
+        if d is None:
+            d = cached_solve(
+                design.params,
+                design.theta_L_deg,
+                design.m,
+                design.corrected,
+                design.sidewall_law,
+            ).deflection
         else:
-            reach = (
-                cached_solve(
-                    design.params, THETA_L_MAX_DEG, design.m, design.corrected, design.sidewall_law
-                ).deflection
-                * 1e3
-            )
-            if d_mm > reach:
-                raise InputError(
-                    f"Deflection D for the tornado = {d_mm:g} mm is beyond what this "
-                    f"design reaches at θ_L = {THETA_L_MAX_DEG:g}° ({reach:.4g} mm); give "
-                    f"0 < D ≤ {reach:.4g} mm"
+            reach = cached_solve(
+                design.params, THETA_L_MAX_DEG, design.m, design.corrected, design.sidewall_law
+            ).deflection
+            if d > reach:
+                where = f"beyond what this design reaches at θ_L = {THETA_L_MAX_DEG:g}°"
+                raise OutOfRangeError(
+                    f"Deflection D for the tornado = {d * 1e3:g} mm is {where} "
+                    f"({reach * 1e3:.4g} mm); give 0 < D ≤ {reach * 1e3:.4g} mm",
+                    quantity="Deflection D for the tornado",
+                    value=d,
+                    unit="m",
+                    low=0.0,
+                    high=reach,
+                    what=where,
+                    allowed="give D from",
                 )
         sweep = parameter_sweep(design.params, name, levels, **opts)
-        sens = normalized_sensitivities(design.params, d_mm * 1e-3, **opts)
-        return sweep, sens, d_mm
+        sens = normalized_sensitivities(design.params, d, **opts)
+        return sweep, sens, d
 
     def _apply(self, key: tuple, outcome: Outcome) -> None:
         with pn.io.hold():
@@ -251,24 +282,29 @@ class SensitivityTab(pn.viewable.Viewer):
                 kind = (
                     "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
                 )
-                self._show_error(f"{kind}: {e}")
+                self._show_error(f"{kind}: {error_text(e, self.units)}")
                 return
             if e is not None:  # never a traceback in the page (the job logged it)
                 self._show_error(
                     f"Unexpected error in the sensitivity study ({type(e).__name__}: {e})"
                 )
                 return
-            sweep, sens, d_mm = outcome.value
+            sweep, sens, d = outcome.value
             self.sweep_figs.update(sweep)
-            self.tornado.update(sens, d_mm)
+            self._show_study(key[0], sens, d)
             self.status.visible = False
-            design = key[0]
-            self.caption.object = (
-                f"<span style='color:#444'>Base design: the sidebar ({design.model_text()}); "
-                f"tornado at D = {d_mm:.4g} mm.</span>"
-            )
             self._shown_key = key
             self.compute_count += 1
+
+    def _show_study(self, design: Design, sens: Any, d: float) -> None:
+        """The tornado and the caption in the units shown (the curves: SweepFigures)."""
+        self._shown = (design, sens, d)
+        L = unit("m", self.units)
+        self.tornado.update(sens, d, L)
+        self.caption.object = (
+            f"<span style='color:#444'>Base design: the sidebar ({design.model_text()}); "
+            f"tornado at D = {L.to_display(d):.4g} {L.label}.</span>"
+        )
 
     def _show_error(self, text: str) -> None:
         self.spinner.value = self.spinner.visible = False

@@ -254,3 +254,7 @@ class DesignState(ModelInputs):
     def on_design(self, callback: Callable[[Design], None]) -> None:
         """Call ``callback(design)`` after every successful redraw of the sidebar's design."""
         self.param.watch(lambda event: callback(event.new), "last_design")
+
+    def on_units(self, callback: Callable[[str], None]) -> None:
+        """Call ``callback(units)`` when the display units change ("si" or "us")."""
+        self.param.watch(lambda event: callback(event.new), "units")

@@ -10,6 +10,7 @@ from __future__ import annotations
 __all__ = [
     "Tire2dError",
     "InputError",
+    "OutOfRangeError",
     "MeasurementError",
     "SpecError",
     "FitError",
@@ -26,6 +27,33 @@ class Tire2dError(Exception):
 
 class InputError(Tire2dError, ValueError):
     """An input is invalid: the message names it, its value and the allowed range."""
+
+
+class OutOfRangeError(InputError):
+    """A number outside what is allowed (or reachable). The message says it in SI; the
+    attributes carry the numbers [SI] for a caller that shows them in other units:
+    ``f"{quantity} = {value} is {what}; {allowed} {low} to {high} {detail}"``."""
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        quantity: str,
+        value: float,
+        unit: str,
+        low: float,
+        high: float,
+        what: str = "out of range",
+        allowed: str = "allowed range",
+        detail: str = "",
+    ) -> None:
+        super().__init__(message)
+        #: the input's name (``"GA"``, ``"load"``), its value and its SI unit (``"N"``)
+        self.quantity, self.value, self.unit = quantity, value, unit
+        #: the ends of the allowed (or reachable) range [SI]
+        self.low, self.high = low, high
+        #: ``"out of range"`` / ``"out of reach"``, what introduces the range, and the rest
+        self.what, self.allowed, self.detail = what, allowed, detail
 
 
 class MeasurementError(InputError):

@@ -23,7 +23,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from scipy.optimize import brentq
 
-from ..errors import ConvergenceError, InputError
+from ..errors import ConvergenceError, InputError, OutOfRangeError
 
 __all__ = [
     "PRESCRIBED",
@@ -141,10 +141,19 @@ def find_theta_L(
     lo_deg, hi_deg = THETA_L_RANGE_DEG
     if not crossings:
         note = _shape_note(quantity, th, g)
-        raise InputError(
+        low, high = float(np.min(g)), float(np.max(g))
+        detail = "for this design" + (f" ({note})" if note else "")
+        raise OutOfRangeError(
             f"{quantity} = {_text(quantity, target)} is out of reach: θ_L from {lo_deg:g}° to "
-            f"{hi_deg:g}° gives {_text(quantity, float(np.min(g)))} to "
-            f"{_text(quantity, float(np.max(g)))} for this design" + (f" ({note})" if note else "")
+            f"{hi_deg:g}° gives {_text(quantity, low)} to {_text(quantity, high)} " + detail,
+            quantity=quantity,
+            value=target,
+            unit=PRESCRIBED[quantity][1],
+            low=low,
+            high=high,
+            what="out of reach",
+            allowed=f"θ_L from {lo_deg:g}° to {hi_deg:g}° gives",
+            detail=detail,
         )
     if len(crossings) > 1:
         r = g - target

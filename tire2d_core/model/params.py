@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import InputError
+from ..errors import InputError, OutOfRangeError
 
 __all__ = [
     "ParamSpec",
@@ -302,16 +302,28 @@ class TireParams:
                     f"{spec.range_text()}"
                 )
             if not spec.minimum <= value <= spec.maximum:
-                raise InputError(
+                raise OutOfRangeError(
                     f"{spec.name} = {value:g} {spec.unit} is out of range; allowed range "
-                    f"{spec.range_text()}"
+                    f"{spec.range_text()}",
+                    quantity=spec.name,
+                    value=value,
+                    unit=spec.unit,
+                    low=spec.minimum,
+                    high=spec.maximum,
                 )
         limit = self.P * self.b
         if self.F_p > limit * (1 + 1e-12):
-            raise InputError(
+            why = "(the sidewall cannot pull harder than the air pushes)"
+            raise OutOfRangeError(
                 f"F_p = {self.F_p:g} N/m is out of range; allowed range [0, P·b] = "
-                f"[0, {limit:g}] N/m for P = {self.P:g} Pa and b = {self.b:g} m "
-                "(the sidewall cannot pull harder than the air pushes)"
+                f"[0, {limit:g}] N/m for P = {self.P:g} Pa and b = {self.b:g} m " + why,
+                quantity="F_p",
+                value=self.F_p,
+                unit="N/m",
+                low=0.0,
+                high=limit,
+                allowed="allowed range [0, P·b] =",
+                detail=why,
             )
 
     def replace(self, **changes: float) -> TireParams:

@@ -267,7 +267,8 @@ class UnitInput:
         if self._silent:
             return
         v = event.new
-        self.si_value = None if v is None else self.unit.from_display(v)
+        # as ParamControl: 12 digits, so that 2.5 bar is 250000 Pa, not 249999.99999999997
+        self.si_value = None if v is None else round_sig(self.unit.from_display(v), 12)
         if self._on_change is not None:
             self._on_change(self.si_value)
 

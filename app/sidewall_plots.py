@@ -3,7 +3,8 @@ de-radialized cord of a rotated belt (Fig. 2.3), and the membrane's radial load 
 displacement with its bilinear fit (Fig. 2.2).
 
 Built once and updated in place (``source.data = ...``); sources carry ``name=`` so the browser
-tests can find them. Engineering units on every axis (mm, kN/m).
+tests can find them. Engineering units on every axis, in the page's units (mm, kN/m or in,
+lbf/in: :meth:`SidewallFigures.set_units`, :mod:`app.units`).
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ from bokeh.models import ColumnDataSource, HoverTool, Span
 from bokeh.plotting import figure
 
 from tire2d_core.sidewall import SidewallSummary, deformed_sidewall
+
+from .units import Labels, unit
 
 __all__ = ["SidewallFigures", "arc_points"]
 
@@ -48,7 +51,10 @@ def _legend_below(fig) -> None:
 class SidewallFigures:
     """The three figures of the tab, with :meth:`update` from a :class:`SidewallSummary`."""
 
-    def __init__(self) -> None:
+    def __init__(self, units: str = "si") -> None:
+        self.units = units
+        self.labels = Labels()
+        self._summary: SidewallSummary | None = None
         self.shapes = ColumnDataSource(
             {"xs": [], "ys": [], "color": [], "label": [], "dash": []},
             name="sidewall_shape_source",
@@ -59,10 +65,10 @@ class SidewallFigures:
             height=470,
             tools=TOOLS,
             match_aspect=True,
-            x_axis_label="axial bulge [mm]",
-            y_axis_label="radial, from the bead [mm]",
             name="fig_sidewall_shape",
         )
+        self.labels.add(self.shape.xaxis[0], "axis_label", "axial bulge [{m}]")
+        self.labels.add(self.shape.yaxis[0], "axis_label", "radial, from the bead [{m}]")
         self.shape.multi_line(
             "xs",
             "ys",
@@ -83,10 +89,10 @@ class SidewallFigures:
             height=470,
             tools=TOOLS,
             match_aspect=True,
-            x_axis_label="circumferential [mm]",
-            y_axis_label="radial, from the rim [mm]",
             name="fig_sidewall_cord",
         )
+        self.labels.add(self.cord.xaxis[0], "axis_label", "circumferential [{m}]")
+        self.labels.add(self.cord.yaxis[0], "axis_label", "radial, from the rim [{m}]")
         self.cord.multi_line(
             "xs", "ys", source=self.cords, line_color="color", line_width=2, legend_field="label"
         )
@@ -101,9 +107,15 @@ class SidewallFigures:
             width=520,
             height=470,
             tools=TOOLS,
-            x_axis_label="displacement from the inflated position, u_r − u_r0 [mm]",
-            y_axis_label="sidewall load F = −q_r·b [kN/m] (tension +)",
             name="fig_sidewall_load",
+        )
+        self.labels.add(
+            self.load.xaxis[0],
+            "axis_label",
+            "displacement from the inflated position, u_r − u_r0 [{m}]",
+        )
+        self.labels.add(
+            self.load.yaxis[0], "axis_label", "sidewall load F = −q_r·b [{N/m|kN/m}] (tension +)"
         )
         self.load.add_layout(Span(location=0, dimension="height", line_color="#aaa"))
         self.load.add_layout(Span(location=0, dimension="width", line_color="#aaa"))
@@ -127,64 +139,76 @@ class SidewallFigures:
         dots = self.load.scatter(
             "d", "F", source=self.points, size=8, color="#1f77b4", legend_label="F_p; zero load"
         )
-        self.load.add_tools(
-            HoverTool(
-                renderers=[membrane],
-                tooltips=[("Δ", "@d{0.00} mm"), ("membrane", "@F{0.000} kN/m"), ("fit", "@fit")],
-            ),
-            HoverTool(renderers=[dots], tooltips=[("", "@label")]),
+        hover = HoverTool(renderers=[membrane])
+        self.labels.add(
+            hover,
+            "tooltips",
+            [("Δ", "@d{{0.000}} {m}"), ("membrane", "@F{{0.000}} {N/m|kN/m}"), ("fit", "@fit")],
         )
+        self.load.add_tools(hover, HoverTool(renderers=[dots], tooltips=[("", "@label")]))
         self.load.legend.location = "top_left"
         self.load.legend.label_text_font_size = "10px"
         self.load.legend.background_fill_alpha = 0.75
         self.load.toolbar.autohide = True
         self.figs = (self.shape, self.cord, self.load)
+        self.labels.apply(units)
+
+    def set_units(self, units: str) -> None:
+        """Labels and the summary shown in ``units`` (call inside ``pn.io.hold()``)."""
+        self.units = units
+        self.labels.apply(units)
+        if self._summary is not None:
+            self.update(self._summary)
 
     def update(self, s: SidewallSummary) -> None:
         """Redraw for a new summary (call inside ``pn.io.hold()``)."""
+        self._summary = s
+        L, Fu = unit("m", self.units), unit("N/m", self.units, "kN/m")
+        mm = L.to_display
         ch = s.characterization
         lo, hi = s.fit_range
         where = {"upper": hi, "zero": s.zero_load_displacement, "lower": lo}
-        shown = [(f"inflated: L = {s.L * 1e3:.4g}, W = {s.W * 1e3:.4g} mm", "#000000", 0.0)]
+        shown = [
+            (f"inflated: L = {mm(s.L):.4g}, W = {mm(s.W):.4g} {L.label}", "#000000", 0.0)
+        ]
         for label, color, key in _SHAPES:
             d = where[key]
             if lo <= d <= hi and d != 0.0:
-                shown.append((f"{label}, Δ = {d * 1e3:+.3g} mm", color, d))
+                shown.append((f"{label}, Δ = {mm(d):+.3g} {L.label}", color, d))
         xs, ys, colors, labels, dashes = [], [], [], [], []
         for label, color, d in shown:
             L1, W1, _, _ = deformed_sidewall(d, s.L, s.W)
             x, y = arc_points(float(L1), float(W1))
-            xs.append(x * 1e3)
-            ys.append(y * 1e3)
+            xs.append(mm(x))
+            ys.append(mm(y))
             colors.append(color)
             labels.append(label)
             dashes.append("solid" if d == 0.0 else "dashed")
         self.shapes.data = {"xs": xs, "ys": ys, "color": colors, "label": labels, "dash": dashes}
 
-        SW = s.SW * 1e3
+        SW = mm(s.SW)
         u = _ROTATION_SHOWN * SW
         self.cords.data = {
             "xs": [[0.0, 0.0], [0.0, u], [0.0, u]],
             "ys": [[0.0, SW], [0.0, SW], [SW, SW]],
             "color": ["#000000", "#d62728", "#bbbbbb"],
             "label": [
-                f"inflated: cord end to end SW = {SW:.4g} mm",
+                f"inflated: cord end to end SW = {SW:.4g} {L.label}",
                 "belt rotated by u_θ0 (exaggerated): cord tilted",
                 "u_θ0: the tilted tension pulls back F_p·u_θ0/SW",
             ],
         }
 
-        d_mm = ch.displacement * 1e3
         self.curve.data = {
-            "d": d_mm,
-            "F": ch.load * 1e-3,
-            "fit": np.asarray(ch.fit.load(ch.displacement)) * 1e-3,
+            "d": mm(ch.displacement),
+            "F": Fu.to_display(ch.load),
+            "fit": Fu.to_display(np.asarray(ch.fit.load(ch.displacement))),
         }
         self.points.data = {
-            "d": [0.0, s.zero_load_displacement * 1e3],
-            "F": [s.F_p * 1e-3, 0.0],
+            "d": [0.0, mm(s.zero_load_displacement)],
+            "F": [Fu.to_display(s.F_p), 0.0],
             "label": [
-                f"F_p = {s.F_p * 1e-3:.4g} kN/m at the inflated position",
-                f"half circle at Δ = {s.zero_load_displacement * 1e3:.4g} mm: zero load",
+                f"F_p = {Fu.to_display(s.F_p):.4g} {Fu.label} at the inflated position",
+                f"half circle at Δ = {mm(s.zero_load_displacement):.4g} {L.label}: zero load",
             ],
         }

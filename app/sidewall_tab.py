@@ -8,6 +8,9 @@ of a rotated belt (Fig. 2.3) and the membrane's radial load against the displace
 bilinear fit (Fig. 2.2), and gives K_r^T, K_r^C, F_p, K_θ = C·P + D, the fit's error and its
 range. "Apply to the sliders" puts K_r^T, K_r^C, F_p (and K_θ, if ticked) and the pressure
 into the sidebar. Everything is computed in the page's own tick (a few ms: no worker thread).
+The boxes, axes and numbers are in the sidebar's units (SI: mm, bar, kPa, kN/m; US: in, psi,
+lbf/in; :mod:`app.units`); the boxes hold their values in SI, so switching changes nothing
+computed.
 """
 
 from __future__ import annotations
@@ -19,42 +22,62 @@ import panel as pn
 import param
 
 from tire2d_core.errors import InputError
+from tire2d_core.model.params import parameter_specs
 from tire2d_core.sidewall import L_REFERENCE, W_REFERENCE, SidewallSummary, sidewall_summary
 
+from .controls import UnitInput
 from .design import Design, DesignSource
 from .sidewall_plots import SidewallFigures
 from .text import TextAlert, literal
+from .units import error_text, unit
 
 __all__ = ["SidewallTab", "tab_inputs"]
 
-_MAX_PRESSURE_BAR = 10.0  # TireParams.P ≤ 1e6 Pa
+_MAX_PRESSURE = next(s.maximum for s in parameter_specs() if s.name == "P")  # [Pa]
+#: the boxes: attribute, label template, SI unit, SI engineering unit (None: the table's)
+_BOXES = (
+    ("L_input", "Chord L [{m}]", "m", None),
+    ("W_input", "Sagitta W [{m}]", "m", None),
+    ("P_input", "Pressure P [{Pa}]", "Pa", None),
+    ("D_input", "Structural K_θ part D [{Pa|kPa}]", "Pa", "kPa"),
+    ("SW_input", "Cord length SW [{m}]", "m", None),
+)
 
 
 def tab_inputs(
-    L_mm: float | None,
-    W_mm: float | None,
-    P_bar: float | None,
-    D_kPa: float | None,
-    SW_mm: float | None,
+    L: float | None,
+    W: float | None,
+    P: float | None,
+    D: float | None,
+    SW: float | None,
+    units: str = "si",
 ) -> tuple[float, float, float, float, float | None]:
-    """(P [Pa], L [m], W [m], D [Pa], SW [m] or None) from the boxes; InputError naming the
-    box and its allowed range otherwise."""
+    """(P [Pa], L [m], W [m], D [Pa], SW [m] or None) from the boxes' values in ``units``
+    (SI: L, W, SW [mm], P [bar], D [kPa]; US: [in], [psi], [psi]); InputError naming the box
+    and its allowed range (in those units) otherwise."""
 
-    def check(label: str, x: float | None, lo: float, hi: float, unit: str, strict: bool):
-        ok = x is not None and math.isfinite(x) and (x > lo if strict else x >= lo) and x <= hi
+    def check(label: str, x: float | None, si: str, eng: str | None, hi: float, strict: bool):
+        u = unit(si, units, eng)
+        top = u.to_display(hi)
+        ok = x is not None and math.isfinite(x) and (x > 0 if strict else x >= 0) and x <= top
         if not ok:
-            top = f" … {hi:g}" if math.isfinite(hi) else ""
-            rng = f"{'>' if strict else '≥'} {lo:g}" if not top else f"{lo:g}{top}"
-            raise InputError(f"{label} = {x} {unit} is out of range; allowed: {rng} {unit}")
-        return float(x)
+            end = f" … {top:.4g}" if math.isfinite(top) else ""
+            rng = f"{'>' if strict else '≥'} 0" if not end else f"0{end}"
+            raise InputError(f"{label} = {x} {u.label} is out of range; allowed: {rng} {u.label}")
+        return round_si(u.from_display(float(x)))
 
     inf = math.inf
-    L = check("Chord L", L_mm, 0.0, inf, "mm", True) * 1e-3
-    W = check("Sagitta W", W_mm, 0.0, inf, "mm", True) * 1e-3
-    P = check("Pressure P", P_bar, 0.0, _MAX_PRESSURE_BAR, "bar", False) * 1e5
-    D = check("Structural part D of K_θ", D_kPa, 0.0, inf, "kPa", False) * 1e3
-    SW = None if SW_mm is None else check("Cord length SW", SW_mm, 0.0, inf, "mm", True) * 1e-3
-    return P, L, W, D, SW
+    L_si = check("Chord L", L, "m", None, inf, True)
+    W_si = check("Sagitta W", W, "m", None, inf, True)
+    P_si = check("Pressure P", P, "Pa", None, _MAX_PRESSURE, False)
+    D_si = check("Structural part D of K_θ", D, "Pa", "kPa", inf, False)
+    SW_si = None if SW is None else check("Cord length SW", SW, "m", None, inf, True)
+    return P_si, L_si, W_si, D_si, SW_si
+
+
+def round_si(x: float) -> float:
+    """An SI value from a box, to 12 digits (2.5 bar is 250000 Pa, as the box holds it)."""
+    return float(f"{x:.12g}")
 
 
 class SidewallTab(pn.viewable.Viewer):
@@ -74,48 +97,64 @@ class SidewallTab(pn.viewable.Viewer):
         self.summary: SidewallSummary | None = None
         self.compute_count = 0
         self._shown_key: tuple | None = None
-        self.figs = SidewallFigures()
+        self.units = source.units
+        self.figs = SidewallFigures(self.units)
         try:
-            P_bar = source.current_design().params.P / 1e5
+            P = source.current_design().params.P
         except ValueError:
-            P_bar = 2.0
-        self._sidebar_P_bar = P_bar
-        self._build_widgets(P_bar)
+            P = 2e5
+        self._sidebar_P = P
+        self._build_widgets(P)
         source.on_design(self._on_design)
+        source.on_units(self.set_units)
 
     # ------------------------------------------------------------------------------ widgets
-    def _build_widgets(self, P_bar: float) -> None:
-        def box(label: str, value: float | None, css: str, **kw: Any) -> pn.widgets.FloatInput:
-            w = pn.widgets.FloatInput(label=label, value=value, width=150, css_classes=[css], **kw)
-            w.param.watch(self._on_widget, "value")
-            return w
+    def _build_widgets(self, P: float) -> None:
+        self.boxes: dict[str, UnitInput] = {}
+        templates = {name: (label, si, eng) for name, label, si, eng in _BOXES}
+
+        def box(name: str, value: float | None, css: str, **kw: Any) -> pn.widgets.FloatInput:
+            label, si, eng = templates[name]
+            b = UnitInput(
+                label,
+                si,
+                value,
+                self.units,
+                si=eng,
+                on_change=self._on_widget,
+                width=150,
+                css_classes=[css],
+                **kw,
+            )
+            self.boxes[name] = b
+            return b.widget
 
         self.L_input = box(
-            "Chord L [mm]",
-            L_REFERENCE * 1e3,
+            "L_input",
+            L_REFERENCE,
             "sw-L",
             step=1.0,
             description="Straight distance from bead to belt of the inflated sidewall (Fig. "
             "2.1); the thesis's reference tire: 90 mm.",
         )
         self.W_input = box(
-            "Sagitta W [mm]",
-            W_REFERENCE * 1e3,
+            "W_input",
+            W_REFERENCE,
             "sw-W",
             step=1.0,
             description="Axial bulge of the inflated sidewall from its chord (Fig. 2.1); "
             "reference: 20 mm. W = L/2 is a half circle.",
         )
         self.P_input = box(
-            "Pressure P [bar]",
-            P_bar,
+            "P_input",
+            P,
             "sw-P",
             step=0.1,
             description="Inflation pressure; follows the sidebar's P (type another to explore; "
             "the next change of the sidebar's P sets it again).",
         )
         self.D_input = box(
-            "Structural K_θ part D [kPa]",
+            "D_input",
             0.0,
             "sw-D",
             step=10.0,
@@ -123,7 +162,7 @@ class SidewallTab(pn.viewable.Viewer):
             "between the cords (at 2 bar about half of K_θ, thesis 2.1.2).",
         )
         self.SW_input = box(
-            "Cord length SW [mm]",
+            "SW_input",
             None,
             "sw-SW",
             placeholder="empty: = L",
@@ -190,10 +229,23 @@ class SidewallTab(pn.viewable.Viewer):
 
     # ------------------------------------------------------------------------------ events
     def _on_design(self, design: Design) -> None:
-        P_bar = design.params.P / 1e5
-        if P_bar != self._sidebar_P_bar:  # follow the sidebar's pressure
-            self._sidebar_P_bar = P_bar
-            self.P_input.value = P_bar  # its watcher recomputes
+        P = design.params.P
+        if P != self._sidebar_P:  # follow the sidebar's pressure
+            self._sidebar_P = P
+            self.boxes["P_input"].set_si(P)  # recomputes
+
+    def set_units(self, units: str) -> None:
+        """Show the boxes, figures and numbers in ``units``; nothing is recomputed."""
+        self.units = units
+        with pn.io.hold():
+            for b in self.boxes.values():
+                b.set_system(units)
+            self.figs.set_units(units)
+            if self.summary is not None:
+                self.numbers.object = _numbers_html(self.summary, units)
+            if self.status.visible:  # the message again, in these units
+                self._shown_key = None
+                self.request()
 
     def _on_widget(self, event=None) -> None:
         self.request()
@@ -205,13 +257,11 @@ class SidewallTab(pn.viewable.Viewer):
 
     # ------------------------------------------------------------------------------ work
     def _inputs(self) -> tuple[float, float, float, float, float | None]:
-        return tab_inputs(
-            self.L_input.value,
-            self.W_input.value,
-            self.P_input.value,
-            self.D_input.value,
-            self.SW_input.value,
-        )
+        """The inputs [SI] as the boxes hold them (exactly, whatever the units shown), once
+        :func:`tab_inputs` has checked what the boxes show."""
+        tab_inputs(*(self.boxes[name].display_value for name, *_ in _BOXES), units=self.units)
+        b = {name: box.si_value for name, box in self.boxes.items()}
+        return b["P_input"], b["L_input"], b["W_input"], b["D_input"], b["SW_input"]
 
     def request(self) -> None:
         """Recompute for the current inputs (while shown), unless they are already shown."""
@@ -227,7 +277,7 @@ class SidewallTab(pn.viewable.Viewer):
             return
         with pn.io.hold():
             self.figs.update(s)
-            self.numbers.object = _numbers_html(s)
+            self.numbers.object = _numbers_html(s, self.units)
             self.status.visible = False
             self.summary = s
             self._shown_key = key
@@ -241,7 +291,9 @@ class SidewallTab(pn.viewable.Viewer):
         try:
             base = self.source.current_design().params
         except ValueError as e:
-            self._show_error(f"The sidebar's design is invalid, nothing applied: {e}")
+            self._show_error(
+                f"The sidebar's design is invalid, nothing applied: {error_text(e, self.units)}"
+            )
             return
         values = {"P": s.P, "K_rT": s.K_rT, "K_rC": s.K_rC, "F_p": s.F_p}
         if self.with_k_theta.value:
@@ -249,14 +301,17 @@ class SidewallTab(pn.viewable.Viewer):
         try:
             params = base.replace(**values)
         except ValueError as e:
-            self._show_error(f"Cannot apply these values to the sidebar's design: {e}")
+            self._show_error(
+                f"Cannot apply these values to the sidebar's design: {error_text(e, self.units)}"
+            )
             return
         self.status.visible = False
-        self._sidebar_P_bar = s.P / 1e5
+        self._sidebar_P = s.P
         self.source.apply_params(params)
         names = ", ".join(["K_r^T", "K_r^C", "F_p"] + (["K_θ"] if "K_theta" in values else []))
         self.apply_note.object = (
-            f"Applied {names} and P = {s.P * 1e-5:g} bar to the sidebar (see the Design tab). "
+            f"Applied {names} and P = {unit('Pa', self.units).text(s.P)} to the sidebar (see the "
+            "Design tab). "
             "These membrane values make a stiffer tire than Table 3.1's effective ones "
             "(model notes §9)."
         )
@@ -266,12 +321,21 @@ class SidewallTab(pn.viewable.Viewer):
         self.status.visible = True
 
 
-def _numbers_html(s: SidewallSummary) -> str:
-    def row(key: str, symbol: str, value: float, unit: str, what: str) -> str:
+def _numbers_html(s: SidewallSummary, units: str = "si") -> str:
+    L = unit("m", units)
+    K = unit("Pa", units, "kPa")  # stiffnesses per unit area: kPa in SI, psi in US
+    F = unit("N/m", units, "kN/m")  # load per unit length: kN/m in SI, lbf/in in US
+
+    def row(key: str, symbol: str, value: float, u, what: str) -> str:
+        shown, label = (value, "-") if u is None else (u.to_display(value), u.label)
         return (
             f"<tr><td>{symbol}</td><td data-q='{key}' style='text-align:right'>"
-            f"<b>{value:.5g}</b></td><td>{unit}</td><td style='color:#555'>{what}</td></tr>"
+            f"<b>{shown:.5g}</b></td><td data-q='{key}_unit'>{label}</td>"
+            f"<td style='color:#555'>{what}</td></tr>"
         )
+
+    def mm(x: float, sign: str = "") -> str:
+        return f"{L.to_display(x):{sign}.4g}"
 
     lo, hi = s.fit_range
     slo, shi = s.shape_range
@@ -285,32 +349,33 @@ def _numbers_html(s: SidewallSummary) -> str:
     style = "border-collapse:collapse;font-size:13px"
     return (
         f"<table style='{style}' cellpadding='3'>"
-        + row("K_rT", "K_r^T", s.K_rT * 1e-3, "kPa", "bilinear fit, tension (Δ > 0)")
-        + row("K_rC", "K_r^C", s.K_rC * 1e-3, "kPa", "bilinear fit, compression (Δ < 0)")
+        + row("K_rT", "K_r^T", s.K_rT, K, "bilinear fit, tension (Δ > 0)")
+        + row("K_rC", "K_r^C", s.K_rC, K, "bilinear fit, compression (Δ < 0)")
         + row(
             "F_p",
             "F_p",
-            s.F_p * 1e-3,
-            "kN/m",
+            s.F_p,
+            F,
             "membrane load at the inflated position, P(L² − 4W²)/(8W)",
         )
-        + row("C", "C", s.C, "-", f"F_p/(P·SW), SW = {s.SW * 1e3:.4g} mm (2.1.21)")
+        + row("C", "C", s.C, None, f"F_p/(P·SW), SW = {mm(s.SW)} {L.label} (2.1.21)")
         + row(
             "K_theta",
             "K_θ",
-            s.K_theta * 1e-3,
-            "kPa",
-            f"C·P + D with D = {s.D * 1e-3:.4g} kPa (2.1.20)",
+            s.K_theta,
+            K,
+            f"C·P + D with D = {K.to_display(s.D):.4g} {K.label} (2.1.20)",
         )
         + "</table>"
         + f"<div style='font-size:13px;margin-top:4px'>Fit error over "
-        f"{lo * 1e3:+.4g} … {hi * 1e3:+.4g} mm: RMS <b data-q='rms'>{s.rms_error * 1e-3:.4g}"
-        f"</b> kN/m, largest {s.max_error * 1e-3:.4g} kN/m{rel}.</div>"
+        f"{mm(lo, '+')} … {mm(hi, '+')} {L.label}: RMS <b data-q='rms'>"
+        f"{F.to_display(s.rms_error):.4g}</b> {F.label}, largest "
+        f"{F.to_display(s.max_error):.4g} {F.label}{rel}.</div>"
         f"<div style='font-size:13px'>Valid: the membrane has a shape for "
-        f"{slo * 1e3:+.4g} &lt; Δ &lt; {shi * 1e3:+.4g} mm (cords straight at the upper end); "
-        f"zero load at Δ = {s.zero_load_displacement * 1e3:+.4g} mm (a half circle); the "
-        f"bilinear law is fitted over the range above; K_θ needs u_θ0 ≪ SW. Sidewall arc: "
-        f"radius {s.R0 * 1e3:.4g} mm, angle {math.degrees(s.theta0):.4g}°, cord length "
-        f"{s.arc_length * 1e3:.4g} mm. One membrane of (2.1.7), as the thesis lumps it.</div>"
-        + warn
+        f"{mm(slo, '+')} &lt; Δ &lt; {mm(shi, '+')} {L.label} (cords straight at the upper "
+        f"end); zero load at Δ = {mm(s.zero_load_displacement, '+')} {L.label} (a half "
+        f"circle); the bilinear law is fitted over the range above; K_θ needs u_θ0 ≪ SW. "
+        f"Sidewall arc: radius {mm(s.R0)} {L.label}, angle {math.degrees(s.theta0):.4g}°, cord "
+        f"length {mm(s.arc_length)} {L.label}. One membrane of (2.1.7), as the thesis lumps it."
+        "</div>" + warn
     )

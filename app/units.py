@@ -150,7 +150,8 @@ def csv_suffix(u: Unit) -> str:
 class Labels:
     """Texts of figures and widgets that name units: templates such as ``"load F [{N}]"``
     whose keys are SI units (``{m}``, ``{N}``, ``{Pa}``, ``{N·m}``...) or an SI unit with
-    a tab's own SI engineering unit (``{Pa|kPa}``), filled in at every :meth:`apply`."""
+    a tab's own SI engineering unit (``{Pa|kPa}``), filled in at every :meth:`apply`; a
+    literal brace is doubled (``"@F{{0.000}} {N}"``, a Bokeh hover format)."""
 
     def __init__(self) -> None:
         self._items: list[tuple[object, str, object]] = []

@@ -5,11 +5,11 @@ One :class:`ParamControl` per :class:`tire2d_core.ParamSpec`: a slider (logarith
 own by default; :meth:`ParamControl.set_unit` switches it, e.g. to US units), bound to one
 parameter of a :class:`param.Parameterized` state (:class:`app.state.DesignState`):
 a user change sets the parameter, a change of the parameter (preset, reset, URL, fitted
-values) moves both widgets. The box shows a value to :attr:`Unit.digits` significant digits
-(5 in US units); the state keeps the exact SI value. A held slider reports as it moves (``value``, with
-:attr:`ParamControl.dragging` set: the page redraws what is cheap, at a bounded rate, see
-:meth:`app.dashboard.Dashboard._request_refresh`) and again on release (``value_throttled``:
-everything is redrawn for exactly the released value).
+values) moves both widgets. The box shows a value to :attr:`Unit.digits` significant
+digits (5 in US units); the state keeps the exact SI value. A held slider reports as it
+moves (``value``, with :attr:`ParamControl.dragging` set: the page redraws what is cheap,
+at a bounded rate, see :meth:`app.dashboard.Dashboard._request_refresh`) and again on
+release (``value_throttled``: everything is redrawn for exactly the released value).
 """
 
 from __future__ import annotations
@@ -238,16 +238,17 @@ class UnitInput:
     """A number box of a tab's input in display units, holding the exact SI value.
 
     ``label`` is a :func:`app.units.fill` template (``"Chord L [{m}]"``); the box shows the
-    value in ``unit(si_unit, system, si)``. A number typed sets :attr:`si_value` exactly
-    (``None``: empty); :meth:`set_system` relabels and shows the same SI value in other units
-    without reporting a change, so switching units never changes what the tab computes.
+    value in ``unit(si_unit, system, si)`` (``si_unit`` None: a pure number). A number typed
+    sets :attr:`si_value` exactly (``None``: empty); :meth:`set_system` relabels and shows
+    the same SI value in other units without reporting a change, so switching units never
+    changes what the tab computes.
     ``on_change(si_value)`` is called for a value typed or set with :meth:`set_si`.
     """
 
     def __init__(
         self,
         label: str,
-        si_unit: str,
+        si_unit: str | None,
         si_value: float | None,
         system: str,
         *,
@@ -285,7 +286,9 @@ class UnitInput:
 
     def set_system(self, system: str) -> None:
         """Show the box in the units of ``system`` (the SI value stays)."""
-        self.unit = unit_of(self._si_unit, system, self._si)
+        self.unit = (
+            Unit("-", 1.0) if self._si_unit is None else unit_of(self._si_unit, system, self._si)
+        )
         self.widget.label = fill(self._template, system)
         self._show()
 

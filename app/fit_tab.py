@@ -10,6 +10,11 @@ a Cancel button — then see the fitted curves over the data at each pressure (a
 data with their model), the values ± standard errors, the warnings, and apply the fitted set
 at a chosen pressure to the sidebar's sliders. Start values and every fixed parameter are the
 sidebar's design (and its model options: m, P* correction, sidewall law).
+
+The files keep their documented units (bar, mm, kN, deg, N·m) whatever the page's units: a
+file's header names them, and a measurement file does not change with a display setting.
+What the tab shows of them (summaries, the data table, the plots, the bounds, the fitted
+values and residuals) is in the sidebar's units (SI or US, :mod:`app.units`).
 """
 
 from __future__ import annotations
@@ -47,10 +52,12 @@ from tire2d_core.studies.measurements import (
     read_torsion,
 )
 
+from .controls import UnitInput
 from .design import DesignSource
 from .fit_plots import FitFigures, InflationTorsionFigures
 from .jobs import Job, JobContext, Outcome
 from .text import TextAlert, literal
+from .units import Unit, error_text, spec_unit, unit
 
 __all__ = [
     "FitTab",
@@ -96,22 +103,39 @@ def example_torsion() -> TorsionMeasurements:
     return dataclasses.replace(m, source="example torsion test (synthetic)")
 
 
+_SPECS = {s.name: s for s in parameter_specs()}
+#: SI unit and SI engineering unit of the fitted values that are not inputs: K_θ = C·P + D
+_EXTRA_UNITS: dict[str, tuple[str | None, str | None]] = {
+    K_THETA_C: (None, None),
+    K_THETA_D: ("Pa", "kPa"),
+}
+
+
+def _row_unit(name: str, units: str) -> Unit | None:
+    """Display unit of a fitted parameter (None: a pure number, as C of K_θ = C·P + D)."""
+    spec = _SPECS.get(name)
+    if spec is not None:
+        return spec_unit(spec, units)
+    si_unit, eng = _EXTRA_UNITS[name]
+    return None if si_unit is None else unit(si_unit, units, eng)
+
+
 class _ParamRow:
-    """Free / per-pressure checkboxes and bounds of one parameter, in display units."""
+    """Free / per-pressure checkboxes and bounds of one parameter, in display units (the
+    bounds kept in SI, so switching units does not move them)."""
 
     def __init__(
         self,
         name: str,
         symbol: str,
         label: str,
-        unit: str,
-        scale: float,
         lo: float | None,
         hi: float | None,
         free: bool,
+        units: str,
         per_pressure: bool = True,
     ):
-        self.name, self.scale, self.unit = name, scale, unit
+        self.name = name
         cls = name.replace("_", "-")
         self.free = pn.widgets.Checkbox(
             label="", value=free, width=24, margin=(12, 2, 0, 8), css_classes=[f"fit-free-{cls}"]
@@ -130,22 +154,25 @@ class _ParamRow:
             visible=per_pressure,
             css_classes=[f"fit-pp-{cls}"],
         )
-        self.lo = pn.widgets.FloatInput(
-            label=f"lower [{unit}]",
-            value=lo,
-            width=110,
-            placeholder="default",
-            css_classes=[f"fit-lo-{cls}"],
-            format="0[.][000000]",
-        )
-        self.hi = pn.widgets.FloatInput(
-            label=f"upper [{unit}]",
-            value=hi,
-            width=110,
-            placeholder="default",
-            css_classes=[f"fit-hi-{cls}"],
-            format="0[.][000000]",
-        )
+        spec = _SPECS.get(name)
+        # the spec's own unit in SI; D of K_θ = C·P + D in kPa as K_θ; C a pure number
+        si_unit, eng = (spec.unit, spec.display_unit) if spec else _EXTRA_UNITS[name]
+        self.boxes = {
+            end: UnitInput(
+                f"{end} [{{{si_unit}|{eng}}}]" if si_unit else f"{end} [-]",
+                si_unit,
+                value,
+                units,
+                si=eng,
+                width=110,
+                placeholder="default",
+                css_classes=[f"fit-{end[:2]}-{cls}"],
+                format="0[.][000000]",
+            )
+            for end, value in (("lower", lo), ("upper", hi))
+        }
+        self.lo, self.hi = self.boxes["lower"].widget, self.boxes["upper"].widget
+        self.set_units(units)
         self.panel = pn.Row(
             self.free,
             self.label,
@@ -155,6 +182,13 @@ class _ParamRow:
             margin=0,
             css_classes=[f"fit-row-{cls}"],
         )
+
+    def set_units(self, units: str) -> None:
+        """Show the bounds in ``units`` (their SI values stay)."""
+        u = _row_unit(self.name, units)
+        self.unit = "-" if u is None else u.label
+        for box in self.boxes.values():
+            box.set_system(units)
 
     def bounds_si(self) -> tuple[float, float] | None:
         lo, hi = self.lo.value, self.hi.value
@@ -170,7 +204,7 @@ class _ParamRow:
                 f"bounds of {self.name}: lower ({lo:g} {self.unit}) must be below "
                 f"upper ({hi:g} {self.unit})"
             )
-        return lo / self.scale, hi / self.scale
+        return self.boxes["lower"].si_value, self.boxes["upper"].si_value
 
 
 class FitTab(pn.viewable.Viewer):
@@ -188,9 +222,11 @@ class FitTab(pn.viewable.Viewer):
         self.result: FitResult | None = None
         self.job = Job("tire2d-fit", "the fit")
         self.run_count = 0
-        self.figs = FitFigures()
-        self.test_figs = InflationTorsionFigures()
+        self.units = source.units
+        self.figs = FitFigures(self.units)
+        self.test_figs = InflationTorsionFigures(self.units)
         self._build_widgets()
+        source.on_units(self.set_units)
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -267,20 +303,18 @@ class FitTab(pn.viewable.Viewer):
             css_classes=["fit-table"],
         )
 
-        specs = {s.name: s for s in parameter_specs()}
         self.rows: dict[str, _ParamRow] = {}
         for name in STIFFNESS_NAMES:
-            s = specs[name]
+            s = _SPECS[name]
             lo = s.minimum if s.minimum > 0 or not s.log else s.log_floor
             self.rows[name] = _ParamRow(
                 name,
                 s.symbol,
                 s.label + (" (≤ P·b at each pressure)" if name == "F_p" else ""),
-                s.display_unit,
-                s.display_scale,
-                s.to_display(lo),
-                s.to_display(s.maximum),
+                lo,
+                s.maximum,
                 free=name in DEFAULT_FREE,
+                units=self.units,
             )
         self.k_linear = pn.widgets.Checkbox(
             label="K_θ = C·P + D (thesis 2.1.20): fit C and D instead of one K_θ "
@@ -293,22 +327,20 @@ class FitTab(pn.viewable.Viewer):
             K_THETA_C,
             "C",
             "pressure coefficient of K_θ",
-            "-",
-            1.0,
             None,
             None,
             free=True,
+            units=self.units,
             per_pressure=False,
         )
         self.rows[K_THETA_D] = _ParamRow(
             K_THETA_D,
             "D",
-            "structural K_θ (at 0 bar)",
-            "kPa",
-            1e-3,
+            "structural K_θ (at P = 0)",
             None,
             None,
             free=True,
+            units=self.units,
             per_pressure=False,
         )
         for key in (K_THETA_C, K_THETA_D):
@@ -386,7 +418,9 @@ class FitTab(pn.viewable.Viewer):
             "two tests (3.2, 5.2–5.3): an **inflation** test (`pressure_bar, expansion_mm`, "
             "the growth of the belt radius from 0 bar: it determines EA) and a **torsion** "
             "test (`pressure_bar, rotation_deg, torque_Nm`: it determines K_θ, and C and D "
-            "with K_θ = C·P + D at several pressures).",
+            "with K_θ = C·P + D at several pressures). The files are always in these units "
+            "(bar, mm, kN, deg, N·m), whatever the units chosen in the sidebar; what the tab "
+            "shows follows the sidebar.",
             width=1060,
             margin=(5, 10),
         )
@@ -407,7 +441,7 @@ class FitTab(pn.viewable.Viewer):
         head = pn.Row(
             pn.pane.HTML("<b>free</b>", width=34, margin=(0, 0, 0, 8)),
             pn.pane.HTML("<b>parameter</b>", width=270, margin=(0, 5)),
-            pn.pane.HTML("<b>bounds</b> (engineering units)", width=240, margin=(0, 5)),
+            pn.pane.HTML("<b>bounds</b> (the sidebar's units)", width=240, margin=(0, 5)),
             margin=0,
         )
         rows = [self.rows[n].panel for n in STIFFNESS_NAMES]
@@ -507,20 +541,49 @@ class FitTab(pn.viewable.Viewer):
             self.test_figs.show_data(self.inflation, self.torsion)
             if self.data is not None:
                 self.figs.show_data(self.data)
-            parts = []
-            if self.inflation is not None:
-                n0 = int((self.inflation.pressure > 0).sum())
-                parts.append(
-                    f"<b>{literal(self.inflation.source)}</b>: {len(self.inflation)} "
-                    f"inflation points ({n0} above 0 bar)"
-                )
-            if self.torsion is not None:
-                ps = ", ".join(f"{P * 1e-5:g}" for P in self.torsion.pressures)
-                parts.append(
-                    f"<b>{literal(self.torsion.source)}</b>: {len(self.torsion)} torsion "
-                    f"points at {ps} bar"
-                )
-            self.tests_summary.object = "; ".join(parts) + ("." if parts else "")
+            self._show_tests_summary()
+
+    def _show_tests_summary(self) -> None:
+        parts = []
+        if self.inflation is not None:
+            n0 = int((self.inflation.pressure > 0).sum())
+            parts.append(
+                f"<b>{literal(self.inflation.source)}</b>: {len(self.inflation)} "
+                f"inflation points ({n0} above 0 {unit('Pa', self.units).label})"
+            )
+        if self.torsion is not None:
+            parts.append(
+                f"<b>{literal(self.torsion.source)}</b>: {len(self.torsion)} torsion "
+                f"points at {self._pressures(self.torsion.pressures)}"
+            )
+        self.tests_summary.object = "; ".join(parts) + ("." if parts else "")
+
+    def _pressures(self, pressures: Any) -> str:
+        """Pressures [Pa] as text in the units shown: ``1, 2, 3 bar``."""
+        u = unit("Pa", self.units)
+        return ", ".join(f"{u.to_display(P):.4g}" for P in pressures) + f" {u.label}"
+
+    def _pressure(self, P: float) -> str:
+        return unit("Pa", self.units).text(P)
+
+    # ------------------------------------------------------------------------------ units
+    def set_units(self, units: str) -> None:
+        """Everything shown in ``units`` ("si"/"us"); the data, the bounds [SI] and the
+        result do not change (a running fit goes on)."""
+        self.units = units
+        with pn.io.hold():
+            for row in self.rows.values():
+                row.set_units(units)
+            self.figs.set_units(units)
+            self.test_figs.set_units(units)
+            self._show_tests_summary()
+            if self.data is not None:
+                self._show_data_summary(self.data)
+            if self.result is not None:
+                self.result_html.object = _result_html(self.result, units)
+                P = self.apply_select.value
+                self.apply_select.options = self._apply_options(self.result)
+                self.apply_select.value = P
 
     def use_example(self, event=None) -> None:
         """Load the example data set (the "Use example data" button)."""
@@ -545,14 +608,17 @@ class FitTab(pn.viewable.Viewer):
                 self.table.object = ""
                 return
             self.figs.show_data(data)
-            pressures = ", ".join(f"{P * 1e-5:g}" for P in data.pressures)
-            n_c = int(np.isfinite(data.counter_deflection).sum())
-            self.data_summary.object = (
-                f"<b>{literal(data.source)}</b>: {len(data)} points at {pressures} bar"
-                + (f", {n_c} with counter-deflection" if n_c else "")
-                + "."
-            )
-            self.table.object = _table_html(data)
+            self._show_data_summary(data)
+
+    def _show_data_summary(self, data: Measurements) -> None:
+        n_c = int(np.isfinite(data.counter_deflection).sum())
+        self.data_summary.object = (
+            f"<b>{literal(data.source)}</b>: {len(data)} points at "
+            f"{self._pressures(data.pressures)}"
+            + (f", {n_c} with counter-deflection" if n_c else "")
+            + "."
+        )
+        self.table.object = _table_html(data, self.units)
 
     # ------------------------------------------------------------------------------ fit
     def _options(self) -> dict[str, Any]:
@@ -622,7 +688,8 @@ class FitTab(pn.viewable.Viewer):
 
     def _show_progress(self, nfev: int, rms: float) -> None:
         self.progress.value = min(nfev, self.progress.max)
-        rms_text = f" · best RMS load residual {rms * 1e-3:.4g} kN" if math.isfinite(rms) else ""
+        F = unit("N", self.units)
+        rms_text = f" · best RMS load residual {F.text(rms)}" if math.isfinite(rms) else ""
         self.progress_text.object = f"model evaluations: {nfev}{rms_text}"
 
     def cancel(self, event=None) -> None:
@@ -641,7 +708,7 @@ class FitTab(pn.viewable.Viewer):
                 if outcome.cancelled:
                     text = "Fit cancelled; the plots show the data and the last result."
                 elif isinstance(e, (ValueError, ConvergenceError)):
-                    text = f"The fit could not run: {e}"
+                    text = f"The fit could not run: {error_text(e, self.units)}"
                 else:  # never a traceback in the page (the job logged it)
                     text = f"Unexpected error in the fit ({type(e).__name__}: {e})"
                 self._show_error(text, "warning" if outcome.cancelled else "danger")
@@ -659,12 +726,12 @@ class FitTab(pn.viewable.Viewer):
         )
         self.figs.show_fit(r)
         self.test_figs.show_fit(r)
-        self.result_html.object = _result_html(r)
+        self.result_html.object = _result_html(r, self.units)
         lines = [*r.warnings, *(f"note: {n}" for n in r.notes)]
         self.warnings.object = "\n".join(lines)
         self.warnings.alert_type = "warning" if r.warnings else "info"
         self.warnings.visible = bool(lines)
-        opts = {f"{P * 1e-5:g} bar": P for P, _ in r.params_by_pressure}
+        opts = self._apply_options(r)
         try:
             sidebar_P = self.source.current_design().params.P
         except ValueError:
@@ -674,6 +741,9 @@ class FitTab(pn.viewable.Viewer):
         self.apply_select.value = nearest
         self.apply_select.disabled = self.apply_button.disabled = False
         self.apply_note.object = ""
+
+    def _apply_options(self, r: FitResult) -> dict[str, float]:
+        return {self._pressure(P): P for P, _ in r.params_by_pressure}
 
     def _clear_result(self) -> None:
         self.result_html.object = ""
@@ -696,7 +766,7 @@ class FitTab(pn.viewable.Viewer):
         params = dict(self.result.params_by_pressure)[P]
         self.source.apply_params(params)
         self.apply_note.object = (
-            f"Applied the fitted set at {P * 1e-5:g} bar to the sidebar (see the Design tab)."
+            f"Applied the fitted set at {self._pressure(P)} to the sidebar (see the Design tab)."
         )
 
 
@@ -704,38 +774,34 @@ def _fmt(x: float) -> str:
     return "—" if not math.isfinite(x) else f"{x:.4g}"
 
 
-def _result_html(r: FitResult) -> str:
-    specs = {s.name: s for s in parameter_specs()}
+def _result_html(r: FitResult, units: str = "si") -> str:
+    L, F, T, P = (unit(si, units) for si in ("m", "N", "N·m", "Pa"))
+    Fp = unit("N/m", units, "kN/m")  # a sidewall load: kN/m in SI, lbf/in in US
     rows = []
     for label in r.free:
-        name = label.split("@")[0]
-        spec = specs.get(name)
-        scale, unit = (
-            (spec.display_scale, spec.display_unit)
-            if spec
-            else ((1e-3, "kPa") if name == K_THETA_D else (1.0, "-"))
-        )
-        v, se = r.values[label] * scale, r.stderr[label] * scale
-        lo, hi = (x * scale for x in r.ci95[label])
+        u = _row_unit(label.split("@")[0], units) or Unit("-", 1.0)
+        v, se = u.to_display(r.values[label]), u.to_display(r.stderr[label])
+        lo, hi = (u.to_display(x) for x in r.ci95[label])
         rows.append(
             f"<tr><td>{literal(label)}</td><td data-v='{literal(label)}'>{_fmt(v)}</td>"
-            f"<td>± {_fmt(se)}</td><td>{literal(unit)}</td>"
+            f"<td>± {_fmt(se)}</td><td data-u='{literal(label)}'>{literal(u.label)}</td>"
             f"<td>[{_fmt(lo)}, {_fmt(hi)}]</td></tr>"
         )
     rms_c = (
-        f", counter-deflection {r.rms_counter_deflection_m * 1e3:.4g} mm"
+        f", counter-deflection {L.text(r.rms_counter_deflection_m)}"
         if math.isfinite(r.rms_counter_deflection_m)
         else ""
     )
     if math.isfinite(r.rms_expansion_m):
-        rms_c += f", expansion {r.rms_expansion_m * 1e3:.4g} mm"
+        rms_c += f", expansion {L.text(r.rms_expansion_m)}"
     if math.isfinite(r.rms_torque_Nm):
-        rms_c += f", torque {r.rms_torque_Nm:.4g} N·m"
+        rms_c += f", torque {T.text(r.rms_torque_Nm)}"
     implied = "".join(
-        f"<div style='font-size:13px'>F_p implied by C at {P * 1e-5:g} bar (C·P·SW, 2.1.21, "
-        f"SW = {r.SW * 1e3:g} mm): <b data-q='Fp-implied'>{F * 1e-3:.4g}</b> kN/m, 95 % "
-        f"interval [{lo * 1e-3:.4g}, {hi * 1e-3:.4g}]</div>"
-        for P, F, (lo, hi) in r.implied_F_p
+        f"<div style='font-size:13px'>F_p implied by C at {P.text(p)} (C·P·SW, 2.1.21, "
+        f"SW = {L.to_display(r.SW):.4g} {L.label}): <b data-q='Fp-implied'>"
+        f"{Fp.to_display(f):.4g}</b> {Fp.label}, 95 % "
+        f"interval [{Fp.to_display(lo):.4g}, {Fp.to_display(hi):.4g}]</div>"
+        for p, f, (lo, hi) in r.implied_F_p
     )
     style = "border-collapse:collapse;font-size:13px"
     return (
@@ -743,19 +809,20 @@ def _result_html(r: FitResult) -> str:
         "<th>parameter</th><th>fitted</th><th>standard error</th><th>unit</th>"
         "<th>95 % interval</th></tr>" + "".join(rows) + "</table>"
         f"<div style='font-size:13px;margin-top:4px'>RMS residual: load "
-        f"<b data-q='rms'>{r.rms_load_N * 1e-3:.4g}</b> kN{rms_c}; condition number "
-        f"{r.condition_number:.3g}.</div>" + implied
+        f"<b data-q='rms'>{F.to_display(r.rms_load_N):.4g}</b> {F.label}{rms_c}; condition "
+        f"number {r.condition_number:.3g}.</div>" + implied
     )
 
 
-def _table_html(m: Measurements, limit: int = 200) -> str:
+def _table_html(m: Measurements, units: str = "si", limit: int = 200) -> str:
+    L, F, P = (unit(si, units) for si in ("m", "N", "Pa"))
     cells = []
     for i in range(min(len(m), limit)):
         vals = (
-            m.pressure[i] * 1e-5,
-            m.deflection[i] * 1e3,
-            m.load[i] * 1e-3,
-            m.counter_deflection[i] * 1e3,
+            P.to_display(m.pressure[i]),
+            L.to_display(m.deflection[i]),
+            F.to_display(m.load[i]),
+            L.to_display(m.counter_deflection[i]),
         )
         cells.append(
             f"<tr><td>{int(m.line[i]) or i + 1}</td>"
@@ -767,9 +834,7 @@ def _table_html(m: Measurements, limit: int = 200) -> str:
     )
     return (
         "<table style='border-collapse:collapse;font-size:12px' cellpadding='3'>"
-        "<tr style='background:#eef'><th>line</th><th>pressure [bar]</th>"
-        "<th>deflection [mm]</th><th>load [kN]</th><th>counter-defl. [mm]</th></tr>"
-        + "".join(cells)
-        + "</table>"
-        + more
+        f"<tr style='background:#eef'><th>line</th><th>pressure [{P.label}]</th>"
+        f"<th>deflection [{L.label}]</th><th>load [{F.label}]</th>"
+        f"<th>counter-defl. [{L.label}]</th></tr>" + "".join(cells) + "</table>" + more
     )

@@ -4,7 +4,8 @@ input, coloured by a third column, with the sidebar's current design marked.
 Load a file written by ``tire2d sweep`` (upload in the page, or :meth:`DesignSpace.load_path`
 from Python). Columns are shown in engineering units with their labels; the file itself is
 SI. The current design's point is computed with the sweep's own settings (stored in the
-file), so it is comparable with the sweep's points; it follows the sidebar.
+file), so it is comparable with the sweep's points; it follows the sidebar, and so do the
+units shown (SI or US, :mod:`app.units`; the file stays SI).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from tire2d_core.model.params import TireParams, parameter_specs
 
 from .design import Design, DesignSource
 from .text import TextAlert, literal, plain
+from .units import Unit, spec_unit, unit
 
 __all__ = ["DesignSpace", "MAX_UPLOAD_BYTES", "MAX_POINTS", "column_info"]
 
@@ -57,36 +59,38 @@ def _at(text: str) -> str:
     return f" at {text}"
 
 
-def column_info(settings: Any, carried: list[str]) -> dict[str, ColumnInfo]:
+def column_info(settings: Any, carried: list[str], units: str = "si") -> dict[str, ColumnInfo]:
     """Display information of every numeric column of an output written with ``settings``
-    (a :class:`tire2d_core.studies.sweep.SweepSettings`)."""
+    (a :class:`tire2d_core.studies.sweep.SweepSettings`), in ``units`` ("si"/"us")."""
     out: dict[str, ColumnInfo] = {}
     for s in parameter_specs():
-        out[s.name] = ColumnInfo(
-            s.name, f"{s.label} {s.symbol}", s.display_unit, s.display_scale, "input"
-        )
+        u = spec_unit(s, units)
+        out[s.name] = ColumnInfo(s.name, f"{s.label} {s.symbol}", u.label, u.scale, "input")
+    L, F = unit("m", units), unit("N", units)
     for d, name in zip(settings.deflections_m, settings.load_columns(), strict=True):
-        out[name] = ColumnInfo(name, f"Load{_at(f'D = {d * 1e3:g} mm')}", "kN", 1e-3, "output")
-    f = _at(f"F = {settings.load_N * 1e-3:g} kN")
+        out[name] = ColumnInfo(
+            name, f"Load{_at(f'D = {L.to_display(d):.4g} {L.label}')}", F.label, F.scale, "output"
+        )
+    f = _at(f"F = {F.to_display(settings.load_N):.4g} {F.label}")
     ref = settings.reference_columns()
-    for name, (label, unit, scale) in zip(
+    for name, (label, u) in zip(
         ref,
         [
-            ("Vertical stiffness", "kN/mm", 1e-6),
-            ("Contact half-angle θ_L", "deg", 1.0),
-            ("Deflection", "mm", 1e3),
-            ("Counter-deflection", "mm", 1e3),
-            ("Contact length", "mm", 1e3),
-            ("P*", "bar", 1e-5),
+            ("Vertical stiffness", unit("N/m", units, "kN/mm")),
+            ("Contact half-angle θ_L", Unit("deg", 1.0)),  # a column in degrees
+            ("Deflection", L),
+            ("Counter-deflection", L),
+            ("Contact length", L),
+            ("P*", unit("Pa", units)),
         ],
         strict=True,
     ):
-        out[name] = ColumnInfo(name, label + f, unit, scale, "output")
+        out[name] = ColumnInfo(name, label + f, u.label, u.scale, "output")
     last = f"θ_L = {settings.curve_deg[-1]:g}°"
     out["max_deflection_m"] = ColumnInfo(
-        "max_deflection_m", f"Deflection{_at(last)}", "mm", 1e3, "output"
+        "max_deflection_m", f"Deflection{_at(last)}", L.label, L.scale, "output"
     )
-    out["max_load_N"] = ColumnInfo("max_load_N", f"Load{_at(last)}", "kN", 1e-3, "output")
+    out["max_load_N"] = ColumnInfo("max_load_N", f"Load{_at(last)}", F.label, F.scale, "output")
     for name in carried:
         out[name] = ColumnInfo(name, name, "", 1.0, "carried")
     return out
@@ -121,8 +125,11 @@ class DesignSpace(pn.viewable.Viewer):
         self._notes: list[str] = []
         self._design: Any = None
         self._stale = False
+        self._carried: list[str] = []
+        self.units = "si" if source is None else source.units
         self._build()
         if source is not None:
+            source.on_units(self.set_units)
             try:
                 self._design = source.current_design()
             except ValueError:
@@ -302,7 +309,7 @@ class DesignSpace(pn.viewable.Viewer):
             for n in table.column_names
             if n in numeric and n not in known and n not in column_info(settings, []).keys()
         ]
-        info = {k: v for k, v in column_info(settings, carried).items() if k in numeric}
+        info = {k: v for k, v in column_info(settings, carried, self.units).items() if k in numeric}
         data = {n: table.column(n).to_numpy(zero_copy_only=False).astype(float) for n in info}
         data["design"] = table.column("design").to_numpy(zero_copy_only=False)
         status = np.asarray(table.column("status").to_pylist(), dtype=object)
@@ -312,6 +319,7 @@ class DesignSpace(pn.viewable.Viewer):
             keep = np.sort(np.random.default_rng(0).choice(n, MAX_POINTS, replace=False))
             data = {k: v[keep] for k, v in data.items()}
         self._data, self._info, self._settings = data, info, settings
+        self._carried = carried
         self._name = name
         self._notes = [f"{n:,} designs".replace(",", " ")]
         if n > MAX_POINTS:
@@ -354,6 +362,27 @@ class DesignSpace(pn.viewable.Viewer):
                     w.disabled = False
             finally:
                 self._suspend = False
+
+    def set_units(self, units: str) -> None:
+        """Labels and values in ``units``; the axes chosen stay."""
+        self.units = units
+        if self._data is None:
+            return
+        self._info = {
+            k: v
+            for k, v in column_info(self._settings, self._carried, units).items()
+            if k in self._info
+        }
+        with pn.io.hold():
+            self._suspend = True
+            try:
+                for w in (self.x_select, self.y_select, self.c_select):
+                    value = w.value
+                    w.options = {self._info[n].title(): n for n in w.options.values()}
+                    w.value = value
+            finally:
+                self._suspend = False
+            self._redraw()
 
     def _fail(self, text: str) -> bool:
         with pn.io.hold():

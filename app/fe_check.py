@@ -37,9 +37,11 @@ from tire2d_core.fe import (
 from tire2d_core.fe.membrane import L_REFERENCE, W_REFERENCE, check_membrane_geometry
 from tire2d_core.model.solver import load_curve
 
+from .controls import UnitInput
 from .design import DesignSource
 from .jobs import Job, JobContext, Outcome
 from .text import literal
+from .units import unit
 
 __all__ = ["FECheck", "FE_POINTS", "DIFFERENCE_RATIO", "SidewallChoice", "fe_elements"]
 
@@ -81,11 +83,12 @@ class SidewallChoice:
             "sidewalls": self.count,
         }
 
-    def check(self, params: TireParams) -> None:
+    def check(self, params: TireParams, units: str = "si") -> None:
         """InputError (one line, value and allowed range) if the FE cannot use it."""
-        if self.law == "membrane":  # the geometry first, in the page's units (mm)
+        if self.law == "membrane":  # the geometry first, in the page's units (mm or in)
+            length = unit("m", units)
             check_membrane_geometry(
-                self.L, self.W, params.R, names=("L", "W"), scale=1e3, unit="mm"
+                self.L, self.W, params.R, names=("L", "W"), scale=length.scale, unit=length.label
             )
             membrane_sidewall(params.P, params.b, params.R, self.L, self.W, self.count)
 
@@ -154,20 +157,25 @@ class FECheck(pn.viewable.Viewer):
             description="Membrane: the inflated inextensible sidewall of thesis 2.1 (its pull "
             "follows from P, L and W; needs P > 0). Springs: F_p, K_r^T, K_r^C as entered.",
         )
-        self.L_mm = pn.widgets.FloatInput(
-            label="sidewall chord L [mm]",
-            value=L_REFERENCE * 1e3,
-            step=1.0,
-            width=140,
-            css_classes=["fe-sidewall-L"],
+        self.units = source.units
+        # the boxes hold L and W in SI; they show them in the page's units (the names stay)
+        self.L_box, self.W_box = (
+            UnitInput(
+                label,
+                "m",
+                value,
+                self.units,
+                step=1.0,
+                width=140,
+                css_classes=[css],
+            )
+            for label, value, css in (
+                ("sidewall chord L [{m}]", L_REFERENCE, "fe-sidewall-L"),
+                ("sidewall bulge W [{m}]", W_REFERENCE, "fe-sidewall-W"),
+            )
         )
-        self.W_mm = pn.widgets.FloatInput(
-            label="sidewall bulge W [mm]",
-            value=W_REFERENCE * 1e3,
-            step=1.0,
-            width=140,
-            css_classes=["fe-sidewall-W"],
-        )
+        self.L_mm, self.W_mm = self.L_box.widget, self.W_box.widget
+        source.on_units(self.set_units)
         self.count = pn.widgets.Select(
             label="sidewalls", options=COUNTS, value=DEFAULT_SIDEWALLS, width=140
         )
@@ -219,12 +227,23 @@ class FECheck(pn.viewable.Viewer):
     # ------------------------------------------------------------------------------ sidewall
     def choice(self) -> SidewallChoice:
         """The sidewall law the widgets describe (not checked)."""
+        L, W = self.L_box.si_value, self.W_box.si_value
         return SidewallChoice(
             law=self.law.value,
-            L=float(self.L_mm.value) * 1e-3 if self.L_mm.value is not None else float("nan"),
-            W=float(self.W_mm.value) * 1e-3 if self.W_mm.value is not None else float("nan"),
+            L=float("nan") if L is None else float(L),
+            W=float("nan") if W is None else float(W),
             count=int(self.count.value),
         )
+
+    def set_units(self, units: str) -> None:
+        """The boxes and the result shown in ``units`` (the curve itself: the Plots)."""
+        self.units = units
+        with pn.io.hold():
+            self.L_box.set_system(units)
+            self.W_box.set_system(units)
+            result = None if self._shown is None else self._cache.get((self._params, self._shown))
+            if result is not None and not self.running:
+                self._show(self._shown, result)
 
     def _on_law(self, event) -> None:
         if not self._setting_law:
@@ -264,7 +283,7 @@ class FECheck(pn.viewable.Viewer):
         try:
             params = self.source.current_design().params
             choice = self.choice()
-            choice.check(params)
+            choice.check(params, self.units)
         except ValueError as e:
             self._refuse(str(e))
             return
@@ -279,7 +298,7 @@ class FECheck(pn.viewable.Viewer):
             self.progress.value = 0
             self.progress.visible = True
             self.message.object = (
-                f"Computing the nonlinear FE curve with the {literal(_short(choice))} "
+                f"Computing the nonlinear FE curve with the {literal(_short(choice, self.units))} "
                 f"({FE_POINTS} deflections, {fe_elements()} elements)…"
             )
         self.job.start(partial(self._work, params, choice), self._on_done)
@@ -369,9 +388,9 @@ class FECheck(pn.viewable.Viewer):
         with pn.io.hold():
             self._plots.set_fe_curve(curve)
             for item in self._plots.fe_items:
-                item.label = {"value": f"nonlinear FE, {_short(choice)}"}
+                item.label = {"value": f"nonlinear FE, {_short(choice, self.units)}"}
             self._shown = choice
-            L, F = self._plots.u["length"], self._plots.u["force"]  # the units shown
+            L, F = unit("m", self.units), unit("N", self.units)
             self.message.object = (
                 f"Nonlinear FE with the {literal(curve.sidewall.text())} ({curve.n_elements} "
                 f"elements on the half ring, {len(curve.load)} deflections, "
@@ -389,10 +408,12 @@ class FECheck(pn.viewable.Viewer):
             self.why.visible = bool(why)
 
 
-def _short(choice: SidewallChoice) -> str:
+def _short(choice: SidewallChoice, units: str = "si") -> str:
     """Legend text: which sidewall law the FE used."""
     if choice.law == "springs":
         return "sidewall springs as entered"
+    L = unit("m", units)
     return (
-        f"membrane sidewall ({choice.count}×, L = {choice.L * 1e3:g} mm, W = {choice.W * 1e3:g} mm)"
+        f"membrane sidewall ({choice.count}×, L = {L.to_display(choice.L):.4g} {L.label}, "
+        f"W = {L.to_display(choice.W):.4g} {L.label})"
     )

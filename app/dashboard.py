@@ -63,7 +63,7 @@ from .state import (
 )
 from .teaching import teaching_markdown
 from .text import TextAlert, literal
-from .units import UNIT_SYSTEMS, csv_suffix, spec_unit, unit
+from .units import UNIT_SYSTEMS, csv_suffix, error_text, spec_unit, unit
 
 __all__ = [
     "Dashboard",
@@ -849,7 +849,7 @@ class Dashboard(pn.viewable.Viewer):
             compute_ms = (time.perf_counter() - t0) * 1e3
         except (ValueError, ConvergenceError) as e:
             kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
-            self._error(f"{kind}: {e}", notices)
+            self._error(f"{kind}: {error_text(e, self.state.units)}", notices)
             return
         except Exception as e:  # never a traceback in the page
             log.exception("unexpected error while solving")

@@ -235,9 +235,7 @@ class SensitivityTab(pn.viewable.Viewer):
             return  # the run in flight computes exactly this: restarting it would only delay it
         self._pending_key = key
         self.spinner.value = self.spinner.visible = True
-        self.job.start(
-            partial(self._compute, design, name, levels, d), partial(self._apply, key)
-        )
+        self.job.start(partial(self._compute, design, name, levels, d), partial(self._apply, key))
 
     @staticmethod
     def _compute(

@@ -168,9 +168,7 @@ class SidewallFigures:
         ch = s.characterization
         lo, hi = s.fit_range
         where = {"upper": hi, "zero": s.zero_load_displacement, "lower": lo}
-        shown = [
-            (f"inflated: L = {mm(s.L):.4g}, W = {mm(s.W):.4g} {L.label}", "#000000", 0.0)
-        ]
+        shown = [(f"inflated: L = {mm(s.L):.4g}, W = {mm(s.W):.4g} {L.label}", "#000000", 0.0)]
         for label, color, key in _SHAPES:
             d = where[key]
             if lo <= d <= hi and d != 0.0:

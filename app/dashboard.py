@@ -907,6 +907,9 @@ class Dashboard(pn.viewable.Viewer):
         )
 
     def _error(self, text: str, notices: list[str] | None) -> None:
+        # a frame of Play θ_L that cannot be drawn ends the play: its button says Play again
+        # (the player would otherwise wait for a redraw that never comes)
+        self.player.stop()
         msg = text
         if self.last_result is not None:
             msg += " — the plots and numbers still show the last valid design."
@@ -1126,11 +1129,19 @@ class Dashboard(pn.viewable.Viewer):
         pins = [
             (
                 cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
-                f"pin {k + 1}: {diff_text(p, design)}",
+                f"pin {k + 1}: {diff_text(p, design, self.state.units)}",
             )
             for k, p in enumerate(self.pins)
         ]
         self.download_report.filename = report_filename()
         return io.StringIO(
-            report_html(design, sol, curve, self.state.preset, mag=self.state.mag, pins=pins)
+            report_html(
+                design,
+                sol,
+                curve,
+                self.state.preset,
+                mag=self.state.mag,
+                pins=pins,
+                units=self.state.units,
+            )
         )

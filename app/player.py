@@ -14,7 +14,8 @@ a test, the next frame follows the server's redraw.)
 Any change of the state that the player did not make (a slider, a number box, a select, the
 preset, Reset, applied fitted values) stops it, and so does :meth:`stop`, which the dashboard
 calls for its other controls (pin, tabs). A frame whose design cannot be drawn (an invalid
-input) is the last: no redraw, no next frame.
+input, a solve that fails) is the last: the dashboard stops the player when it shows the
+error, so the button reads "Play" again.
 """
 
 from __future__ import annotations

@@ -321,11 +321,20 @@ class Plots:
             f.xaxis.ticker = list(range(-180, 181, 30))
             f.yaxis.axis_label_text_font_size = "11px"
             figs.append(f)
-        figs[0].legend.location = "top_center"
-        figs[0].legend.orientation = "horizontal"
-        figs[0].legend.label_text_font_size = "9px"
-        figs[0].legend.background_fill_alpha = 0.7
-        figs[0].legend.padding = 2
+        # the bands' legend above the frame, under the title: inside it covered N's curve,
+        # which is highest at the top of the plot
+        legend = figs[0].legend[0]
+        legend.update(
+            orientation="horizontal",
+            label_text_font_size="9px",
+            padding=2,
+            margin=2,
+            border_line_color=None,
+            location="center",
+        )
+        figs[0].center = [r for r in figs[0].center if r is not legend]
+        figs[0].add_layout(legend, "above")
+        figs[0].height += 24  # the legend's row: the plot frame keeps its height
         self.fig_N, self.fig_V, self.fig_M = figs
         self.fields_column = column(*figs)
 

@@ -80,10 +80,10 @@ def projector_style(plots: Any) -> None:
     shape.add_layout(legend, "right")
     _enlarge(plots.fig_pressure, GRID_H)
     n_h = (GRID_H - 50) // 3
-    short = ("N [kN]", "V [kN]", "M [N·m]")
+    short = ("N [{force}]", "V [{force}]", "M [{moment}]")  # in the page's units
     for k, f in enumerate((plots.fig_N, plots.fig_V, plots.fig_M)):
         _enlarge(f, n_h + (20 if k == 0 else 30 if k == 2 else 0))
-        f.yaxis.axis_label = short[k]
+        plots._templated(f.yaxis[0], "axis_label", short[k])  # after the long label
         f.min_border_left = 70
         if k < 2:  # one θ axis, under M
             f.xaxis.major_label_text_font_size = "0px"
@@ -93,6 +93,7 @@ def projector_style(plots: Any) -> None:
         f.yaxis.ticker.desired_num_ticks = 3
     plots.fig_N.title.text_font_size = f"{TITLE_PX - 3}px"
     plots.fig_N.legend.visible = False  # the bands' colours are the belt plot's legend
+    plots.set_units(plots.units)
     _enlarge(plots.fig_curve_D, GRID_H)
     _enlarge(plots.fig_curve_c, GRID_H)
 

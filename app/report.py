@@ -4,7 +4,9 @@ It holds the Design tab's plots (a fresh :class:`~app.plots.Plots` drawn from th
 solution, so the live session's figures are never moved into another document), the results
 table, the parameters against the preset's, the model options and the model's cautions;
 its title is the date and what differs from the preset. BokehJS is inlined, so the file
-opens offline; every text is HTML-escaped. Units: mm, kN, bar, deg.
+opens offline; every text is HTML-escaped. Units: those the page shows (SI: mm, kN, bar,
+deg and each input's own unit; US: in, lbf, psi, deg; :mod:`app.units`), named in the
+report, as the user saw them.
 """
 
 from __future__ import annotations
@@ -22,22 +24,25 @@ from tire2d_core.model.params import PRESET_TITLES, PRESETS, parameter_specs
 from .accessibility import describe_figures
 from .design import Design
 from .plots import Plots
+from .units import spec_unit, unit
 
 __all__ = ["report_html", "preset_differences", "report_filename", "RESULT_ROWS"]
 
-#: results table: (label, Solution attribute, factor from SI, unit)
-RESULT_ROWS: tuple[tuple[str, str, float, str], ...] = (
-    ("Deflection D", "deflection", 1e3, "mm"),
-    ("Vertical load F", "load", 1e-3, "kN"),
-    ("Structural load F_s", "load_structural", 1e-3, "kN"),
-    ("P* (N(θ_L) = 0)", "p_star", 1e-5, "bar"),
-    ("Bifurcation angle θ_S", "theta_s_deg", 1.0, "deg"),
-    ("Contact length", "contact_length", 1e3, "mm"),
-    ("Counter-deflection (top)", "counter_deflection", 1e3, "mm"),
-    ("Mean contact pressure", "mean_pressure", 1e-5, "bar"),
-    ("Peak contact pressure", "peak_pressure", 1e-5, "bar"),
-    ("Edge belt force N(θ_L)", "N_edge", 1e-3, "kN"),
+#: results table: (label, Solution attribute [SI], its SI unit)
+RESULT_ROWS: tuple[tuple[str, str, str], ...] = (
+    ("Deflection D", "deflection", "m"),
+    ("Vertical load F", "load", "N"),
+    ("Structural load F_s", "load_structural", "N"),
+    ("P* (N(θ_L) = 0)", "p_star", "Pa"),
+    ("Bifurcation angle θ_S", "theta_s", "rad"),
+    ("Contact length", "contact_length", "m"),
+    ("Counter-deflection (top)", "counter_deflection", "m"),
+    ("Mean contact pressure", "mean_pressure", "Pa"),
+    ("Peak contact pressure", "peak_pressure", "Pa"),
+    ("Edge belt force N(θ_L)", "N_edge", "N"),
 )
+#: how the report names each system's units
+UNITS_TEXT = {"si": "mm, kN, bar, deg", "us": "in, lbf, psi, deg"}
 #: the model options of a preset as loaded (Reset)
 DEFAULT_OPTIONS = {"theta_L_deg": 10.0, "m": None, "corrected": True, "sidewall_law": "bilinear"}
 
@@ -80,18 +85,19 @@ def _series(m: int | None) -> str:
     return "converged" if m is None else f"m = {m}"
 
 
-def preset_differences(design: Design, preset_key: str) -> list[str]:
+def preset_differences(design: Design, preset_key: str, units: str = "si") -> list[str]:
     """What differs from the preset as loaded (θ_L = 10°, converged, corrected, bilinear),
-    in display units; empty when nothing does."""
+    in the display units of ``units``; empty when nothing does."""
     base = PRESETS[preset_key]
     out = []
     for spec in parameter_specs():
         a, b = getattr(design.params, spec.name), getattr(base, spec.name)
         if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300):
-            unit = f" {spec.display_unit}" if spec.display_unit else ""
+            u = spec_unit(spec, units)
+            label = f" {u.label}" if u.label else ""
             out.append(
-                f"{spec.symbol} = {_num(spec.to_display(a), 4)}{unit} "
-                f"(preset {_num(spec.to_display(b), 4)})"
+                f"{spec.symbol} = {_num(u.to_display(a), 4)}{label} "
+                f"(preset {_num(u.to_display(b), 4)})"
             )
     if not math.isclose(design.theta_L_deg, DEFAULT_OPTIONS["theta_L_deg"]):
         out.append(f"θ_L = {_num(design.theta_L_deg, 4)}°")
@@ -104,8 +110,8 @@ def preset_differences(design: Design, preset_key: str) -> list[str]:
     return out
 
 
-def report_title(design: Design, preset_key: str, day: dt.date) -> str:
-    diffs = preset_differences(design, preset_key)
+def report_title(design: Design, preset_key: str, day: dt.date, units: str = "si") -> str:
+    diffs = preset_differences(design, preset_key, units)
     what = f"{preset_key}" + (f" with {', '.join(diffs)}" if diffs else " (as preset)")
     return f"tire2d report {day.isoformat()}: {what}"
 
@@ -138,13 +144,15 @@ def report_html(
     pins: Sequence[tuple[object, str]] = (),
     notes: Sequence[str] = (),
     day: dt.date | None = None,
+    units: str = "si",
 ) -> str:
     """The whole report as one HTML document (inline BokehJS; opens offline).
 
     ``sol``/``curve`` are the design's :class:`~tire2d_core.Solution` and load curve,
-    ``pins`` the pinned designs' ``(curve, label)``, ``notes`` further cautions to list."""
+    ``pins`` the pinned designs' ``(curve, label)``, ``notes`` further cautions to list,
+    ``units`` the page's display units ("si" or "us")."""
     day = day or dt.date.today()
-    plots = Plots()
+    plots = Plots(units)
     plots.update_solution(sol, mag)
     plots.update_curves(curve, sol, list(pins))
     describe_figures(plots)
@@ -156,13 +164,13 @@ def report_html(
         plots.fig_curve_D,
         plots.fig_curve_c,
     ]
-    title = report_title(design, preset_key, day)
-    diffs = preset_differences(design, preset_key)
+    title = report_title(design, preset_key, day, units)
+    diffs = preset_differences(design, preset_key, units)
     header = (
         f"<h1 data-q='title'>{_e(title)}</h1>"
         f"<div class='note'>Preset: {_e(PRESET_TITLES.get(preset_key, preset_key))}. "
         f"Made with the tire2d dashboard on {_e(day.isoformat())}; analytical 2-D model "
-        "after T. R. Lewis. Units: mm, kN, bar, deg.</div>"
+        f"after T. R. Lewis. Units: {UNITS_TEXT[units]}.</div>"
         "<h2>Differences from the preset</h2>"
         + (
             "<ul>" + "".join(f"<li>{_e(d)}</li>" for d in diffs) + "</ul>"
@@ -171,20 +179,22 @@ def report_html(
         )
     )
     results = [
-        (_e(label), _e(_num(getattr(sol, attr) * k)), _e(unit))
-        for label, attr, k, unit in RESULT_ROWS
+        (_e(label), _e(_num(u.to_display(getattr(sol, attr)))), _e(u.label))
+        for label, attr, si in RESULT_ROWS
+        for u in (unit(si, units),)
     ]
     results.append(("Sidewall regions", _e(", ".join(sol.region_kinds)), ""))
     base = PRESETS[preset_key]
     params = []
     for spec in parameter_specs():
         v, b = getattr(design.params, spec.name), getattr(base, spec.name)
+        u = spec_unit(spec, units)
         params.append(
             (
                 _e(f"{spec.label} ({spec.symbol})"),
-                _e(_num(spec.to_display(v), 6)),
-                _e(_num(spec.to_display(b), 6)),
-                _e(spec.display_unit),
+                _e(_num(u.to_display(v), 6)),
+                _e(_num(u.to_display(b), 6)),
+                _e(u.label),
             )
         )
     options = [

@@ -42,11 +42,15 @@ def test_switching_units_never_changes_the_design(prescribe):
 def test_us_units_in_widgets_plots_card_teaching_and_csv():
     d = Dashboard(query={"units": "us"})
     c = d.controls
-    assert c["P"].input.label == "P [psi]" and c["P"].input.value == pytest.approx(2e5 / PSI)
-    assert c["EA"].input.label == "EA [lbf]"
-    assert c["EA"].input.value == pytest.approx(1e7 / LBF, rel=1e-9)
+    # the boxes show 5 significant digits in US units (2 bar = 29.0075 psi, 10 MN =
+    # 2 248 089 lbf, 326.3 mm = 12.8465 in); the state keeps the SI values
+    assert c["P"].input.label == "P [psi]" and c["P"].input.value == 29.008
+    assert abs(29.008 - 2e5 / PSI) < 5e-4
+    assert c["EA"].input.label == "EA [lbf]" and c["EA"].input.value == 2248100.0
+    assert abs(2248100.0 - 1e7 / LBF) < 50
     assert c["EI"].input.label == "EI [lbf·in²]" and c["K_theta"].input.label == "K_θ [psi]"
-    assert c["R"].input.value == pytest.approx(0.3263 / INCH, rel=1e-9)
+    assert c["R"].input.value == 12.846 and abs(12.846 - 0.3263 / INCH) < 5e-4
+    assert (d.state.P, d.state.EA, d.state.R) == (2e5, 1e7, 0.3263)
     assert c["R"].slider.start == pytest.approx(0.1 / INCH)  # the range converts too
     assert d.plots.fig_curve_D.yaxis[0].axis_label == "vertical load F [lbf]"
     assert d.plots.fig_curve_D.xaxis[0].axis_label.endswith("[in]")

@@ -1,5 +1,6 @@
-"""The dashboard in headless Chromium: US units from the URL and the selector, and a
-prescribed load (issue 16). Numbers in the page are checked against the core."""
+"""The dashboard in headless Chromium: US units from the URL and the selector (the sidebar,
+the Sensitivity and Sidewall tabs), and a prescribed load (issue 16). Numbers in the page
+are checked against the core."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from app.controls import round_sig
 from app.dashboard import _fmt
 from app.units import INCH, LBF, PSI
 from tire2d_core import preset, solve
+from tire2d_core.sidewall import sidewall_summary
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(240)]
 
@@ -35,7 +37,7 @@ def test_us_units_show_psi_and_lbf_with_identical_solved_values(app):
     assert app.card("exact_si") == exact_si
     url = urllib.parse.unquote(app.page.url)
     assert "R=0.3263" in url and "P=200000" in url and "EA=10000000" in url
-    assert float(app.input_value("R")) == pytest.approx(0.3263 / INCH, abs=5e-7)
+    assert float(app.input_value("R")) == 12.846  # 0.3263 m = 12.8465 in, to 5 digits
     # the shared link opens in US units
     app.open("units=us")
     sol = solve(preset("thesis-2bar"), 10.0)
@@ -44,8 +46,8 @@ def test_us_units_show_psi_and_lbf_with_identical_solved_values(app):
     assert app.card("deflection_unit") == "in"
     assert app.card("deflection") == _fmt(sol.deflection / INCH)
     assert app.card("peak_pressure_unit") == "psi"
-    # the box shows 6 decimals: 2 bar = 29.007548 psi
-    assert float(app.input_value("P")) == pytest.approx(2e5 / PSI, abs=5e-7)
+    # the box shows 5 significant digits: 2 bar = 29.0075 psi
+    assert float(app.input_value("P")) == 29.008 and abs(29.008 - 2e5 / PSI) < 5e-4
     body = app.text()
     for text in ("P [psi]", "EA [lbf]", "EI [lbf·in²]", "K_θ [psi]", "F_p [lbf/in]", "R [in]"):
         assert text in body, text
@@ -97,4 +99,58 @@ def test_prescribed_load_slider_changes_theta_L(app):
     assert "13.58 kN" in msg and "0.2222 kN" in msg
     url = urllib.parse.unquote(app.page.url)
     assert "prescribe=load" in url
+    assert app.errors == []
+
+
+def test_us_units_on_the_sensitivity_and_sidewall_tabs(app):
+    app.open("units=us")
+    exact_si = app.card("exact_si")
+    app.page.get_by_text("Sensitivity", exact=True).click()
+    app.page.locator(".sensitivity-tab").wait_for()
+    app.page.wait_for_function(
+        """() => Array.from(Bokeh.documents[0].get_model_by_name('sens_sweep_source')
+        .data.label).length === 5"""
+    )
+    labels = app.page.evaluate(
+        """() => ['fig_sens_D', 'fig_sens_c'].map(n => {
+            const f = Bokeh.documents[0].get_model_by_name(n);
+            return [f.below[0].axis_label, f.left[0].axis_label]; })"""
+    )
+    assert labels[0] == ["deflection D (from the inflated tire) [in]", "vertical load F [lbf]"]
+    assert labels[1][0].endswith("[in]") and labels[1][1] == "vertical load F [lbf]"
+    sol = solve(preset("thesis-2bar"), 10.0)
+    F = app.page.evaluate(  # the base level's (the sidebar's) load at θ_L = 10°
+        "() => Bokeh.documents[0].get_model_by_name('sens_sweep_source').data.F[2][19]"
+    )
+    assert F == pytest.approx(sol.load / LBF, rel=1e-9)
+    tornado_at = f"tornado at D = {sol.deflection / INCH:.4g} in"  # 0.9506 in
+    app.page.locator(".sens-caption").filter(has_text=tornado_at).wait_for()
+    assert "Deflection D for the tornado [in]" in app.text()
+    _shot(app, "units-us-sensitivity.png")
+
+    app.page.get_by_text("Sidewall", exact=True).click()
+    app.page.locator(".sidewall-tab").wait_for()
+    app.page.wait_for_function(
+        """() => Bokeh.documents[0].get_model_by_name('sidewall_curve_source').data.F.length
+        > 0"""
+    )
+    ref = sidewall_summary(2e5)
+    K = float(app.page.locator(".sw-numbers [data-q=K_rT]").inner_text())
+    assert K == pytest.approx(ref.K_rT / PSI, rel=1e-4)
+    assert app.page.locator(".sw-numbers [data-q=K_rT_unit]").inner_text() == "psi"
+    assert app.page.locator(".sw-numbers [data-q=F_p_unit]").inner_text() == "lbf/in"
+    Fs = app.source("sidewall_curve_source", "F")
+    assert Fs[0] == pytest.approx(ref.characterization.load[0] * INCH / LBF, rel=1e-9)
+    assert float(app.page.locator(".sw-P input").input_value()) == 29.008
+    body = app.text()
+    for text in ("Chord L [in]", "Pressure P [psi]", "Structural K_θ part D [psi]"):
+        assert text in body, text
+    _shot(app, "units-us-sidewall.png")
+    # back to SI in the page: the tab follows, the design is the same
+    app.page.locator(".units-select button", has_text="SI (mm, kN, bar)").click()
+    app.page.locator(".sw-numbers [data-q=K_rT_unit]").filter(has_text="kPa").wait_for()
+    assert float(app.page.locator(".sw-numbers [data-q=K_rT]").inner_text()) == pytest.approx(
+        ref.K_rT * 1e-3, rel=1e-4
+    )
+    assert app.card("exact_si") == exact_si
     assert app.errors == []

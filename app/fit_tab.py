@@ -258,8 +258,6 @@ class FitTab(pn.viewable.Viewer):
             color="default",
             width=270,
             css_classes=["fit-example-tests"],
-            description="Synthetic inflation (0.5–3 bar) and torsion (0.5–2° at 1, 2, 3 bar) "
-            "tests of the example data's tire (EA = 10 MN, K_θ = 60 kPa), 1 % noise.",
         )
         self.example_tests_button.on_click(self.use_example_tests)
         self.tests_summary = pn.pane.HTML(
@@ -270,9 +268,8 @@ class FitTab(pn.viewable.Viewer):
             color="default",
             width=150,
             css_classes=["fit-example"],
-            description="Synthetic data of the thesis's 2 bar tire with EI = 9 N·m², "
-            "GA = 1.1 kN, K_r^T = 140 kPa, at 1, 2, 3 bar, 1 % noise.",
         )
+        self._describe_examples()
         self.example_button.on_click(self.use_example)
         self.example_download = pn.widgets.FileDownload(
             callback=lambda: io.StringIO(example_measurements().to_csv()),
@@ -566,12 +563,33 @@ class FitTab(pn.viewable.Viewer):
     def _pressure(self, P: float) -> str:
         return unit("Pa", self.units).text(P)
 
+    def _describe_examples(self) -> None:
+        """The example buttons' tooltips, numbers in the units shown."""
+        P, L = unit("Pa", self.units), unit("m", self.units)
+        t = EXAMPLE_TRUE
+
+        def v(name: str) -> str:
+            return spec_unit(_SPECS[name], self.units).text(getattr(t, name), 4)
+
+        bars = ", ".join(f"{P.to_display(x):.3g}" for x in (1e5, 2e5, 3e5)) + f" {P.label}"
+        self.example_button.description = (
+            f"Synthetic data of the thesis's 2 bar tire with EI = {v('EI')}, GA = {v('GA')}, "
+            f"K_r^T = {v('K_rT')}, at {bars}, deflections {L.text(4e-3, 3)} to "
+            f"{L.text(40e-3, 3)}, 1 % noise."
+        )
+        self.example_tests_button.description = (
+            f"Synthetic inflation ({P.to_display(0.5e5):.3g}–{P.text(3e5, 3)}) and torsion "
+            f"(0.5–2° at {bars}) tests of the example data's tire (EA = {v('EA')}, "
+            f"K_θ = {v('K_theta')}), 1 % noise."
+        )
+
     # ------------------------------------------------------------------------------ units
     def set_units(self, units: str) -> None:
         """Everything shown in ``units`` ("si"/"us"); the data, the bounds [SI] and the
         result do not change (a running fit goes on)."""
         self.units = units
         with pn.io.hold():
+            self._describe_examples()
             for row in self.rows.values():
                 row.set_units(units)
             self.figs.set_units(units)

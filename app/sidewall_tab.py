@@ -134,16 +134,12 @@ class SidewallTab(pn.viewable.Viewer):
             L_REFERENCE,
             "sw-L",
             step=1.0,
-            description="Straight distance from bead to belt of the inflated sidewall (Fig. "
-            "2.1); the thesis's reference tire: 90 mm.",
         )
         self.W_input = box(
             "W_input",
             W_REFERENCE,
             "sw-W",
             step=1.0,
-            description="Axial bulge of the inflated sidewall from its chord (Fig. 2.1); "
-            "reference: 20 mm. W = L/2 is a half circle.",
         )
         self.P_input = box(
             "P_input",
@@ -158,8 +154,6 @@ class SidewallTab(pn.viewable.Viewer):
             0.0,
             "sw-D",
             step=10.0,
-            description="K_θ = C·P + D (2.1.20): the membrane gives C·P; D is the rubber "
-            "between the cords (at 2 bar about half of K_θ, thesis 2.1.2).",
         )
         self.SW_input = box(
             "SW_input",
@@ -169,6 +163,7 @@ class SidewallTab(pn.viewable.Viewer):
             description="Distance between a cord's ends, for C = F_p/(P·SW) (2.1.21); "
             "default the chord L.",
         )
+        self._describe()
         self.with_k_theta = pn.widgets.Checkbox(
             label="also K_θ = C·P + D", value=False, css_classes=["sw-with-k"], margin=(28, 10)
         )
@@ -234,10 +229,27 @@ class SidewallTab(pn.viewable.Viewer):
             self._sidebar_P = P
             self.boxes["P_input"].set_si(P)  # recomputes
 
+    def _describe(self) -> None:
+        """The tooltips that give numbers, in the units shown."""
+        L, P = unit("m", self.units), unit("Pa", self.units)
+        self.L_input.description = (
+            "Straight distance from bead to belt of the inflated sidewall (Fig. 2.1); the "
+            f"thesis's reference tire: {L.text(L_REFERENCE)}."
+        )
+        self.W_input.description = (
+            "Axial bulge of the inflated sidewall from its chord (Fig. 2.1); reference: "
+            f"{L.text(W_REFERENCE)}. W = L/2 is a half circle."
+        )
+        self.D_input.description = (
+            "K_θ = C·P + D (2.1.20): the membrane gives C·P; D is the rubber between the cords "
+            f"(at {P.text(2e5)} about half of K_θ, thesis 2.1.2)."
+        )
+
     def set_units(self, units: str) -> None:
         """Show the boxes, figures and numbers in ``units``; nothing is recomputed."""
         self.units = units
         with pn.io.hold():
+            self._describe()
             for b in self.boxes.values():
                 b.set_system(units)
             self.figs.set_units(units)

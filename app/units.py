@@ -195,5 +195,8 @@ def error_text(error: BaseException, system: str) -> str:
     u = unit(error.unit, system)
     lo, hi = u.to_display(error.low), u.to_display(error.high)
     text = f"{error.quantity} = {u.to_display(error.value):.5g} {u.label} is {error.what}; "
-    text += f"{error.allowed} {lo:.5g} {u.label} to {hi:.5g} {u.label}"
+    if math.isfinite(hi):
+        text += f"{error.allowed} {lo:.5g} {u.label} to {hi:.5g} {u.label}"
+    else:  # no upper end: a positive number
+        text += f"{error.allowed} > {lo:.5g} {u.label}"
     return text + (f" {error.detail}" if error.detail else "")

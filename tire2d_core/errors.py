@@ -50,7 +50,7 @@ class OutOfRangeError(InputError):
         super().__init__(message)
         #: the input's name (``"GA"``, ``"load"``), its value and its SI unit (``"N"``)
         self.quantity, self.value, self.unit = quantity, value, unit
-        #: the ends of the allowed (or reachable) range [SI]
+        #: the ends of the allowed (or reachable) range [SI]; ``high`` may be inf
         self.low, self.high = low, high
         #: ``"out of range"`` / ``"out of reach"``, what introduces the range, and the rest
         self.what, self.allowed, self.detail = what, allowed, detail

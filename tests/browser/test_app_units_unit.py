@@ -302,6 +302,8 @@ def test_core_range_errors_in_us_units_si_text_unchanged():
     assert (info.value.low, info.value.high) == pytest.approx((lo, hi), rel=1e-9)
     e = info.value
     assert error_text(e, "si") == str(e)
+    d.prescribed_controls["load"].input.value = 0.0  # lbf
+    assert "load = 0 lbf is out of range; allowed range > 0 lbf" in d.status.object
 
 
 def test_report_in_us_units():

@@ -59,9 +59,14 @@ def check_prescribed(quantity: str, value: float) -> float:
     except (TypeError, ValueError):
         raise InputError(f"{quantity} must be a number in {unit}, got {value!r}") from None
     if not math.isfinite(v) or v <= 0.0:
-        raise InputError(
+        raise OutOfRangeError(
             f"{quantity} = {v:g} {unit} is out of range: the prescribed {quantity} {symbol} "
-            f"must be a positive number of {unit}"
+            f"must be a positive number of {unit}",
+            quantity=quantity,
+            value=v,
+            unit=unit,
+            low=0.0,
+            high=math.inf,
         )
     return v
 

@@ -63,7 +63,7 @@ from .state import (
 )
 from .teaching import teaching_markdown
 from .text import TextAlert, literal
-from .units import UNIT_SYSTEMS, csv_suffix, spec_unit, unit
+from .units import UNIT_SYSTEMS, csv_suffix, error_text, spec_unit, unit
 
 __all__ = [
     "Dashboard",
@@ -860,7 +860,7 @@ class Dashboard(pn.viewable.Viewer):
             compute_ms = (time.perf_counter() - t0) * 1e3
         except (ValueError, ConvergenceError) as e:
             kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
-            self._error(f"{kind}: {e}", notices)
+            self._error(f"{kind}: {error_text(e, self.state.units)}", notices)
             return
         except Exception as e:  # never a traceback in the page
             log.exception("unexpected error while solving")
@@ -918,6 +918,9 @@ class Dashboard(pn.viewable.Viewer):
         )
 
     def _error(self, text: str, notices: list[str] | None) -> None:
+        # a frame of Play θ_L that cannot be drawn ends the play: its button says Play again
+        # (the player would otherwise wait for a redraw that never comes)
+        self.player.stop()
         msg = text
         if self.last_result is not None:
             msg += " — the plots and numbers still show the last valid design."
@@ -1137,11 +1140,19 @@ class Dashboard(pn.viewable.Viewer):
         pins = [
             (
                 cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
-                f"pin {k + 1}: {diff_text(p, design)}",
+                f"pin {k + 1}: {diff_text(p, design, self.state.units)}",
             )
             for k, p in enumerate(self.pins)
         ]
         self.download_report.filename = report_filename()
         return io.StringIO(
-            report_html(design, sol, curve, self.state.preset, mag=self.state.mag, pins=pins)
+            report_html(
+                design,
+                sol,
+                curve,
+                self.state.preset,
+                mag=self.state.mag,
+                pins=pins,
+                units=self.state.units,
+            )
         )

@@ -12,11 +12,13 @@
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 from typing import Any
 
 import panel as pn
 from bokeh.models import GlyphRenderer, Legend
+from panel.links import Callback
 
 __all__ = [
     "PRESENT",
@@ -142,7 +144,27 @@ def collapsible(sidebar: pn.viewable.Viewable, closed: bool = False) -> pn.widge
         description="Show or hide the design controls",
     )
     button.js_on_click(args={"sidebar": sidebar}, code=_TOGGLE_JS)
+    _forget_when_closed(button)
     return button
+
+
+def _forget_when_closed(source: pn.viewable.Viewable) -> None:
+    """Drop ``source``'s browser callbacks when its session closes.
+
+    Panel keeps them in ``Callback.registry``, a WeakKeyDictionary keyed by the widget; the
+    entry's value (the callback and its args: the sidebar, and through it the whole
+    dashboard) refers back to the widget, so the key never dies and without this every
+    closed session stayed in the server's memory."""
+    if pn.state.curdoc is None or pn.state.curdoc.session_context is None:
+        return
+    ref = weakref.ref(source)
+
+    def forget(session_context) -> None:
+        obj = ref()
+        if obj is not None:
+            Callback.registry.pop(obj, None)
+
+    pn.state.on_session_destroyed(forget)
 
 
 def _side_margins(obj: Any) -> int:

@@ -9,6 +9,13 @@ exits with code 2 and a one-line message.
 
 from __future__ import annotations
 
-from .commands import build_parser, main
+import os
+
+# One BLAS thread, set before numpy loads: the solver's matrices are small (expm of 6 x 6), and
+# OpenBLAS's threads fighting over a busy machine's cores made a non-pneumatic solve take
+# 500 ms instead of 3 ms. A value the user exported is kept. (Library users: README, Python.)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from .commands import build_parser, main  # noqa: E402
 
 __all__ = ["main", "build_parser"]

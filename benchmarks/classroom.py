@@ -18,7 +18,9 @@ pages. All start at the same moment. Prints:
   stays open: latency from the key press to the new numbers in that page (p50, p90, max;
   end to end, so the browser's share is in it);
 * errors (browser console errors, failed requests, page errors, client exceptions);
-* the server's resident memory before the sessions, at the peak, and after they closed
+* the server's resident memory at its start, before the sessions (after one warm-up session
+  opened and closed, so the process's imports and per-process caches are in it; without it
+  "before" is taken at the start: ``--no-warmup``), at the peak, and after they closed
   (``--idle`` s later: Bokeh discards a closed session after 15–30 s).
 
 Targets (issue 11, at the README's solver speed): all showing results <= 10 s, changes
@@ -182,7 +184,9 @@ def browser_sessions(run: Run, n: int, results: list) -> None:
     asyncio.run(main())
 
 
-def classroom(url: str, pid: int, sessions: int, browsers: int, changes: int, idle: float):
+def classroom(
+    url: str, pid: int, sessions: int, browsers: int, changes: int, idle: float, warmup: bool
+):
     _import_panel_models()
     from tornado.httpclient import HTTPRequest
 
@@ -197,7 +201,14 @@ def classroom(url: str, pid: int, sessions: int, browsers: int, changes: int, id
             peak[0] = max(peak[0], rss_kib(pid))
             time.sleep(0.1)
 
+    rss_start = rss_kib(pid)
+    if warmup:  # one session opened and closed first: the process's imports and caches loaded
+        from bokeh.client import pull_session
+
+        pull_session(url=url, max_message_size=160 * 2**20).close()
+        time.sleep(idle)
     rss0, cpu0 = rss_kib(pid), cpu_s(pid)
+    peak[0] = rss0
     sampler = threading.Thread(target=sample, daemon=True)
     sampler.start()
     results: list[dict] = []
@@ -219,6 +230,7 @@ def classroom(url: str, pid: int, sessions: int, browsers: int, changes: int, id
     time.sleep(idle)
     return {
         "results": results,
+        "rss_start": rss_start,
         "rss_before": rss0,
         "rss_peak": peak[0],
         "rss_after": rss_kib(pid),
@@ -236,6 +248,11 @@ def main() -> int:
     ap.add_argument("--server-cpu", type=int, default=0)
     ap.add_argument("--client-cpu", type=int, default=1)
     ap.add_argument("--idle", type=float, default=45.0, help="s after closing, for memory")
+    ap.add_argument(
+        "--no-warmup",
+        action="store_true",
+        help="take 'before' at the server's start, not after one session opened and closed",
+    )
     args = ap.parse_args()
     if args.browsers > args.sessions:
         ap.error("--browsers cannot exceed --sessions")
@@ -257,6 +274,7 @@ def main() -> int:
             args.browsers,
             args.changes,
             args.idle,
+            not args.no_warmup,
         )
     finally:
         stop_server(proc)
@@ -309,7 +327,10 @@ def main() -> int:
             )
     mib = 1 / 1024
     print(
-        f"  server memory (RSS): before {r['rss_before'] * mib:.1f} MiB, peak "
+        f"  server memory (RSS): at start {r['rss_start'] * mib:.1f} MiB; before "
+        f"{r['rss_before'] * mib:.1f} MiB"
+        + ("" if args.no_warmup else " (after one warm-up session, opened and closed)")
+        + f", peak "
         f"{r['rss_peak'] * mib:.1f} MiB, {args.idle:g} s after closing "
         f"{r['rss_after'] * mib:.1f} MiB ({(r['rss_after'] / r['rss_before'] - 1) * 100:+.0f} %)"
     )

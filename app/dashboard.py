@@ -14,6 +14,7 @@ import json
 import logging
 import math
 import time
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -866,14 +867,34 @@ class Dashboard(pn.viewable.Viewer):
             log.exception("unexpected error while solving")
             self._error(f"Unexpected error while solving ({type(e).__name__}: {e})", notices)
             return
+        card = self._card_html(design, sol, update=self.update_count + 1, compute_ms=compute_ms)
+        if live:  # the numbers first, in a message of their own; the plots on the next tick
+            with pn.io.hold():
+                self._flush_controls()
+                self.card.object = card
+            pn.state.execute(
+                partial(self._draw, design, sol, curve, pin_curves, with_curves, notices, live),
+                schedule=True,
+            )
+        else:
+            self._draw(design, sol, curve, pin_curves, with_curves, notices, live, card)
+        self.update_count += 1
+        if with_curves:
+            self.last_result = (design, sol, curve)
+            self._curve_key, self._curve_at = key, time.monotonic()
+        if not live:
+            self.state.set_last_design(design)  # tells the tabs (DesignState.on_design)
+        self.last_update_ms = (time.perf_counter() - t0) * 1e3
+
+    def _draw(self, design, sol, curve, pin_curves, with_curves, notices, live, card=None) -> None:
+        """The plots (and ``card``, when given) of one solved design, in one message."""
         with pn.io.hold():
             self._flush_controls()
             self.plots.update_solution(sol, self.state.mag)
             if with_curves:
                 self.plots.update_curves(curve, sol, pin_curves)
-            self.card.object = self._card_html(
-                design, sol, update=self.update_count + 1, compute_ms=compute_ms
-            )
+            if card is not None:
+                self.card.object = card
             self._update_pins_list(design)
             self._update_reach_note(design, sol)
             cautions = [
@@ -887,13 +908,6 @@ class Dashboard(pn.viewable.Viewer):
                 self._push_url()
             if with_curves:
                 self.fe_check.design_changed(design.params)
-        self.update_count += 1
-        if with_curves:
-            self.last_result = (design, sol, curve)
-            self._curve_key, self._curve_at = key, time.monotonic()
-        if not live:
-            self.state.set_last_design(design)  # tells the tabs (DesignState.on_design)
-        self.last_update_ms = (time.perf_counter() - t0) * 1e3
 
     def _flush_controls(self) -> None:
         for ctl in (*self.controls.values(), *self.prescribed_controls.values()):

@@ -56,7 +56,7 @@ from .controls import UnitInput
 from .design import DesignSource
 from .fit_plots import FitFigures, InflationTorsionFigures
 from .jobs import Job, JobContext, Outcome
-from .text import TextAlert, literal
+from .text import literal, message_box
 from .units import Unit, error_text, spec_unit, unit
 
 __all__ = [
@@ -280,14 +280,7 @@ class FitTab(pn.viewable.Viewer):
             embed=False,
             css_classes=["fit-example-download"],
         )
-        self.data_status = TextAlert(
-            "",
-            alert_type="danger",
-            visible=False,
-            width=1060,
-            margin=(5, 10),
-            css_classes=["fit-data-status"],
-        )
+        self.data_status = message_box("fit-data-status")
         self.data_summary = pn.pane.HTML(
             "", width=1060, margin=(0, 10), css_classes=["fit-data-summary"]
         )
@@ -364,22 +357,8 @@ class FitTab(pn.viewable.Viewer):
         self.progress_text = pn.pane.HTML(
             "", width=420, margin=(8, 10), css_classes=["fit-progress-text"]
         )
-        self.status = TextAlert(
-            "",
-            alert_type="danger",
-            visible=False,
-            width=1060,
-            margin=(5, 10),
-            css_classes=["fit-status"],
-        )
-        self.warnings = TextAlert(
-            "",
-            alert_type="warning",
-            visible=False,
-            width=1060,
-            margin=(5, 10),
-            css_classes=["fit-warnings"],
-        )
+        self.status = message_box("fit-status")
+        self.warnings = message_box("fit-warnings", "warning")
         self.result_html = pn.pane.HTML("", width=1060, margin=(5, 10), css_classes=["fit-result"])
         self.apply_select = pn.widgets.Select(
             label="Fitted set to apply (pressure)",

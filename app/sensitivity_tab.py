@@ -31,7 +31,7 @@ from .controls import UnitInput
 from .design import Design, DesignSource, cached_solve
 from .jobs import Job, JobContext, Outcome
 from .sensitivity_plots import SweepFigures, TornadoFigure
-from .text import TextAlert
+from .text import message_box
 from .units import error_text, spec_unit, unit
 
 __all__ = ["SensitivityTab", "study_levels"]
@@ -128,14 +128,7 @@ class SensitivityTab(pn.viewable.Viewer):
         self.spinner = pn.indicators.LoadingSpinner(
             value=False, size=28, margin=(22, 10), visible=False, css_classes=["sens-busy"]
         )
-        self.status = TextAlert(
-            "",
-            alert_type="danger",
-            visible=False,
-            width=1060,
-            margin=(5, 10),
-            css_classes=["sens-status"],
-        )
+        self.status = message_box("sens-status")
         self.caption = pn.pane.HTML("", width=1060, margin=(0, 10), css_classes=["sens-caption"])
 
     def __panel__(self):

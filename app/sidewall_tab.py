@@ -28,7 +28,7 @@ from tire2d_core.sidewall import L_REFERENCE, W_REFERENCE, SidewallSummary, side
 from .controls import UnitInput
 from .design import Design, DesignSource
 from .sidewall_plots import SidewallFigures
-from .text import TextAlert, literal
+from .text import literal, message_box
 from .units import error_text, unit
 
 __all__ = ["SidewallTab", "tab_inputs"]
@@ -177,14 +177,7 @@ class SidewallTab(pn.viewable.Viewer):
             "sidebar's design.",
         )
         self.apply_button.on_click(self.apply)
-        self.status = TextAlert(
-            "",
-            alert_type="danger",
-            visible=False,
-            width=1060,
-            margin=(5, 10),
-            css_classes=["sw-status"],
-        )
+        self.status = message_box("sw-status")
         self.numbers = pn.pane.HTML("", width=1060, margin=(5, 10), css_classes=["sw-numbers"])
         self.apply_note = pn.pane.HTML(
             "", width=1060, margin=(0, 10), css_classes=["sw-apply-note"]

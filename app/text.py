@@ -49,3 +49,15 @@ class TextAlert(pn.pane.Alert):
     def _transform_object(self, obj: Any) -> dict[str, Any]:
         # the hook Panel's ModelPane documents for subclasses: the object -> model properties
         return super()._transform_object(literal("" if obj is None else obj))
+
+
+def message_box(css_class: str, alert_type: str = "danger", width: int = 1060) -> TextAlert:
+    """A tab's message line: hidden and empty until a message is put in it (plain text)."""
+    return TextAlert(
+        "",
+        alert_type=alert_type,
+        visible=False,
+        width=width,
+        margin=(5, 10),
+        css_classes=[css_class],
+    )

@@ -73,6 +73,12 @@ _MAX_LOAD_KN = 500.0  # more than any tire: given in newtons
 _MAX_COUNTER_MM = 100.0
 
 
+def _distinct_in_order(values: np.ndarray) -> np.ndarray:
+    """The distinct values of ``values`` in the order they first appear."""
+    _, first = np.unique(values, return_index=True)
+    return values[np.sort(first)]
+
+
 @dataclass(frozen=True, eq=False)
 class Measurements:
     """Measured points, one entry per line of the file [SI units].
@@ -133,8 +139,7 @@ class Measurements:
     @property
     def pressures(self) -> np.ndarray:
         """Distinct pressures in the order they first appear [Pa]."""
-        _, first = np.unique(self.pressure, return_index=True)
-        return self.pressure[np.sort(first)]
+        return _distinct_in_order(self.pressure)
 
     @property
     def has_counter_deflection(self) -> bool:
@@ -644,8 +649,7 @@ class TorsionMeasurements:
     @property
     def pressures(self) -> np.ndarray:
         """Distinct pressures in the order they first appear [Pa]."""
-        _, first = np.unique(self.pressure, return_index=True)
-        return self.pressure[np.sort(first)]
+        return _distinct_in_order(self.pressure)
 
     def to_csv(self) -> str:
         """The points as CSV text in the format :func:`read_torsion` reads."""

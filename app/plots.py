@@ -341,23 +341,20 @@ class Plots:
     def _build_curves(self) -> None:
         self.curve = ColumnDataSource(_empty("D", "c", "F", "t"), name="curve_source")
         self.point = ColumnDataSource(_empty("D", "c", "F", "t"), name="point_source")
-        self.pins = [
-            ColumnDataSource(_empty("D", "c", "F", "t"), name=f"pin{k}_source")
-            for k in range(MAX_PINS)
-        ]
+        #: the pinned designs' sources and legend items (one list per load-curve figure),
+        #: made when a design is first pinned (:meth:`_add_pin`): most sessions pin nothing
+        self.pins: list[ColumnDataSource] = []
         self.pin_items: list[list] = [[], []]
         self.fe_curve = ColumnDataSource(_empty("D", "c", "F"), name="fe_curve_source")
         self.fe_items: list = []
         figs = []
-        for j, (xcol, xlabel, title) in enumerate(
-            [
-                ("D", "deflection D (from the inflated tire) [{length}]", "Load vs deflection"),
-                (
-                    "c",
-                    "counter-deflection at the top, u_r(π) − u_r0 [{length}]",
-                    "Load vs counter-deflection",
-                ),
-            ]
+        for xcol, xlabel, title in (
+            ("D", "deflection D (from the inflated tire) [{length}]", "Load vs deflection"),
+            (
+                "c",
+                "counter-deflection at the top, u_r(π) − u_r0 [{length}]",
+                "Load vs counter-deflection",
+            ),
         ):
             f = figure(
                 title=title + " (θ_L from 0.5° to 20°)",
@@ -402,15 +399,6 @@ class Plots:
                 self.point,
                 "current θ_L",
             )
-            for k, src in enumerate(self.pins):
-                _, item = _glyph(
-                    f,
-                    Line(x=xcol, y="F", line_color=PIN_COLORS[k], line_width=2, line_dash="dashed"),
-                    src,
-                    f"pin {k + 1}",
-                )
-                item.visible = False
-                self.pin_items[j].append(item)
             _, item = _glyph(
                 f,
                 Scatter(
@@ -430,6 +418,28 @@ class Plots:
             legend.name = f"legend_curve_{xcol}"  # after legend_label has found it
             figs.append(f)
         self.fig_curve_D, self.fig_curve_c = figs
+
+    def _add_pin(self) -> None:
+        """The next pin's source and its dashed line on both load-curve figures, drawn and
+        listed after the current design's marker (before the FE check's curve)."""
+        k = len(self.pins)
+        src = ColumnDataSource(_empty("D", "c", "F", "t"), name=f"pin{k}_source")
+        for items, fig, xcol in zip(
+            self.pin_items, (self.fig_curve_D, self.fig_curve_c), ("D", "c"), strict=True
+        ):
+            r = GlyphRenderer(
+                data_source=src,
+                glyph=Line(
+                    x=xcol, y="F", line_color=PIN_COLORS[k], line_width=2, line_dash="dashed"
+                ),
+            )
+            at = 2 + k  # after the current design's line and θ_L marker, before the FE check
+            fig.renderers = [*fig.renderers[:at], r, *fig.renderers[at:]]
+            item = LegendItem(label=f"pin {k + 1}", renderers=[r])
+            legend = fig.legend[0]
+            legend.items = [*legend.items[:at], item, *legend.items[at:]]
+            items.append(item)
+        self.pins.append(src)
 
     # ------------------------------------------------------------------------------ updating
     def update_solution(self, sol, mag: float) -> None:
@@ -545,6 +555,8 @@ class Plots:
             "F": curve.load * F,
             "t": curve.theta_L_deg,
         }
+        while len(self.pins) < len(pins):
+            self._add_pin()
         for k, src in enumerate(self.pins):
             if k < len(pins):
                 pc, label = pins[k]

@@ -149,7 +149,8 @@ def test_pin_and_overlay(app):
     assert "EI = 6.00 (now 12.0)" in pins[0]
     assert "GA = 0.800 (now 1.60) kN" in pins[1]
     assert "EI = 6.00 (now 12.0)" in pins[2]
-    assert len(app.source("pin3_source", "F")) == 0
+    # a fourth pin's line is made only when a fourth design is pinned
+    assert app.page.evaluate("() => Bokeh.documents[0].get_model_by_name('pin3_source')") is None
 
     # remove pin 2: two pins left, renumbered
     app.page.locator(".unpin-2 button").click()

@@ -235,14 +235,10 @@ class Dashboard(pn.viewable.Viewer):
             unit=unit("rad", st.units),
             width=w,
         )
-        #: the controls of the prescribed input, by :attr:`DesignState.prescribe` key
-        self.prescribed_controls = {
-            "theta_L": self.theta_control,
-            "load": ParamControl(LOAD_SPEC, st, "load", unit=unit("N", st.units), width=w),
-            "deflection": ParamControl(
-                DEFLECTION_SPEC, st, "deflection", unit=unit("m", st.units), width=w
-            ),
-        }
+        #: the controls of the prescribed input made so far, by :attr:`DesignState.prescribe`
+        #: key: the load's and the deflection's are made when first chosen
+        self.prescribed_controls = {"theta_L": self.theta_control}
+        self._prescribed_box = pn.Column(self.theta_control.panel, margin=0)
         self.prescribe_select = pn.widgets.RadioButtonGroup.from_param(
             st.param.prescribe, width=w, css_classes=["prescribe-select"], color="default"
         )
@@ -348,7 +344,7 @@ class Dashboard(pn.viewable.Viewer):
             self.units_select,
             head("Prescribed input (θ_L, or the deflection or load you know)"),
             self.prescribe_select,
-            *(ctl.panel for ctl in self.prescribed_controls.values()),
+            self._prescribed_box,
             self.reach_note,
             self.player,
             head("Belt and sidewall stiffnesses"),
@@ -726,6 +722,18 @@ class Dashboard(pn.viewable.Viewer):
         self._request_refresh()
 
     def _show_prescribed(self) -> None:
+        key = self.state.prescribe
+        if key not in self.prescribed_controls:
+            spec, si_unit = (LOAD_SPEC, "N") if key == "load" else (DEFLECTION_SPEC, "m")
+            ctl = ParamControl(
+                spec,
+                self.state,
+                key,
+                unit=unit(si_unit, self.state.units),
+                width=SIDEBAR_WIDTH - 20,
+            )
+            self.prescribed_controls[key] = ctl
+            self._prescribed_box.append(ctl.panel)
         for key, ctl in self.prescribed_controls.items():
             ctl.panel.visible = key == self.state.prescribe
         self.reach_note.visible = self.state.prescribe != "theta_L"
@@ -736,8 +744,9 @@ class Dashboard(pn.viewable.Viewer):
         for spec in self._specs:
             self.controls[spec.name].set_unit(spec_unit(spec, units))
         self.theta_control.set_unit(unit("rad", units))
-        self.prescribed_controls["load"].set_unit(unit("N", units))
-        self.prescribed_controls["deflection"].set_unit(unit("m", units))
+        for key, si_unit in (("load", "N"), ("deflection", "m")):
+            if key in self.prescribed_controls:
+                self.prescribed_controls[key].set_unit(unit(si_unit, units))
         self.plots.set_units(units)
         self.teaching_text.object = teaching_markdown(units)
         self.downloads_head.object = self._downloads_head()

@@ -41,6 +41,7 @@ __all__ = [
     "DEFAULT_MAX_SESSIONS",
     "num_procs",
     "PROCS_ENV",
+    "skip_document_validation",
 ]
 
 #: comma-separated websocket origins used when none are given on the command line
@@ -166,13 +167,30 @@ def num_procs(value: int | None = None) -> int:
     return value
 
 
+def skip_document_validation() -> bool:
+    """Bokeh checks every new session's document (unknown references, empty layouts): about
+    90 ms of a session's server time for a page that is the same each time. The suite checks
+    the page's document instead, with every tab built (tests/browser/
+    test_app_document_unit.py); ``BOKEH_VALIDATE_DOC=true`` turns the check back on. True if
+    it is now skipped."""
+    from bokeh.settings import settings
+
+    if os.environ.get("BOKEH_VALIDATE_DOC") is None:
+        settings.perform_document_validation.set_value(False)
+    return not settings.perform_document_validation()
+
+
 def _session():
     import time
 
+    import panel as pn
+
     from .dashboard import Dashboard
+    from .memory import release_soon
 
     t0 = time.perf_counter()
     dash = Dashboard()
+    pn.state.on_session_destroyed(release_soon)
     logging.getLogger("tire2d.app").info(
         "session built in %.1f ms (process %d)", (time.perf_counter() - t0) * 1e3, os.getpid()
     )
@@ -203,6 +221,7 @@ def serve(
         return 2
     # the upload widgets' script is loaded with the page: their tabs are built later
     pn.extension("filedropper", notifications=False)
+    skip_document_validation()
     _install_limits(limit)
     print(
         f"tire2d dashboard: http://{address or 'localhost'}:{port}/  "

@@ -264,6 +264,7 @@ def main() -> int:
     cmd += ["serve"]
     cmd += ["--port", str(port), "--address", "127.0.0.1"]
     env = {"PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    env.update({k: os.environ[k] for k in ("PYTHONMALLOC",) if k in os.environ})
     proc = start_server(cmd, port, env=env, log_path=log)
     os.sched_setaffinity(0, {args.client_cpu})  # the clients (and Chromium) on the other CPU
     try:

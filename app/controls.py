@@ -33,6 +33,10 @@ def fmt_display(x: float) -> str:
     return f"{x:.6g}"
 
 
+#: the slider's title as the label above it was: a little smaller, and wrapping
+_TITLE_CSS = ".bk-input-group > label, .bk-slider-title { font-size: 12.5px; white-space: normal; }"
+
+
 def _identity(x: float) -> float:
     return x
 
@@ -76,19 +80,14 @@ class ParamControl:
         self.dragging = False
         self.log = spec.log
         scale_note = " · log scale" if self.log else ""
-        self.label = pn.pane.HTML(
-            f"<span style='font-size:12.5px'>{spec.label}</span>"
-            f"<span style='font-size:11px;color:#555'>{scale_note}</span>",
-            margin=(4, 5, 0, 5),
-            width=width - 105,
-            css_classes=[f"label-{spec.name}"],
-        )
+        # the slider's own title is the label: no separate text pane and column per control
         self.slider = pn.widgets.FloatSlider(
-            label="",
+            label=spec.label + scale_note,
             show_value=False,
             width=width - 105,
             margin=(2, 8),
             css_classes=[f"slider-{spec.name}"],
+            stylesheets=[_TITLE_CSS],
         )
         self.input = pn.widgets.FloatInput(
             width=95,
@@ -102,7 +101,7 @@ class ParamControl:
         self.input.param.watch(self._input_committed, "value")
         state.param.watch(self._state_changed, self.name)
         self.panel = pn.Row(
-            pn.Column(self.label, self.slider, margin=0),
+            self.slider,
             self.input,
             margin=0,
             width=width,

@@ -28,7 +28,8 @@ def test_controls_come_from_metadata(dash):
         assert ctl.input.label.startswith(spec.symbol)
         assert spec.display_unit in ctl.input.label
         assert ctl.log == spec.log
-        assert spec.label in ctl.label.object
+        assert ctl.slider.label.startswith(spec.label)  # the slider's title is the label
+        assert ctl.slider.label.endswith(" · log scale") == spec.log
         assert ctl.si_value == pytest.approx(getattr(preset("thesis-2bar"), spec.name))
 
 

@@ -399,8 +399,16 @@ class Plots:
                 self.point,
                 "current θ_L",
             )
+            legend.name = f"legend_curve_{xcol}"  # after legend_label has found it
+            figs.append(f)
+        self.fig_curve_D, self.fig_curve_c = figs
+
+    def _add_fe_curve(self) -> None:
+        """The FE check's markers and line on both load-curve figures, made with its first
+        result; until then its source is in no renderer, so not in the page."""
+        for fig, xcol in ((self.fig_curve_D, "D"), (self.fig_curve_c, "c")):
             _, item = _glyph(
-                f,
+                fig,
                 Scatter(
                     x=xcol,
                     y="F",
@@ -412,12 +420,8 @@ class Plots:
                 self.fe_curve,
                 "nonlinear FE (check)",
             )
-            _glyph(f, Line(x=xcol, y="F", line_color="#e6550d", line_width=1.2), self.fe_curve)
-            item.visible = False
+            _glyph(fig, Line(x=xcol, y="F", line_color="#e6550d", line_width=1.2), self.fe_curve)
             self.fe_items.append(item)
-            legend.name = f"legend_curve_{xcol}"  # after legend_label has found it
-            figs.append(f)
-        self.fig_curve_D, self.fig_curve_c = figs
 
     def _add_pin(self) -> None:
         """The next pin's source and its dashed line on both load-curve figures, drawn and
@@ -580,6 +584,8 @@ class Plots:
         if curve is None:
             self.fe_curve.data = _empty("D", "c", "F")
         else:
+            if not self.fe_items:
+                self._add_fe_curve()
             self.fe_curve.data = {
                 "D": curve.deflection * L,
                 "c": curve.counter_deflection * L,

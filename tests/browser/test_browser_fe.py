@@ -42,10 +42,17 @@ def _progress(app) -> int:
     return app.widget_value("fe-progress") or 0
 
 
+def _fe_curve_in_page(app) -> bool:
+    """The FE curve's source is in the page once a check has shown a result (app.plots)."""
+    return app.page.evaluate(
+        "() => Bokeh.documents[0].get_model_by_name('fe_curve_source') !== null"
+    )
+
+
 def test_fe_check_progress_overlay_responsive(app, tmp_path):
     app.open()
     page = app.page
-    assert app.source("fe_curve_source", "F") == []
+    assert not _fe_curve_in_page(app)  # nothing of the check is drawn before its first result
     page.locator(".fe-check-button button").click()
     page.locator(".fe-message").filter(has_text="Computing").wait_for()
     # the progress bar moves
@@ -122,7 +129,7 @@ def test_fe_check_cancel(app):
     page.locator(".fe-message").filter(has_text="Computing").wait_for()
     page.locator(".fe-cancel-button button").click()
     page.locator(".fe-message").filter(has_text="cancelled").wait_for(timeout=30_000)
-    assert app.source("fe_curve_source", "F") == []
+    assert not _fe_curve_in_page(app)  # a cancelled first check draws nothing
     assert app.widget_value("fe-progress", "visible") is False
     assert app.widget_value("fe-check-button", "disabled") is False
     assert app.errors == []

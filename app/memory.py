@@ -1,12 +1,22 @@
 """Give a closed session's memory back to the operating system.
 
 A closed session's objects are freed (``app.present``'s ``_forget_when_closed`` breaks the
-one cycle that kept them), but the process's resident memory stays near its peak: Python's
-small-object allocator and glibc's ``malloc`` keep the freed pages for reuse. After the
-last of a burst of closed sessions (:data:`QUIET_S` without another), :func:`release`
-collects garbage and asks glibc to return its free pages (``malloc_trim``). Where there is
-no glibc (macOS, musl) only the collection runs. Measured by ``benchmarks/classroom.py``
-(memory before, at peak and after the sessions close).
+one cycle that kept them), but the process's resident memory stays near its peak unless the
+allocator returns the freed pages:
+
+* Python's own small-object allocator (pymalloc) returns a 1 MiB arena only when every
+  object in it is gone; a few long-lived objects made during a session keep arenas alive.
+  Measured (15 sessions opened and closed, 4 times, one server): 135 → 165 → 182 → 192 →
+  198 MiB, still growing.
+* With ``PYTHONMALLOC=malloc`` every object comes from glibc's ``malloc``, and
+  ``malloc_trim`` gives back every free page: 137 → 139 → 140 → 140 → 140 MiB. It costs
+  about 12 % more CPU to build a session (``benchmarks/bench_session.py``).
+
+So ``tire2d serve`` runs with ``PYTHONMALLOC=malloc`` on Linux (:func:`use_returning_allocator`;
+set ``PYTHONMALLOC=pymalloc`` to keep Python's own), and after the last of a burst of closed
+sessions (:data:`QUIET_S` without another) :func:`release` collects garbage and calls
+``malloc_trim``. Where there is no glibc only the collection runs. Measured by
+``benchmarks/classroom.py`` (memory before, at peak and after the sessions close).
 """
 
 from __future__ import annotations
@@ -14,9 +24,11 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import gc
+import os
+import sys
 from collections.abc import Callable
 
-__all__ = ["release", "release_soon", "QUIET_S"]
+__all__ = ["release", "release_soon", "use_returning_allocator", "QUIET_S"]
 
 #: seconds without another closed session before the memory is released
 QUIET_S = 2.0
@@ -54,3 +66,15 @@ def release_soon(session_context) -> None:
         release()
 
     _pending.append(loop.call_later(QUIET_S, run))
+
+
+def use_returning_allocator() -> None:
+    """On Linux, unless ``PYTHONMALLOC`` is set: restart this command (same process id,
+    same arguments) with ``PYTHONMALLOC=malloc``, whose free pages :func:`release` can give
+    back. Call it before the server starts; it does not return when it restarts."""
+    if sys.platform != "linux" or _TRIM is None or "PYTHONMALLOC" in os.environ:
+        return
+    os.environ["PYTHONMALLOC"] = "malloc"
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os.execv(sys.executable, [sys.executable, *sys.orig_argv[1:]])

@@ -342,6 +342,9 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from .memory import use_returning_allocator
+
+    use_returning_allocator()
     return serve(
         port=args.port,
         address=args.address,

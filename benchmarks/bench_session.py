@@ -11,6 +11,10 @@ the first session is reported apart (it fills the per-process caches: imports, t
 solution and curve, the teaching text); the median is over the sessions after it. Prints CPU
 medians, the models per session and the ratios new / old. Opening a study tab for the first
 time is timed too (new tree: built then; old tree: built with the page, so ~0 here).
+Both trees run with the allocator ``tire2d serve`` uses (``PYTHONMALLOC=malloc``, see
+app/memory.py) unless ``PYTHONMALLOC`` is set. Not in these figures: what the server does
+after the build (Bokeh's document check, skipped by ``tire2d serve`` since issue 11, and the
+document's serialization for the browser): ``benchmarks/classroom.py`` has the whole cost.
 """
 
 from __future__ import annotations
@@ -49,9 +53,15 @@ print(json.dumps({"first": first, "rest": rest}))
 """
 
 
+#: the allocator of both trees' processes: $PYTHONMALLOC, else the one ``tire2d serve`` uses
+#: (app/memory.py: glibc's malloc, about 12 % slower to build a session than pymalloc)
+ALLOCATOR = os.environ.get("PYTHONMALLOC", "malloc")
+
+
 def _run(tree: Path, core: int, sessions: int) -> dict:
     env = {"PYTHONPATH": str(tree), "PATH": os.environ.get("PATH", "/usr/bin:/bin")}
     env.update({k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")})
+    env["PYTHONMALLOC"] = ALLOCATOR
     out = subprocess.run(
         ["taskset", "-c", str(core), sys.executable, "-c", MEASURE, str(sessions)],
         cwd=tree,
@@ -81,7 +91,7 @@ def main() -> None:
             results[name].append(_run(trees[name], args.core, args.sessions))
     print(
         f"{args.rounds} rounds x {args.sessions} sessions, alternating, core {args.core}; "
-        f"load average {os.getloadavg()[0]:.2f}"
+        f"PYTHONMALLOC={ALLOCATOR}; load average {os.getloadavg()[0]:.2f}"
     )
     summary = {}
     for name, runs in results.items():

@@ -1,10 +1,17 @@
-"""app.memory: a burst of closed sessions releases memory once, after the last of them."""
+"""app.memory: a burst of closed sessions releases memory once, after the last of them, and
+``tire2d serve`` runs with the allocator whose free pages can be given back."""
 
 from __future__ import annotations
 
 import asyncio
+import os
+import sys
+from pathlib import Path
+
+import pytest
 
 import app.memory as memory
+from app.browser_support import free_port, server_command, start_server, stop_server
 
 
 def test_a_burst_of_closed_sessions_releases_once_after_the_last(monkeypatch):
@@ -31,3 +38,22 @@ def test_a_burst_of_closed_sessions_releases_once_after_the_last(monkeypatch):
 
 def test_release_collects_and_trims():
     assert isinstance(memory.release(), bool)
+
+
+def _served_allocator(env: dict[str, str]) -> str:
+    """PYTHONMALLOC of a running ``tire2d serve`` process, read from /proc."""
+    port = free_port()
+    proc = start_server(server_command(port), port, env=env)
+    try:
+        environ = Path(f"/proc/{proc.pid}/environ").read_bytes().split(b"\0")
+        values = [e.split(b"=", 1)[1].decode() for e in environ if e.startswith(b"PYTHONMALLOC=")]
+        return values[0] if values else ""
+    finally:
+        stop_server(proc)
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="the restart is for glibc's malloc_trim")
+@pytest.mark.skipif("PYTHONMALLOC" in os.environ, reason="the test needs it unset to start with")
+def test_serve_restarts_itself_with_the_allocator_that_returns_pages():
+    assert _served_allocator({}) == "malloc"  # same process id: start_server's pid is it
+    assert _served_allocator({"PYTHONMALLOC": "pymalloc"}) == "pymalloc"  # asked for: kept

@@ -5,8 +5,9 @@
 Starts ``tire2d serve`` (from ``--tree``, default this tree) pinned to one CPU with taskset
 (``--server-cpu``, default 0) and runs every client pinned to another (``--client-cpu``,
 default 1), so the clients' own work does not take the server's CPU. Most sessions are light
-websocket clients (``bokeh.client.pull_session``: the server builds the same session as for
-a browser, the client only keeps the document); ``--browsers`` of them are headless Chromium
+websocket clients (``bokeh.client``: the server builds and sends the same session as for a
+browser; the client checks that the document it receives holds the results, without building
+its Bokeh models); ``--browsers`` of them are headless Chromium
 pages. All start at the same moment. Prints:
 
 * the server's session build time (median and max, from its log; the new tree logs it) and
@@ -32,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import json
 import os
 import random
 import re
@@ -86,10 +88,6 @@ class Run:
         self.finished = threading.Barrier(n)
 
 
-def _by_class(doc, cls: str):
-    return next(m for m in doc.models if cls in (getattr(m, "css_classes", None) or []))
-
-
 def _import_panel_models() -> None:
     """Every Bokeh model class of Panel, so that a client can read the session's document."""
     import importlib
@@ -104,19 +102,30 @@ def _import_panel_models() -> None:
 def light_session(run: Run) -> dict:
     """One websocket client: opens a session, holds it while the browsers make their changes.
 
-    It makes no changes itself: Panel's server does not act on widget changes sent from a
-    ``bokeh.client`` document (tried: the patch arrives, no redraw follows), so the slider
-    latencies come from the browsers."""
-    from bokeh.client import pull_session
+    It asks for the session's document as a browser does (Bokeh's PULL-DOC request) and
+    checks that the reply holds the solved design's numbers, without building the Bokeh
+    models from it: that is the browser's work, and on the clients' one CPU 27 Python
+    clients building 500 models each would make the clients, not the server, what is
+    timed. It makes no changes itself: Panel's server does not act on widget changes sent
+    from a ``bokeh.client`` document (tried: the patch arrives, no redraw follows), so the
+    slider latencies come from the browsers."""
+    from bokeh.client.session import ClientSession
+    from bokeh.client.util import websocket_url_for_server_url
 
     out: dict = {"kind": "light", "ready_s": float("nan"), "latencies": [], "errors": []}
     session = None
     run.start.wait()
     try:
-        session = pull_session(url=run.url, max_message_size=160 * 2**20)
-        doc = session.document
-        card = _by_class(doc, "results-card")
-        if "Deflection D" not in card.text:
+        session = ClientSession(
+            websocket_url=websocket_url_for_server_url(run.url), max_message_size=160 * 2**20
+        )
+        session.connect()
+        session.check_connection_errors()
+        conn = session._connection  # the request/reply of ClientConnection.pull_doc
+        reply = conn._send_message_wait_for_reply(conn._protocol.create("PULL-DOC-REQ"))
+        if reply is None or reply.header["msgtype"] != "PULL-DOC-REPLY":
+            raise RuntimeError(f"no document: {reply and reply.header['msgtype']}")
+        if "Deflection D" not in json.dumps(reply.content):
             out["errors"].append("light client: the document has no results")
         out["ready_s"] = time.monotonic() - run.t0
     except Exception as e:

@@ -27,6 +27,7 @@ import gc
 import os
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
 __all__ = ["release", "release_soon", "use_returning_allocator", "QUIET_S"]
 
@@ -68,11 +69,22 @@ def release_soon(session_context) -> None:
     _pending.append(loop.call_later(QUIET_S, run))
 
 
+def _is_the_serve_command() -> bool:
+    """This process was started as ``tire2d serve`` (the console script or ``python -m
+    tire2d_core``), not a program that calls the CLI's ``main([...])`` in-process."""
+    prog = Path(sys.argv[0])
+    return (prog.name == "tire2d" or prog.parent.name == "tire2d_core") and "serve" in sys.argv
+
+
 def use_returning_allocator() -> None:
     """On Linux, unless ``PYTHONMALLOC`` is set: restart this command (same process id,
     same arguments) with ``PYTHONMALLOC=malloc``, whose free pages :func:`release` can give
-    back. Call it before the server starts; it does not return when it restarts."""
+    back. Only when the process is the ``tire2d serve`` command itself (a script calling
+    the CLI in-process is never restarted). Call it before the server starts; it does not
+    return when it restarts."""
     if sys.platform != "linux" or _TRIM is None or "PYTHONMALLOC" in os.environ:
+        return
+    if not _is_the_serve_command():
         return
     os.environ["PYTHONMALLOC"] = "malloc"
     sys.stdout.flush()

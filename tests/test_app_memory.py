@@ -57,3 +57,13 @@ def _served_allocator(env: dict[str, str]) -> str:
 def test_serve_restarts_itself_with_the_allocator_that_returns_pages():
     assert _served_allocator({}) == "malloc"  # same process id: start_server's pid is it
     assert _served_allocator({"PYTHONMALLOC": "pymalloc"}) == "pymalloc"  # asked for: kept
+
+
+def test_a_program_calling_the_cli_in_process_is_never_restarted(monkeypatch):
+    def no_exec(*args):
+        raise AssertionError(f"would restart this process: {args}")
+
+    monkeypatch.delenv("PYTHONMALLOC", raising=False)
+    monkeypatch.setattr(os, "execv", no_exec)
+    memory.use_returning_allocator()  # this process is pytest, not `tire2d serve`
+    assert "PYTHONMALLOC" not in os.environ

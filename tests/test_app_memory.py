@@ -6,6 +6,7 @@ from __future__ import annotations
 import asyncio
 import os
 import sys
+import threading
 from pathlib import Path
 
 import pytest
@@ -27,11 +28,14 @@ def test_a_burst_of_closed_sessions_releases_once_after_the_last(monkeypatch):
         await asyncio.sleep(0.5)
         return last
 
+    # in a thread of its own: the suite's browser tests may leave a loop running in this one
     loop = asyncio.new_event_loop()
-    try:
-        last = loop.run_until_complete(main())
-    finally:
-        loop.close()
+    result: list[float] = []
+    worker = threading.Thread(target=lambda: result.append(loop.run_until_complete(main())))
+    worker.start()
+    worker.join(timeout=30)
+    loop.close()
+    last = result[0]
     assert len(runs) == 1
     assert runs[0] >= last + 0.2 - 0.05
 

@@ -10,7 +10,7 @@ allocator returns the freed pages:
   198 MiB, still growing.
 * With ``PYTHONMALLOC=malloc`` every object comes from glibc's ``malloc``, and
   ``malloc_trim`` gives back every free page: 137 → 139 → 140 → 140 → 140 MiB. It costs
-  about 12 % more CPU to build a session (``benchmarks/bench_session.py``).
+  12–20 % more CPU to build a session (``benchmarks/bench_session.py``: 593 against 490 ms).
 
 So ``tire2d serve`` runs with ``PYTHONMALLOC=malloc`` on Linux (:func:`use_returning_allocator`;
 set ``PYTHONMALLOC=pymalloc`` to keep Python's own), and after the last of a burst of closed

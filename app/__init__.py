@@ -1,6 +1,6 @@
 """tire2d's browser dashboard (Panel): a thin view over :mod:`tire2d_core`.
 
-``tire2d serve`` (see :func:`app.server.serve`) or ``panel serve app/main.py`` starts it.
+``tire2d serve`` (see :func:`app.serve.server.serve`) or ``panel serve app/main.py`` starts it.
 """
 
 from __future__ import annotations

@@ -34,15 +34,11 @@ from tire2d_core.model.params import (
 )
 from tire2d_core.model.results import REGION_CODES
 
-from .accessibility import describe_figures, install_page_access, readable_code
-from .controls import ParamControl, round_sig
 from .design import Design, cached_curve, cached_solve, m_choices, reachable_range
-from .design_space import DesignSpace
-from .fe_check import FECheck
-from .fit_tab import FitTab
-from .player import ThetaPlayer
-from .plots import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
-from .present import (
+from .page.accessibility import describe_figures, install_page_access, readable_code
+from .page.controls import ParamControl, round_sig
+from .page.player import ThetaPlayer
+from .page.present import (
     PRESENT,
     collapsible,
     fit_narrow_screens,
@@ -50,9 +46,9 @@ from .present import (
     projector_grid,
     projector_style,
 )
-from .report import report_filename, report_html
-from .sensitivity_tab import SensitivityTab
-from .sidewall_tab import SidewallTab
+from .page.report import report_filename, report_html
+from .page.teaching import teaching_markdown
+from .plots.design import MAGNIFICATIONS, MAX_PINS, PIN_COLORS, REGION_STYLE, Plots
 from .state import (
     CONVERGED,
     DEFAULT_PRESET,
@@ -62,7 +58,11 @@ from .state import (
     THETA_L_MIN_DEG,
     DesignState,
 )
-from .teaching import teaching_markdown
+from .tabs.design_space import DesignSpace
+from .tabs.fe_check import FECheck
+from .tabs.fit import FitTab
+from .tabs.sensitivity import SensitivityTab
+from .tabs.sidewall import SidewallTab
 from .text import TextAlert, literal
 from .units import UNIT_SYSTEMS, csv_suffix, error_text, spec_unit, unit
 
@@ -1156,7 +1156,7 @@ class Dashboard(pn.viewable.Viewer):
         return io.StringIO(json.dumps(self.design_dict(), indent=2, allow_nan=False))
 
     def report(self) -> io.StringIO:
-        """The "Report" download: one self-contained HTML file (app/report.py)."""
+        """The "Report" download: one self-contained HTML file (app/page/report.py)."""
         if self.last_result is None:
             return io.StringIO("")
         design, sol, curve = self.last_result

@@ -35,7 +35,7 @@ from tire2d_core.model.params import (
 )
 
 from .design import Design, m_choices, prescribed_theta_L
-from .plots import MAGNIFICATIONS
+from .plots.design import MAGNIFICATIONS
 from .units import UNIT_SYSTEMS
 
 __all__ = [

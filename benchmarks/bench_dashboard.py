@@ -19,7 +19,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from app.browser_support import launch_chromium, running_server, wait_for_dashboard  # noqa: E402
+from tests.support.browser import launch_chromium, running_server, wait_for_dashboard  # noqa: E402
 
 #: sliders cycled through; each step is 1 slider step up (a new design every time)
 SLIDERS = ("EI", "GA", "K_rT", "P", "theta_L", "EA", "K_theta", "b")

@@ -27,7 +27,7 @@ from bokeh.protocol import Protocol  # noqa: E402
 
 from app.dashboard import Dashboard  # noqa: E402
 from app.design import cached_curve, cached_solve  # noqa: E402
-from app.player import FRAMES_DEG  # noqa: E402
+from app.page.player import FRAMES_DEG  # noqa: E402
 
 
 def in_process(frames: int) -> list[float]:
@@ -62,7 +62,7 @@ BROWSER_JS = """() => {
 def in_browser(seconds: float) -> tuple[int, float]:
     from playwright.sync_api import sync_playwright
 
-    from app.browser_support import launch_chromium, running_server, wait_for_dashboard
+    from tests.support.browser import launch_chromium, running_server, wait_for_dashboard
 
     with running_server() as (url, _proc), sync_playwright() as pw:
         browser = launch_chromium(pw)

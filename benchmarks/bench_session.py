@@ -12,7 +12,7 @@ solution and curve, the teaching text); the median is over the sessions after it
 medians, the models per session and the ratios new / old. Opening a study tab for the first
 time is timed too (new tree: built then; old tree: built with the page, so ~0 here).
 Both trees run with the allocator ``tire2d serve`` uses (``PYTHONMALLOC=malloc``, see
-app/memory.py) unless ``PYTHONMALLOC`` is set. Not in these figures: what the server does
+app/serve/memory.py) unless ``PYTHONMALLOC`` is set. Not in these figures: what the server does
 after the build (Bokeh's document check, skipped by ``tire2d serve`` since issue 11, and the
 document's serialization for the browser): ``benchmarks/classroom.py`` has the whole cost.
 """
@@ -54,7 +54,7 @@ print(json.dumps({"first": first, "rest": rest}))
 
 
 #: the allocator of both trees' processes: $PYTHONMALLOC, else the one ``tire2d serve`` uses
-#: (app/memory.py: glibc's malloc, about 12 % slower to build a session than pymalloc)
+#: (app/serve/memory.py: glibc's malloc, about 12 % slower to build a session than pymalloc)
 ALLOCATOR = os.environ.get("PYTHONMALLOC", "malloc")
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from app.dashboard import Dashboard  # noqa: E402
-from app.server import DEFAULT_MAX_SESSIONS  # noqa: E402
+from app.serve.server import DEFAULT_MAX_SESSIONS  # noqa: E402
 
 
 def main() -> int:

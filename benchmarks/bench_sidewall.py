@@ -25,7 +25,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from app.browser_support import launch_chromium, running_server, wait_for_dashboard  # noqa: E402
+from tests.support.browser import launch_chromium, running_server, wait_for_dashboard  # noqa: E402
 
 INSTALL_JS = """() => {
   const doc = Bokeh.documents[0];

@@ -14,7 +14,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from app.browser_support import launch_chromium, running_server, wait_for_dashboard  # noqa: E402
+from tests.support.browser import launch_chromium, running_server, wait_for_dashboard  # noqa: E402
 
 
 def shoot(url: str, out: Path, width: int, height: int, full_page: bool, demo: bool) -> None:

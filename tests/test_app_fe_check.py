@@ -10,7 +10,7 @@ from html import escape, unescape
 import numpy as np
 
 from app.dashboard import Dashboard
-from app.fe_check import FE_POINTS, SidewallChoice, explanation
+from app.tabs.fe_check import FE_POINTS, SidewallChoice, explanation
 from tire2d_core import load_curve, preset
 from tire2d_core.fe import fe_load_curve
 

@@ -1,4 +1,4 @@
-"""app.memory: a burst of closed sessions releases memory once, after the last of them, and
+"""app.serve.memory: a burst of closed sessions releases memory once, after the last of them, and
 ``tire2d serve`` runs with the allocator whose free pages can be given back."""
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-import app.memory as memory
-from app.browser_support import free_port, server_command, start_server, stop_server
+import app.serve.memory as memory
+from tests.support.browser import free_port, server_command, start_server, stop_server
 
 
 def test_a_burst_of_closed_sessions_releases_once_after_the_last(monkeypatch):

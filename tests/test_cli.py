@@ -148,7 +148,7 @@ def test_serve_joins_the_parser_through_the_entry_point(capsys):
     from tire2d_core.cli.commands import PLUGIN_GROUP
 
     (serve,) = [ep for ep in entry_points(group=PLUGIN_GROUP) if ep.name == "serve"]
-    assert serve.value == "app.server:register"
+    assert serve.value == "app.serve.server:register"
     with pytest.raises(SystemExit) as e:
         main(["serve", "--help"])
     assert e.value.code == 0

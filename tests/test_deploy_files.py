@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from app.server import ORIGIN_ENV, PROCS_ENV
+from app.serve.server import ORIGIN_ENV, PROCS_ENV
 
 yaml = pytest.importorskip("yaml")
 DEPLOY = Path(__file__).resolve().parents[1] / "deploy"

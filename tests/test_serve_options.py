@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.server import PROCS_ENV, num_procs, serve
+from app.serve.server import PROCS_ENV, num_procs, serve
 from tire2d_core.errors import InputError
 
 

@@ -8,7 +8,7 @@ import os
 
 import pytest
 
-from app.browser_support import (
+from tests.support.browser import (
     CHROMIUM,
     free_port,
     launch_chromium,

@@ -1,7 +1,7 @@
 """The page's Bokeh document passes Bokeh's own checks with every part built.
 
 ``tire2d serve`` skips Bokeh's per-session check of the document (about 90 ms of each
-session, the same page every time: app.server.skip_document_validation); this test runs that
+session, the same page every time: app.serve.server.skip_document_validation); this test runs that
 check instead, on a page with every tab opened, a pinned design and the other prescribed
 inputs chosen, so that a broken reference or an empty layout fails here."""
 
@@ -35,7 +35,7 @@ def test_the_whole_page_has_no_bokeh_errors_or_warnings():
 
 
 def _validation_skipped(env: dict[str, str]) -> str:
-    code = "from app.server import skip_document_validation as s; print(s())"
+    code = "from app.serve.server import skip_document_validation as s; print(s())"
     return subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
     ).stdout.strip()

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from app.dashboard import Dashboard
-from app.fit_tab import EXAMPLE_TRUE, example_inflation, example_measurements, example_torsion
+from app.tabs.fit import EXAMPLE_TRUE, example_inflation, example_measurements, example_torsion
 from tire2d_core import preset
 from tire2d_core.studies.fit import fit
 

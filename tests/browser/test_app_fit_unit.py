@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from app.dashboard import Dashboard
-from app.fit_tab import EXAMPLE_TRUE, example_measurements
+from app.tabs.fit import EXAMPLE_TRUE, example_measurements
 from tire2d_core import preset
 from tire2d_core.studies.fit import fit
 

@@ -11,8 +11,8 @@ import panel as pn
 import pytest
 
 from app.dashboard import MAX_QUERY_CHARS, MAX_URL_NOTICES, Dashboard
-from app.plots import MAX_PINS
-from app.server import DEFAULT_MAX_SESSIONS, MAX_SESSIONS_ENV, refusal, session_limit
+from app.plots.design import MAX_PINS
+from app.serve.server import DEFAULT_MAX_SESSIONS, MAX_SESSIONS_ENV, refusal, session_limit
 from app.text import TextAlert, literal
 from tire2d_core import preset
 from tire2d_core.cli import main

@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 from bokeh.models import SaveTool
 
-from app.accessibility import FIGURE_LABELS, figures_of
 from app.dashboard import Dashboard
 from app.design import Design, cached_curve, cached_solve
-from app.player import FRAMES_DEG
-from app.plots import REGION_DASH, REGION_STYLE
-from app.present import GRID_W
-from app.report import preset_differences, report_html
+from app.page.accessibility import FIGURE_LABELS, figures_of
+from app.page.player import FRAMES_DEG
+from app.page.present import GRID_W
+from app.page.report import preset_differences, report_html
+from app.plots.design import REGION_DASH, REGION_STYLE
 from app.text import TextAlert
 from tire2d_core import preset, solve
 

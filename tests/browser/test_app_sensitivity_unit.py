@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from app.dashboard import Dashboard
-from app.sensitivity_tab import study_levels
+from app.tabs.sensitivity import study_levels
 from tire2d_core import preset
 from tire2d_core.studies.sensitivity import DEFAULT_FACTORS, parameter_sweep
 
@@ -84,7 +84,7 @@ def test_back_to_the_shown_design_while_another_runs_shows_the_design_asked_for(
     import threading
 
     from app.jobs import Job
-    from app.sensitivity_tab import SensitivityTab
+    from app.tabs.sensitivity import SensitivityTab
 
     dash = Dashboard(query={})
     dash.__panel__()

@@ -22,7 +22,7 @@ import gc, json, os, sys, time, weakref
 import panel as pn
 pn.extension(notifications=False)
 from bokeh.client import pull_session
-from app.browser_support import free_port
+from tests.support.browser import free_port
 from app.dashboard import STUDY_TABS, Dashboard
 
 alive = weakref.WeakSet()

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from app.dashboard import Dashboard
-from app.sidewall_plots import arc_points
-from app.sidewall_tab import tab_inputs
+from app.plots.sidewall import arc_points
+from app.tabs.sidewall import tab_inputs
 from tire2d_core.sidewall import deformed_sidewall, sidewall_summary
 
 

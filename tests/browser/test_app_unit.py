@@ -10,7 +10,7 @@ import json
 import pytest
 
 from app.dashboard import Dashboard, Design, diff_text
-from app.server import websocket_origins
+from app.serve.server import websocket_origins
 from tire2d_core import preset
 from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import parameter_specs

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 from playwright.sync_api import expect
 
-from app.controls import round_sig
 from app.dashboard import _fmt
+from app.page.controls import round_sig
 from tire2d_core import preset, solve
 from tire2d_core.model.params import parameter_specs
 

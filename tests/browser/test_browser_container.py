@@ -31,7 +31,9 @@ from types import SimpleNamespace
 import pytest
 from packaging.requirements import Requirement
 
-from app.browser_support import (
+from app.dashboard import _fmt
+from app.page.controls import round_sig
+from tests.support.browser import (
     READY_JS,
     REPO,
     free_port,
@@ -41,8 +43,6 @@ from app.browser_support import (
     wait_for_dashboard,
     wait_for_http,
 )
-from app.controls import round_sig
-from app.dashboard import _fmt
 from tire2d_core import preset
 from tire2d_core.model.solver import solve
 

@@ -13,8 +13,8 @@ import urllib.request
 import pytest
 from playwright.sync_api import expect
 
-from app.controls import round_sig
 from app.dashboard import _fmt
+from app.page.controls import round_sig
 from tire2d_core import preset
 from tire2d_core.model.params import PRESET_TITLES
 from tire2d_core.model.solver import solve

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.browser_support import free_port, server_command, start_server, stop_server
+from tests.support.browser import free_port, server_command, start_server, stop_server
 from tire2d_core import preset
 from tire2d_core.fe import fe_load_curve
 
@@ -43,7 +43,7 @@ def _progress(app) -> int:
 
 
 def _fe_curve_in_page(app) -> bool:
-    """The FE curve's source is in the page once a check has shown a result (app.plots)."""
+    """The FE curve's source is in the page once a check has shown a result (app.plots.design)."""
     return app.page.evaluate(
         "() => Bokeh.documents[0].get_model_by_name('fe_curve_source') !== null"
     )

@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from app.fit_tab import example_measurements
+from app.tabs.fit import example_measurements
 from tire2d_core import preset
 from tire2d_core.studies.fit import fit
 from tire2d_core.studies.measurements import read_measurements

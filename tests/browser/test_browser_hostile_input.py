@@ -24,15 +24,15 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from app.browser_support import (
+from app.dashboard import MAX_QUERY_CHARS
+from app.tabs.fit import example_measurements
+from tests.support.browser import (
     free_port,
     server_command,
     start_server,
     stop_server,
     wait_for_dashboard,
 )
-from app.dashboard import MAX_QUERY_CHARS
-from app.fit_tab import example_measurements
 from tire2d_core.model.params import parameter_specs
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(300)]

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import pytest
 
-from app.controls import round_sig
 from app.dashboard import _fmt
+from app.page.controls import round_sig
 from tire2d_core import load_curve, preset
 from tire2d_core.model.solver import solve
 

@@ -23,7 +23,7 @@ def _load_module():
 
 
 def test_concurrent_sessions_moving_sliders():
-    from app.browser_support import running_server
+    from tests.support.browser import running_server
 
     load_test = _load_module()
     with running_server() as (url, proc), ThreadPoolExecutor(1) as pool:

@@ -18,7 +18,7 @@ PAGES = 6
 
 
 def test_two_processes_serve_every_page_with_its_url_state(browser, tmp_path):
-    from app.browser_support import (
+    from tests.support.browser import (
         free_port,
         server_command,
         start_server,

@@ -50,7 +50,7 @@ def proxy_conf(listen: int, backends: list[int], tmp: Path) -> Path:
 
 @pytest.mark.skipif(not Path(NGINX).exists(), reason="nginx is not installed")
 def test_two_servers_behind_nginx(browser, tmp_path):
-    from app.browser_support import free_port, server_command, start_server, stop_server
+    from tests.support.browser import free_port, server_command, start_server, stop_server
 
     listen = free_port()
     origin = f"127.0.0.1:{listen}"

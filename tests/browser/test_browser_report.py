@@ -8,8 +8,8 @@ import datetime as dt
 
 import pytest
 
-from app.accessibility import FIGURE_LABELS
 from app.dashboard import _fmt
+from app.page.accessibility import FIGURE_LABELS
 from tire2d_core import preset, solve
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(240)]

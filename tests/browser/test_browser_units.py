@@ -10,8 +10,8 @@ import urllib.parse
 import pytest
 from playwright.sync_api import expect
 
-from app.controls import round_sig
 from app.dashboard import _fmt
+from app.page.controls import round_sig
 from app.units import INCH, LBF, PSI
 from tire2d_core import preset, solve
 from tire2d_core.sidewall import sidewall_summary

@@ -6,8 +6,8 @@ from __future__ import annotations
 import pytest
 from playwright.sync_api import expect
 
-from app.accessibility import FIGURE_LABELS
-from app.browser_support import wait_for_dashboard
+from app.page.accessibility import FIGURE_LABELS
+from tests.support.browser import wait_for_dashboard
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(300)]
 

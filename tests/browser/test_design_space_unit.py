@@ -11,7 +11,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from app.dashboard import Dashboard
-from app.design_space import MAX_POINTS, DesignSpace
+from app.tabs.design_space import MAX_POINTS, DesignSpace
 from tire2d_core import preset
 from tire2d_core.studies.sweep_outputs import evaluate_design
 

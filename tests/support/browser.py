@@ -2,7 +2,8 @@
 start ``tire2d serve`` as a subprocess on a free port, wait for /liveness, launch Debian's
 Chromium through Playwright, and wait until the dashboard has rendered.
 
-Not used by the app itself.
+Test and benchmark support, not part of the product: the app never imports it, and the
+container image leaves ``tests/`` out (.dockerignore).
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ CHROMIUM_ARGS = [
     "--disable-quic",
     "--disable-dev-shm-usage",
 ]
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 
 #: JS predicate: the Bokeh document is up and the deformed-shape source holds data
 READY_JS = """() => {

@@ -10,7 +10,7 @@ import functools
 
 from tire2d_core.model.params import THETA_L_SPEC, parameter_specs
 
-from .units import PSI, spec_unit, unit
+from ..units import PSI, spec_unit, unit
 
 __all__ = ["teaching_markdown"]
 

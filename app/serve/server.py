@@ -57,7 +57,7 @@ RETRY_AFTER_S = 30
 PROCS_ENV = "TIRE2D_NUM_PROCS"
 TITLE = "tire2d — 2-D tire model"
 #: Largest websocket message: an upload in the Design space tab arrives base64-encoded in one
-#: message (files up to app.design_space.MAX_UPLOAD_BYTES, 100 MB; Bokeh's default is 20 MB)
+#: message (files up to app.tabs.design_space.MAX_UPLOAD_BYTES, 100 MB; Bokeh's default is 20 MB)
 WEBSOCKET_MAX_MESSAGE_BYTES = 160 * 2**20
 #: Longest wait for the browsers to answer the websocket close on SIGTERM [s]; the whole stop
 #: stays well inside the 10 s a container engine waits before it kills (docker/podman stop)
@@ -98,7 +98,7 @@ def refusal(query_chars: int, sessions: int, limit: int) -> tuple[int, str] | No
     """``(HTTP status, plain text)`` for a page request that must be refused, else None:
     a URL query over :data:`app.dashboard.MAX_QUERY_CHARS` characters, or ``limit`` sessions
     already open."""
-    from .dashboard import MAX_QUERY_CHARS  # here: `tire2d` loads this module for any command
+    from ..dashboard import MAX_QUERY_CHARS  # here: `tire2d` loads this module for any command
 
     if query_chars > MAX_QUERY_CHARS:
         return 414, (
@@ -185,7 +185,7 @@ def _session():
 
     import panel as pn
 
-    from .dashboard import Dashboard
+    from ..dashboard import Dashboard
     from .memory import release_soon
 
     t0 = time.perf_counter()

@@ -26,9 +26,9 @@ from bokeh.plotting import figure
 
 from tire2d_core.model.params import TireParams, parameter_specs
 
-from .design import Design, DesignSource
-from .text import TextAlert, literal, plain
-from .units import Unit, spec_unit, unit
+from ..design import Design, DesignSource
+from ..text import TextAlert, literal, plain
+from ..units import Unit, spec_unit, unit
 
 __all__ = ["DesignSpace", "MAX_UPLOAD_BYTES", "MAX_POINTS", "column_info"]
 

@@ -16,7 +16,7 @@ from bokeh.transform import dodge
 from tire2d_core.model.params import ParamSpec, parameter_specs
 from tire2d_core.studies.sensitivity import ParameterSweep, Sensitivity
 
-from .units import Labels, Unit, spec_unit, unit
+from ..units import Labels, Unit, spec_unit, unit
 
 __all__ = ["SweepFigures", "TornadoFigure", "level_colors", "level_label"]
 

@@ -20,7 +20,7 @@ from tire2d_core.studies.measurements import (
     TorsionMeasurements,
 )
 
-from .units import Labels, unit
+from ..units import Labels, unit
 
 __all__ = ["FitFigures", "InflationTorsionFigures", "pressure_colors"]
 
@@ -88,7 +88,7 @@ class FitFigures:
 
     def show_counter_figure(self, shown: bool) -> None:
         """Show or hide the load vs counter-deflection figure (set apart from the data: see
-        :meth:`app.fit_tab.FitTab.set_data`)."""
+        :meth:`app.tabs.fit.FitTab.set_data`)."""
         self.figs[1].visible = shown
 
     def show_data(self, m: Measurements) -> None:

@@ -22,8 +22,8 @@ import param
 
 from tire2d_core.model.params import ParamSpec
 
-from .units import Unit, fill, round_sig
-from .units import unit as unit_of
+from ..units import Unit, fill, round_sig
+from ..units import unit as unit_of
 
 __all__ = ["ParamControl", "UnitInput", "round_sig", "fmt_display"]
 

@@ -1,6 +1,6 @@
 """The "Report" download: one self-contained HTML file of the design shown.
 
-It holds the Design tab's plots (a fresh :class:`~app.plots.Plots` drawn from the same
+It holds the Design tab's plots (a fresh :class:`~app.plots.design.Plots` drawn from the same
 solution, so the live session's figures are never moved into another document), the results
 table, the parameters against the preset's, the model options and the model's cautions;
 its title is the date and what differs from the preset. BokehJS is inlined, so the file
@@ -21,10 +21,10 @@ from bokeh.resources import Resources
 
 from tire2d_core.model.params import PRESET_TITLES, PRESETS, parameter_specs
 
+from ..design import Design
+from ..plots.design import Plots
+from ..units import spec_unit, unit
 from .accessibility import describe_figures
-from .design import Design
-from .plots import Plots
-from .units import spec_unit, unit
 
 __all__ = ["report_html", "preset_differences", "report_filename", "RESULT_ROWS"]
 

@@ -15,7 +15,7 @@ from bokeh.plotting import figure
 
 from tire2d_core.sidewall import SidewallSummary, deformed_sidewall
 
-from .units import Labels, unit
+from ..units import Labels, unit
 
 __all__ = ["SidewallFigures", "arc_points"]
 

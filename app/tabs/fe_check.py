@@ -37,11 +37,11 @@ from tire2d_core.fe import (
 from tire2d_core.fe.membrane import L_REFERENCE, W_REFERENCE, check_membrane_geometry
 from tire2d_core.model.solver import load_curve
 
-from .controls import UnitInput
-from .design import DesignSource
-from .jobs import Job, JobContext, Outcome
-from .text import literal
-from .units import unit
+from ..design import DesignSource
+from ..jobs import Job, JobContext, Outcome
+from ..page.controls import UnitInput
+from ..text import literal
+from ..units import unit
 
 __all__ = ["FECheck", "FE_POINTS", "DIFFERENCE_RATIO", "SidewallChoice", "fe_elements"]
 

@@ -25,11 +25,11 @@ from tire2d_core.errors import InputError
 from tire2d_core.model.params import parameter_specs
 from tire2d_core.sidewall import L_REFERENCE, W_REFERENCE, SidewallSummary, sidewall_summary
 
-from .controls import UnitInput
-from .design import Design, DesignSource
-from .sidewall_plots import SidewallFigures
-from .text import literal, message_box
-from .units import error_text, unit
+from ..design import Design, DesignSource
+from ..page.controls import UnitInput
+from ..plots.sidewall import SidewallFigures
+from ..text import literal, message_box
+from ..units import error_text, unit
 
 __all__ = ["SidewallTab", "tab_inputs"]
 

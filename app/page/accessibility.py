@@ -9,7 +9,7 @@ handles, the number boxes' spin buttons, checkboxes) and tab headers that Enter 
 out of the Tab order (the arrow keys step the box) and opens a focused tab header with Enter.
 The region colours are Okabe–Ito's vermillion, blue and bluish green (distinct under red–green
 colour blindness, checked in the tests) and the regions also differ by dash
-(:data:`app.plots.REGION_DASH`).
+(:data:`app.plots.design.REGION_DASH`).
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ FIGURE_LABELS = {
 
 
 def figures_of(plots: Any) -> list:
-    """The seven figures of a :class:`~app.plots.Plots`."""
+    """The seven figures of a :class:`~app.plots.design.Plots`."""
     return [
         plots.fig_shape,
         plots.fig_pressure,

@@ -52,12 +52,12 @@ from tire2d_core.studies.measurements import (
     read_torsion,
 )
 
-from .controls import UnitInput
-from .design import DesignSource
-from .fit_plots import FitFigures, InflationTorsionFigures
-from .jobs import Job, JobContext, Outcome
-from .text import literal, message_box
-from .units import Unit, error_text, spec_unit, unit
+from ..design import DesignSource
+from ..jobs import Job, JobContext, Outcome
+from ..page.controls import UnitInput
+from ..plots.fit import FitFigures, InflationTorsionFigures
+from ..text import literal, message_box
+from ..units import Unit, error_text, spec_unit, unit
 
 __all__ = [
     "FitTab",

@@ -27,12 +27,12 @@ from tire2d_core.studies.sensitivity import (
     parameter_sweep,
 )
 
-from .controls import UnitInput
-from .design import Design, DesignSource, cached_solve
-from .jobs import Job, JobContext, Outcome
-from .sensitivity_plots import SweepFigures, TornadoFigure
-from .text import message_box
-from .units import error_text, spec_unit, unit
+from ..design import Design, DesignSource, cached_solve
+from ..jobs import Job, JobContext, Outcome
+from ..page.controls import UnitInput
+from ..plots.sensitivity import SweepFigures, TornadoFigure
+from ..text import message_box
+from ..units import error_text, spec_unit, unit
 
 __all__ = ["SensitivityTab", "study_levels"]
 

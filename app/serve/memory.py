@@ -1,6 +1,6 @@
 """Give a closed session's memory back to the operating system.
 
-A closed session's objects are freed (``app.present``'s ``_forget_when_closed`` breaks the
+A closed session's objects are freed (``app.page.present``'s ``_forget_when_closed`` breaks the
 one cycle that kept them), but the process's resident memory stays near its peak unless the
 allocator returns the freed pages:
 

@@ -31,7 +31,7 @@ from bokeh.plotting import figure
 
 from tire2d_core.model.results import REGION_CODES
 
-from .units import unit
+from ..units import unit
 
 __all__ = [
     "REGION_STYLE",

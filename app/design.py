@@ -5,13 +5,16 @@ design without knowing the dashboard."""
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
 from tire2d_core.model import solver
 from tire2d_core.model.inverse import BRACKET_DEG
-from tire2d_core.model.params import TireParams
+from tire2d_core.model.params import TireParams, parameter_specs
+
+from .units import number_text, spec_unit
 
 __all__ = [
     "Design",
@@ -21,6 +24,7 @@ __all__ = [
     "m_choices",
     "prescribed_theta_L",
     "reachable_range",
+    "diff_text",
 ]
 
 
@@ -111,3 +115,27 @@ class DesignSource(Protocol):
         """Call ``callback(units)`` when the page's display units change (the design does
         not change with them)."""
         ...
+
+
+def diff_text(pin: Design, current: Design, units: str = "si") -> str:
+    """What differs between a pinned design and the current one, in display units."""
+    parts = []
+    for spec in parameter_specs():
+        a, b = getattr(pin.params, spec.name), getattr(current.params, spec.name)
+        if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300):
+            u = spec_unit(spec, units)
+            parts.append(
+                f"{spec.symbol} = {number_text(u.to_display(a), 3)} "
+                f"(now {number_text(u.to_display(b), 3)}) {u.label}"
+            )
+    if pin.m != current.m:
+        parts.append(f"m = {'conv.' if pin.m is None else pin.m}")
+    if pin.corrected != current.corrected:
+        parts.append("P* corr. " + ("on" if pin.corrected else "off"))
+    if pin.sidewall_law != current.sidewall_law:
+        parts.append(pin.sidewall_law)
+    if not parts:
+        return "same as current"
+    if len(parts) > 3:
+        parts = parts[:3] + [f"+{len(parts) - 3} more"]
+    return ", ".join(parts)

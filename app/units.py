@@ -53,6 +53,7 @@ __all__ = [
     "SI_ALTERNATIVES",
     "Labels",
     "round_sig",
+    "number_text",
     "error_text",
 ]
 
@@ -64,6 +65,19 @@ LBF = 0.45359237 * 9.80665
 PSI = LBF / INCH**2
 #: The unit systems offered (label -> key; the key is the URL's ``units=`` value).
 UNIT_SYSTEMS = {"SI (mm, kN, bar)": "si", "US (in, lbf, psi)": "us"}
+
+
+def number_text(x: float, digits: int = 4) -> str:
+    """Number text with ``digits`` significant digits, no exponent for everyday sizes."""
+    if x is None or not math.isfinite(x):
+        return "—"
+    if x == 0:
+        return "0"
+    mag = math.floor(math.log10(abs(x)))
+    if -4 <= mag < 7:
+        decimals = max(digits - 1 - mag, 0)
+        return f"{x:,.{decimals}f}".replace(",", " ")
+    return f"{x:.{digits - 1}e}"
 
 
 def round_sig(x: float, digits: int = 3) -> float:

@@ -2,7 +2,7 @@
 
     python benchmarks/bench_session_cost.py [--changes 40] [--every-s 3] [--busy 0.5]
 
-Times :meth:`app.dashboard.Dashboard.refresh` in this process (the solve, the load curve and
+Times :meth:`app.tabs.design.DesignTab.refresh` in this process (the solve, the load curve and
 the update of every Bokeh model: the work the server's single event loop does for a slider
 change; sending the message is not included), for ``--changes`` distinct EI values. With one
 change every ``--every-s`` seconds per session and the loop kept ``--busy`` of the time busy,
@@ -36,7 +36,7 @@ def main() -> int:
     times = []
     for k in range(args.changes):
         dash.state.EI = 5.0 + 0.37 * k  # a new design each time: no cached solve
-        times.append(dash.last_update_ms)
+        times.append(dash.design.last_update_ms)
     med = statistics.median(times)
     q1, _, q3 = statistics.quantiles(times, n=4)
     sessions = args.busy * args.every_s * 1e3 / med

@@ -43,10 +43,10 @@ def test_fe_overlay_appears_and_matches_the_library(monkeypatch):
     assert not check.why.visible  # within 1.5× of the corrected load (−12 % at 20°)
     # θ_L does not change the FE: the overlay stays
     dash.state.theta_L_deg = 12.0
-    dash.refresh()
+    dash.design.refresh()
     assert len(dash.plots.fe_curve.data["F"]) == FE_POINTS
     # a parameter does: cleared and said so
-    dash.apply_params(preset("non-pneumatic").replace(GA=5000.0))
+    dash.state.apply_params(preset("non-pneumatic").replace(GA=5000.0))
     assert len(dash.plots.fe_curve.data["F"]) == 0
     assert not any(item.visible for item in dash.plots.fe_items)
     assert "cleared" in check.message.object
@@ -86,7 +86,7 @@ def test_membrane_by_default_when_inflated_its_legend_and_the_explanation(monkey
     assert len(re.findall(r"[.!?](?:\s|$)", why)) == 2  # two sentences
     assert escape(why) in check.why.object
     # a design change keeps the user's choice of law
-    dash.apply_params(p.replace(GA=1600.0))
+    dash.state.apply_params(p.replace(GA=1600.0))
     assert check.law.value == "springs"
 
 

@@ -13,7 +13,7 @@ The command joins the core's ``tire2d`` parser through the entry point ``serve``
 
 Limits of a shared server (docs/security.md): at most ``--max-sessions`` sessions (else a new
 visitor gets a plain-text "server busy" page, HTTP 503) and a URL query of at most
-:data:`app.dashboard.MAX_QUERY_CHARS` characters (else HTTP 414, plain text).
+:data:`app.page.url.MAX_QUERY_CHARS` characters (else HTTP 414, plain text).
 """
 
 from __future__ import annotations
@@ -96,9 +96,9 @@ def session_limit(value: int | None = None) -> int:
 
 def refusal(query_chars: int, sessions: int, limit: int) -> tuple[int, str] | None:
     """``(HTTP status, plain text)`` for a page request that must be refused, else None:
-    a URL query over :data:`app.dashboard.MAX_QUERY_CHARS` characters, or ``limit`` sessions
+    a URL query over :data:`app.page.url.MAX_QUERY_CHARS` characters, or ``limit`` sessions
     already open."""
-    from ..dashboard import MAX_QUERY_CHARS  # here: `tire2d` loads this module for any command
+    from ..page.url import MAX_QUERY_CHARS  # here: `tire2d` loads this module for any command
 
     if query_chars > MAX_QUERY_CHARS:
         return 414, (

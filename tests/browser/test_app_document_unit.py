@@ -25,7 +25,7 @@ def test_the_whole_page_has_no_bokeh_errors_or_warnings():
     doc.add_root(dash.__panel__().get_root(doc))
     for title in STUDY_TABS:
         dash.tabs.active = dash.tab_index(title)
-    dash.pin()
+    dash.design.pin()
     dash.state.prescribe = "load"
     dash.state.prescribe = "deflection"
     issues = check_integrity(list(doc.models))

@@ -10,7 +10,8 @@ import html
 import panel as pn
 import pytest
 
-from app.dashboard import MAX_QUERY_CHARS, MAX_URL_NOTICES, Dashboard
+from app.dashboard import Dashboard
+from app.page.url import MAX_QUERY_CHARS, MAX_URL_NOTICES
 from app.plots.design import MAX_PINS
 from app.serve.server import DEFAULT_MAX_SESSIONS, MAX_SESSIONS_ENV, refusal, session_limit
 from app.text import TextAlert, literal
@@ -58,26 +59,28 @@ def test_hostile_link_is_reported_as_text():
     names = [s.name for s in parameter_specs()]
     keys = [*names, "theta_L_deg", "m", "corrected", "law", "mag", "preset"]
     d = Dashboard(query={**{k: payload for k in keys}, payload: "1"})
-    text = d.status.object
+    text = d.design.status.object
     for k in names:
         assert f"{k}={payload!r} is not a number in " in text
     for k in ("theta_L_deg", "m", "corrected", "law", "mag", "preset"):
         assert f"{k}={payload!r} is not" in text
     assert f"unknown URL parameter {payload!r} ignored" in text
-    shown = _rendered(d.status)
+    shown = _rendered(d.design.status)
     assert "<img" not in shown and html.escape(payload) in shown
-    assert d.current_design().params == preset("thesis-2bar")
+    assert d.state.current_design().params == preset("thesis-2bar")
 
 
 def test_too_long_a_link_is_ignored_whole():
     d = Dashboard(query={"EI": "12", "note": "x" * MAX_QUERY_CHARS})
-    assert d.status.visible and "more than the 2000 this page reads" in d.status.object
-    assert d.current_design().params == preset("thesis-2bar")  # EI=12 ignored too
+    assert (
+        d.design.status.visible and "more than the 2000 this page reads" in d.design.status.object
+    )
+    assert d.state.current_design().params == preset("thesis-2bar")  # EI=12 ignored too
 
 
 def test_many_bad_parameters_are_counted_not_listed():
     d = Dashboard(query={f"k{i}": "1" for i in range(MAX_URL_NOTICES + 30)})
-    lines = d.status.object.split("\n")
+    lines = d.design.status.object.split("\n")
     assert len(lines) == MAX_URL_NOTICES + 1
     assert lines[-1] == "URL: … and 30 more problems in the link"
 
@@ -86,10 +89,10 @@ def test_pins_are_capped():
     d = Dashboard(query={})
     for k in range(MAX_PINS + 1):
         d.state.GA = 1000.0 + 100 * k
-        d.pin()
-    assert len(d.pins) == MAX_PINS == 5
-    assert d.status.alert_type == "warning"
-    assert d.status.object == f"At most {MAX_PINS} pinned designs; remove one first."
+        d.design.pin()
+    assert len(d.design.pins) == MAX_PINS == 5
+    assert d.design.status.alert_type == "warning"
+    assert d.design.status.object == f"At most {MAX_PINS} pinned designs; remove one first."
 
 
 def test_refusals():

@@ -45,14 +45,14 @@ def test_player_steps_theta_and_every_plot_follows(dash):
     for _ in range(3):
         player.step()
         seen.append(dash.state.theta_L_deg)
-        design, sol, _ = dash.last_result
+        design, sol, _ = dash.design.last_result
         # the shown solution is the core's at this frame's θ_L
         assert design.theta_L_deg == seen[-1]
         assert sol.load == pytest.approx(solve(preset("thesis-2bar"), seen[-1]).load, rel=1e-12)
         assert f"{seen[-1]:.2f}" in dash.plots.fig_shape.title.text
         assert dash.plots.point.data["t"][0] == pytest.approx(seen[-1])
     assert seen == [10.5, 11.0, 11.5]  # from the frame nearest θ_L = 10°, upwards
-    assert dash.theta_control.input.value == pytest.approx(11.5)
+    assert dash.sidebar.theta_control.input.value == pytest.approx(11.5)
 
 
 @pytest.mark.parametrize(
@@ -93,8 +93,8 @@ def test_player_once_goes_there_and_back_then_stops(dash):
         lambda d: setattr(d.state, "theta_L_deg", 3.0),  # the θ_L slider itself
         lambda d: setattr(d.state, "corrected", False),
         lambda d: setattr(d.state, "preset", "thesis-0bar"),
-        lambda d: d.reset(),
-        lambda d: setattr(d.pin_button, "clicks", d.pin_button.clicks + 1),
+        lambda d: d.state.reset(),
+        lambda d: setattr(d.sidebar.pin_button, "clicks", d.sidebar.pin_button.clicks + 1),
         lambda d: setattr(d.tabs, "active", 1),
     ],
     ids=["slider", "theta", "checkbox", "preset", "reset", "pin", "tab"],
@@ -105,9 +105,9 @@ def test_player_stops_when_another_control_is_touched(dash, touch):
     touch(dash)
     assert not dash.player.playing
     theta = dash.state.theta_L_deg
-    count = dash.update_count
+    count = dash.design.update_count
     dash.player.step()  # a step arriving after the stop does nothing
-    assert dash.state.theta_L_deg == theta and dash.update_count == count
+    assert dash.state.theta_L_deg == theta and dash.design.update_count == count
     assert dash.player.button.label.startswith("▶")
 
 
@@ -215,16 +215,19 @@ def test_report_escapes_text():
 
 def test_report_download_of_the_dashboard(dash):
     dash.state.EI = 9.0
-    text = dash.report().read()
+    text = dash.downloads.report().read()
     assert "EI = 9.000 N·m² (preset 6.000)" in html.unescape(text)
-    assert dash.download_report.filename == f"tire2d_report_{dt.date.today().isoformat()}.html"
+    assert (
+        dash.downloads.download_report.filename
+        == f"tire2d_report_{dt.date.today().isoformat()}.html"
+    )
 
 
 # ---------------------------------------------------------------------------------- present
 def test_projector_mode_four_plots_on_1280_by_720():
     d = Dashboard(query={"mode": "present"})
     layout = d.__panel__()
-    assert d.mode == "present" and not d.status.visible
+    assert d.mode == "present" and not d.design.status.visible
     grid = layout.select(lambda o: "projector-grid" in (getattr(o, "css_classes", None) or []))[0]
     rows = grid.objects
     widths = [sum(GRID_W + 10 for _ in row.objects) for row in rows]
@@ -248,5 +251,5 @@ def test_bad_mode_reported_as_text():
     d = Dashboard(query={"mode": "<b>big</b>"})
     assert d.mode == ""
     # the status box holds plain text and shows it as text (app.text.TextAlert)
-    assert "mode='<b>big</b>' is not 'present'" in d.status.object
-    assert isinstance(d.status, TextAlert)
+    assert "mode='<b>big</b>' is not 'present'" in d.design.status.object
+    assert isinstance(d.design.status, TextAlert)

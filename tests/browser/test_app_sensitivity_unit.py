@@ -71,7 +71,7 @@ def test_a_hidden_tab_computes_nothing_when_the_page_is_built():
     also lose its result (app/jobs.py)."""
     dash = Dashboard(query={})
     dash.__panel__()
-    dash.refresh()
+    dash.design.refresh()
     tab = dash.tab("Sensitivity")
     assert not tab.shown and not tab.job.running and tab.compute_count == 0
     dash.tabs.active = dash.tab_index("Sensitivity")
@@ -101,11 +101,11 @@ def test_back_to_the_shown_design_while_another_runs_shows_the_design_asked_for(
     monkeypatch.setattr(SensitivityTab, "_compute", staticmethod(gated))
     tab.job = Job("test-sensitivity", threaded=True)  # a worker thread, as in a server session
     dash.state.GA = 2 * dash.state.GA
-    dash.refresh()  # design B: its run waits at the gate
+    dash.design.refresh()  # design B: its run waits at the gate
     running_b = tab.job.thread
     assert tab.job.running
     dash.state.GA = dash.state.GA / 2
-    dash.refresh()  # back to A while B runs
+    dash.design.refresh()  # back to A while B runs
     gate.set()
     running_b.join(60)
     tab.job.join(60)

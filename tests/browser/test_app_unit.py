@@ -9,7 +9,8 @@ import json
 
 import pytest
 
-from app.dashboard import Dashboard, Design, diff_text
+from app.dashboard import Dashboard
+from app.design import Design, diff_text
 from app.serve.server import websocket_origins
 from tire2d_core import preset
 from tire2d_core.errors import ConvergenceError
@@ -24,7 +25,7 @@ def dash():
 
 def test_controls_come_from_metadata(dash):
     for spec in parameter_specs():
-        ctl = dash.controls[spec.name]
+        ctl = dash.sidebar.controls[spec.name]
         assert ctl.input.label.startswith(spec.symbol)
         assert spec.display_unit in ctl.input.label
         assert ctl.log == spec.log
@@ -45,11 +46,11 @@ def test_query_round_trip():
             "mag": "5",
         }
     )
-    assert d.status.visible is False
+    assert d.design.status.visible is False
     q = d.query()
     d2 = Dashboard(query=q)
-    assert d2.current_design() == d.current_design()
-    assert d2.current_design() == Design(
+    assert d2.state.current_design() == d.state.current_design()
+    assert d2.state.current_design() == Design(
         preset("thesis-2bar").replace(EA=2e7, P=1.5e5), 12.5, None, False, "three-region"
     )
 
@@ -58,11 +59,11 @@ def test_bad_query_reported_and_defaults_used():
     d = Dashboard(
         query={"EA": "nan", "K_rT": "-1", "theta_L_deg": "0.1", "bogus": "3", "F_p": "1e5"}
     )
-    text = d.status.object
-    assert d.status.visible and d.status.alert_type == "warning"
+    text = d.design.status.object
+    assert d.design.status.visible and d.design.status.alert_type == "warning"
     for part in ("EA='nan'", "K_rT='-1'", "theta_L_deg='0.1'", "'bogus'", "F_p"):
         assert part in text
-    assert d.current_design().params == preset("thesis-2bar")
+    assert d.state.current_design().params == preset("thesis-2bar")
 
 
 def test_bokeh_embedding_arguments_are_ignored_silently():
@@ -76,78 +77,78 @@ def test_bokeh_embedding_arguments_are_ignored_silently():
         "resources": "none",
     }
     d = Dashboard(query={**bokeh_args, "EI": "12"})
-    assert not d.status.visible, d.status.object
-    assert d.current_design().params == preset("thesis-2bar").replace(EI=12.0)
+    assert not d.design.status.visible, d.design.status.object
+    assert d.state.current_design().params == preset("thesis-2bar").replace(EI=12.0)
     d = Dashboard(query={**bokeh_args, "bokehx": "1"})
-    assert d.status.visible and d.status.object.count("unknown URL parameter") == 1
-    assert "'bokehx'" in d.status.object
+    assert d.design.status.visible and d.design.status.object.count("unknown URL parameter") == 1
+    assert "'bokehx'" in d.design.status.object
 
 
 def test_invalid_input_keeps_last_good(dash):
-    good = dash.last_result
+    good = dash.design.last_result
     dash.state.F_p = 1e6
-    assert dash.status.alert_type == "danger"
-    assert "F_p" in dash.status.object and "Traceback" not in dash.status.object
-    assert dash.last_result is good
-    assert "Last valid design" in dash.card.object
+    assert dash.design.status.alert_type == "danger"
+    assert "F_p" in dash.design.status.object and "Traceback" not in dash.design.status.object
+    assert dash.design.last_result is good
+    assert "Last valid design" in dash.design.card.object
     dash.state.F_p = 0.0
     dash.state.theta_L_deg = 0.2
-    assert "θ_L" in dash.status.object and dash.status.alert_type == "danger"
+    assert "θ_L" in dash.design.status.object and dash.design.status.alert_type == "danger"
     dash.state.theta_L_deg = 10.0
-    assert dash.status.visible is False
-    assert "Last valid design" not in dash.card.object
+    assert dash.design.status.visible is False
+    assert "Last valid design" not in dash.design.card.object
 
 
 def test_convergence_error_is_shown_not_raised(monkeypatch):
-    import app.dashboard as dashboard_module
+    import app.tabs.design as design_tab
 
     d = Dashboard(query={})
-    good = d.last_result
+    good = d.design.last_result
 
     def failing(*args, **kw):
         raise ConvergenceError("root of u_r = u_r0 not found beyond θ_L (test)")
 
-    monkeypatch.setattr(dashboard_module, "cached_solve", failing)
+    monkeypatch.setattr(design_tab, "cached_solve", failing)
     d.state.GA = 1234.0
-    assert d.status.alert_type == "danger"
-    assert "did not converge" in d.status.object and "root of u_r" in d.status.object
-    assert d.last_result is good
+    assert d.design.status.alert_type == "danger"
+    assert "did not converge" in d.design.status.object and "root of u_r" in d.design.status.object
+    assert d.design.last_result is good
 
     def broken(*args, **kw):
         raise ZeroDivisionError("float division by zero")
 
-    monkeypatch.setattr(dashboard_module, "cached_solve", broken)
+    monkeypatch.setattr(design_tab, "cached_solve", broken)
     d.state.GA = 1235.0
-    assert d.status.alert_type == "danger" and "Unexpected error" in d.status.object
-    assert "Traceback" not in d.status.object and d.last_result is good
+    assert d.design.status.alert_type == "danger" and "Unexpected error" in d.design.status.object
+    assert "Traceback" not in d.design.status.object and d.design.last_result is good
 
 
 def test_downloads_match_the_core(dash):
     sol = solve(preset("thesis-2bar"), 10.0)
-    fields = list(csv.DictReader(dash.fields_csv()))
+    fields = list(csv.DictReader(dash.downloads.fields_csv()))
     assert len(fields) == len(sol.fields.theta)
     assert float(fields[0]["u_r_m"]) == pytest.approx(sol.fields.u_r[0], rel=1e-9)
-    curve = list(csv.DictReader(dash.curve_csv()))
+    curve = list(csv.DictReader(dash.downloads.curve_csv()))
     assert len(curve) == 40
-    data = json.load(io.StringIO(dash.design_json().getvalue()))
+    data = json.load(io.StringIO(dash.downloads.design_json().getvalue()))
     assert data["params"] == preset("thesis-2bar").to_dict()
     assert data["results"]["load_N"] == pytest.approx(sol.load, rel=1e-12)
 
 
 def test_pins_and_diff_text():
     d = Dashboard(query={})
-    d.pin()
+    d.design.pin()
     d.state.GA = 1600.0
-    d.pin()
+    d.design.pin()
     d.state.P = 1e5
-    assert len(d.pins) == 2
+    assert len(d.design.pins) == 2
     labels = [item.label.value for item in d.plots.pin_items[0] if item.visible]
     assert labels[0].startswith("pin 1: ") and "GA = 0.800 (now 1.60) kN" in labels[0]
     assert "P = 2.00 (now 1.00) bar" in labels[1]
     a = Design(preset("thesis-2bar"), 10.0, None, True, "bilinear")
     assert diff_text(a, a) == "same as current"
-    d.remove_pin(0)
-    assert len(d.pins) == 1
+    d.design.remove_pin(0)
+    assert len(d.design.pins) == 1
     assert sum(item.visible for item in d.plots.pin_items[1]) == 1
 
 
@@ -165,6 +166,8 @@ def test_cdn_stylesheets_are_pointed_to_the_server():
     from panel.io.resources import CDN_DIST, LOCAL_DIST
     from panel.io.state import set_curdoc
 
+    from app.page.stylesheets import local_stylesheets
+
     d = Dashboard(query={})
     doc = Document()
     root = d.__panel__().get_root(doc)
@@ -174,7 +177,7 @@ def test_cdn_stylesheets_are_pointed_to_the_server():
     assert sheets
     sheets[0].url = CDN_DIST + "css/loading.css"
     with set_curdoc(doc):
-        Dashboard.local_stylesheets()
+        local_stylesheets()
     after = root.select({"type": ImportedStyleSheet})
     assert not any(str(s.url).startswith(CDN_DIST) for s in after)
     assert sheets[0].url == LOCAL_DIST + "css/loading.css"

@@ -25,7 +25,7 @@ from tire2d_core.studies.sensitivity import parameter_sweep
 def _snapshot(d: Dashboard):
     """Everything that defines the design and what was solved, in SI."""
     st = d.state
-    design, sol, curve = d.last_result
+    design, sol, curve = d.design.last_result
     return (
         st.si_values(),
         st.theta_L_deg,
@@ -49,7 +49,7 @@ def test_switching_units_never_changes_the_design(prescribe):
 
 def test_us_units_in_widgets_plots_card_teaching_and_csv():
     d = Dashboard(query={"units": "us"})
-    c = d.controls
+    c = d.sidebar.controls
     # the boxes show 5 significant digits in US units (2 bar = 29.0075 psi, 10 MN =
     # 2 248 089 lbf, 326.3 mm = 12.8465 in); the state keeps the SI values
     assert c["P"].input.label == "P [psi]" and c["P"].input.value == 29.008
@@ -66,21 +66,21 @@ def test_us_units_in_widgets_plots_card_teaching_and_csv():
     assert d.plots.fig_M.yaxis[0].axis_label == "moment M [lbf·in]"
     sol = solve(preset("thesis-2bar"), 10.0)
     assert d.plots.point.data["F"][0] == pytest.approx(sol.load / LBF, rel=1e-12)
-    assert "data-q='load_unit'>lbf<" in d.card.object and "psi" in d.card.object
-    assert "985.5" in d.card.object  # 4383.56 N in lbf
-    assert "| psi | 0 – 145" in d.teaching_text.object  # P's range 0–10 bar in psi
-    fields = next(csv.reader(d.fields_csv()))
+    assert "data-q='load_unit'>lbf<" in d.design.card.object and "psi" in d.design.card.object
+    assert "985.5" in d.design.card.object  # 4383.56 N in lbf
+    assert "| psi | 0 – 145" in d.design.teaching_text.object  # P's range 0–10 bar in psi
+    fields = next(csv.reader(d.downloads.fields_csv()))
     assert {"u_r_in", "N_lbf", "M_lbf_in", "pressure_psi", "curvature_1_per_in"} <= set(fields)
-    rows = list(csv.DictReader(d.curve_csv()))
+    rows = list(csv.DictReader(d.downloads.curve_csv()))
     assert float(rows[19]["load_lbf"]) == pytest.approx(sol.load / LBF, rel=1e-9)  # 10°
-    data = json.loads(d.design_json().getvalue())  # the JSON stays SI
+    data = json.loads(d.downloads.design_json().getvalue())  # the JSON stays SI
     assert data["units"] == "SI" and data["results"]["load_N"] == pytest.approx(sol.load)
     assert d.query()["units"] == "us"
 
 
 def test_si_downloads_keep_their_columns():
     d = Dashboard(query={})
-    assert next(csv.reader(d.fields_csv()))[:6] == [
+    assert next(csv.reader(d.downloads.fields_csv()))[:6] == [
         "theta_rad",
         "theta_deg",
         "u_r_m",
@@ -88,65 +88,71 @@ def test_si_downloads_keep_their_columns():
         "phi_rad",
         "N_N",
     ]
-    assert "M_Nm" in next(csv.reader(d.fields_csv()))
-    assert next(csv.reader(d.curve_csv()))[1:3] == ["deflection_m", "load_N"]
+    assert "M_Nm" in next(csv.reader(d.downloads.fields_csv()))
+    assert next(csv.reader(d.downloads.curve_csv()))[1:3] == ["deflection_m", "load_N"]
 
 
 def test_typing_in_us_units_sets_si():
     d = Dashboard(query={"units": "us"})
-    d.controls["P"].input.value = 30.0  # psi
+    d.sidebar.controls["P"].input.value = 30.0  # psi
     assert d.state.P == pytest.approx(30 * PSI, rel=1e-11)
-    assert d.last_result[0].params.P == d.state.P
+    assert d.design.last_result[0].params.P == d.state.P
 
 
 def test_prescribed_load_round_trip_and_switch_keeps_the_design():
     d = Dashboard(query={})
-    sol10 = d.last_result[1]
+    sol10 = d.design.last_result[1]
     d.state.prescribe = "load"  # starts at the load shown: θ_L stays 10°
     assert d.state.load == sol10.load
-    assert d.last_result[0].theta_L_deg == pytest.approx(10.0, rel=1e-9)
-    assert d.prescribed_controls["load"].panel.visible
-    assert not d.prescribed_controls["theta_L"].panel.visible
-    d.prescribed_controls["load"].input.value = 5.0  # kN
-    design, sol, _ = d.last_result
+    assert d.design.last_result[0].theta_L_deg == pytest.approx(10.0, rel=1e-9)
+    assert d.sidebar.prescribed_controls["load"].panel.visible
+    assert not d.sidebar.prescribed_controls["theta_L"].panel.visible
+    d.sidebar.prescribed_controls["load"].input.value = 5.0  # kN
+    design, sol, _ = d.design.last_result
     assert d.state.load == 5000.0 and sol.load == pytest.approx(5000.0, rel=1e-9)
     assert design.theta_L_deg == pytest.approx(solve(preset("thesis-2bar"), load=5e3).theta_L_deg)
-    assert "Reachable for this design" in d.reach_note.object and "13.58" in d.reach_note.object
+    assert (
+        "Reachable for this design" in d.sidebar.reach_note.object
+        and "13.58" in d.sidebar.reach_note.object
+    )
     q = d.query()
     assert q["prescribe"] == "load" and float(q["load"]) == 5000.0
-    assert Dashboard(query=q).last_result[0] == design
+    assert Dashboard(query=q).design.last_result[0] == design
     d.state.prescribe = "deflection"
     assert d.state.deflection == sol.deflection
-    assert d.last_result[1].load == pytest.approx(5000.0, rel=1e-9)
+    assert d.design.last_result[1].load == pytest.approx(5000.0, rel=1e-9)
     d.state.prescribe = "theta_L"
     assert d.state.theta_L_deg == pytest.approx(design.theta_L_deg, rel=1e-12)
 
 
 def test_unreachable_load_is_reported_with_the_range():
     d = Dashboard(query={"prescribe": "load"})
-    good = d.last_result
+    good = d.design.last_result
     d.state.load = 1e6
-    assert d.status.alert_type == "danger"
-    assert "out of reach" in d.status.object and "13.58 kN" in d.status.object
-    assert d.last_result is good
+    assert d.design.status.alert_type == "danger"
+    assert "out of reach" in d.design.status.object and "13.58 kN" in d.design.status.object
+    assert d.design.last_result is good
 
 
 def test_bad_prescribed_query_is_reported():
     d = Dashboard(query={"prescribe": "load", "load": "1e9"})
-    assert "out of reach" in d.status.object and "prescribing θ_L instead" in d.status.object
-    assert d.state.prescribe == "theta_L" and d.last_result is not None
+    assert (
+        "out of reach" in d.design.status.object
+        and "prescribing θ_L instead" in d.design.status.object
+    )
+    assert d.state.prescribe == "theta_L" and d.design.last_result is not None
     d = Dashboard(query={"prescribe": "force", "deflection": "-1", "units": "metric"})
     for part in ("prescribe='force'", "deflection='-1'", "units='metric'"):
-        assert part in d.status.object
+        assert part in d.design.status.object
 
 
 def test_pins_diff_in_us_units():
     d = Dashboard(query={"units": "us"})
-    d.pin()
+    d.design.pin()
     d.state.GA = 1600.0
     label = next(item.label.value for item in d.plots.pin_items[0] if item.visible)
     assert "GA = 180 (now 360) lbf" in label
-    assert {s.name for s in parameter_specs()} <= set(d.controls)
+    assert {s.name for s in parameter_specs()} <= set(d.sidebar.controls)
 
 
 # ------------------------------------------------------------------------- the other tabs
@@ -287,30 +293,33 @@ def test_core_range_errors_in_us_units_si_text_unchanged():
     d = Dashboard(query={"units": "us"})
     d.state.GA = 1e9
     assert "GA = 2.2481e+08 lbf is out of range; allowed range 2.2481 lbf to 22481 lbf" in (
-        d.status.object
+        d.design.status.object
     )
     d.state.units = "si"
-    assert "GA = 1e+09 N is out of range; allowed range [10, 100000] N" in d.status.object
+    assert "GA = 1e+09 N is out of range; allowed range [10, 100000] N" in d.design.status.object
     d = Dashboard(query={"units": "us", "prescribe": "load"})
     d.state.load = 1e6
     lo, hi = reachable_range(preset("thesis-2bar"), "load", None, True, "bilinear")
     text = f"load = 2.2481e+05 lbf is out of reach; θ_L from 0.5° to 30° gives {lo / LBF:.5g}"
-    assert text in d.status.object and f"to {hi / LBF:.5g} lbf for this design" in d.status.object
+    assert (
+        text in d.design.status.object
+        and f"to {hi / LBF:.5g} lbf for this design" in d.design.status.object
+    )
     with pytest.raises(OutOfRangeError) as info:  # the CLI's and the API's text: SI
         solve(preset("thesis-2bar"), load=1e6)
     assert "(1000 kN) is out of reach" in str(info.value)
     assert (info.value.low, info.value.high) == pytest.approx((lo, hi), rel=1e-9)
     e = info.value
     assert error_text(e, "si") == str(e)
-    d.prescribed_controls["load"].input.value = 0.0  # lbf
-    assert "load = 0 lbf is out of range; allowed range > 0 lbf" in d.status.object
+    d.sidebar.prescribed_controls["load"].input.value = 0.0  # lbf
+    assert "load = 0 lbf is out of range; allowed range > 0 lbf" in d.design.status.object
 
 
 def test_report_in_us_units():
     d = Dashboard(query={"units": "us"})
     d.state.EI = 9.0
-    text = htmllib.unescape(d.report().read())
-    sol = d.last_result[1]
+    text = htmllib.unescape(d.downloads.report().read())
+    sol = d.design.last_result[1]
     assert "Units: in, lbf, psi, deg." in text
     assert f"EI = {9.0 / (LBF * INCH**2):.0f} lbf·in² (preset" in text  # 3136 lbf·in²
     assert f"{sol.load / LBF:.1f}" in text and "lbf" in text
@@ -318,19 +327,19 @@ def test_report_in_us_units():
 
 
 def test_a_frame_that_cannot_be_drawn_ends_the_play(monkeypatch):
-    import app.dashboard as dashboard
+    import app.tabs.design as design_tab
 
     d = Dashboard(query={})
-    real = dashboard.cached_solve
+    real = design_tab.cached_solve
 
     def failing(params, theta_L_deg, *args):
         if theta_L_deg > 10.0:
             raise ConvergenceError(f"no solution at θ_L = {theta_L_deg}° (test)")
         return real(params, theta_L_deg, *args)
 
-    monkeypatch.setattr(dashboard, "cached_solve", failing)
+    monkeypatch.setattr(design_tab, "cached_solve", failing)
     d.player.play()
     assert d.player.button.label == "⏸ Pause"
     d.player.step()  # 10.5°: cannot be drawn
-    assert "did not converge" in d.status.object
+    assert "did not converge" in d.design.status.object
     assert not d.player.playing and d.player.button.label == "▶ Play θ_L"

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 from playwright.sync_api import expect
 
-from app.dashboard import _fmt
 from app.page.controls import round_sig
+from app.units import number_text
 from tire2d_core import preset, solve
 from tire2d_core.model.params import parameter_specs
 
@@ -123,7 +123,7 @@ def test_sliders_move_with_arrow_keys_and_have_names(app):
     position = app.widget_value("slider-theta_L", "value_throttled")
     assert position > 10.0
     theta = round_sig(position, 6)
-    expected = _fmt(solve(preset("thesis-2bar"), theta).load * 1e-3)
+    expected = number_text(solve(preset("thesis-2bar"), theta).load * 1e-3)
     app.page.locator(".results-card [data-q=load]").filter(has_text=expected).wait_for()
     handle.press("ArrowLeft")
     handle.press("ArrowLeft")

@@ -31,8 +31,8 @@ from types import SimpleNamespace
 import pytest
 from packaging.requirements import Requirement
 
-from app.dashboard import _fmt
 from app.page.controls import round_sig
+from app.units import number_text
 from tests.support.browser import (
     READY_JS,
     REPO,
@@ -389,7 +389,7 @@ def test_page_renders_and_a_slider_change_updates_the_numbers(served, page, tmp_
     wait_for_dashboard(p)
     p.locator(".results-card [data-q=load]").wait_for()
     assert p.title().startswith("tire2d")
-    assert card(p, "load") == _fmt(solve(preset("thesis-2bar"), 10.0).load * 1e-3)
+    assert card(p, "load") == number_text(solve(preset("thesis-2bar"), 10.0).load * 1e-3)
     for name, column in (
         ("shape_source", "x"),
         ("pressure_source", "p"),
@@ -406,7 +406,7 @@ def test_page_renders_and_a_slider_change_updates_the_numbers(served, page, tmp_
     p.locator(".results-card [data-q=load]").filter(has_not_text=load0).wait_for()
     ei = round_sig(10 ** widget_value(p, "slider-EI", "value_throttled"), 3)
     assert ei > preset("thesis-2bar").EI
-    expected = _fmt(solve(preset("thesis-2bar").replace(EI=ei), 10.0).load * 1e-3)
+    expected = number_text(solve(preset("thesis-2bar").replace(EI=ei), 10.0).load * 1e-3)
     p.locator(".results-card [data-q=load]").filter(has_text=expected).wait_for()
     p.screenshot(path=tmp_path / "container.png", full_page=True)
     # every tab renders from what the image ships (nothing pruned that a tab needs)

@@ -13,8 +13,8 @@ import urllib.request
 import pytest
 from playwright.sync_api import expect
 
-from app.dashboard import _fmt
 from app.page.controls import round_sig
+from app.units import number_text
 from tire2d_core import preset
 from tire2d_core.model.params import PRESET_TITLES
 from tire2d_core.model.solver import solve
@@ -23,7 +23,7 @@ pytestmark = [pytest.mark.browser, pytest.mark.timeout(180)]
 
 
 def expected_load_kN(params, theta_L_deg=10.0) -> str:
-    return _fmt(solve(params, theta_L_deg).load * 1e-3)
+    return number_text(solve(params, theta_L_deg).load * 1e-3)
 
 
 def test_page_loads_without_console_errors(app):
@@ -32,7 +32,9 @@ def test_page_loads_without_console_errors(app):
     assert page.title().startswith("tire2d")
     # the numbers card shows the core's result for the default design
     assert app.card("load") == expected_load_kN(preset("thesis-2bar"))
-    assert app.card("deflection") == _fmt(solve(preset("thesis-2bar"), 10.0).deflection * 1e3)
+    assert app.card("deflection") == number_text(
+        solve(preset("thesis-2bar"), 10.0).deflection * 1e3
+    )
     # every plot has data; the region bands exist
     assert len(app.source("shape_source", "x")) > 100
     assert len(app.source("pressure_source", "p")) > 3
@@ -88,7 +90,7 @@ def test_theta_L_typed_value_moves_marker(app):
     app.type_value("theta_L", "15")
     app.page.locator(".results-card [data-q=theta_L]").filter(has_text="15.00").wait_for()
     sol = solve(preset("thesis-2bar"), 15.0)
-    assert app.card("load") == _fmt(sol.load * 1e-3)
+    assert app.card("load") == number_text(sol.load * 1e-3)
     app.page.wait_for_function(
         "(t) => Math.abs(Bokeh.documents[0].get_model_by_name('point_source').data.t[0] - t)"
         " < 1e-9",

@@ -24,7 +24,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from app.dashboard import MAX_QUERY_CHARS
+from app.page.url import MAX_QUERY_CHARS
 from app.tabs.fit import example_measurements
 from tests.support.browser import (
     free_port,

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import pytest
 
-from app.dashboard import _fmt
 from app.page.controls import round_sig
+from app.units import number_text
 from tire2d_core import load_curve, preset
 from tire2d_core.model.solver import solve
 
@@ -32,7 +32,7 @@ def test_held_slider_follows_the_hand_and_release_lands(app):
     page.mouse.up()
     p_bar = round_sig(app.widget_value("slider-P", "value_throttled"), 6)  # as the page does
     released = preset("thesis-2bar").replace(P=round_sig(p_bar * 1e5, 12))  # as the page does
-    expected = _fmt(solve(released, 10.0).load * 1e-3)
+    expected = number_text(solve(released, 10.0).load * 1e-3)
     page.locator(".results-card [data-q=load]").filter(has_text=expected).wait_for(timeout=60_000)
     assert expected != held or p_bar > 2.0
     assert float(app.input_value("P")) == pytest.approx(p_bar, rel=1e-12)

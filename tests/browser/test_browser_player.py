@@ -8,7 +8,7 @@ import re
 import pytest
 from playwright.sync_api import expect
 
-from app.dashboard import _fmt
+from app.units import number_text
 from tire2d_core import preset, solve
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(240)]
@@ -33,13 +33,13 @@ def test_player_advances_theta_and_stops_on_a_touch(app):
     assert app.source("shape_source", "x") != shape0
     assert app.source("point_source", "t")[0] >= 11.5
     load = float(app.card("load").replace(" ", ""))
-    assert load > float(_fmt(solve(preset("thesis-2bar"), 11.0).load * 1e-3))
+    assert load > float(number_text(solve(preset("thesis-2bar"), 11.0).load * 1e-3))
 
     # touching another control (the EI box) stops it where it is
     app.type_value("EI", "9")
     expect(app.page.locator(".play-button button")).to_have_text("▶ Play θ_L", timeout=30_000)
     app.page.locator(".results-card [data-q=load]").filter(
-        has_text=_fmt(
+        has_text=number_text(
             solve(preset("thesis-2bar").replace(EI=9.0), float(app.card("theta_L"))).load * 1e-3
         )
     ).wait_for()
@@ -53,6 +53,6 @@ def test_player_advances_theta_and_stops_on_a_touch(app):
     )
     assert float(app.card("theta_L")) == stopped
     assert float(app.input_value("theta_L")) == pytest.approx(stopped)
-    expected = _fmt(solve(preset("thesis-2bar").replace(EI=10.0), stopped).load * 1e-3)
+    expected = number_text(solve(preset("thesis-2bar").replace(EI=10.0), stopped).load * 1e-3)
     app.page.locator(".results-card [data-q=load]").filter(has_text=expected).wait_for()
     assert app.errors == []

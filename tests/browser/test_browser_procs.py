@@ -8,7 +8,7 @@ import re
 
 import pytest
 
-from app.dashboard import _fmt
+from app.units import number_text
 from tire2d_core import preset
 from tire2d_core.model.solver import solve
 
@@ -38,7 +38,7 @@ def test_two_processes_serve_every_page_with_its_url_state(browser, tmp_path):
             ei = 5.0 + k
             page.goto(f"http://127.0.0.1:{port}/?EI={ei:g}&theta_L_deg=8")
             wait_for_dashboard(page, timeout_ms=120_000)
-            want = _fmt(solve(preset("thesis-2bar").replace(EI=ei), 8.0).load * 1e-3)
+            want = number_text(solve(preset("thesis-2bar").replace(EI=ei), 8.0).load * 1e-3)
             card = page.locator(".results-card [data-q=load]")
             card.filter(has_text=want).wait_for(timeout=60_000)
             assert page.locator(".input-EI input").input_value() == f"{ei:g}"
@@ -46,7 +46,7 @@ def test_two_processes_serve_every_page_with_its_url_state(browser, tmp_path):
             box = page.locator(".input-b input")
             box.fill("150")
             box.press("Enter")
-            want = _fmt(solve(preset("thesis-2bar").replace(EI=ei, b=0.15), 8.0).load * 1e-3)
+            want = number_text(solve(preset("thesis-2bar").replace(EI=ei, b=0.15), 8.0).load * 1e-3)
             card.filter(has_text=want).wait_for(timeout=60_000)
             page.close()
         context.close()

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from app.dashboard import _fmt
+from app.units import number_text
 from tire2d_core import preset
 from tire2d_core.model.solver import solve
 
@@ -88,13 +88,15 @@ def test_two_servers_behind_nginx(browser, tmp_path):
             page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
             ei = 5.0 + k
             page.goto(f"http://{origin}/?EI={ei:g}")
-            want = _fmt(solve(preset("thesis-2bar").replace(EI=ei), 10.0).load * 1e-3)
+            want = number_text(solve(preset("thesis-2bar").replace(EI=ei), 10.0).load * 1e-3)
             card = page.locator(".results-card [data-q=load]")
             card.filter(has_text=want).wait_for(timeout=120_000)
             box = page.locator(".input-b input")
             box.fill("150")
             box.press("Enter")
-            want = _fmt(solve(preset("thesis-2bar").replace(EI=ei, b=0.15), 10.0).load * 1e-3)
+            want = number_text(
+                solve(preset("thesis-2bar").replace(EI=ei, b=0.15), 10.0).load * 1e-3
+            )
             card.filter(has_text=want).wait_for(timeout=60_000)
             assert any(c["name"] == "tire2d_route" for c in context.cookies())
             context.close()

@@ -8,8 +8,8 @@ import datetime as dt
 
 import pytest
 
-from app.dashboard import _fmt
 from app.page.accessibility import FIGURE_LABELS
+from app.units import number_text
 from tire2d_core import preset, solve
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(240)]
@@ -76,7 +76,7 @@ def test_report_opens_offline_with_plots_and_numbers(app, browser, tmp_path):
         title = offline.title()
         assert title == f"tire2d report {today}: thesis-2bar with EI = 9.000 N·m² (preset 6.000)"
         text = offline.locator("body").inner_text()
-        assert _fmt(sol.load * 1e-3) in text and _fmt(sol.deflection * 1e3) in text
+        assert number_text(sol.load * 1e-3) in text and number_text(sol.deflection * 1e3) in text
         for words in ("Parameters", "Model options", "Belt bending stiffness (EI)", "converged"):
             assert words in text
         for label in FIGURE_LABELS.values():

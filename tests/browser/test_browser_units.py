@@ -10,9 +10,8 @@ import urllib.parse
 import pytest
 from playwright.sync_api import expect
 
-from app.dashboard import _fmt
 from app.page.controls import round_sig
-from app.units import INCH, LBF, PSI
+from app.units import INCH, LBF, PSI, number_text
 from tire2d_core import preset, solve
 from tire2d_core.sidewall import sidewall_summary
 
@@ -42,9 +41,9 @@ def test_us_units_show_psi_and_lbf_with_identical_solved_values(app):
     app.open("units=us")
     sol = solve(preset("thesis-2bar"), 10.0)
     assert app.card("exact_si") == exact_si  # the same design, solved identically
-    assert app.card("load_unit") == "lbf" and app.card("load") == _fmt(sol.load / LBF)
+    assert app.card("load_unit") == "lbf" and app.card("load") == number_text(sol.load / LBF)
     assert app.card("deflection_unit") == "in"
-    assert app.card("deflection") == _fmt(sol.deflection / INCH)
+    assert app.card("deflection") == number_text(sol.deflection / INCH)
     assert app.card("peak_pressure_unit") == "psi"
     # the box shows 5 significant digits: 2 bar = 29.0075 psi
     assert float(app.input_value("P")) == 29.008 and abs(29.008 - 2e5 / PSI) < 5e-4
@@ -64,7 +63,7 @@ def test_us_units_show_psi_and_lbf_with_identical_solved_values(app):
     app.page.locator(".units-select button", has_text="SI (mm, kN, bar)").click()
     app.page.locator(".results-card [data-q=load_unit]").filter(has_text="kN").wait_for()
     assert app.card("exact_si") == exact_si
-    assert app.card("load") == _fmt(sol.load * 1e-3)
+    assert app.card("load") == number_text(sol.load * 1e-3)
     expect(app.page.locator(".input-P input")).to_have_value("2", timeout=30_000)
     app.page.wait_for_function("() => window.location.search.includes('units=si')")
     assert app.errors == []
@@ -90,7 +89,7 @@ def test_prescribed_load_slider_changes_theta_L(app):
         has_text=f"{solve(p, load=F).theta_L_deg:.2f}"
     ).wait_for()
     assert float(app.card("theta_L")) > float(theta0) and theta1 != theta0
-    assert app.card("load") == _fmt(F * 1e-3)
+    assert app.card("load") == number_text(F * 1e-3)
     assert "Reachable for this design" in app.text()
     _shot(app, "prescribed-load.png")
     # a load no θ_L reaches: the message names the reachable range

@@ -82,14 +82,14 @@ def test_marker_follows_the_sidebar(sweep_file):
     view.load_path(sweep_file)
     view.x_select.value, view.logx.value = "EI", False
     d.tabs.active = d.tab_index("Design space")
-    d.apply_params(preset("thesis-2bar").replace(EI=12.0))
+    d.state.apply_params(preset("thesis-2bar").replace(EI=12.0))
     assert view.current.data["x"] == [pytest.approx(12.0)]
     d.state.F_p = 1e6  # invalid: the last valid design stays marked
-    assert d.status.alert_type == "danger"
+    assert d.design.status.alert_type == "danger"
     assert view.current.data["x"] == [pytest.approx(12.0)]
     # while another tab is shown the marker waits, and catches up when the tab is selected
     d.tabs.active = 0
-    d.apply_params(preset("thesis-2bar").replace(EI=20.0))
+    d.state.apply_params(preset("thesis-2bar").replace(EI=20.0))
     assert view.current.data["x"] == [pytest.approx(12.0)]
     d.tabs.active = d.tab_index("Design space")
     assert view.current.data["x"] == [pytest.approx(20.0)]

@@ -40,6 +40,14 @@ def test_layer_contracts_kept():
         ("tire2d_core/model/ring.py", "import tire2d_core.studies.fit", "Layers"),
         ("tire2d_core/studies/fit.py", "import tire2d_core.fe.solve", "Layers"),
         ("tire2d_core/model/solver.py", "import panel", "imports no UI"),
+        ("app/tabs/fit.py", "import app.tabs.sensitivity", "tabs do not import each other"),
+        ("app/tabs/design.py", "from . import fe_check", "tabs do not import each other"),
+        ("app/plots/fit.py", "import app.tabs.fit", "import no tab"),
+        ("app/page/sidebar.py", "from ..tabs import design", "import no tab"),
+        ("app/tabs/sidewall.py", "import app.serve.server", "nothing imports serving"),
+        ("app/state.py", "import app.main", "nothing imports serving"),
+        ("app/units.py", "import app.state", "serving over the dashboard"),
+        ("app/page/url.py", "import app.dashboard", "serving over the dashboard"),
     ],
 )
 def test_a_wrong_import_breaks_a_contract(tmp_path, module, wrong_import, contract):

@@ -8,7 +8,7 @@ a user change sets the parameter, a change of the parameter (preset, reset, URL,
 values) moves both widgets. The box shows a value to :attr:`Unit.digits` significant
 digits (5 in US units); the state keeps the exact SI value. A held slider reports as it
 moves (``value``, with :attr:`ParamControl.dragging` set: the page redraws what is cheap,
-at a bounded rate, see :meth:`app.dashboard.Dashboard._request_refresh`) and again on
+at a bounded rate, see :meth:`app.tabs.design.DesignTab._request_refresh`) and again on
 release (``value_throttled``: everything is redrawn for exactly the released value).
 """
 

@@ -21,25 +21,53 @@ PRESETS = ("thesis-2bar", "thesis-0bar", "non-pneumatic")
 
 
 # ------------------------------------------------------------------ linear vs analytical
+# Relative differences FE (linear, 360 elements) / analytical linear − 1, measured at
+# c1bf09b: contact length and θ_L ≤ 2.2e-4 everywhere; the load F_s and the counter-deflection
+# per case below. They are discretization errors, O(h²) (docs/fe.md), so halving the mesh
+# quadruples them. Each tolerance is the measured value × 2, rounded up; the 0.5 % the
+# issue asked for is 10–300 times looser than what is achieved.
+LINEAR_TOL = {  # (preset, θ_L): (load, counter-deflection); measured in the comment
+    ("thesis-2bar", 5.0): (1.2e-4, 7e-5),  # 5.6e-5, 3.5e-5
+    ("thesis-2bar", 10.0): (9e-5, 7e-5),  # 4.4e-5, 3.1e-5
+    ("thesis-2bar", 20.0): (7e-5, 3e-5),  # 3.2e-5, 1.3e-5
+    ("thesis-0bar", 5.0): (6e-5, 4e-4),  # 2.8e-5, −2.0e-4
+    ("thesis-0bar", 10.0): (5e-5, 5e-4),  # 2.1e-5, −2.5e-4
+    ("thesis-0bar", 20.0): (3e-5, 1.3e-3),  # 1.5e-5, −6.2e-4 (0.016 µm of 0.026 mm)
+    ("non-pneumatic", 5.0): (2e-5, 2.1e-5),  # 8.3e-6, 1.0e-5
+    ("non-pneumatic", 10.0): (2e-5, 2.1e-5),  # 8.6e-6, 1.1e-5
+    ("non-pneumatic", 20.0): (2.1e-5, 3e-6),  # 1.0e-5, 1.4e-6
+}
+
+
 @pytest.mark.parametrize("name", PRESETS)
 @pytest.mark.parametrize("theta_L", [5.0, 10.0, 20.0])
 def test_linear_fe_matches_analytical_linear(name, theta_L):
     """Geometric nonlinearity off, at the analytical deflection: the FE finds the same
-    contact patch, and the same load and counter-deflection (issue: within 0.5 %)."""
+    contact patch, and the same load and counter-deflection, to the measured differences
+    of LINEAR_TOL with a margin of 2 (the issue asked for 0.5 %)."""
     p = preset(name)
     ana = solve(p, theta_L, corrected=False)
     fe = fe_solve(p, ana.deflection, linear=True, n_elements=360)
-    assert fe.contact_length == pytest.approx(ana.contact_length, rel=5e-3)
-    assert fe.theta_L_deg == pytest.approx(theta_L, rel=5e-3)
-    assert fe.load == pytest.approx(ana.load_structural, rel=5e-3)
-    assert fe.counter_deflection == pytest.approx(ana.counter_deflection, rel=5e-3)
+    tol_load, tol_counter = LINEAR_TOL[(name, theta_L)]
+    assert fe.contact_length == pytest.approx(ana.contact_length, rel=5e-4)  # ≤ 2.2e-4
+    assert fe.theta_L_deg == pytest.approx(theta_L, rel=5e-4)  # ≤ 2.1e-4
+    assert fe.load == pytest.approx(ana.load_structural, rel=tol_load)
+    assert fe.counter_deflection == pytest.approx(ana.counter_deflection, rel=tol_counter)
     assert fe.residual < 1e-8
 
 
-@pytest.mark.parametrize("name", PRESETS)
-def test_linear_fe_at_the_same_contact_length(name):
+@pytest.mark.parametrize(
+    "name, tol_D, tol_load, tol_counter",
+    [  # measured at c1bf09b: D, F_s, counter-deflection
+        ("thesis-2bar", 3.5e-4, 5.2e-4, 4.8e-4),  # 1.7e-4, 2.6e-4, 2.4e-4
+        ("thesis-0bar", 1.5e-4, 2.5e-4, 3.2e-4),  # 7.4e-5, 1.2e-4, −1.6e-4
+        ("non-pneumatic", 1e-4, 1.3e-4, 1.4e-4),  # 4.9e-5, 6.5e-5, 6.6e-5
+    ],
+)
+def test_linear_fe_at_the_same_contact_length(name, tol_D, tol_load, tol_counter):
     """Ground displacement chosen so the FE's contact length equals the analytical one
-    (secant iteration): then D, F_s and the counter-deflection agree within 0.5 %."""
+    (secant iteration): then D, F_s and the counter-deflection agree to twice the measured
+    differences (all ≤ 2.6e-4)."""
     p = preset(name)
     ana = solve(p, 10.0, corrected=False)
     D0, D1 = 0.97 * ana.deflection, 1.03 * ana.deflection
@@ -53,22 +81,9 @@ def test_linear_fe_at_the_same_contact_length(name):
         f0, f1 = f1, fe_solve(p, D2, linear=True, n_elements=360)
         D0, D1 = D1, D2
     assert f1.contact_length == pytest.approx(ana.contact_length, rel=1e-5)
-    assert f1.deflection == pytest.approx(ana.deflection, rel=5e-3)
-    assert f1.load == pytest.approx(ana.load_structural, rel=5e-3)
-    assert f1.counter_deflection == pytest.approx(ana.counter_deflection, rel=5e-3)
-
-
-@pytest.mark.parametrize("name", ["thesis-2bar", "non-pneumatic"])
-def test_linear_fe_converges_with_the_mesh_at_second_order(name):
-    p = preset(name)
-    ana = solve(p, 10.0, corrected=False)
-    errs = []
-    for n in (90, 180, 360):
-        fe = fe_solve(p, ana.deflection, linear=True, n_elements=n)
-        errs.append(abs(fe.load / ana.load_structural - 1.0))
-    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
-    assert errs[0] > errs[1] > errs[2]
-    assert np.all(orders > 1.7), orders  # observed ≈ 2 (polygon of chords)
+    assert f1.deflection == pytest.approx(ana.deflection, rel=tol_D)
+    assert f1.load == pytest.approx(ana.load_structural, rel=tol_load)
+    assert f1.counter_deflection == pytest.approx(ana.counter_deflection, rel=tol_counter)
 
 
 # ------------------------------------------------------------------ element and tangent

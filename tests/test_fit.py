@@ -25,7 +25,7 @@ from tire2d_core import ConvergenceError, preset, solve
 from tire2d_core.errors import Cancelled, FitError
 from tire2d_core.studies.fit import fit, synthetic_measurements
 from tire2d_core.studies.fit_problem import PressureModel
-from tire2d_core.studies.measurements import Measurements
+from tire2d_core.studies.measurements import Measurements, read_measurements
 from tire2d_core.studies.sensitivity import solve_at_deflection
 
 TRUE = preset("thesis-2bar").replace(EI=9.0, GA=1100.0, K_rT=1.4e5)
@@ -313,10 +313,15 @@ def test_cli_json(tmp_path, noisy):
     assert {"params", "stderr", "rms_load_N", "params_by_pressure", "ci95", "warnings"} <= set(data)
     assert set(data["stderr"]) == {"EI", "GA", "K_rT"}
     assert data["params"]["P"] == 1e5 and data["params"]["EA"] == 1e7
-    api = fit(noisy, ["EI", "GA", "K_rT"])
+    # The CLI is the API on the data of the file: measured identical (JSON keeps every bit of a
+    # float); 1e-12 leaves room for round-off only. (Against the in-memory data, which the CSV
+    # rounds to 10 digits, the fits differ by up to 7e-8: least squares stops on ftol 1e-8.)
+    api = fit(read_measurements(f), ["EI", "GA", "K_rT"], start=preset("thesis-2bar"))
     for name in ("EI", "GA", "K_rT"):
-        assert data["params"][name] == pytest.approx(api.values[name], rel=1e-3)
-    assert data["rms_load_N"] == pytest.approx(api.rms_load_N, rel=1e-2)
+        assert data["params"][name] == pytest.approx(api.values[name], rel=1e-12)
+        assert data["stderr"][name] == pytest.approx(api.stderr[name], rel=1e-12)
+        assert data["ci95"][name] == pytest.approx(api.ci95[name], rel=1e-12)
+    assert data["rms_load_N"] == pytest.approx(api.rms_load_N, rel=1e-12)
 
 
 def test_cli_table_and_params_file(tmp_path, noisy):

@@ -57,21 +57,21 @@ def test_solve_at_deflection_and_counter_deflection_invert_the_solver():
 
 @pytest.mark.parametrize("name", ["EI", "GA", "K_theta", "P", "R"])
 def test_sensitivities_agree_with_finite_differences(name):
-    """The central difference in ln p (step 1e-3) against a direct 2 % change."""
+    """The central difference in ln p (step 1e-3) against an independent central difference
+    of ±2 % (its O(0.02²) truncation: measured differences ≤ 7e-6, 3.0e-5 for K_theta and
+    9.1e-5 for R at a counter-deflection, on sensitivities of 0.002–1.4; tolerance 2e-4)."""
     p = preset("thesis-2bar")
     D = 0.02
     s = normalized_sensitivities(p, D, names=(name,))[0]
-    f0 = solve_at_deflection(p, D).load
-    q = p.replace(**{name: getattr(p, name) * 1.02})
-    f1 = solve_at_deflection(q, D).load
-    direct = math.log(f1 / f0) / math.log(1.02)
-    assert s.load_at_deflection == pytest.approx(direct, rel=2e-2, abs=2e-3)
+    up = p.replace(**{name: getattr(p, name) * 1.02})
+    down = p.replace(**{name: getattr(p, name) / 1.02})
+    step = 2 * math.log(1.02)
+    direct = math.log(solve_at_deflection(up, D).load / solve_at_deflection(down, D).load) / step
+    assert s.load_at_deflection == pytest.approx(direct, rel=0, abs=2e-4)
     c0 = solve_at_deflection(p, D).counter_deflection
-    g1 = solve_at_counter_deflection(q, c0).load
-    g0 = solve_at_counter_deflection(p, c0).load
-    assert s.load_at_counter_deflection == pytest.approx(
-        math.log(g1 / g0) / math.log(1.02), rel=2e-2, abs=2e-3
-    )
+    g1 = solve_at_counter_deflection(up, c0).load
+    g0 = solve_at_counter_deflection(down, c0).load
+    assert s.load_at_counter_deflection == pytest.approx(math.log(g1 / g0) / step, rel=0, abs=2e-4)
 
 
 def test_zero_base_value_has_zero_sensitivity_and_bounds_use_one_sided_steps():

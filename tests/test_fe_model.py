@@ -273,12 +273,21 @@ def test_cancel_stops_the_computation():
         fe_load_curve(preset("thesis-2bar"), n_points=5, cancel=ev)
 
 
-def test_contact_pressure_integrates_to_the_load():
-    p = preset("non-pneumatic")
-    fe = fe_solve(p, 0.02, n_elements=360)
-    w = np.full(fe.theta.size, np.pi / 360)
-    w[[0, -1]] *= 0.5
-    assert 2 * np.sum(fe.pressure * p.b * fe.r_inf * w) == pytest.approx(fe.load, rel=1e-12)
+@pytest.mark.parametrize(
+    "name, tol",  # measured at c1bf09b: 2.8e-5, 6.7e-5, 1.8e-4 (O(h²): 1.1e-4 … 6.9e-4 at 180)
+    [("non-pneumatic", 6e-5), ("thesis-0bar", 1.4e-4), ("thesis-2bar", 4e-4)],
+)
+def test_linear_contact_pressure_is_the_analytical_one(name, tol):
+    """The FE's contact pressure (from its contact forces) against the analytical linear
+    solution's q_g at the same θ, over the inner 80 % of the patch (the edge node carries a
+    partial share), relative to the peak: twice the difference measured at 360 elements."""
+    p = preset(name)
+    ana = solve(p, 10.0, corrected=False, n_theta=721)
+    fe = fe_solve(p, ana.deflection, linear=True, n_elements=360)
+    inner = fe.theta < 0.8 * np.radians(10.0)
+    q = np.interp(fe.theta[inner], ana.fields.theta, ana.fields.pressure)
+    assert np.max(np.abs(fe.pressure[inner] - q)) < tol * np.max(ana.fields.pressure)
+    assert np.all(fe.pressure[~fe.in_contact] == 0.0)
 
 
 @pytest.mark.parametrize(

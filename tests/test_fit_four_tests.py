@@ -2,11 +2,12 @@
 and torsion (torque vs rotation) data — round trips for each new data kind, the model's own
 inflation formula, the implied F_p, identifiability and bad combinations.
 
-Synthetic tests come from known parameters through independent formulas: the expansion from
-the kernel's inflated ring (R_i − R of ``loaded_ring``), the torque from (2.1.22) written out
-here. Tolerances: noise-free data are recovered to 1e-4 (the load spline's 5e-5 allows it);
-with 1 % noise each value lies within 3 standard errors of the truth and within a relative
-bound stated per test (a little above 3 standard errors of that design).
+Synthetic tests come from known parameters: the expansion from the kernel's inflated ring
+(R_i − R of ``loaded_ring``; checked against (2.4.3) written out here and the FE's inflated
+ring), the torque from (2.1.22) written out here. Tolerances: noise-free data are recovered
+to 1e-4 (the load spline's 5e-5 allows it); with 1 % noise each value lies within 3 standard
+errors of the truth and within a relative bound stated per test (a little above 3 standard
+errors of that design).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import pytest
 
 from tire2d_core import preset
 from tire2d_core.errors import FitError
+from tire2d_core.fe import solve as fes
 from tire2d_core.model.ring import loaded_ring
 from tire2d_core.studies.fit import fit, synthetic_measurements
 from tire2d_core.studies.fit_inflation_torsion import synthetic_inflation, synthetic_torsion
@@ -69,14 +71,21 @@ def torque(P: float, psi: float) -> float:
     return 2.0 * math.pi * TRUE.R**2 * k_theta(P) * TRUE.R * psi
 
 
-def test_the_inflation_model_is_the_kernels_inflated_ring():
-    """The expansion the fit compares is R_i − R of the ring the loaded problem is solved
-    on (model notes §6), at each pressure, for a design with pre-tension."""
+def test_the_inflation_model_is_2_4_3_and_the_kernels_inflated_ring():
+    """The expansion the fit compares: (2.4.3) written out here (the hoop force R(P b − F_p)
+    stretches the belt by N/EA), equal to R_i − R of the ring the loaded problem is solved on
+    (model notes §6), and checked independently against the geometrically exact FE's
+    inflated ring (its equilibrium, not this formula), which differs by the geometric terms
+    O(u_r0/R): measured 0.75–0.87 u_r0/R at 1–3 bar; allowed 2 u_r0/R."""
     t = TRUE.replace(F_p=3000.0)
     data = synthetic_inflation(t, INFLATION_PRESSURES)
     for P, u in zip(data.pressure, data.expansion, strict=True):
-        ring = loaded_ring(t.replace(P=float(P)))
-        assert u == pytest.approx(ring.R_i - t.R, rel=1e-12)
+        hoop = t.R * (P * t.b - t.F_p)  # N, membrane equilibrium of the ring
+        assert u == pytest.approx(t.R * hoop / t.EA, rel=1e-12)
+        tp = t.replace(P=float(P))
+        assert u == pytest.approx(loaded_ring(tp).R_i - t.R, rel=1e-12)
+        fe_u = fes._build(tp, False, 90).r_inf - t.R
+        assert abs(fe_u / u - 1) < 2 * u / t.R, (P, fe_u / u - 1)
 
 
 def test_synthetic_torsion_is_2_1_22():

@@ -9,7 +9,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -221,31 +220,57 @@ def _sweep_cmd(out: Path, n: int, chunk: int) -> list[str]:
     ]
 
 
-def _wait_for_chunks(parts: Path, proc: subprocess.Popen, count: int) -> list[Path]:
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        done = sorted(parts.glob("chunk-*.parquet"))
-        if len(done) >= count:
-            return done
-        assert proc.poll() is None, proc.communicate()
-        time.sleep(0.02)
-    raise AssertionError("the sweep wrote no chunks")
+# ``tire2d sweep`` with a pause at a fixed point: after its PAUSE_AFTER-th chunk is written it
+# says "paused" on stdout and waits for a signal (the test's SIGKILL or SIGINT), so what is on
+# disk when the signal comes does not depend on how fast the machine is.
+_PAUSING_SWEEP = """
+import os, signal, sys
+from tire2d_core.cli import main
+from tire2d_core.studies import sweep_store
+
+write_chunk = sweep_store.ChunkStore.write_chunk
+count = [0]
+
+def write_then_pause(self, k, table):
+    write_chunk(self, k, table)
+    count[0] += 1
+    if count[0] == PAUSE_AFTER:
+        os.write(1, b"paused\\n")
+        signal.pause()
+
+sweep_store.ChunkStore.write_chunk = write_then_pause
+raise SystemExit(main(sys.argv[1:]))
+"""
+
+
+def _paused_sweep(out: Path, n: int, chunk: int, pause_after: int) -> subprocess.Popen:
+    """The sweep of :func:`_sweep_cmd`, returned once it has paused after ``pause_after``
+    chunks (waiting on its stdout, not on time)."""
+    code = _PAUSING_SWEEP.replace("PAUSE_AFTER", str(pause_after))
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, *_sweep_cmd(out, n, chunk)[3:]],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    for line in proc.stdout:
+        if line.strip() == "paused":
+            return proc
+    proc.wait(timeout=60)
+    raise AssertionError(f"the sweep ended before pausing: {proc.stderr.read()}")
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
 def test_interrupted_run_resumes_computing_only_the_missing_chunks(tmp_path, sig):
-    """A real ``tire2d sweep`` process stopped mid-sweep (killed, or Ctrl-C); the same
-    command then computes only the chunks that were not finished."""
+    """A real ``tire2d sweep`` process stopped mid-sweep (killed, or Ctrl-C) after its third
+    chunk; the same command then computes only the chunks that were not finished."""
     out = tmp_path / "s.parquet"
     parts = parts_dir_for(out)
     n, chunk = 40, 2
-    proc = subprocess.Popen(
-        _sweep_cmd(out, n, chunk), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-    )
+    proc = _paused_sweep(out, n, chunk, pause_after=3)
     try:
-        _wait_for_chunks(parts, proc, 3)
-    finally:
         proc.send_signal(sig)
+    finally:
         _, err = proc.communicate(timeout=60)
     if sig == signal.SIGINT:
         assert proc.returncode == 130
@@ -253,12 +278,16 @@ def test_interrupted_run_resumes_computing_only_the_missing_chunks(tmp_path, sig
     else:
         assert proc.returncode == -signal.SIGKILL
     assert not out.exists()
-    done = {int(p.stem.split("-")[1]): p.stat().st_mtime_ns for p in parts.glob("chunk-*.parquet")}
-    assert 3 <= len(done) < n // chunk
-    again = subprocess.run(_sweep_cmd(out, n, chunk), capture_output=True, text=True, timeout=240)
+    kept = {p.name: p.stat().st_mtime_ns for p in parts.glob("chunk-*.parquet")}
+    assert sorted(kept) == [f"chunk-{k:06d}.parquet" for k in (0, 1, 2)]
+    assert not list(parts.glob(".*.tmp-*"))  # written by rename: no partial chunk
+    again = subprocess.run(
+        [*_sweep_cmd(out, n, chunk), "--keep-parts"], capture_output=True, text=True, timeout=240
+    )
     assert again.returncode == 0, again.stderr
-    assert f"{len(done)} already done" in again.stdout
-    assert f"resuming, {len(done)} of {n // chunk} chunks already done" in again.stderr
+    assert f"computed {n // chunk - 3} of {n // chunk} chunks (3 already done)" in again.stdout
+    assert {name: (parts / name).stat().st_mtime_ns for name in kept} == kept  # not rewritten
+    assert f"resuming, 3 of {n // chunk} chunks already done" in again.stderr
     t = table(out)
     assert t["design"] == list(range(n))
     fresh = tmp_path / "fresh.parquet"
@@ -400,37 +429,59 @@ def test_local_process_pool_matches_serial(tmp_path):
     rep = run_sweep(designs, b, FAST, chunk_size=3, jobs=2, progress=False)
     assert rep.executor == "processes:2"
     assert same_rows(table(a), table(b))
-    assert os.cpu_count()
 
 
-def test_local_pool_survives_a_killed_worker_process(tmp_path):
+def test_local_pool_survives_a_killed_worker_process(tmp_path, monkeypatch):
     """SIGKILL one of the pool's processes mid-sweep: the pool is replaced, the chunks it held
-    are computed again, and the output equals the serial run."""
+    are computed again, and the output equals the serial run.
+
+    The kill happens at a fixed point: the sweep's writer (in the parent, which also submits
+    the chunks) is held after writing its first chunk, so at most 2 × jobs = 4 of the 12
+    chunks have been submitted and the death of a worker must break the pool exactly once."""
     import threading
 
     import psutil
 
+    from tire2d_core.studies import sweep_store
+
     designs = DesignTable.from_spec({**SPEC, "n": 24})
     ref, out = tmp_path / "ref.parquet", tmp_path / "pool.parquet"
     run_sweep(designs, ref, SweepSettings(), chunk_size=2, jobs=1, progress=False)
+    first_written, killed = threading.Event(), threading.Event()
+    write_chunk = sweep_store.ChunkStore.write_chunk
+
+    def write_then_hold(self, k, table):
+        write_chunk(self, k, table)
+        if not first_written.is_set():
+            first_written.set()
+            assert killed.wait(timeout=120)
+
+    monkeypatch.setattr(sweep_store.ChunkStore, "write_chunk", write_then_hold)
     result: dict = {}
-    worker = threading.Thread(
-        target=lambda: result.update(
-            rep=run_sweep(designs, out, SweepSettings(), chunk_size=2, jobs=2, progress=False)
-        )
-    )
+
+    def sweep() -> None:
+        try:
+            result["rep"] = run_sweep(
+                designs, out, SweepSettings(), chunk_size=2, jobs=2, progress=False
+            )
+        except BaseException as e:  # shown by the assertion below
+            result["error"] = e
+
+    worker = threading.Thread(target=sweep)
     worker.start()
-    parts = parts_dir_for(out)
-    deadline = time.monotonic() + 120
-    while not list(parts.glob("chunk-*.parquet")) and time.monotonic() < deadline:
-        time.sleep(0.01)
-    children = [
-        c for c in psutil.Process().children() if "spawn_main" in " ".join(c.cmdline())
-    ]  # the pool's workers, not its tracker
-    assert worker.is_alive() and children
-    os.kill(children[0].pid, signal.SIGKILL)
+    try:
+        assert first_written.wait(timeout=120), result
+        children = [
+            c for c in psutil.Process().children() if "spawn_main" in " ".join(c.cmdline())
+        ]  # the pool's workers, not its tracker
+        assert len(children) == 2
+        assert len(list(parts_dir_for(out).glob("chunk-*.parquet"))) == 1
+        os.kill(children[0].pid, signal.SIGKILL)
+    finally:
+        killed.set()
     worker.join(timeout=180)
     assert not worker.is_alive()
+    assert "error" not in result, result
     rep = result["rep"]
     assert rep.executor == "processes:2" and rep.pool_restarts == 1
     assert sorted(rep.computed_chunks) == list(range(12))  # each chunk written once

@@ -97,14 +97,25 @@ def test_fig_2_2_reference_sidewall_L90_W20_tension_much_stiffer_than_compressio
 
 
 def test_eq_2_1_9_bilinear_fit_reference_sidewall_L90_W20_at_2bar():
+    """The default characterization (401 equally spaced samples from 1.5 × the half-circle
+    displacement to half the slack, F_p pinned at (2.1.7)'s 8125 N/m) against the same fit
+    done here: samples from (2.1.5) solved with mpmath, and the least squares in closed form
+    (with F_p fixed the two sides decouple: K = Σ Δ (F − F_p) / Σ Δ² over each side).
+    Measured agreement 4e-15; K_r^T = 972.4 kPa, K_r^C = 307.6 kPa."""
     c = sw.characterize_sidewall(P_2BAR)
-    lo, hi = sw.default_displacement_range()
-    assert lo == pytest.approx(1.5 * sw.half_circle_displacement(), rel=1e-15)
-    assert hi == pytest.approx(0.5 * sw.membrane_displacement_range()[1], rel=1e-15)
-    # regression values of the default characterization (401 samples, F_p pinned)
-    assert c.fit.F_p == pytest.approx(8125.0, rel=1e-14)
-    assert c.fit.K_rT == pytest.approx(9.72394928e5, rel=1e-8)
-    assert c.fit.K_rC == pytest.approx(3.07629831e5, rel=1e-8)
+    R0 = (L0**2 + 4 * W0**2) / (8 * W0)  # (2.1.2)
+    s0 = R0 * 2 * math.acos((L0**2 - 4 * W0**2) / (L0**2 + 4 * W0**2))
+    lo, hi = 1.5 * (2 * s0 / math.pi - L0), 0.5 * (s0 - L0)
+    assert sw.default_displacement_range() == pytest.approx((lo, hi), rel=1e-14)
+    d = np.linspace(lo, hi, 401)
+    W1 = np.array([float(_mp_solve_2_1_5(x)) for x in d])
+    F = P_2BAR * ((L0 + d) ** 2 - 4 * W1**2) / (8 * W1)  # (2.1.6)-(2.1.7)
+    F_p = P_2BAR * (L0**2 - 4 * W0**2) / (8 * W0)
+    assert F_p == 8125.0 and c.fit.F_p == pytest.approx(F_p, rel=1e-14)
+    side = {"T": d > 0, "C": d < 0}
+    K = {k: np.sum(d[m] * (F[m] - F_p)) / np.sum(d[m] ** 2) for k, m in side.items()}
+    assert c.fit.K_rT == pytest.approx(K["T"], rel=1e-10)
+    assert c.fit.K_rC == pytest.approx(K["C"], rel=1e-10)
     # the bilinear law passes through the inflated state and brackets the curve's tangent
     assert c.fit.load(0.0) == pytest.approx(sw.membrane_radial_load(0.0, P_2BAR), rel=1e-14)
     assert c.fit.K_rC < 3.5513 * P_2BAR < c.fit.K_rT  # dF/dΔ at 0 = 3.5513 P

@@ -4,9 +4,10 @@ nonlinear finite-element model of the same 2-D tire (tire2d_core.fe).
 The thesis reports that the corrected load matches a nonlinear FE model of the
 non-pneumatic tire (Fig. 3.15) and, at 22.6 mm, that P* with N(θ_L) = 0 gives the FE load
 precisely (Fig. 3.17).  For the inflated tire the FE is run with the springs as entered and
-with the membrane sidewall of thesis 2.1 (issue 13).  Where the thesis claims agreement the
-tolerance is stated; elsewhere the tests pin down what the FE finds (docs/fe.md, "Findings"),
-so a change to either model that moves these numbers is noticed.
+with the membrane sidewall of thesis 2.1 (issue 13).  Where the thesis claims agreement, the
+test says what it claims and pins what is achieved; elsewhere the tests pin down what the FE
+finds (docs/fe.md, "Findings"), so a change to either model that moves these numbers is
+noticed.
 """
 
 from __future__ import annotations
@@ -31,47 +32,50 @@ def _rel(a: float, ref: float) -> float:
     return a / ref - 1.0
 
 
-def test_non_pneumatic_correction_matches_fe_where_the_thesis_says(rows):
-    """Figs. 3.15/3.17: up to θ_L = 10° (D = 22.6 mm) the corrected load is within 3 % of
-    the nonlinear FE, and far closer than the linear solution."""
-    for r in rows["non-pneumatic"][:2]:
-        assert abs(_rel(r.load_corrected, r.load_fe)) < 0.03
-        assert abs(r.load_corrected - r.load_fe) < 0.25 * abs(r.load_linear - r.load_fe)
-    fig_3_17 = rows["non-pneumatic"][1]
-    assert fig_3_17.deflection == pytest.approx(22.6e-3, abs=0.05e-3)
+# Measured at c1bf09b with 180 elements (360 gives the same to 1e-3: these are the models'
+# differences, not the mesh's). Each finding is pinned to ±1 percentage point (±0.02 for the
+# ratios), so a change to either model that moves it by that much is noticed.
+PIN = 0.01
+
+
+def test_non_pneumatic_correction_against_fe_where_the_thesis_says_precisely(rows):
+    """Figs. 3.15/3.17: the corrected load "softens to match" the nonlinear FE and, at
+    D = 22.6 mm (θ_L = 10°), "precisely" matches it. Here it matches to 0.3 % at 5° and is
+    2.4 % below the FE at 22.6 mm: the thesis's "precisely" is not reproduced to better
+    than that (its evidence is a plot; its FE was Abaqus, ours the geometrically exact beam
+    of tire2d_core.fe). The linear solution is 7.7 % and 16 % high, 26 and 7 times farther
+    from the FE."""
+    r5, r10 = rows["non-pneumatic"][:2]
+    assert r10.deflection == pytest.approx(22.6e-3, abs=0.05e-3)
+    assert _rel(r5.load_corrected, r5.load_fe) == pytest.approx(-0.0029, abs=0.002)
+    assert _rel(r10.load_corrected, r10.load_fe) == pytest.approx(-0.024, abs=PIN)
+    assert _rel(r5.load_linear, r5.load_fe) == pytest.approx(0.077, abs=PIN)
+    assert _rel(r10.load_linear, r10.load_fe) == pytest.approx(0.163, abs=PIN)
 
 
 def test_non_pneumatic_correction_underestimates_at_large_angles(rows):
     """Finding: the corrected load falls increasingly below the FE beyond 10°
-    (≈ −6 % at 15°, ≈ −12 % at 20°), the linear one lies above it (+26 %, +37 %)."""
+    (−6.4 % at 15°, −12.4 % at 20°), the linear one lies above it (+26 %, +37 %)."""
     r15, r20 = rows["non-pneumatic"][2:]
-    assert -0.09 < _rel(r15.load_corrected, r15.load_fe) < -0.04
-    assert -0.16 < _rel(r20.load_corrected, r20.load_fe) < -0.09
-    assert _rel(r20.load_linear, r20.load_fe) > 0.3
+    assert _rel(r15.load_corrected, r15.load_fe) == pytest.approx(-0.064, abs=PIN)
+    assert _rel(r20.load_corrected, r20.load_fe) == pytest.approx(-0.1245, abs=PIN)
+    assert _rel(r15.load_linear, r15.load_fe) == pytest.approx(0.260, abs=PIN)
+    assert _rel(r20.load_linear, r20.load_fe) == pytest.approx(0.370, abs=PIN)
 
 
 def test_counter_deflection_is_overestimated_by_both_analytical_forms(rows):
     """Finding: the counter-deflection is not corrected by P* (the displacements are those
     of the P* structural solution, which equal the linear ones to 1e-3), and it is larger
-    than the FE's: +9 % at 5° to +42 % at 20° for the non-pneumatic tire."""
-    for r in rows["non-pneumatic"]:
+    than the FE's: +8.9 %, +19 %, +30 %, +42 % at 5–20° for the non-pneumatic tire."""
+    for r, measured in zip(rows["non-pneumatic"], (0.089, 0.187, 0.295, 0.417), strict=True):
         assert r.counter_corrected == pytest.approx(r.counter_linear, rel=2e-3)
-    assert (
-        0.05
-        < _rel(rows["non-pneumatic"][0].counter_corrected, rows["non-pneumatic"][0].counter_fe)
-        < 0.15
-    )
-    assert (
-        _rel(rows["non-pneumatic"][-1].counter_corrected, rows["non-pneumatic"][-1].counter_fe)
-        > 0.3
-    )
+        assert _rel(r.counter_corrected, r.counter_fe) == pytest.approx(measured, abs=PIN)
 
 
 def test_deflated_tire_correction_good_at_small_angles_only(rows):
-    """thesis-0bar: within 2 % at 5°, 10–25 % below the FE at 20°."""
-    r5, r20 = rows["thesis-0bar"][0], rows["thesis-0bar"][-1]
-    assert abs(_rel(r5.load_corrected, r5.load_fe)) < 0.02
-    assert -0.25 < _rel(r20.load_corrected, r20.load_fe) < -0.10
+    """thesis-0bar: 1.3 % below the FE at 5°, 6.0 % at 10°, 19 % at 20°."""
+    for r, measured in zip(rows["thesis-0bar"], (-0.0129, -0.060, -0.124, -0.192), strict=True):
+        assert _rel(r.load_corrected, r.load_fe) == pytest.approx(measured, abs=PIN)
 
 
 def test_inflated_tire_springs_as_entered_carry_no_membrane_load(rows):

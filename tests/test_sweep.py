@@ -360,6 +360,23 @@ def test_cli_bad_input_exit_2_one_line(tmp_path, capsys, args, needle):
     assert err.count("\n") == 1 and "Traceback" not in err
 
 
+@pytest.mark.parametrize("kind", ["missing", "file"])
+def test_cli_out_in_a_directory_that_is_not_there(tmp_path, capsys, kind):
+    """--out in a directory that does not exist (or is a file): one line naming the path and
+    the fix, exit 2, nothing written."""
+    parent = tmp_path / "no" / "such"
+    if kind == "file":
+        parent = tmp_path / "a-file"
+        parent.write_text("")
+    out = parent / "o.parquet"
+    code = main(["sweep", "--n", "4", "--range", "EI=1:5", "--out", str(out), "--jobs", "1"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+    what = "does not exist" if kind == "missing" else "is not a directory"
+    assert f"output {out}: {parent} {what}; create the directory first" in err, err
+    assert not (tmp_path / "no").exists()
+
+
 def test_cli_spec_file_and_flags_override(tmp_path, capsys):
     spec = tmp_path / "spec.json"
     spec.write_text(

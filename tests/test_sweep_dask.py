@@ -198,3 +198,26 @@ def test_chunk_that_keeps_killing_workers_stops_the_sweep_with_a_message_then_re
     rep = run_sweep(designs, out, SweepSettings(), chunk_size=4, jobs=1, progress=False)
     assert 3 in rep.computed_chunks and rep.skipped_chunks == len(kept)
     assert same(rows(out), serial)
+
+
+def test_unreachable_scheduler_is_one_line(tmp_path, capsys, monkeypatch):
+    """``tire2d sweep --scheduler`` to an address where nothing listens (a closed port on
+    127.0.0.1): exit 2 and one line naming the address, after the connect timeout (20 s,
+    shortened here to 2 s), and nothing written."""
+    import socket
+
+    import tire2d_core.studies.sweep as sweep_module
+    from tire2d_core.cli import main
+
+    with socket.socket() as s:  # a port that was free a moment ago and has no listener
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    monkeypatch.setattr(sweep_module, "_SCHEDULER_TIMEOUT", "2s")
+    out = tmp_path / "o.parquet"
+    address = f"tcp://127.0.0.1:{port}"
+    args = ["sweep", "--n", "4", "--range", "EI=1:5", "--out", str(out), "--scheduler", address]
+    assert main([*args, "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    assert f"cannot reach the Dask scheduler at {address}" in err
+    assert not out.exists()

@@ -137,3 +137,27 @@ def test_cli_design_timeout(tmp_path, capsys, hanging):
     code = main([*args, "--design-timeout", "-1", "--restart"])
     err = capsys.readouterr().err
     assert code == 2 and "--design-timeout -1" in err and len(err.strip().splitlines()) == 1
+
+
+def test_cli_design_timeout_0_is_no_limit(tmp_path, capsys, monkeypatch):
+    """--design-timeout 0 means no limit (None in the settings, not a 0 s limit that would
+    stop every design), and the sweep runs as without the option."""
+    import tire2d_core.studies.sweep as sweep_module
+
+    seen = []
+    real = sweep_module.run_sweep
+
+    def run_sweep_spy(designs, out, settings, **kw):
+        seen.append(settings.design_timeout_s)
+        return real(designs, out, settings, **kw)
+
+    monkeypatch.setattr(sweep_module, "run_sweep", run_sweep_spy)
+    csv = tmp_path / "d.csv"
+    csv.write_text("GA\n800\n1100\n")
+    out = tmp_path / "o.parquet"
+    args = ["sweep", "--designs", str(csv), "--out", str(out), "--jobs", "1", "--no-progress"]
+    args += ["--curve-deg", "1", "4", "8", "12", "16", "20"]
+    assert main([*args, "--design-timeout", "0"]) == 0, capsys.readouterr().err
+    assert pq.read_table(out).column("status").to_pylist() == ["ok", "ok"]
+    assert main([*args, "--restart"]) == 0
+    assert seen == [None, so.DEFAULT_DESIGN_TIMEOUT_S]

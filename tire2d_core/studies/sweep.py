@@ -59,6 +59,8 @@ __all__ = [
     "parts_dir_for",
 ]
 
+_SCHEDULER_TIMEOUT = "20s"  # connecting to a given Dask scheduler, then an error
+
 #: Input columns, in :func:`parameter_specs` order.
 PARAM_NAMES: tuple[str, ...] = tuple(s.name for s in parameter_specs())
 #: Designs per chunk (about 10 s of work for one core at ~50 designs/s).
@@ -484,7 +486,7 @@ def _dask_client(client: Any, scheduler: str | None, workers: int | None):
         ) from None
     if scheduler is not None:
         try:
-            c = Client(scheduler, timeout="20s")
+            c = Client(scheduler, timeout=_SCHEDULER_TIMEOUT)
         except (OSError, TimeoutError) as e:
             raise SweepError(f"cannot reach the Dask scheduler at {scheduler} ({e})") from None
         with c:
@@ -607,7 +609,11 @@ def _check_arguments(
         raise InputError(f"jobs = {jobs!r} must be a positive integer")
     out = Path(out)
     if not out.parent.is_dir():
-        raise SweepError(f"{out.parent} is not a directory")
+        what = "is not a directory" if out.parent.exists() else "does not exist"
+        raise SweepError(
+            f"output {out}: {out.parent} {what}; create the directory first, or write into "
+            "an existing one"
+        )
     return out, _Executor(jobs, scheduler, workers, client)
 
 

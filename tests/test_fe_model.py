@@ -138,12 +138,15 @@ def test_reissner_law_makes_the_inflated_belt_unstable_centre_line_law_does_not(
     assert _min_eig_inflated("reissner") < 0.0
 
 
-@pytest.mark.parametrize("name", ["thesis-0bar", "non-pneumatic"])
-def test_both_laws_share_the_linear_limit(name):
+@pytest.mark.parametrize(
+    "name, tol",  # measured: 4.4e-4, 1.2e-4; tolerance twice that, rounded up
+    [("thesis-0bar", 9e-4), ("non-pneumatic", 2.5e-4)],
+)
+def test_both_laws_share_the_linear_limit(name, tol):
     p = preset(name)
     a = fe_solve(p, 2e-5, n_elements=180)
     b = fe_solve(p, 2e-5, n_elements=180, beam_law="reissner")
-    assert b.load == pytest.approx(a.load, rel=2e-3)
+    assert b.load == pytest.approx(a.load, rel=tol)
 
 
 def test_inflated_state_is_in_equilibrium_at_the_thesis_radius():

@@ -94,8 +94,9 @@ def test_lines_with_only_a_deflection_or_only_a_counter_deflection():
     c = np.where(odd, full.counter_deflection, np.nan)
     data = Measurements.from_arrays(full.pressure, D, full.load, c)
     r = fit(data, ["EI", "GA", "K_rT"], start=preset("thesis-2bar"))
-    for name in ("EI", "GA", "K_rT"):
-        assert r.values[name] == pytest.approx(getattr(TRUE, name), rel=1e-3)
+    # measured: EI 1.3e-7, GA 7.6e-8, K_rT 2.0e-6; tolerances twice that, rounded up
+    for name, tol in (("EI", 3e-7), ("GA", 2e-7), ("K_rT", 5e-6)):
+        assert r.values[name] == pytest.approx(getattr(TRUE, name), rel=tol)
     assert np.isnan(r.residual_load[odd]).all() and np.isfinite(r.residual_load[~odd]).all()
     assert np.isnan(r.residual_counter_deflection[~odd]).all()
 

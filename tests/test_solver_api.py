@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -155,3 +157,21 @@ def test_scalars_are_json_ready():
 
     s = solve(preset("thesis-2bar"), 10.0).scalars()
     assert json.loads(json.dumps(s))["regions"] == "contact,compression,tension"
+
+
+@pytest.mark.parametrize("load", [0.0, -12.5])
+def test_a_corrected_load_that_is_not_positive_is_flagged(load):
+    """The warning for a P*-corrected load ≤ 0 (F = F_s + (P − P*)A of (3.5.6) with P* far
+    above P). No design found in the allowed box reaches it (about 4000 random designs at
+    θ_L 0.5–30°, and the corners of the stiffness box: the smallest corrected load found was
+    0.34 N, at F_p = P·b with EI, GA and the springs at their minima), so the check is fed a
+    solved design with its load replaced."""
+    from tire2d_core.model import solver
+
+    sol = solve(preset("thesis-2bar"), 10.0)
+    assert not any("not positive" in w for w in solver._warnings(sol, p_min=1.0))
+    bad = solver._warnings(dataclasses.replace(sol, load=load), p_min=1.0)
+    assert bad == (
+        f"the corrected load is not positive (F = {load:.4g} N): the P* correction of thesis "
+        "section 2.6 is outside its range here; compare the linear solution",
+    )

@@ -4,7 +4,8 @@ The sweep reads its outputs off a 20-point curve by spline interpolation in θ_L
 compared with the solver run exactly where the output is defined: the load at a deflection
 from ``solve_at_deflection`` (Brent's method on D(θ_L)), the values at the reference load
 from a root of F(θ_L) = F_ref, and the stiffness from a central difference of exact solves
-(step 1e-3°, so its own error is ~1e-7). Tolerances are the documented ones.
+(step 1e-3°, so its own error is ~1e-7). Tolerances are twice the measured errors
+(docs/sweep.md states both).
 """
 
 from __future__ import annotations
@@ -61,7 +62,9 @@ def test_interpolated_outputs_match_exact_solves(p):
         first = any(f"D = {d:g} m falls in the first interval" in n for n in notes)
         exact = solve_at_deflection(p, d)
         assert first == (exact.theta_L_deg < SETTINGS.curve_deg[1])
-        assert out[name] == pytest.approx(exact.load, rel=1e-2 if first else 5e-4)
+        # measured over these designs: 5.1e-3 in the first interval, 4.8e-5 elsewhere;
+        # tolerances about twice that
+        assert out[name] == pytest.approx(exact.load, rel=1e-2 if first else 1e-4)
         checked += 1
     f = SETTINGS.load_N
     if math.isnan(out["stiffness_N_per_m_at_F_2000N"]):
@@ -73,14 +76,16 @@ def test_interpolated_outputs_match_exact_solves(p):
         h = 1e-3
         lo, hi = solve(p, t - h, n_theta=3), solve(p, t + h, n_theta=3)
         stiffness = (hi.load - lo.load) / (hi.deflection - lo.deflection)
-        assert out["stiffness_N_per_m_at_F_2000N"] == pytest.approx(stiffness, rel=1e-3)
-        assert out["theta_L_deg_at_F_2000N"] == pytest.approx(t, rel=1e-4)
-        assert out["deflection_m_at_F_2000N"] == pytest.approx(s.deflection, rel=1e-4)
+        # measured over these designs: stiffness 1.4e-4, θ_L and contact length 2.3e-6,
+        # deflection, counter-deflection and P* 3.4e-5; each tolerance twice that, rounded up
+        assert out["stiffness_N_per_m_at_F_2000N"] == pytest.approx(stiffness, rel=3e-4)
+        assert out["theta_L_deg_at_F_2000N"] == pytest.approx(t, rel=5e-6)
+        assert out["deflection_m_at_F_2000N"] == pytest.approx(s.deflection, rel=7e-5)
         assert out["counter_deflection_m_at_F_2000N"] == pytest.approx(
-            s.counter_deflection, rel=1e-4
+            s.counter_deflection, rel=7e-5
         )
-        assert out["contact_length_m_at_F_2000N"] == pytest.approx(s.contact_length, rel=1e-4)
-        assert out["p_star_Pa_at_F_2000N"] == pytest.approx(s.p_star, rel=1e-4)
+        assert out["contact_length_m_at_F_2000N"] == pytest.approx(s.contact_length, rel=5e-6)
+        assert out["p_star_Pa_at_F_2000N"] == pytest.approx(s.p_star, rel=7e-5)
         checked += 1
     assert checked >= 2
     top = solve(p, SETTINGS.curve_deg[-1], n_theta=3)

@@ -78,35 +78,54 @@ def test_deflated_tire_correction_good_at_small_angles_only(rows):
         assert _rel(r.load_corrected, r.load_fe) == pytest.approx(measured, abs=PIN)
 
 
+# thesis-2bar at 5, 10, 15, 20°, measured at b77a373 (180 elements), as ratios to the
+# analytical corrected solution: FE with the springs (load, counter-deflection, contact length),
+# FE with one / two membrane sidewalls (load, counter-deflection). Pinned to ±PIN_RATIO, the
+# ratios above 4 (springs' counter-deflection, FE load over the linear one) to ±2 %.
+PIN_RATIO = 0.02
+SPRINGS = {"load": (0.370, 0.348, 0.345, 0.353), "counter": (7.93, 7.14, 6.35, 5.59)}
+SPRINGS_OVER_LINEAR = (6.26, 5.63, 4.98, 4.33)
+SPRINGS_LENGTH = (0.368, 0.344, 0.341, 0.350)
+MEMBRANE_1 = {"load": (1.076, 0.989, 0.968, 0.993), "counter": (2.00, 1.87, 1.70, 1.50)}
+MEMBRANE_2 = {"load": (1.390, 1.302, 1.280, 1.305), "counter": (1.235, 1.215, 1.147, 1.051)}
+
+
 def test_inflated_tire_springs_as_entered_carry_no_membrane_load(rows):
     """Finding (thesis-2bar): in the 2-D model the pressure on the closed belt has no
     resultant, so the ground load reaches the rim only through the sidewall.  The Table 3.1
-    springs carry no membrane part (P − P*)·A: the FE with them carries about a third of the
-    corrected load at the same deflection, with a counter-deflection 6–8 times larger and a
-    much shorter patch."""
-    for r in rows["thesis-2bar"]:
-        assert 0.25 < r.load_fe / r.load_corrected < 0.45
-        assert r.load_fe > 3.0 * r.load_linear
-        assert r.counter_fe > 5.0 * r.counter_corrected
-        assert r.length_fe < 0.5 * r.length_corrected
+    springs carry no membrane part (P − P*)·A: the FE with them carries 34–37 % of the
+    corrected load at the same deflection (4.3–6.3 times the linear one), with a
+    counter-deflection 5.6–7.9 times larger and a patch 34–37 % as long."""
+    for i, r in enumerate(rows["thesis-2bar"]):
+        assert r.load_fe / r.load_corrected == pytest.approx(SPRINGS["load"][i], abs=PIN_RATIO)
+        assert r.counter_fe / r.counter_corrected == pytest.approx(
+            SPRINGS["counter"][i], rel=PIN_RATIO
+        )
+        assert r.length_fe / r.length_corrected == pytest.approx(SPRINGS_LENGTH[i], abs=PIN_RATIO)
+        assert r.load_fe / r.load_linear == pytest.approx(SPRINGS_OVER_LINEAR[i], rel=PIN_RATIO)
 
 
 def test_inflated_tire_membrane_sidewall_carries_the_membrane_load(rows):
     """Finding (issue 13): with the membrane sidewall of thesis 2.1 (the "non-linear
     inextensible membrane" of section 2.6, step 3) the FE carries the corrected load's
-    magnitude: one sidewall within 10 % of it at 5–20°, two sidewalls (the default) 20–45 %
-    above it; counter-deflections within a factor 2 of the analytical ones (springs: 6–8×), a
-    vertical stiffness in 150–300 N/mm (springs: about 64 N/mm)."""
+    magnitude: one sidewall within 8 % of it at 5–20°, two sidewalls (the default) 28–39 %
+    above it; counter-deflections 1.05–2.0 times the analytical ones (springs: 5.6–7.9×), a
+    vertical stiffness over 5–20° of 235 N/mm with two sidewalls, 178 N/mm with one
+    (springs: 64 N/mm; the analytical corrected load 184 N/mm). Ratios pinned to ±PIN_RATIO,
+    stiffnesses to ±2 %."""
     r2 = rows["thesis-2bar"]
-    for r in r2:
-        assert abs(r.load_membrane_1 / r.load_corrected - 1.0) < 0.10
-        assert 1.20 < r.load_membrane / r.load_corrected < 1.45
-        assert 1.0 < r.counter_membrane / r.counter_corrected < 1.35
-        assert r.counter_membrane < r.counter_membrane_1 < 2.1 * r.counter_corrected
+    for i, r in enumerate(r2):
+        for pinned, load, counter in (
+            (MEMBRANE_1, r.load_membrane_1, r.counter_membrane_1),
+            (MEMBRANE_2, r.load_membrane, r.counter_membrane),
+        ):
+            assert load / r.load_corrected == pytest.approx(pinned["load"][i], abs=PIN_RATIO)
+            assert counter / r.counter_corrected == pytest.approx(
+                pinned["counter"][i], abs=PIN_RATIO
+            )
     dD = (r2[-1].deflection - r2[0].deflection) * 1e3  # mm
-    for attr, lo, hi in (("load_membrane", 200, 270), ("load_membrane_1", 150, 210)):
-        k = (getattr(r2[-1], attr) - getattr(r2[0], attr)) / dD
-        assert lo < k < hi, (attr, k)
-    assert (r2[-1].load_fe - r2[0].load_fe) / dD < 80.0
+    for attr, measured in (("load_membrane", 234.7), ("load_membrane_1", 177.5), ("load_fe", 63.9)):
+        k = (getattr(r2[-1], attr) - getattr(r2[0], attr)) / dD  # N/mm
+        assert k == pytest.approx(measured, rel=0.02), attr
     # no membrane law at P = 0
     assert all(r.load_membrane != r.load_membrane for r in rows["non-pneumatic"])

@@ -101,7 +101,7 @@ def test_eq_2_1_9_bilinear_fit_reference_sidewall_L90_W20_at_2bar():
     displacement to half the slack, F_p pinned at (2.1.7)'s 8125 N/m) against the same fit
     done here: samples from (2.1.5) solved with mpmath, and the least squares in closed form
     (with F_p fixed the two sides decouple: K = Σ Δ (F − F_p) / Σ Δ² over each side).
-    Measured agreement 4e-15; K_r^T = 972.4 kPa, K_r^C = 307.6 kPa."""
+    Measured agreement 3.6e-15 (tested 1e-13); K_r^T = 972.4 kPa, K_r^C = 307.6 kPa."""
     c = sw.characterize_sidewall(P_2BAR)
     R0 = (L0**2 + 4 * W0**2) / (8 * W0)  # (2.1.2)
     s0 = R0 * 2 * math.acos((L0**2 - 4 * W0**2) / (L0**2 + 4 * W0**2))
@@ -114,8 +114,9 @@ def test_eq_2_1_9_bilinear_fit_reference_sidewall_L90_W20_at_2bar():
     assert F_p == 8125.0 and c.fit.F_p == pytest.approx(F_p, rel=1e-14)
     side = {"T": d > 0, "C": d < 0}
     K = {k: np.sum(d[m] * (F[m] - F_p)) / np.sum(d[m] ** 2) for k, m in side.items()}
-    assert c.fit.K_rT == pytest.approx(K["T"], rel=1e-10)
-    assert c.fit.K_rC == pytest.approx(K["C"], rel=1e-10)
+    # round-off level (measured 3.6e-15, 4.4e-16); 1e-13 leaves room for summation order
+    assert c.fit.K_rT == pytest.approx(K["T"], rel=1e-13)
+    assert c.fit.K_rC == pytest.approx(K["C"], rel=1e-13)
     # the bilinear law passes through the inflated state and brackets the curve's tangent
     assert c.fit.load(0.0) == pytest.approx(sw.membrane_radial_load(0.0, P_2BAR), rel=1e-14)
     assert c.fit.K_rC < 3.5513 * P_2BAR < c.fit.K_rT  # dF/dΔ at 0 = 3.5513 P

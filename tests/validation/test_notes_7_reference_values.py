@@ -172,17 +172,18 @@ def test_thesis_2_5_15_normal_force_RbP():
     """(2.5.14)–(2.5.15): the inflated belt's hoop force N = R b P = 11.9 kN for R = 326.3 mm,
     b = 182.9 mm, P = 2 bar. The kernel's own N (its series solution at the top of the tire,
     extrapolated to θ_L → 0 from 0.25° and 0.5°) is R_i b P on the inflated ring it is solved
-    on (notes §6): measured within 1.4e-6; 11.95 kN, u_r0/R = 0.12 % above the thesis's R b P.
-    The corrected N(θ_L) is that membrane force less the P* part."""
+    on (notes §6): measured within 1.4e-6 (tested 3e-6); 11.95 kN, u_r0/R = 0.12 % above the
+    thesis's R b P. The corrected N(θ_L) is that membrane force less the P* part (measured
+    2e-16, tested 1e-12)."""
     p = preset("thesis-2bar")
     assert (p.R, p.b, p.P) == (0.3263, 0.1829, 2e5)  # the thesis's inputs of (2.5.15)
     N_top = [solve(p, t, n_theta=181).fields.N[-1] for t in (0.25, 0.5)]
     N0 = 2 * N_top[0] - N_top[1]  # linear in θ_L as θ_L → 0
     R_i = solve(p, 0.5).R_i
-    assert N0 == pytest.approx(R_i * p.b * p.P, rel=1e-5)
+    assert N0 == pytest.approx(R_i * p.b * p.P, rel=3e-6)
     assert round(N0 / 1e3, 2) == 11.95
     sol = solve(p, 10.0)
-    assert sol.N_edge == pytest.approx(sol.R_i * p.b * (p.P - sol.p_star), rel=1e-9)
+    assert sol.N_edge == pytest.approx(sol.R_i * p.b * (p.P - sol.p_star), rel=1e-12)
 
 
 def test_notes_7_mean_contact_pressure_2_09_bar():

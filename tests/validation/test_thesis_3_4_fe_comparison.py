@@ -33,8 +33,9 @@ def _rel(a: float, ref: float) -> float:
 
 
 # Measured at c1bf09b with 180 elements (360 gives the same to 1e-3: these are the models'
-# differences, not the mesh's). Each finding is pinned to ±1 percentage point (±0.02 for the
-# ratios), so a change to either model that moves it by that much is noticed.
+# differences, not the mesh's). Each finding is pinned to ±1 percentage point (±0.01 on the
+# ratios; ±1 % on the ratios above 4 and on the stiffnesses), so a change to either model
+# that moves it by that much is noticed.
 PIN = 0.01
 
 
@@ -80,9 +81,8 @@ def test_deflated_tire_correction_good_at_small_angles_only(rows):
 
 # thesis-2bar at 5, 10, 15, 20°, measured at b77a373 (180 elements), as ratios to the
 # analytical corrected solution: FE with the springs (load, counter-deflection, contact length),
-# FE with one / two membrane sidewalls (load, counter-deflection). Pinned to ±PIN_RATIO, the
-# ratios above 4 (springs' counter-deflection, FE load over the linear one) to ±2 %.
-PIN_RATIO = 0.02
+# FE with one / two membrane sidewalls (load, counter-deflection). Pinned to ±PIN, the ratios
+# above 4 (springs' counter-deflection, FE load over the linear one) to ±1 %.
 SPRINGS = {"load": (0.370, 0.348, 0.345, 0.353), "counter": (7.93, 7.14, 6.35, 5.59)}
 SPRINGS_OVER_LINEAR = (6.26, 5.63, 4.98, 4.33)
 SPRINGS_LENGTH = (0.368, 0.344, 0.341, 0.350)
@@ -97,12 +97,10 @@ def test_inflated_tire_springs_as_entered_carry_no_membrane_load(rows):
     corrected load at the same deflection (4.3–6.3 times the linear one), with a
     counter-deflection 5.6–7.9 times larger and a patch 34–37 % as long."""
     for i, r in enumerate(rows["thesis-2bar"]):
-        assert r.load_fe / r.load_corrected == pytest.approx(SPRINGS["load"][i], abs=PIN_RATIO)
-        assert r.counter_fe / r.counter_corrected == pytest.approx(
-            SPRINGS["counter"][i], rel=PIN_RATIO
-        )
-        assert r.length_fe / r.length_corrected == pytest.approx(SPRINGS_LENGTH[i], abs=PIN_RATIO)
-        assert r.load_fe / r.load_linear == pytest.approx(SPRINGS_OVER_LINEAR[i], rel=PIN_RATIO)
+        assert r.load_fe / r.load_corrected == pytest.approx(SPRINGS["load"][i], abs=PIN)
+        assert r.counter_fe / r.counter_corrected == pytest.approx(SPRINGS["counter"][i], rel=0.01)
+        assert r.length_fe / r.length_corrected == pytest.approx(SPRINGS_LENGTH[i], abs=PIN)
+        assert r.load_fe / r.load_linear == pytest.approx(SPRINGS_OVER_LINEAR[i], rel=0.01)
 
 
 def test_inflated_tire_membrane_sidewall_carries_the_membrane_load(rows):
@@ -111,21 +109,19 @@ def test_inflated_tire_membrane_sidewall_carries_the_membrane_load(rows):
     magnitude: one sidewall within 8 % of it at 5–20°, two sidewalls (the default) 28–39 %
     above it; counter-deflections 1.05–2.0 times the analytical ones (springs: 5.6–7.9×), a
     vertical stiffness over 5–20° of 235 N/mm with two sidewalls, 178 N/mm with one
-    (springs: 64 N/mm; the analytical corrected load 184 N/mm). Ratios pinned to ±PIN_RATIO,
-    stiffnesses to ±2 %."""
+    (springs: 64 N/mm; the analytical corrected load 184 N/mm). Ratios pinned to ±PIN,
+    stiffnesses to ±1 %."""
     r2 = rows["thesis-2bar"]
     for i, r in enumerate(r2):
         for pinned, load, counter in (
             (MEMBRANE_1, r.load_membrane_1, r.counter_membrane_1),
             (MEMBRANE_2, r.load_membrane, r.counter_membrane),
         ):
-            assert load / r.load_corrected == pytest.approx(pinned["load"][i], abs=PIN_RATIO)
-            assert counter / r.counter_corrected == pytest.approx(
-                pinned["counter"][i], abs=PIN_RATIO
-            )
+            assert load / r.load_corrected == pytest.approx(pinned["load"][i], abs=PIN)
+            assert counter / r.counter_corrected == pytest.approx(pinned["counter"][i], abs=PIN)
     dD = (r2[-1].deflection - r2[0].deflection) * 1e3  # mm
     for attr, measured in (("load_membrane", 234.7), ("load_membrane_1", 177.5), ("load_fe", 63.9)):
         k = (getattr(r2[-1], attr) - getattr(r2[0], attr)) / dD  # N/mm
-        assert k == pytest.approx(measured, rel=0.02), attr
+        assert k == pytest.approx(measured, rel=0.01), attr
     # no membrane law at P = 0
     assert all(r.load_membrane != r.load_membrane for r in rows["non-pneumatic"])

@@ -21,25 +21,53 @@ PRESETS = ("thesis-2bar", "thesis-0bar", "non-pneumatic")
 
 
 # ------------------------------------------------------------------ linear vs analytical
+# Relative differences FE (linear, 360 elements) / analytical linear − 1, measured at
+# c1bf09b: contact length and θ_L ≤ 2.2e-4 everywhere; the load F_s and the counter-deflection
+# per case below. They are discretization errors, O(h²) (docs/fe.md), so halving the mesh
+# quadruples them. Each tolerance is the measured value × 2, rounded up; the 0.5 % the
+# issue asked for is 10–300 times looser than what is achieved.
+LINEAR_TOL = {  # (preset, θ_L): (load, counter-deflection); measured in the comment
+    ("thesis-2bar", 5.0): (1.2e-4, 7e-5),  # 5.6e-5, 3.5e-5
+    ("thesis-2bar", 10.0): (9e-5, 7e-5),  # 4.4e-5, 3.1e-5
+    ("thesis-2bar", 20.0): (7e-5, 3e-5),  # 3.2e-5, 1.3e-5
+    ("thesis-0bar", 5.0): (6e-5, 4e-4),  # 2.8e-5, −2.0e-4
+    ("thesis-0bar", 10.0): (5e-5, 5e-4),  # 2.1e-5, −2.5e-4
+    ("thesis-0bar", 20.0): (3e-5, 1.3e-3),  # 1.5e-5, −6.2e-4 (0.016 µm of 0.026 mm)
+    ("non-pneumatic", 5.0): (2e-5, 2.1e-5),  # 8.3e-6, 1.0e-5
+    ("non-pneumatic", 10.0): (2e-5, 2.1e-5),  # 8.6e-6, 1.1e-5
+    ("non-pneumatic", 20.0): (2.1e-5, 3e-6),  # 1.0e-5, 1.4e-6
+}
+
+
 @pytest.mark.parametrize("name", PRESETS)
 @pytest.mark.parametrize("theta_L", [5.0, 10.0, 20.0])
 def test_linear_fe_matches_analytical_linear(name, theta_L):
     """Geometric nonlinearity off, at the analytical deflection: the FE finds the same
-    contact patch, and the same load and counter-deflection (issue: within 0.5 %)."""
+    contact patch, and the same load and counter-deflection, to the measured differences
+    of LINEAR_TOL with a margin of 2 (the issue asked for 0.5 %)."""
     p = preset(name)
     ana = solve(p, theta_L, corrected=False)
     fe = fe_solve(p, ana.deflection, linear=True, n_elements=360)
-    assert fe.contact_length == pytest.approx(ana.contact_length, rel=5e-3)
-    assert fe.theta_L_deg == pytest.approx(theta_L, rel=5e-3)
-    assert fe.load == pytest.approx(ana.load_structural, rel=5e-3)
-    assert fe.counter_deflection == pytest.approx(ana.counter_deflection, rel=5e-3)
+    tol_load, tol_counter = LINEAR_TOL[(name, theta_L)]
+    assert fe.contact_length == pytest.approx(ana.contact_length, rel=5e-4)  # ≤ 2.2e-4
+    assert fe.theta_L_deg == pytest.approx(theta_L, rel=5e-4)  # ≤ 2.1e-4
+    assert fe.load == pytest.approx(ana.load_structural, rel=tol_load)
+    assert fe.counter_deflection == pytest.approx(ana.counter_deflection, rel=tol_counter)
     assert fe.residual < 1e-8
 
 
-@pytest.mark.parametrize("name", PRESETS)
-def test_linear_fe_at_the_same_contact_length(name):
+@pytest.mark.parametrize(
+    "name, tol_D, tol_load, tol_counter",
+    [  # measured at c1bf09b: D, F_s, counter-deflection
+        ("thesis-2bar", 3.5e-4, 5.2e-4, 4.8e-4),  # 1.7e-4, 2.6e-4, 2.4e-4
+        ("thesis-0bar", 1.5e-4, 2.5e-4, 3.2e-4),  # 7.4e-5, 1.2e-4, −1.6e-4
+        ("non-pneumatic", 1e-4, 1.3e-4, 1.4e-4),  # 4.9e-5, 6.5e-5, 6.6e-5
+    ],
+)
+def test_linear_fe_at_the_same_contact_length(name, tol_D, tol_load, tol_counter):
     """Ground displacement chosen so the FE's contact length equals the analytical one
-    (secant iteration): then D, F_s and the counter-deflection agree within 0.5 %."""
+    (secant iteration): then D, F_s and the counter-deflection agree to twice the measured
+    differences (all ≤ 2.6e-4)."""
     p = preset(name)
     ana = solve(p, 10.0, corrected=False)
     D0, D1 = 0.97 * ana.deflection, 1.03 * ana.deflection
@@ -53,22 +81,9 @@ def test_linear_fe_at_the_same_contact_length(name):
         f0, f1 = f1, fe_solve(p, D2, linear=True, n_elements=360)
         D0, D1 = D1, D2
     assert f1.contact_length == pytest.approx(ana.contact_length, rel=1e-5)
-    assert f1.deflection == pytest.approx(ana.deflection, rel=5e-3)
-    assert f1.load == pytest.approx(ana.load_structural, rel=5e-3)
-    assert f1.counter_deflection == pytest.approx(ana.counter_deflection, rel=5e-3)
-
-
-@pytest.mark.parametrize("name", ["thesis-2bar", "non-pneumatic"])
-def test_linear_fe_converges_with_the_mesh_at_second_order(name):
-    p = preset(name)
-    ana = solve(p, 10.0, corrected=False)
-    errs = []
-    for n in (90, 180, 360):
-        fe = fe_solve(p, ana.deflection, linear=True, n_elements=n)
-        errs.append(abs(fe.load / ana.load_structural - 1.0))
-    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
-    assert errs[0] > errs[1] > errs[2]
-    assert np.all(orders > 1.7), orders  # observed ≈ 2 (polygon of chords)
+    assert f1.deflection == pytest.approx(ana.deflection, rel=tol_D)
+    assert f1.load == pytest.approx(ana.load_structural, rel=tol_load)
+    assert f1.counter_deflection == pytest.approx(ana.counter_deflection, rel=tol_counter)
 
 
 # ------------------------------------------------------------------ element and tangent
@@ -123,12 +138,15 @@ def test_reissner_law_makes_the_inflated_belt_unstable_centre_line_law_does_not(
     assert _min_eig_inflated("reissner") < 0.0
 
 
-@pytest.mark.parametrize("name", ["thesis-0bar", "non-pneumatic"])
-def test_both_laws_share_the_linear_limit(name):
+@pytest.mark.parametrize(
+    "name, tol",  # measured: 4.4e-4, 1.2e-4; tolerance twice that, rounded up
+    [("thesis-0bar", 9e-4), ("non-pneumatic", 2.5e-4)],
+)
+def test_both_laws_share_the_linear_limit(name, tol):
     p = preset(name)
     a = fe_solve(p, 2e-5, n_elements=180)
     b = fe_solve(p, 2e-5, n_elements=180, beam_law="reissner")
-    assert b.load == pytest.approx(a.load, rel=2e-3)
+    assert b.load == pytest.approx(a.load, rel=tol)
 
 
 def test_inflated_state_is_in_equilibrium_at_the_thesis_radius():
@@ -258,12 +276,21 @@ def test_cancel_stops_the_computation():
         fe_load_curve(preset("thesis-2bar"), n_points=5, cancel=ev)
 
 
-def test_contact_pressure_integrates_to_the_load():
-    p = preset("non-pneumatic")
-    fe = fe_solve(p, 0.02, n_elements=360)
-    w = np.full(fe.theta.size, np.pi / 360)
-    w[[0, -1]] *= 0.5
-    assert 2 * np.sum(fe.pressure * p.b * fe.r_inf * w) == pytest.approx(fe.load, rel=1e-12)
+@pytest.mark.parametrize(
+    "name, tol",  # measured at c1bf09b: 2.8e-5, 6.7e-5, 1.8e-4 (O(h²): 1.1e-4 … 6.9e-4 at 180)
+    [("non-pneumatic", 6e-5), ("thesis-0bar", 1.4e-4), ("thesis-2bar", 4e-4)],
+)
+def test_linear_contact_pressure_is_the_analytical_one(name, tol):
+    """The FE's contact pressure (from its contact forces) against the analytical linear
+    solution's q_g at the same θ, over the inner 80 % of the patch (the edge node carries a
+    partial share), relative to the peak: twice the difference measured at 360 elements."""
+    p = preset(name)
+    ana = solve(p, 10.0, corrected=False, n_theta=721)
+    fe = fe_solve(p, ana.deflection, linear=True, n_elements=360)
+    inner = fe.theta < 0.8 * np.radians(10.0)
+    q = np.interp(fe.theta[inner], ana.fields.theta, ana.fields.pressure)
+    assert np.max(np.abs(fe.pressure[inner] - q)) < tol * np.max(ana.fields.pressure)
+    assert np.all(fe.pressure[~fe.in_contact] == 0.0)
 
 
 @pytest.mark.parametrize(

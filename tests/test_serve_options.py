@@ -41,6 +41,8 @@ def test_bad_values_name_their_source(monkeypatch, value, env, needle):
 def test_serve_refuses_a_bad_count_in_one_line(monkeypatch, capsys):
     monkeypatch.setenv(PROCS_ENV, "many")
     assert serve(port=1) == 2
-    out = capsys.readouterr().out.strip()
-    assert out.startswith("tire2d serve: error: $TIRE2D_NUM_PROCS = 'many'")
-    assert len(out.splitlines()) == 1
+    captured = capsys.readouterr()
+    assert captured.out == ""  # errors go to stderr, as every other tire2d error does
+    err = captured.err
+    assert err.startswith("tire2d serve: error: $TIRE2D_NUM_PROCS = 'many'")
+    assert err.endswith("\n") and len(err.splitlines()) == 1

@@ -22,6 +22,7 @@ import argparse
 import logging
 import os
 import signal
+import sys
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -217,7 +218,7 @@ def serve(
     try:
         n_procs = num_procs(procs)
     except ValueError as e:
-        print(f"tire2d serve: error: {e}", flush=True)
+        print(f"tire2d serve: error: {e}", file=sys.stderr, flush=True)
         return 2
     # the upload widgets' script is loaded with the page: their tabs are built later
     pn.extension("filedropper", notifications=False)
@@ -252,7 +253,7 @@ def serve(
     except KeyboardInterrupt:
         pass
     except OSError as e:
-        print(f"tire2d serve: error: {e}", flush=True)
+        print(f"tire2d serve: error: {e}", file=sys.stderr, flush=True)
         return 1
     return 0
 

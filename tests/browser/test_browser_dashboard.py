@@ -4,6 +4,7 @@ downloads, error handling, liveness.  Numbers in the page are checked against th
 from __future__ import annotations
 
 import csv
+import html
 import io
 import json
 import math
@@ -276,31 +277,77 @@ def test_liveness_endpoint(server):
     assert all(body.values())
 
 
-def test_one_message_per_update(app):
-    """A change's redraw (plots, card, sibling widget, URL) arrives as one PATCH-DOC."""
-    headers: list[str] = []
+#: Run in the page before its scripts: every frame its websockets receive, in order, in
+#: ``window.__tire2dFrames`` (text as is, binary as null). A Bokeh message is a header frame
+#: (its ``msgtype``), a metadata frame, a content frame (its events) and one frame per buffer.
+RECORD_FRAMES = """(() => {
+  const Native = window.WebSocket;
+  window.__tire2dFrames = [];
+  window.WebSocket = class extends Native {
+    constructor(...args) {
+      super(...args);
+      this.addEventListener("message", (e) =>
+        window.__tire2dFrames.push(typeof e.data === "string" ? e.data : null));
+    }
+  };
+})();"""
 
-    def on_ws(ws):
-        ws.on(
-            "framereceived",
-            lambda p: (
-                headers.append(p)
-                if isinstance(p, str) and '"msgtype"' in p and "PATCH-DOC" in p
-                else None
-            ),
-        )
 
-    app.page.on("websocket", on_ws)
-    app.open()
-    n0 = int(app.page.locator(".results-card [data-q=update]").text_content())
-    # settle: wait until the page has been idle (no patch) for a moment after loading
-    app.page.wait_for_timeout(500)
-    headers.clear()
-    app.type_value("GA", "1.3")
-    app.page.locator(".results-card [data-q=update]").filter(has_text=str(n0 + 1)).wait_for(
+def _patches_since(app, start: int) -> list[list[dict]]:
+    """The events of each PATCH-DOC the page received from its frame ``start`` on."""
+    frames = app.page.evaluate("(start) => window.__tire2dFrames.slice(start)", start)
+    return [
+        json.loads(frames[k + 2])["events"]
+        for k, frame in enumerate(frames)
+        if frame is not None and json.loads(frame).get("msgtype") == "PATCH-DOC"
+    ]
+
+
+def _wait_update(app, n: int) -> None:
+    app.page.locator(".results-card [data-q=update]").filter(has_text=str(n)).wait_for(
         state="attached"
     )
-    app.page.wait_for_timeout(500)  # anything trailing would arrive by now
-    assert len(headers) == 1, headers
-    # the slider followed the typed value in that same message
-    assert app.widget_value("slider-GA") == pytest.approx(math.log10(1.3), abs=1e-9)
+
+
+def _card_update(events: list[dict]) -> list[str]:
+    """The update numbers the card's text was set to in ``events`` (Panel sends it escaped)."""
+    mark = "data-q='update' style='display:none'>"
+    texts = [html.unescape(e["new"]) for e in events if e.get("attr") == "text"]
+    return [t.split(mark)[1].split("<")[0] for t in texts if mark in t]
+
+
+def test_one_message_per_update(app):
+    """A change's redraw (plots, card, sibling widget, URL) arrives as one PATCH-DOC.
+
+    No wait on the clock: the page counts the messages itself (:data:`RECORD_FRAMES`), and a
+    second change is the marker that the first is done. Its redraw is queued on the server
+    behind whatever the first change still has to send (one event loop, messages in order),
+    so every message between the first change and the marker's redraw is the first's."""
+    app.page.add_init_script(RECORD_FRAMES)
+    app.open()
+    n0 = int(app.page.locator(".results-card [data-q=update]").text_content())
+    # whatever the loading sends arrives before the redraw of a change made after it
+    app.type_value("GA", "1.2")
+    _wait_update(app, n0 + 1)
+    start = app.page.evaluate("window.__tire2dFrames.length")
+    app.type_value("GA", "1.3")
+    _wait_update(app, n0 + 2)
+    app.type_value("GA", "1.4")  # the marker
+    _wait_update(app, n0 + 3)
+    patches = _patches_since(app, start)
+    assert [_card_update(events) for events in patches] == [[str(n0 + 2)], [str(n0 + 3)]]
+    # the slider followed the typed value in that same message, and so did the address
+    slider_id = app.page.evaluate(
+        """() => [...Bokeh.documents[0].all_models].find(
+                m => m.css_classes && m.css_classes.includes("slider-GA")).id"""
+    )
+    redraw = patches[0]
+    (value,) = [e["new"] for e in redraw if e.get("model", {}).get("id") == slider_id]
+    assert value == pytest.approx(math.log10(1.3), abs=1e-9)
+    (search,) = [e["new"] for e in redraw if e.get("attr") == "search"]
+    assert "GA=1300&" in search  # SI: N
+    plots = app.page.evaluate(
+        """(names) => names.map(n => Bokeh.documents[0].get_model_by_name(n).id)""",
+        ["shape_source", "pressure_source", "fields_source", "curve_source"],
+    )
+    assert set(plots) <= {e["model"]["id"] for e in redraw if e["kind"] == "ColumnDataChanged"}

@@ -7,25 +7,78 @@ import asyncio
 import os
 import sys
 import threading
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from tornado.ioloop import IOLoop
 
 import app.serve.memory as memory
 from tests.support.browser import free_port, server_command, start_server, stop_server
 
 
+class ManualLoop:
+    """What :func:`memory.release_soon` uses of tornado's IOLoop, on a clock the test moves."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+        self.timers: list[tuple[float, Callable[[], None]]] = []
+
+    def call_later(self, delay: float, fn: Callable[[], None]) -> tuple:
+        handle = (self.now + delay, fn)
+        self.timers.append(handle)
+        return handle
+
+    def remove_timeout(self, handle: tuple) -> None:
+        self.timers.remove(handle)
+
+    def advance(self, seconds: float) -> None:
+        """Move the clock on, running each timer that falls due at its time."""
+        end = self.now + seconds
+        while due := sorted((h for h in self.timers if h[0] <= end), key=lambda h: h[0]):
+            self.timers.remove(due[0])
+            self.now = due[0][0]
+            due[0][1]()
+        self.now = end
+
+
 def test_a_burst_of_closed_sessions_releases_once_after_the_last(monkeypatch):
+    loop = ManualLoop()
+    monkeypatch.setattr(IOLoop, "current", staticmethod(lambda *args, **kw: loop))
+    monkeypatch.setattr(memory, "_pending", [])
     runs: list[float] = []
-    monkeypatch.setattr(memory, "QUIET_S", 0.2)
+    monkeypatch.setattr(memory, "release", lambda: runs.append(loop.now) or True)
+    quiet = memory.QUIET_S
+    for _ in range(3):
+        memory.release_soon(None)
+        loop.advance(0.9 * quiet)  # within QUIET_S: each call pushes the release back
+    last = 1.8 * quiet
+    assert runs == []
+    loop.advance(quiet)
+    assert runs == [pytest.approx(last + quiet, rel=1e-12)]
+    assert loop.timers == []  # nothing else scheduled: one release for the burst
+    memory.release_soon(None)  # a later closed session: a release of its own
+    loop.advance(quiet)
+    assert len(runs) == 2 and loop.timers == []
+
+
+def test_the_release_is_scheduled_on_tornados_loop(monkeypatch):
+    """The same burst on tornado's own loop, in one tick (no timer can run between the
+    calls). No wait on the clock: a marker set after the last call, for later than its
+    release, tells when every release the calls scheduled has run."""
+    monkeypatch.setattr(memory, "QUIET_S", 0.05)
+    monkeypatch.setattr(memory, "_pending", [])
+    runs: list[float] = []
     monkeypatch.setattr(memory, "release", lambda: runs.append(loop.time()) or True)
 
     async def main() -> float:
+        done = asyncio.Event()
         for _ in range(3):
             last = loop.time()
             memory.release_soon(None)
-            await asyncio.sleep(0.1)  # within QUIET_S: each call pushes the release back
-        await asyncio.sleep(0.5)
+        loop.call_later(2 * memory.QUIET_S, done.set)
+        await done.wait()
         return last
 
     # in a thread of its own: the suite's browser tests may leave a loop running in this one
@@ -37,7 +90,8 @@ def test_a_burst_of_closed_sessions_releases_once_after_the_last(monkeypatch):
     loop.close()
     last = result[0]
     assert len(runs) == 1
-    assert runs[0] >= last + 0.2 - 0.05
+    # asyncio runs a timer up to one tick of its clock early
+    assert runs[0] >= last + memory.QUIET_S - time.get_clock_info("monotonic").resolution
 
 
 def test_release_collects_and_trims():

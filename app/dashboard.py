@@ -130,8 +130,13 @@ class Dashboard(pn.viewable.Viewer):
         return self._layout
 
     def query(self) -> dict[str, str]:
-        """The URL query of the current design (SI values, as in the JSON download)."""
-        return design_query(self.state)
+        """The URL query of the page: the current design (SI values, as in the JSON download)
+        and ``mode=present`` in projector mode (the address bar keeps the link's ``mode``:
+        the page writes only the design into it)."""
+        q = design_query(self.state)
+        if self.mode == PRESENT:
+            q["mode"] = PRESENT
+        return q
 
     def tab(self, title: str) -> Any:
         """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space",

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .params import TireParams
+from .validity import Validity, assumption_warnings, finite_or_none
 
 __all__ = ["Region", "Fields", "Solution", "LoadCurve", "REGION_CODES"]
 
@@ -142,8 +143,12 @@ class Solution:
         [−π, π] plus 41 points across each half of the patch and the region boundaries
         (so ``len(fields.theta) > n_theta``).
     warnings : tuple of str
-        Where the result leaves the model's assumptions (e.g. a negative contact pressure
-        at the patch edge, a negative corrected load); empty when none.
+        Where the result leaves the model's assumptions: the solver's detailed warnings (a
+        negative contact pressure at the patch edge, a negative corrected load) followed by
+        the other :attr:`assumption_warnings`; empty when none.
+    validity : Validity
+        The validity figures (inflation strain, belt strain, rotation, D/R, …) of
+        :mod:`tire2d_core.model.validity`.
     """
 
     params: TireParams
@@ -169,6 +174,14 @@ class Solution:
     regions: tuple[Region, ...]
     fields: Fields = field(repr=False)
     warnings: tuple[str, ...] = ()
+    validity: Validity | None = None
+
+    @property
+    def assumption_warnings(self) -> tuple[str, ...]:
+        """Short phrases, one per validity figure outside the model's assumptions, each with
+        the figure and its threshold, e.g. "inflation stretches the belt by 12 % of R
+        (> 5 %)" (empty when all are inside)."""
+        return () if self.validity is None else assumption_warnings(self.validity)
 
     @property
     def ground_y(self) -> float:
@@ -220,6 +233,16 @@ class Solution:
             "warnings": list(self.warnings),
         }
 
+    def to_dict(self) -> dict[str, object]:
+        """:meth:`scalars` plus ``assumption_warnings``, ``validity`` (the figures of
+        :class:`Validity`) and ``params``; every non-finite number is None, so the result is
+        strict JSON (``json.dumps(..., allow_nan=False)`` works)."""
+        out: dict[str, object] = dict(self.scalars())
+        out["assumption_warnings"] = list(self.assumption_warnings)
+        out["validity"] = None if self.validity is None else self.validity.to_dict()
+        out["params"] = self.params.to_dict()
+        return finite_or_none(out)
+
 
 @dataclass(frozen=True, eq=False)
 class LoadCurve:
@@ -247,6 +270,8 @@ class LoadCurve:
         Flat patch length [m].
     corrected : bool
         Whether the P* correction was applied.
+    validity : tuple of Validity
+        The validity figures at each angle (see :class:`Solution`).
     """
 
     params: TireParams
@@ -259,8 +284,14 @@ class LoadCurve:
     theta_s: np.ndarray
     contact_length: np.ndarray
     corrected: bool
+    validity: tuple[Validity, ...] = ()
 
     @property
     def theta_L_deg(self) -> np.ndarray:
         """Contact half-angles [deg]."""
         return np.degrees(self.theta_L)
+
+    @property
+    def assumption_warnings(self) -> tuple[tuple[str, ...], ...]:
+        """Per angle, the short phrases of :attr:`Solution.assumption_warnings`."""
+        return tuple(assumption_warnings(v) for v in self.validity)

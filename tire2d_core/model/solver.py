@@ -23,6 +23,7 @@ from .regions import check_regions, refine_roots, sidewall_regions
 from .results import REGION_CODES, Fields, LoadCurve, Region, Solution
 from .ring import LoadedRing, inflation_displacement, loaded_ring
 from .support import SupportSolution
+from .validity import Validity, validity_checks
 
 __all__ = [
     "solve",
@@ -210,6 +211,43 @@ def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
             "of thesis section 2.6 is outside its range here; compare the linear solution"
         )
     return tuple(out)
+
+
+#: Uniform points on [0, π] the validity figures' maxima are taken over (0.25° apart; the
+#: patch's 41 points and the region boundaries are added).
+_VALIDITY_POINTS = 721
+#: Figures whose warning the solver's own detailed warnings (:func:`_warnings`) already give.
+_DETAILED = ("min_contact_pressure", "load")
+
+
+def _validity(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, theta_s: float
+) -> Validity:
+    """The :class:`Validity` figures of one solution, from its exact fields on a fixed grid
+    (independent of the caller's ``n_theta``)."""
+    p = model.params
+    t = np.unique(
+        np.concatenate(
+            [
+                np.linspace(0.0, np.pi, _VALIDITY_POINTS),
+                np.linspace(0.0, sc.theta_L, 41),
+                sup.boundaries,
+            ]
+        )
+    )
+    f = _fields(model, family, sup, sc, t)
+    load = sc.load
+    return Validity(
+        inflation_strain=inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) / p.R,  # (2.4.3)
+        belt_strain=float(np.max(np.abs(f.N))) / p.EA,
+        rotation=float(np.max(np.abs(f.phi))),
+        shear_angle=float(np.max(np.abs(f.V))) / p.GA,
+        deflection_ratio=float(sc.deflection) / p.R,
+        min_contact_pressure=float(np.min(f.pressure[t <= sc.theta_L])),
+        load=float(load),
+        membrane_share=float(load - sc.load_structural) / load if load > 0.0 else math.nan,
+        theta_s_found=bool(math.isfinite(theta_s)),
+    )
 
 
 # ---------------------------------------------------------------- public API
@@ -420,7 +458,9 @@ def _solve_cached(
         fields=fields,
     )
     _check_finite(sol)
-    return dataclasses.replace(sol, warnings=_warnings(sol, p_min))
+    validity = _validity(model, family, sup, sc, float(theta_s))
+    extra = tuple(w for key, w in validity_checks(validity) if key not in _DETAILED)
+    return dataclasses.replace(sol, warnings=_warnings(sol, p_min) + extra, validity=validity)
 
 
 def _check_finite(sol: Solution) -> None:
@@ -497,6 +537,7 @@ def _curve_cached(
 ) -> LoadCurve:
     model = loaded_ring(params)
     out = np.empty((7, len(theta)))
+    validity: list[Validity | None] = [None] * len(theta)
     guess: list[float] | None = None
     history: list[tuple[float, list[float]]] = []  # (θ_L, switches) of the last angles
     order = list(np.argsort(theta))
@@ -520,6 +561,7 @@ def _curve_cached(
             if switches and sup.kinds[0] == "compression"
             else (theta[i] if sup.kinds[0] == "tension" else math.nan)
         )
+        validity[i] = _validity(model, family, sup, sc, ts)
         out[:, i] = (
             sc.deflection,
             sc.load,
@@ -547,6 +589,7 @@ def _curve_cached(
         theta_s=arrays[6],
         contact_length=arrays[7],
         corrected=corrected,
+        validity=tuple(v for v in validity if v is not None),
     )
 
 

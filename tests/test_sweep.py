@@ -76,9 +76,17 @@ def test_spec_sweep_output_schema_and_order(tmp_path):
         *FAST.reference_columns(),
         "max_deflection_m",
         "max_load_N",
+        "inflation_strain",
+        "belt_strain_max",
+        "rotation_max_rad",
+        "shear_angle_max_rad",
+        "deflection_ratio_max",
+        "min_contact_pressure_Pa",
+        "first_warned_theta_L_deg",
         "status",
         "error",
         "warnings",
+        "assumption_warnings",
     ]
     assert t["design"] == list(range(12))
     assert np.array_equal(np.array([t[n] for n in PARAM_NAMES]).T, designs.values)
@@ -290,7 +298,7 @@ def test_cli_csv_sweep(tmp_path, capsys):
     )
     captured = capsys.readouterr()
     assert code == 0, captured.err
-    assert "wrote" in captured.out and "2 designs (0 with errors)" in captured.out
+    assert "wrote" in captured.out and "2 designs (0 with errors, " in captured.out
     t = table(out)
     assert t["id"] == ["A", "B"] and "load_N_at_D_0.015m" in t
     assert "stiffness_N_per_m_at_F_3000N" in t

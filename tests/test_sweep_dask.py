@@ -60,7 +60,8 @@ def test_two_worker_local_cluster_matches_serial_row_for_row(tmp_path, serial):
     assert sorted(rep.computed_chunks) == [0, 1, 2, 3]
     got = rows(out)
     assert [r[0] for r in got] == list(range(16))
-    assert {r[-3] for r in got} == {"ok", "error"}  # F_p > P·b designs are errors
+    status = pq.read_table(out).column_names.index("status")
+    assert {r[status] for r in got} == {"ok", "error"}  # F_p > P·b designs are errors
     assert same(got, serial)
 
 

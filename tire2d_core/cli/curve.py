@@ -6,6 +6,7 @@ import argparse
 import math
 
 from .options import add_model_options, add_param_options, model_kwargs, params_from_args
+from ..model.validity import validity_columns
 from .output import print_columns
 
 __all__ = ["register"]
@@ -25,7 +26,11 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="contact half-angles [deg] (default: 40 angles, 0.5°–20°)",
     )
     fmt = p.add_mutually_exclusive_group()
-    fmt.add_argument("--csv", action="store_true", help="print CSV (SI units)")
+    fmt.add_argument(
+        "--csv",
+        action="store_true",
+        help="print CSV (SI units; each angle's validity figures and assumption warnings too)",
+    )
     fmt.add_argument("--json", action="store_true", help="print JSON (SI units)")
     p.set_defaults(run=run)
 
@@ -44,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
         "p_star_Pa": curve.p_star,
         "theta_s_deg": curve.theta_s * 180.0 / math.pi,
         "contact_length_m": curve.contact_length,
+        **validity_columns(curve.validity),
+        "warnings": ["; ".join(w) for w in curve.assumption_warnings],
     }
     print_columns(columns, as_json=args.json)
     return 0

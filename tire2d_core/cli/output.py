@@ -33,15 +33,22 @@ def print_table(rows: Sequence[tuple[str, str, str]]) -> None:
         print(f"{name:<{width}}  {value} {unit}".rstrip())
 
 
-def print_columns(columns: dict[str, Sequence[float]], as_json: bool) -> None:
-    """Print equal-length columns as CSV (a header, 10 significant digits) or one JSON object
-    of lists (non-finite values as null)."""
+def _cell(x: object) -> object:
+    """A column value: text as it is, a number as a float."""
+    return x if isinstance(x, str) else float(x)  # type: ignore[arg-type]
+
+
+def print_columns(columns: dict[str, Sequence[float] | Sequence[str]], as_json: bool) -> None:
+    """Print equal-length columns (numbers or text) as CSV (a header, numbers to 10
+    significant digits) or one strict JSON object of lists (non-finite numbers as null)."""
     if as_json:
-        print(
-            json.dumps({k: [float(x) for x in v] for k, v in columns.items()}, default=json_default)
-        )
+        data = {
+            k: [None if isinstance(c, float) and not math.isfinite(c) else c for c in map(_cell, v)]
+            for k, v in columns.items()
+        }
+        print(json.dumps(data, allow_nan=False))
         return
     writer = csv.writer(sys.stdout, lineterminator="\n")
     writer.writerow(columns)
     for row in zip(*columns.values(), strict=True):
-        writer.writerow([f"{x:.10g}" for x in row])
+        writer.writerow([c if isinstance(c, str) else f"{c:.10g}" for c in map(_cell, row)])

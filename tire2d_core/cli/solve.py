@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import sys
 
 from ..model.inverse import THETA_L_RANGE_DEG
 from ..model.params import THETA_L_MAX_DEG
 from .options import add_model_options, add_param_options, model_kwargs, params_from_args
-from .output import json_default, print_table
+from .output import one_line, print_table
 
 __all__ = ["register"]
 
@@ -41,7 +43,11 @@ def register(commands: argparse._SubParsersAction) -> None:
         metavar="D",
         help="prescribed deflection D from the inflated tire [mm] (found like --load-kN)",
     )
-    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object (SI units; non-finite numbers as null)",
+    )
     p.set_defaults(run=run)
 
 
@@ -56,11 +62,12 @@ def run(args: argparse.Namespace) -> int:
     else:
         given = {"theta_L_deg": args.theta_L_deg}
     sol = solve(params, **given, n_theta=73, **model_kwargs(args))
-    out = sol.scalars()
+    for w in sol.warnings:
+        print(f"warning: {one_line(w)}", file=sys.stderr)
     if args.json:
-        out["params"] = params.to_dict()
-        print(json.dumps(out, default=json_default, allow_nan=False))
+        print(json.dumps(sol.to_dict(), allow_nan=False))
         return 0
+    v = sol.validity
     rows = [
         ("θ_L", f"{sol.theta_L_deg:.4f}", "deg"),
         ("θ_S", f"{sol.theta_s_deg:.4f}", "deg"),
@@ -74,6 +81,22 @@ def run(args: argparse.Namespace) -> int:
         ("peak contact pressure", f"{sol.peak_pressure * 1e-5:.4f}", "bar"),
         ("N(θ_L)", f"{sol.N_edge * 1e-3:.4f}", "kN"),
         ("regions", ", ".join(sol.region_kinds), ""),
+        ("inflation strain u_r0/R", _pct(v.inflation_strain), "%"),
+        ("largest belt strain |N|/EA", _pct(v.belt_strain), "%"),
+        ("largest rotation |φ|", _deg(v.rotation), "deg"),
+        ("largest shear |V|/GA", _deg(v.shear_angle), "deg"),
+        ("D/R", _pct(v.deflection_ratio), "%"),
+        ("smallest contact pressure", f"{v.min_contact_pressure * 1e-5:.4f}", "bar"),
+        ("θ_S found", "yes" if v.theta_s_found else "no", ""),
+        ("outside the model's assumptions", f"{len(sol.assumption_warnings)} warning(s)", ""),
     ]
     print_table(rows)
     return 0
+
+
+def _pct(x: float) -> str:
+    return f"{100.0 * x:.4g}"
+
+
+def _deg(x: float) -> str:
+    return f"{math.degrees(x):.4g}"

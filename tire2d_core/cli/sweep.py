@@ -279,7 +279,8 @@ def run(args: argparse.Namespace) -> int:
     rate = report.designs_per_s
     speed = f", {rate:.1f} designs/s" if rate == rate else ""
     print(
-        f"wrote {out}: {report.n_designs} designs ({report.n_errors} with errors); computed "
+        f"wrote {out}: {report.n_designs} designs ({report.n_errors} with errors, "
+        f"{report.n_warned} outside the model's assumptions); computed "
         f"{len(report.computed_chunks)} of {report.n_chunks} chunks ({report.skipped_chunks} "
         f"already done) in {report.elapsed_s:.1f} s{speed} [{report.executor}]"
         + (

@@ -28,12 +28,21 @@ are in ``docs/solver.md``.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
-__all__ = ["Validity", "THRESHOLDS", "assumption_warnings", "validity_checks", "finite_or_none"]
+__all__ = [
+    "Validity",
+    "THRESHOLDS",
+    "COLUMNS",
+    "assumption_warnings",
+    "validity_checks",
+    "validity_columns",
+    "finite_or_none",
+]
 
 #: Largest value of each figure inside the model's assumptions (docs/solver.md says why):
 #: inflation strain u_r0/R [-], belt strain max|N|/EA [-], rotation max|φ| [rad], deflection
@@ -91,6 +100,23 @@ class Validity:
     def to_dict(self) -> dict[str, float | bool | None]:
         """The figures by name (SI), non-finite numbers as None (JSON ``null``)."""
         return finite_or_none(asdict(self))
+
+
+#: Column names (SI unit in the name) of the numeric figures in tables and CSV files.
+COLUMNS: dict[str, str] = {
+    "inflation_strain": "inflation_strain",
+    "belt_strain": "belt_strain",
+    "rotation": "rotation_rad",
+    "shear_angle": "shear_angle_rad",
+    "deflection_ratio": "deflection_ratio",
+    "min_contact_pressure": "min_contact_pressure_Pa",
+    "membrane_share": "membrane_share",
+}
+
+
+def validity_columns(validities: Sequence[Validity]) -> dict[str, list[float]]:
+    """The numeric figures of several solutions as columns named by :data:`COLUMNS`."""
+    return {col: [float(getattr(v, f)) for v in validities] for f, col in COLUMNS.items()}
 
 
 def validity_checks(v: Validity) -> list[tuple[str, str]]:

@@ -14,8 +14,9 @@ Designs come from a sampling spec (:mod:`tire2d_core.studies.sampling`), a CSV f
 (:meth:`DesignTable.from_csv`) or a list of :class:`TireParams`. What is computed per design is
 in :mod:`tire2d_core.studies.sweep_outputs`; the output has one row per design, in input order:
 ``design`` (0-based index), the carried CSV columns, the ten inputs (SI, under the
-:class:`TireParams` names), the outputs, ``status`` (``"ok"``/``"error"``), ``error`` (the
-message, empty when ok) and ``warnings``.
+:class:`TireParams` names), the outputs (the validity figures among them), ``status``
+(``"ok"``/``"error"``), ``error`` (the message, empty when ok), ``warnings`` and
+``assumption_warnings`` (where the model's assumptions do not hold; empty when they do).
 
 Work goes in chunks of designs: in this process (``jobs=1``), over all cores with a process
 pool (default), or on a Dask cluster (``scheduler=``, ``workers=`` or ``client=``). Every
@@ -44,7 +45,7 @@ import pyarrow as pa
 from ..errors import InputError, SpecError, SweepError
 from ..model.params import PRESETS, TireParams, parameter_specs, preset
 from .sampling import SamplingSpec, parse_spec, sample_values
-from .sweep_outputs import SweepSettings, evaluate_rows, output_names
+from .sweep_outputs import TEXT_COLUMNS, SweepSettings, evaluate_rows, output_names
 from .sweep_store import FORMAT, ChunkStore, parts_dir_for, read_sweep_metadata
 
 __all__ = [
@@ -63,7 +64,7 @@ __all__ = [
 PARAM_NAMES: tuple[str, ...] = tuple(s.name for s in parameter_specs())
 #: Designs per chunk (about 10 s of work for one core at ~50 designs/s).
 DEFAULT_CHUNK_SIZE = 500
-_STATUS_COLUMNS = ("status", "error", "warnings")
+_STATUS_COLUMNS = TEXT_COLUMNS
 
 
 # ---------------------------------------------------------------------------- designs
@@ -533,6 +534,9 @@ class SweepReport:
     pool_restarts : int
         Times the local process pool was replaced because a process died (Dask reschedules
         by itself and is not counted).
+    n_warned : int
+        Designs computed without error that have an ``assumption_warnings`` entry (outside
+        the model's assumptions somewhere on their curve).
     """
 
     out: Path
@@ -545,6 +549,7 @@ class SweepReport:
     elapsed_s: float
     executor: str
     pool_restarts: int = 0
+    n_warned: int = 0
 
     @property
     def designs_per_s(self) -> float:
@@ -701,6 +706,7 @@ def run_sweep(
         time.perf_counter() - t0,
         label,
         restarts,
+        n_warned=_count_warned(out),
     )
 
 
@@ -760,6 +766,17 @@ def _compute_chunks(
         restarts = _run_pool(todo, block, settings, on_result, n_jobs)
     bar.close()
     return computed, label, restarts
+
+
+def _count_warned(out: Path) -> int:
+    import pyarrow.compute as pc
+    import pyarrow.parquet as pq
+
+    t = pq.read_table(out, columns=["status", "assumption_warnings"])
+    warned = pc.and_(
+        pc.equal(t.column("status"), "ok"), pc.not_equal(t.column("assumption_warnings"), "")
+    )
+    return int(pc.sum(warned).as_py() or 0)
 
 
 def _count_errors(out: Path) -> int:

@@ -12,7 +12,14 @@ and P* are smooth functions of θ_L):
   ``theta_L_deg_at_F_{F}N``, ``deflection_m_at_F_{F}N``, ``counter_deflection_m_at_F_{F}N``,
   ``contact_length_m_at_F_{F}N`` and ``p_star_Pa_at_F_{F}N``;
 * ``max_deflection_m`` and ``max_load_N`` — D and F at the largest angle of the curve (the
-  range the interpolated outputs can come from).
+  range the interpolated outputs can come from);
+* where the model holds (:mod:`tire2d_core.model.validity`), over the curve's angles:
+  ``inflation_strain`` (u_r0/R), the largest ``belt_strain_max`` (|N|/EA),
+  ``rotation_max_rad`` (|φ|), ``shear_angle_max_rad`` (|V|/GA) and ``deflection_ratio_max``
+  (D/R), the smallest ``min_contact_pressure_Pa``, and ``first_warned_theta_L_deg``, the
+  smallest curve angle with an assumption warning (NaN if none); the text column
+  ``assumption_warnings`` holds, for each figure that leaves its range on the curve, its
+  phrase at the first such angle ("from θ_L = 12.5°: …" unless already at the first angle).
 
 A deflection or load outside the curve's range gives NaN in that column and a sentence in
 ``warnings``; the design's ``status`` stays ``"ok"``. Accuracy against exact solves at the
@@ -36,7 +43,9 @@ from scipy.interpolate import CubicSpline
 
 from ..errors import InputError
 from ..model.params import THETA_L_MAX_DEG, TireParams
+from ..model.results import LoadCurve
 from ..model.solver import M_CHOICES, SIDEWALL_LAWS, load_curve
+from ..model.validity import validity_checks
 from .time_limit import TimeLimitExceeded, call_with_time_limit
 
 __all__ = [
@@ -45,6 +54,8 @@ __all__ = [
     "DEFAULT_DESIGN_TIMEOUT_S",
     "evaluate_design",
     "output_names",
+    "VALIDITY_COLUMNS",
+    "TEXT_COLUMNS",
 ]
 
 #: Default time limit of one design [s] (a design takes 20–50 ms on one core).
@@ -56,6 +67,10 @@ DEFAULT_DESIGN_TIMEOUT_S = 60.0
 DEFAULT_SWEEP_CURVE_DEG: tuple[float, ...] = tuple(
     (20.0 * (np.arange(1, 21) / 20.0) ** 1.5).tolist()
 )
+
+
+#: The text columns of a row, after the numeric outputs.
+TEXT_COLUMNS = ("status", "error", "warnings", "assumption_warnings")
 
 
 def _label(x: float) -> str:
@@ -178,6 +193,18 @@ class SweepSettings:
         ]
 
 
+#: The validity columns of a sweep row: (column, figure of :class:`Validity`, worst as
+#: max or min over the curve).
+VALIDITY_COLUMNS: tuple[tuple[str, str, str], ...] = (
+    ("inflation_strain", "inflation_strain", "max"),
+    ("belt_strain_max", "belt_strain", "max"),
+    ("rotation_max_rad", "rotation", "max"),
+    ("shear_angle_max_rad", "shear_angle", "max"),
+    ("deflection_ratio_max", "deflection_ratio", "max"),
+    ("min_contact_pressure_Pa", "min_contact_pressure", "min"),
+)
+
+
 def output_names(settings: SweepSettings) -> list[str]:
     """Names of the numeric output columns, in file order."""
     return [
@@ -185,7 +212,28 @@ def output_names(settings: SweepSettings) -> list[str]:
         *settings.reference_columns(),
         "max_deflection_m",
         "max_load_N",
+        *(c for c, _, _ in VALIDITY_COLUMNS),
+        "first_warned_theta_L_deg",
     ]
+
+
+def _validity_outputs(curve: LoadCurve) -> tuple[dict[str, float], list[str]]:
+    """The validity columns of a curve and its ``assumption_warnings`` phrases."""
+    out: dict[str, float] = {}
+    for col, figure, worst in VALIDITY_COLUMNS:
+        values = [getattr(v, figure) for v in curve.validity]
+        out[col] = float(max(values) if worst == "max" else min(values))
+    phrases: dict[str, str] = {}
+    first = math.nan
+    for k, (t, v) in enumerate(zip(curve.theta_L_deg, curve.validity, strict=True)):
+        checks = validity_checks(v)
+        if checks and math.isnan(first):
+            first = float(t)
+        for key, phrase in checks:
+            if key not in phrases:
+                phrases[key] = phrase if k == 0 else f"from θ_L = {t:.3g}°: {phrase}"
+    out["first_warned_theta_L_deg"] = first
+    return out, list(phrases.values())
 
 
 _FIRST = (
@@ -206,6 +254,14 @@ def evaluate_design(
 ) -> tuple[dict[str, float], list[str]]:
     """The outputs of one design and the warnings (values outside the curve, non-monotonic
     curve). Raises what the solver raises (ValueError, ConvergenceError)."""
+    out, notes, _ = _evaluate(params, settings)
+    return out, notes
+
+
+def _evaluate(
+    params: TireParams, settings: SweepSettings
+) -> tuple[dict[str, float], list[str], list[str]]:
+    """:func:`evaluate_design`'s outputs and notes, and the ``assumption_warnings``."""
     curve = load_curve(
         params,
         settings.curve_deg,
@@ -254,7 +310,9 @@ def evaluate_design(
     out.update(zip(ref, values, strict=True))
     out["max_deflection_m"] = float(D[-1])
     out["max_load_N"] = float(F[-1])
-    return out, notes
+    figures, assumptions = _validity_outputs(curve)
+    out.update(figures)
+    return out, notes, assumptions
 
 
 def evaluate_rows(
@@ -266,14 +324,14 @@ def evaluate_rows(
     from ..errors import ConvergenceError
 
     cols = output_names(settings)
-    out: dict[str, list] = {c: [] for c in (*cols, "status", "error", "warnings")}
+    out: dict[str, list] = {c: [] for c in (*cols, *TEXT_COLUMNS)}
     for row in np.asarray(values, dtype=float):
-        status, error, notes = "ok", "", []
+        status, error, notes, assumptions = "ok", "", [], []
         result = dict.fromkeys(cols, math.nan)
         try:
             params = TireParams(**dict(zip(names, row.tolist(), strict=True)))
-            result, notes = call_with_time_limit(
-                lambda: evaluate_design(params, settings),  # noqa: B023 (called at once)
+            result, notes, assumptions = call_with_time_limit(
+                lambda: _evaluate(params, settings),  # noqa: B023 (called at once)
                 settings.design_timeout_s,
             )
         except TimeLimitExceeded:
@@ -293,4 +351,5 @@ def evaluate_rows(
         out["status"].append(status)
         out["error"].append(error)
         out["warnings"].append("; ".join(notes))
+        out["assumption_warnings"].append("; ".join(assumptions))
     return out

@@ -34,8 +34,9 @@ from ..errors import SweepError
 
 __all__ = ["ChunkStore", "FORMAT", "METADATA_KEY", "parts_dir_for"]
 
-#: Format tag of the manifest and of the output's metadata.
-FORMAT = "tire2d-sweep/1"
+#: Format tag of the manifest and of the output's metadata (2: rows carry the validity
+#: columns and ``assumption_warnings``, issue 22; chunks of format 1 are not resumed).
+FORMAT = "tire2d-sweep/2"
 #: Key of the JSON metadata in the Parquet schema (chunks and final output).
 METADATA_KEY = b"tire2d.sweep"
 #: Rows per row group of the output (chunks are joined up to this; readers like large groups).

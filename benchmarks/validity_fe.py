@@ -243,7 +243,10 @@ def main(argv: list[str] | None = None) -> int:
     else:
         t0 = time.perf_counter()
         recs = run_designs(
-            sample_designs(args.n, args.seed, args.zero_pressure), args.timeout, args.jobs, args.records
+            sample_designs(args.n, args.seed, args.zero_pressure),
+            args.timeout,
+            args.jobs,
+            args.records,
         )
         print(f"wall time {time.perf_counter() - t0:.0f} s, per-design cap {args.timeout:g} s")
     report(recs)

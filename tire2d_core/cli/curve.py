@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from .options import add_model_options, add_param_options, model_kwargs, params_from_args
 from ..model.validity import validity_columns
+from .options import add_model_options, add_param_options, model_kwargs, params_from_args
 from .output import print_columns
 
 __all__ = ["register"]

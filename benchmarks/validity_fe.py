@@ -11,8 +11,11 @@ at θ_L gives D and F; the FE (``tire2d_core.fe.fe_solve``: the springs as enter
 centre-line law — the same model, geometric nonlinearity the only difference) is solved at
 that D. Each design runs in a child process killed after ``--timeout`` seconds (analytical and
 FE together); designs whose analytical solve or FE fails, times out, or whose D is outside
-the FE's (0, R/4] are counted separately. ``--records`` writes one JSON line per design;
-``--from`` prints the table again from such a file with the current thresholds (no solving).
+the FE's (0, R/4] are counted separately. The FE mesh follows the design
+(:func:`fe_elements`: 360–1440 elements, fine enough for the patch and the belt's fastest
+decay). ``--records`` writes one JSON line per design; ``--from`` prints the table again from
+such files with the current figures and thresholds (it re-solves the analytical model, not
+the FE).
 
 Printed: the confusion table of "warned" (any assumption warning) against the FE load's
 relative difference |F_FE/F − 1| (> 20 %, 10–20 %, ≤ 10 %), then, per figure, how many designs
@@ -34,6 +37,8 @@ from tire2d_core import TireParams, parameter_specs
 from tire2d_core.model.validity import THRESHOLDS, Validity, validity_checks
 
 THETA_RANGE_DEG = (0.5, 20.0)
+#: Most FE elements on the half ring (cost: about 1 min per design at 1440 on one core).
+MAX_ELEMENTS = 1440
 
 
 def sample_designs(
@@ -63,7 +68,18 @@ def sample_designs(
     return out
 
 
+def fe_elements(params: TireParams, theta_deg: float) -> int:
+    """Elements on the half ring: at least 360 (0.5°), 8 across the half patch, and one per
+    unit of the fastest decay of the belt's equations (exp(−1) per element), at most 1440."""
+    from tire2d_core.model.ring import loaded_ring
+
+    growth = max(p.growth for p in loaded_ring(params).props.values())  # [1/rad]
+    n = max(360.0, 8.0 * 180.0 / theta_deg, math.pi * growth)
+    return int(min(MAX_ELEMENTS, 4 * math.ceil(n / 4)))
+
+
 def _one(values: dict[str, float], theta_deg: float, queue: mp.Queue) -> None:
+    from tire2d_core.errors import InputError
     from tire2d_core.fe import fe_solve, max_deflection
     from tire2d_core.model.solver import solve
 
@@ -89,8 +105,14 @@ def _one(values: dict[str, float], theta_deg: float, queue: mp.Queue) -> None:
         queue.put(rec)
         return
     t1 = time.perf_counter()
+    n = fe_elements(params, theta_deg)
+    rec["n_elements"] = n
     try:
-        fe = fe_solve(params, sol.deflection)
+        fe = fe_solve(params, sol.deflection, n_elements=n)
+    except InputError as exc:
+        rec.update(status="FE refuses the design", error=str(exc))
+        queue.put(rec)
+        return
     except Exception as exc:  # noqa: BLE001
         rec.update(status="FE did not converge", error=f"{type(exc).__name__}: {exc}")
         queue.put(rec)
@@ -173,13 +195,25 @@ def _validity(rec: dict) -> Validity:
     return Validity(**v)
 
 
+def refresh(recs: list[dict]) -> None:
+    """Recompute each solved record's figures and warnings with the current code (the FE
+    loads are what is expensive; the figures take a solve)."""
+    from tire2d_core.model.solver import solve
+
+    for r in recs:
+        if "validity" in r:
+            sol = solve(TireParams(**r["params"]), r["theta_L_deg"], n_theta=73)
+            r["validity"] = sol.validity.to_dict()
+            r["warnings"] = list(sol.assumption_warnings)
+
+
 def report(recs: list[dict]) -> None:
     ok = [r for r in recs if r["status"] == "ok"]
     others: dict[str, int] = {}
     for r in recs:
         if r["status"] != "ok":
             key = r["status"]
-            if r["status"] in ("D outside the FE's range", "FE did not converge"):
+            if "validity" in r:
                 key += " (warned)" if validity_checks(_validity(r)) else " (not warned)"
             others[key] = others.get(key, 0) + 1
     cells = {(w, c): 0 for w in (True, False) for c in (">20", "10-20", "<=10")}
@@ -206,7 +240,7 @@ def report(recs: list[dict]) -> None:
     print()
     print("| figure | warns (alone) | range where FE within 10 % | range where FE differs > 20 % |")
     print("|---|---|---|---|")
-    for key in (*THRESHOLDS, "min_contact_pressure", "load", "theta_s_found"):
+    for key in (*THRESHOLDS, "min_contact_pressure", "contact_pressure_ratio", "load"):
         n_warn = n_alone = 0
         good, bad = [], []
         for r in ok:
@@ -240,6 +274,7 @@ def main(argv: list[str] | None = None) -> int:
                 recs += sorted(
                     (json.loads(line) for line in f if line.strip()), key=lambda r: r["index"]
                 )
+        refresh(recs)
     else:
         t0 = time.perf_counter()
         recs = run_designs(

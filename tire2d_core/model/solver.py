@@ -114,6 +114,12 @@ def _scalars(
     )
 
 
+def _mean_pressure(model: LoadedRing, sc: _Scalars) -> float:
+    """Mean contact pressure over the patch angle [Pa] (docs/solver.md's choice)."""
+    p = model.params
+    return float(sc.load_structural / (2.0 * model.R_i * p.b * sc.theta_L) + (p.P - sc.p_struct))
+
+
 def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> np.ndarray:
     half = np.linspace(0.0, np.pi, max(3, (n_theta + 1) // 2))
     patch = np.linspace(0.0, theta_L, 41)
@@ -237,15 +243,18 @@ def _validity(
     )
     f = _fields(model, family, sup, sc, t)
     load = sc.load
+    p_min = float(np.min(f.pressure[t <= sc.theta_L]))
+    p_mean = _mean_pressure(model, sc)
     return Validity(
         inflation_strain=inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) / p.R,  # (2.4.3)
         belt_strain=float(np.max(np.abs(f.N))) / p.EA,
         rotation=float(np.max(np.abs(f.phi))),
         shear_angle=float(np.max(np.abs(f.V))) / p.GA,
         deflection_ratio=float(sc.deflection) / p.R,
-        min_contact_pressure=float(np.min(f.pressure[t <= sc.theta_L])),
+        min_contact_pressure=p_min,
+        contact_pressure_ratio=p_min / p_mean if p_mean > 0.0 else math.nan,
         load=float(load),
-        membrane_share=float(load - sc.load_structural) / load if load > 0.0 else math.nan,
+        membrane_share=float((load - sc.load_structural) / load) if load > 0.0 else math.nan,
         theta_s_found=bool(math.isfinite(theta_s)),
     )
 
@@ -432,7 +441,7 @@ def _solve_cached(
         if switches and sup.kinds[0] == "compression"
         else (theta_L if sup.kinds[0] == "tension" else float("nan"))
     )
-    mean = sc.load_structural / (2.0 * model.R_i * params.b * theta_L) + (params.P - sc.p_struct)
+    mean = _mean_pressure(model, sc)
     sol = Solution(
         params=params,
         theta_L=theta_L,

@@ -37,6 +37,7 @@ import numpy as np
 __all__ = [
     "Validity",
     "THRESHOLDS",
+    "MEMBRANE_SHARE_MIN",
     "COLUMNS",
     "assumption_warnings",
     "validity_checks",
@@ -44,17 +45,23 @@ __all__ = [
     "finite_or_none",
 ]
 
-#: Largest value of each figure inside the model's assumptions (docs/solver.md says why):
-#: inflation strain u_r0/R [-], belt strain max|N|/EA [-], rotation max|φ| [rad], deflection
-#: D/R [-], shear angle max|V|/GA [rad]. Negative contact pressure, a non-positive load and
-#: no θ_S are always outside.
+#: Largest value of each figure inside the model's assumptions (docs/solver.md gives the
+#: reasons and the FE evidence): inflation strain u_r0/R [-], belt strain max|N|/EA [-],
+#: rotation max|φ| [rad], shear angle max|V|/GA [rad], deflection D/R [-], and the share of
+#: the load carried by the P* correction's membrane term, (F − F_s)/F [-]. Below
+#: :data:`MEMBRANE_SHARE_MIN` the correction removes more than the load itself.
+#: A negative contact pressure, a non-positive load and no θ_S are always outside.
 THRESHOLDS: dict[str, float] = {
     "inflation_strain": 0.05,
     "belt_strain": 0.05,
-    "rotation": 0.25,
-    "deflection_ratio": 0.15,
-    "shear_angle": 0.5,
+    "rotation": 0.35,
+    "shear_angle": 0.35,
+    "deflection_ratio": 0.2,
+    "membrane_share": 0.25,
 }
+#: Smallest membrane share (F − F_s)/F inside the assumptions [-] (P* > P: the correction
+#: subtracts (P* − P)·A from F_s; beyond F_s = 2F the result is a small difference).
+MEMBRANE_SHARE_MIN = -1.0
 
 
 @dataclass(frozen=True)
@@ -77,6 +84,9 @@ class Validity:
         D/R, deflection from the inflated tire over the uninflated belt radius [-].
     min_contact_pressure : float
         Smallest contact pressure on the patch [Pa]; negative: the belt pulls on the ground.
+    contact_pressure_ratio : float
+        Smallest over mean contact pressure on the patch [-] (nan if the mean is not
+        positive); near 0 the patch barely touches somewhere.
     load : float
         Vertical load F [N] (P*-corrected when the solution is).
     membrane_share : float
@@ -93,6 +103,7 @@ class Validity:
     shear_angle: float
     deflection_ratio: float
     min_contact_pressure: float
+    contact_pressure_ratio: float
     load: float
     membrane_share: float
     theta_s_found: bool
@@ -110,6 +121,7 @@ COLUMNS: dict[str, str] = {
     "shear_angle": "shear_angle_rad",
     "deflection_ratio": "deflection_ratio",
     "min_contact_pressure": "min_contact_pressure_Pa",
+    "contact_pressure_ratio": "contact_pressure_ratio",
     "membrane_share": "membrane_share",
 }
 
@@ -166,6 +178,24 @@ def validity_checks(v: Validity) -> list[tuple[str, str]]:
                 "deflection_ratio",
                 f"the deflection is {pct(v.deflection_ratio)} of R "
                 f"(> {pct(t['deflection_ratio'])})",
+            )
+        )
+    share = v.membrane_share
+    if share > t["membrane_share"]:
+        out.append(
+            (
+                "membrane_share",
+                f"the membrane term (P − P*)·A of the P* correction carries {pct(share)} of "
+                f"the load (> {pct(t['membrane_share'])}): it assumes the sidewall acts as an "
+                "inflated membrane (thesis 2.6, step 3), not as these springs",
+            )
+        )
+    elif share < MEMBRANE_SHARE_MIN:
+        out.append(
+            (
+                "membrane_share",
+                f"the P* correction (P − P*)·A takes away {pct(-share)} of the load "
+                f"(> {pct(-MEMBRANE_SHARE_MIN)}): F is a small difference of large terms",
             )
         )
     if not v.min_contact_pressure >= 0.0:

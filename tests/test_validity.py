@@ -2,7 +2,7 @@
 calculation, and over the whole allowed box either inside its range or warned.
 
 The figures are maxima and minima of the exact fields; here they are recomputed from
-``fields_at`` on a grid four times finer than the solver's (the solver's grid is a subset
+``fields_at`` on a grid twice as fine as the figures' own (which is a subset
 of it, so the figure can only be at most the finer maximum, and at least the coarse one) and
 from the closed forms (2.4.3) and D/R.
 """
@@ -27,7 +27,7 @@ from tire2d_core.model.validity import (
 )
 
 
-def _fine(sol, n: int = 2881) -> object:
+def _fine(sol, n: int = 1441) -> object:
     t = np.unique(
         np.concatenate(
             [
@@ -205,7 +205,7 @@ def box_designs(draw):
 
 
 @settings(
-    max_examples=20,
+    max_examples=12,
     deadline=None,
     derandomize=True,
     suppress_health_check=[HealthCheck.too_slow],

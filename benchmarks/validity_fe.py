@@ -3,6 +3,7 @@ nonlinear FE over seeded random designs in the whole allowed box (issue 22).
 
     python benchmarks/validity_fe.py [--n 150] [--seed 22] [--zero-pressure] [--timeout 90]
                                      [--jobs 1] [--records FILE] [--from FILE ...]
+                                     [--only I ...]
 
 Each design: every input uniform over its ParamSpec range, in its logarithm where the spec is
 logarithmic (from ``log_floor`` where the minimum is 0), linear otherwise; F_p = u·P·b with u
@@ -15,7 +16,8 @@ the FE's (0, R/4] are counted separately. The FE mesh follows the design
 (:func:`fe_elements`: 360–1440 elements, fine enough for the patch and the belt's fastest
 decay). ``--records`` writes one JSON line per design; ``--from`` prints the table again from
 such files with the current figures and thresholds (it re-solves the analytical model, not
-the FE).
+the FE). ``--only`` runs just those designs of the sample (by index, as printed), e.g. one that
+was stopped, again with a longer ``--timeout``.
 
 Printed: the confusion table of "warned" (any assumption warning) against the FE load's
 relative difference |F_FE/F − 1| (> 20 %, 10–20 %, ≤ 10 %), then, per figure, how many designs
@@ -263,6 +265,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=1, help="designs solved at once")
     ap.add_argument("--zero-pressure", action="store_true", help="sample with P = 0, F_p = 0")
     ap.add_argument("--records", help="write one JSON line per design to this file")
+    ap.add_argument("--only", type=int, nargs="+", help="run only these design indices")
     ap.add_argument(
         "--from", dest="source", nargs="+", help="report from --records files (together)"
     )
@@ -277,8 +280,11 @@ def main(argv: list[str] | None = None) -> int:
         refresh(recs)
     else:
         t0 = time.perf_counter()
+        designs = sample_designs(args.n, args.seed, args.zero_pressure)
+        if args.only:
+            designs = [designs[i] for i in args.only]
         recs = run_designs(
-            sample_designs(args.n, args.seed, args.zero_pressure),
+            designs,
             args.timeout,
             args.jobs,
             args.records,

@@ -16,6 +16,7 @@ import sys
 import pytest
 
 import tire2d_core
+import tire2d_core.dynamics
 import tire2d_core.fe
 
 #: Modules the sidewall command must not load: the solver's scipy.fft and scipy.optimize,
@@ -72,7 +73,9 @@ def test_the_probe_sees_scipy_when_it_is_imported():
     assert {"scipy.fft", "scipy.optimize", "numpy.f2py"} <= set(loaded)
 
 
-@pytest.mark.parametrize("package", [tire2d_core, tire2d_core.fe], ids=lambda p: p.__name__)
+@pytest.mark.parametrize(
+    "package", [tire2d_core, tire2d_core.fe, tire2d_core.dynamics], ids=lambda p: p.__name__
+)
 def test_every_public_name_resolves(package):
     for name in package.__all__:
         value = getattr(package, name)

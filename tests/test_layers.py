@@ -39,6 +39,8 @@ def test_layer_contracts_kept():
     [
         ("tire2d_core/model/ring.py", "import tire2d_core.studies.fit", "Layers"),
         ("tire2d_core/studies/fit.py", "import tire2d_core.fe.solve", "Layers"),
+        ("tire2d_core/fe/solve.py", "import tire2d_core.dynamics.ring", "Layers"),
+        ("tire2d_core/dynamics/ring.py", "import tire2d_core.cli.options", "Layers"),
         ("tire2d_core/model/solver.py", "import panel", "imports no UI"),
     ],
 )

@@ -8,6 +8,7 @@ The public API::
     sol.deflection, sol.load          # [m], [N]
     solve(preset("thesis-2bar"), load=4000.0)   # or deflection=0.02: the θ_L that gives it
     curve = load_curve(preset("thesis-2bar"))
+    modes = free_modes(preset("thesis-2bar"), rho_A=3.43, rho_I=5.6e-5)  # docs/dynamics.md
 
 All quantities are SI inside the core. See ``README.md`` and ``docs/`` for the model.
 """
@@ -19,10 +20,14 @@ from typing import TYPE_CHECKING
 from ._lazy import lazy_attributes
 
 if TYPE_CHECKING:
+    from .dynamics.mass import BeltMass, mass_preset
+    from .dynamics.ring import FreeModes, free_modes
     from .errors import ConvergenceError
     from .model.params import (
         PRESET_TITLES,
         PRESETS,
+        RHO_A_SPEC,
+        RHO_I_SPEC,
         THETA_L_SPEC,
         ParamSpec,
         TireParams,
@@ -46,10 +51,14 @@ if TYPE_CHECKING:
 #: as before.
 _SOURCES = {
     "ConvergenceError": ".errors",
+    **dict.fromkeys(("BeltMass", "mass_preset"), ".dynamics.mass"),
+    **dict.fromkeys(("FreeModes", "free_modes"), ".dynamics.ring"),
     **dict.fromkeys(
         (
             "PRESET_TITLES",
             "PRESETS",
+            "RHO_A_SPEC",
+            "RHO_I_SPEC",
             "THETA_L_SPEC",
             "ParamSpec",
             "TireParams",
@@ -76,22 +85,28 @@ _SOURCES = {
 }
 
 __all__ = [
+    "BeltMass",
     "ConvergenceError",
     "DEFAULT_CURVE_DEG",
     "Fields",
+    "FreeModes",
     "LoadCurve",
     "M_CHOICES",
     "PRESETS",
     "PRESET_TITLES",
     "ParamSpec",
     "REGION_CODES",
+    "RHO_A_SPEC",
+    "RHO_I_SPEC",
     "Region",
     "SIDEWALL_LAWS",
     "Solution",
     "THETA_L_SPEC",
     "TireParams",
     "fields_at",
+    "free_modes",
     "load_curve",
+    "mass_preset",
     "parameter_specs",
     "preset",
     "solve",

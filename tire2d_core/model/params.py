@@ -25,6 +25,8 @@ __all__ = [
     "THETA_L_MAX_DEG",
     "LOAD_SPEC",
     "DEFLECTION_SPEC",
+    "RHO_A_SPEC",
+    "RHO_I_SPEC",
     "validate_theta_L_deg",
 ]
 
@@ -400,6 +402,36 @@ DEFLECTION_SPEC = ParamSpec(
     log=True,
     description="Vertical deflection from the inflated, unloaded tire, prescribed: the "
     "contact half-angle θ_L that gives it is solved for.",
+)
+
+
+# The belt's mass per unit length, the inputs of the modal analysis (issue 23,
+# tire2d_core.dynamics: validation, the presets' defaults and where the sidewall's mass goes).
+RHO_A_SPEC = ParamSpec(
+    name="rho_A",
+    symbol="ρA",
+    label="Belt mass per unit length",
+    unit="kg/m",
+    display_unit="kg/m",
+    display_scale=1.0,
+    minimum=0.05,
+    maximum=100.0,
+    log=True,
+    description="Mass of the belt (tread, plies, and a third of the sidewalls' mass) per "
+    "metre of its circumference, measured on the uninflated belt.",
+)
+RHO_I_SPEC = ParamSpec(
+    name="rho_I",
+    symbol="ρI",
+    label="Belt rotary inertia per unit length",
+    unit="kg·m",
+    display_unit="g·m",
+    display_scale=1e3,
+    minimum=1e-9,
+    maximum=1.0,
+    log=True,
+    description="Rotary inertia of the belt's cross-section about its mid-line per metre of "
+    "circumference (about ρA·h²/12 for a belt of thickness h).",
 )
 
 

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 from ._lazy import lazy_attributes
 
 if TYPE_CHECKING:
+    from .dynamics.loaded import LoadedModes, loaded_modes
     from .dynamics.mass import BeltMass, mass_preset
     from .dynamics.ring import FreeModes, free_modes
     from .errors import ConvergenceError
@@ -53,6 +54,7 @@ _SOURCES = {
     "ConvergenceError": ".errors",
     **dict.fromkeys(("BeltMass", "mass_preset"), ".dynamics.mass"),
     **dict.fromkeys(("FreeModes", "free_modes"), ".dynamics.ring"),
+    **dict.fromkeys(("LoadedModes", "loaded_modes"), ".dynamics.loaded"),
     **dict.fromkeys(
         (
             "PRESET_TITLES",
@@ -91,6 +93,7 @@ __all__ = [
     "Fields",
     "FreeModes",
     "LoadCurve",
+    "LoadedModes",
     "M_CHOICES",
     "PRESETS",
     "PRESET_TITLES",
@@ -106,6 +109,7 @@ __all__ = [
     "fields_at",
     "free_modes",
     "load_curve",
+    "loaded_modes",
     "mass_preset",
     "parameter_specs",
     "preset",

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 from .._lazy import lazy_attributes
 
 if TYPE_CHECKING:
+    from .loaded import SYMMETRIES, LoadedModes, fe_free_modes, loaded_modes
     from .mass import MASS_PRESETS, BeltMass, mass_preset, mass_specs
     from .ring import BRANCHES, SIDEWALL_TANGENTS, Foundation, FreeModes, foundation, free_modes
 
@@ -35,17 +36,22 @@ _SOURCES = {
         ("BRANCHES", "SIDEWALL_TANGENTS", "Foundation", "FreeModes", "foundation", "free_modes"),
         ".ring",
     ),
+    **dict.fromkeys(("SYMMETRIES", "LoadedModes", "fe_free_modes", "loaded_modes"), ".loaded"),
 }
 
 __all__ = [
     "BRANCHES",
     "MASS_PRESETS",
     "SIDEWALL_TANGENTS",
+    "SYMMETRIES",
     "BeltMass",
     "Foundation",
     "FreeModes",
+    "LoadedModes",
+    "fe_free_modes",
     "foundation",
     "free_modes",
+    "loaded_modes",
     "mass_preset",
     "mass_specs",
 ]

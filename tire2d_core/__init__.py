@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from .dynamics.loaded import LoadedModes, loaded_modes
     from .dynamics.mass import BeltMass, mass_preset
     from .dynamics.ring import FreeModes, free_modes
+    from .dynamics.rolling import Campbell, campbell
     from .errors import ConvergenceError
     from .model.params import (
         PRESET_TITLES,
@@ -55,6 +56,7 @@ _SOURCES = {
     **dict.fromkeys(("BeltMass", "mass_preset"), ".dynamics.mass"),
     **dict.fromkeys(("FreeModes", "free_modes"), ".dynamics.ring"),
     **dict.fromkeys(("LoadedModes", "loaded_modes"), ".dynamics.loaded"),
+    **dict.fromkeys(("Campbell", "campbell"), ".dynamics.rolling"),
     **dict.fromkeys(
         (
             "PRESET_TITLES",
@@ -88,6 +90,7 @@ _SOURCES = {
 
 __all__ = [
     "BeltMass",
+    "Campbell",
     "ConvergenceError",
     "DEFAULT_CURVE_DEG",
     "Fields",
@@ -106,6 +109,7 @@ __all__ = [
     "Solution",
     "THETA_L_SPEC",
     "TireParams",
+    "campbell",
     "fields_at",
     "free_modes",
     "load_curve",

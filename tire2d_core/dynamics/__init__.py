@@ -26,6 +26,7 @@ if TYPE_CHECKING:
     from .loaded import SYMMETRIES, LoadedModes, fe_free_modes, loaded_modes
     from .mass import MASS_PRESETS, BeltMass, mass_preset, mass_specs
     from .ring import BRANCHES, SIDEWALL_TANGENTS, Foundation, FreeModes, foundation, free_modes
+    from .rolling import Campbell, campbell
 
 _SOURCES = {
     **dict.fromkeys(
@@ -37,6 +38,7 @@ _SOURCES = {
         ".ring",
     ),
     **dict.fromkeys(("SYMMETRIES", "LoadedModes", "fe_free_modes", "loaded_modes"), ".loaded"),
+    **dict.fromkeys(("Campbell", "campbell"), ".rolling"),
 }
 
 __all__ = [
@@ -45,9 +47,11 @@ __all__ = [
     "SIDEWALL_TANGENTS",
     "SYMMETRIES",
     "BeltMass",
+    "Campbell",
     "Foundation",
     "FreeModes",
     "LoadedModes",
+    "campbell",
     "fe_free_modes",
     "foundation",
     "free_modes",

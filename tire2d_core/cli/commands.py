@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 from importlib.metadata import entry_points
 
 from ..errors import Tire2dError
-from . import curve, fe, fe_curve, fit, sidewall, solve, sweep
+from . import curve, fe, fe_curve, fit, modes, sidewall, solve, sweep
 from .output import one_line
 
 __all__ = ["main", "build_parser", "PLUGIN_GROUP"]
@@ -37,6 +37,7 @@ _BUILT_IN: tuple[Callable[[argparse._SubParsersAction], None], ...] = (
     fe.register,
     fe_curve.register,
     sidewall.register,
+    modes.register,
 )
 
 

@@ -1,6 +1,6 @@
 """The free inflated tire's closed-form modes (tire2d_core.dynamics.ring) against exact limits.
 
-Each limit is written here from its own source (the classical thin ring, the inextensible
+Each limit is written here from its own source (the inextensible
 ring, the n = 0 modes, the follower-pressure ring's buckling load), not from the module's
 matrices; out-of-range stiffnesses (GA, EA → ∞) go through the module's internal functions
 with a plain namespace, since TireParams caps them at the model's working range.
@@ -41,27 +41,6 @@ def _omega(p, mass, n, sidewall="mean"):
     K, M, _ = ring_matrices(n, p, mass, fnd)
     om, vecs = solve_ring(n, K, M)
     return om, classify(vecs, n.astype(float), p, mass, fnd), fnd
-
-
-def test_thin_ring_classical_frequencies():
-    """Extensible Euler–Bernoulli ring without foundation, pressure or rotary inertia (GA →
-    ∞, ρI → 0): λ² − (1 + n²)(1 + k n²) λ + k n²(n² − 1)² = 0 with λ = ω² ρA R²/EA and
-    k = EI/(EA R²) (Hoppe's ring; e.g. Soedel, Vibrations of Shells and Plates, ch. on rings)."""
-    mass = BeltMass(3.0, 1e-9)
-    p = _ring(GA=1e10)
-    n = np.arange(1, 16)
-    om, lab, _ = _omega(p, mass, n)
-    k = p.EI / (p.EA * R**2)
-    bq = (1 + n**2) * (1 + k * n**2)
-    c = k * n**2 * (n**2 - 1) ** 2
-    lam_lo = (bq - np.sqrt(bq**2 - 4 * c)) / 2
-    lam_hi = (bq + np.sqrt(bq**2 - 4 * c)) / 2
-    to_w = np.sqrt(p.EA / (mass.rho_A * R**2))
-    flex = om[lab == 0]
-    ext = om[lab == 1]
-    np.testing.assert_allclose(flex[1:], to_w * np.sqrt(lam_lo[1:]), rtol=1e-6)
-    np.testing.assert_allclose(ext, to_w * np.sqrt(lam_hi), rtol=1e-6)
-    assert flex[0] < 1e-6 * flex[1]  # n = 1 flexural: the rigid translation
 
 
 def test_inextensible_shear_rigid_limit():

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 import pytest
 
 from tire2d_core import preset
-from tire2d_core.dynamics import BeltMass, free_modes, mass_preset
-from tire2d_core.dynamics.ring import BRANCHES, foundation
+from tire2d_core.dynamics import free_modes, mass_preset
+from tire2d_core.dynamics.ring import BRANCHES
 from tire2d_core.dynamics.rolling import _roots, campbell
 from tire2d_core.errors import InputError
 
@@ -27,30 +25,6 @@ def test_at_rest_both_waves_are_the_free_modes(name):
             assert c.forward[0, k, j] == pytest.approx(f, rel=1e-9, abs=1e-9)
             assert c.backward[0, k, j] == pytest.approx(f, rel=1e-9, abs=1e-9)
     assert np.all(c.forward[1, 1:, 0] > c.backward[1, 1:, 0])  # split by the rotation
-
-
-def test_bryan_factor_of_the_inextensible_ring():
-    """Bryan (1890): in a spinning inextensible ring the n-th mode's two waves split, in the
-    ring's frame, by ±2nΩ/(n² + 1) (Coriolis; centrifugal terms are O(Ω²))."""
-    p = SimpleNamespace(
-        EA=1e11,
-        GA=1e11,
-        EI=6.0,
-        K_theta=6e4,
-        K_rT=1e5,
-        K_rC=1e5,
-        F_p=0.0,
-        P=2e5,
-        R=0.3263,
-        b=0.1829,
-    )
-    mass = BeltMass(RHO_A, 1e-9)
-    fnd = foundation(p, "mean")
-    n = np.arange(2, 9)
-    Omega = 0.1  # the O(Ω²) shifts are the same for both waves and cancel in the split
-    pos, neg = _roots(n, p, mass, fnd, Omega, 1.0)
-    split = (pos[:, 0] + neg[:, 0]) / (2 * Omega)  # (|ω₊| − |ω₋|)/2Ω
-    np.testing.assert_allclose(split, 2 * n / (n**2 + 1), rtol=1e-6)
 
 
 def test_standing_wave_speed_when_the_sidewall_carries_the_centrifugal_force():

@@ -55,18 +55,18 @@ def loaded_timings(repeat: int, elements: int) -> None:
         f"\n{'loaded modes (θ_L = 10° deflection)':<34} {'wall':>10} {'cpu':>10}   "
         f"(target ≤ 2 s cpu; {elements} elements, 20 modes)"
     )
-    cases = [(name, "springs") for name in PRESET_NAMES]
+    cases = [(name, "mean") for name in PRESET_NAMES]
     cases.insert(1, ("thesis-2bar", "membrane"))
     for name, law in cases:
         p, m = preset(name), mass_preset(name)
         D = solve(p, 10.0, n_theta=3).deflection
         w, c = _median(
             lambda p=p, m=m, D=D, law=law: loaded_modes(
-                p, m.rho_A, m.rho_I, deflection=D, n_elements=elements, sidewall_law=law
+                p, m.rho_A, m.rho_I, deflection=D, n_elements=elements, sidewall=law
             ),
             repeat,
         )
-        label = name if law == "springs" else f"{name}, membrane"
+        label = name if law == "mean" else f"{name}, membrane"
         print(f"{label:<34} {w:>8.3f} s {c:>8.3f} s")
 
 

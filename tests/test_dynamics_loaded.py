@@ -37,20 +37,19 @@ def _closed_form_list(fm, k):
 @pytest.mark.parametrize(
     ("name", "law"),
     [
-        ("thesis-2bar", "springs"),
-        ("thesis-0bar", "springs"),
-        ("non-pneumatic", "springs"),
+        ("thesis-2bar", "mean"),
+        ("thesis-0bar", "mean"),
+        ("non-pneumatic", "mean"),
         ("thesis-2bar", "membrane"),
     ],
 )
 def test_fe_free_modes_converge_to_the_closed_form_at_second_order(name, law):
     p = preset(name)
     m = mass_preset(name)
-    cf_law = "membrane" if law == "membrane" else "mean"
-    exact = _closed_form_list(free_modes(p, m.rho_A, m.rho_I, n_max=40, sidewall=cf_law), 12)
+    exact = _closed_form_list(free_modes(p, m.rho_A, m.rho_I, n_max=40, sidewall=law), 12)
     errs = []
     for ne in (45, 90, 180, 360):
-        om, _ = fe_free_modes(p, m.rho_A, m.rho_I, n_modes=12, n_elements=ne, sidewall_law=law)
+        om, _ = fe_free_modes(p, m.rho_A, m.rho_I, n_modes=12, n_elements=ne, sidewall=law)
         f = om / (2 * np.pi)
         scale = exact[exact > 1e-6 * exact[-1]]
         err = np.abs(f - exact)[exact > 1e-6 * exact[-1]] / scale
@@ -162,6 +161,10 @@ def test_bad_input_and_cancel():
         loaded_modes(p, RHO_A, RHO_I, deflection=0.5)
     with pytest.raises(InputError, match="rho_A"):
         loaded_modes(p, -1.0, RHO_I, deflection=0.01)
+    with pytest.raises(InputError, match="sidewall = 'stiff'"):
+        loaded_modes(p, RHO_A, RHO_I, deflection=0.01, sidewall="stiff")
+    with pytest.raises(InputError, match="membrane sidewall needs"):
+        loaded_modes(preset("thesis-0bar"), RHO_A, RHO_I, deflection=0.01, sidewall="membrane")
     with pytest.raises(InputError, match="n_modes"):
         loaded_modes(p, RHO_A, RHO_I, deflection=0.01, n_modes=0)
     ev = threading.Event()

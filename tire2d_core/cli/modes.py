@@ -167,11 +167,6 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"--modes = {args.modes} is out of range; allowed 1…200")
         if not 16 <= args.elements <= 20_000:
             raise UsageError(f"--elements = {args.elements} is out of range; allowed 16…20000")
-        law = (
-            {"sidewall_law": "membrane"}
-            if args.sidewall_tangent == "membrane"
-            else {"sidewall": args.sidewall_tangent}
-        )
         loaded = loaded_modes(
             params,
             rho_A,
@@ -180,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
             slip=args.slip,
             n_modes=args.modes,
             n_elements=args.elements,
-            **law,
+            **sw,
         )
     rolling = None
     if args.speed_kmh is not None:

@@ -8,11 +8,12 @@ by D, frictionless unilateral contact).  About it (docs/dynamics.md):
   element tangent with the prestress N, Q), the follower pressure's load stiffness and the
   sidewall's, each node on its active branch of the bilinear law (K_r^T above r_inf, K_r^C
   below; a node exactly at r_inf, as every node of the unloaded tire, takes the kink's
-  linearization ``sidewall`` of :func:`tire2d_core.dynamics.free_modes`); or the membrane
-  sidewall's smooth tangent.  The circumferential spring of the FE is not derived from a
-  potential (a force along the current e_θ), so the loaded tangent has a small skew part
-  (∝ the spring force); it is dropped (K + Kᵀ)/2 for the symmetric eigen-solve and its size
-  is reported (``asymmetry``);
+  linearization ``sidewall`` of :func:`tire2d_core.dynamics.free_modes`); or, with
+  ``sidewall="membrane"``, the membrane sidewall's smooth tangent (the FE's membrane law).
+  The circumferential spring of the FE is not derived from a potential (a force along the
+  current e_θ), so the loaded tangent has a small skew part (∝ the spring force); it is
+  dropped, (K + Kᵀ)/2, for the symmetric eigen-solve and its size is reported
+  (``asymmetry``);
 * **mass**: consistent, linear two-node elements on the stress-free reference chords L0:
   ρA L0/6 [[2, 1], [1, 2]] on x and y, ρI L0/6 [[2, 1], [1, 2]] on the section angle;
 * **the patch**: the nodes on the ground in the static state are held on it, a bilateral
@@ -65,11 +66,6 @@ _KINK = 1e-9  # |r − r_inf| below this × R: the node is at the kink of the bi
 
 
 def _kink_stiffness(params: TireParams, sidewall: str) -> float:
-    if sidewall not in SIDEWALL_TANGENTS or sidewall == "membrane":
-        raise InputError(
-            f"sidewall = {sidewall!r}; choose one of mean, tension, compression (the kink's "
-            "linearization), or sidewall_law='membrane'"
-        )
     return {
         "mean": 0.5 * (params.K_rT + params.K_rC),
         "tension": params.K_rT,
@@ -207,7 +203,8 @@ class LoadedModes:
     n_elements : int
         Elements on the half ring.
     sidewall : str
-        ``"springs"`` (bilinear, active branches) or ``"membrane"``.
+        The sidewall choice (``"mean"``, ``"tension"``, ``"compression"``: the bilinear
+        springs on their active branches; ``"membrane"``).
     omega : ndarray
         Angular frequencies [rad/s], ascending.
     symmetry : tuple of str
@@ -334,13 +331,13 @@ def _static(
     raise ConvergenceError(f"the FE state carrying load = {load:g} N was not found")
 
 
-def _common(params, rho_A, rho_I, n_elements, sidewall, sidewall_law, L, W, count):
+def _common(params, rho_A, rho_I, n_elements, sidewall, L, W, count):
     if not isinstance(params, TireParams):
         raise InputError(f"params must be a TireParams, got {type(params).__name__}")
     mass = BeltMass(rho_A, rho_I)
-    if sidewall_law not in ("springs", "membrane"):
-        raise InputError(f"sidewall_law = {sidewall_law!r}; choose springs or membrane")
-    sw = _sidewall(params, sidewall_law, L, W, count)
+    if sidewall not in SIDEWALL_TANGENTS:
+        raise InputError(f"sidewall = {sidewall!r}; choose one of {', '.join(SIDEWALL_TANGENTS)}")
+    sw = _sidewall(params, "membrane" if sidewall == "membrane" else "springs", L, W, count)
     K_kink = _kink_stiffness(params, sidewall) if sw is None else 0.0
     m = _build(params, False, _check_elements(n_elements), "centre-line", sw)
     return mass, m, K_kink
@@ -404,7 +401,6 @@ def loaded_modes(
     n_modes: int = DEFAULT_MODES,
     n_elements: int = DEFAULT_ELEMENTS,
     sidewall: str = "mean",
-    sidewall_law: str = "springs",
     sidewall_L: float = L_REFERENCE,
     sidewall_W: float = W_REFERENCE,
     sidewalls: int = DEFAULT_SIDEWALLS,
@@ -431,11 +427,13 @@ def loaded_modes(
     n_elements : int
         Elements on the half ring (default 360, the FE check's mesh).
     sidewall : str
-        The bilinear law's kink linearization for nodes exactly at the inflated radius
-        (``"mean"``, ``"tension"``, ``"compression"``); nodes off it use their branch.
-    sidewall_law, sidewall_L, sidewall_W, sidewalls
-        The FE's radial sidewall law (``"springs"`` or ``"membrane"``) and the membrane's
-        chord, sagitta [m] and count, as in :func:`tire2d_core.fe.fe_solve`.
+        As in :func:`~tire2d_core.dynamics.free_modes`: ``"mean"`` (default), ``"tension"``,
+        ``"compression"`` (the FE with the entered bilinear springs; nodes off the inflated
+        radius use their branch, the value is the linearization of a node exactly on it) or
+        ``"membrane"`` (the FE with thesis 2.1's membrane sidewall, ``fe_solve(sidewall=
+        "membrane")``).
+    sidewall_L, sidewall_W, sidewalls
+        The membrane's chord and sagitta [m] and count, as in :func:`tire2d_core.fe.fe_solve`.
     progress : callable or None
         Called as ``progress(done, total)`` after the static solve and each eigen-solve.
     cancel : threading.Event or None
@@ -450,7 +448,7 @@ def loaded_modes(
         raise InputError("give exactly one of deflection [m], load [N] and theta_L_deg [deg]")
     n_modes = _check_modes(n_modes)
     mass, m, K_kink = _common(
-        params, rho_A, rho_I, n_elements, sidewall, sidewall_law, sidewall_L, sidewall_W, sidewalls
+        params, rho_A, rho_I, n_elements, sidewall, sidewall_L, sidewall_W, sidewalls
     )
     if theta_L_deg is not None:
         from ..model.solver import solve
@@ -488,7 +486,7 @@ def loaded_modes(
         contact_nodes=int(st.active.sum()),
         slip=bool(slip),
         n_elements=m.mesh.n_elements,
-        sidewall="springs" if m.sidewall is None else "membrane",
+        sidewall=sidewall,
         omega=omega,
         symmetry=sym,
         theta=theta,
@@ -508,7 +506,6 @@ def fe_free_modes(
     n_modes: int = DEFAULT_MODES,
     n_elements: int = DEFAULT_ELEMENTS,
     sidewall: str = "mean",
-    sidewall_law: str = "springs",
     sidewall_L: float = L_REFERENCE,
     sidewall_W: float = W_REFERENCE,
     sidewalls: int = DEFAULT_SIDEWALLS,
@@ -517,7 +514,7 @@ def fe_free_modes(
     symmetry labels; the independent check of :func:`free_modes` (docs/dynamics.md)."""
     n_modes = _check_modes(n_modes)
     mass, m, K_kink = _common(
-        params, rho_A, rho_I, n_elements, sidewall, sidewall_law, sidewall_L, sidewall_W, sidewalls
+        params, rho_A, rho_I, n_elements, sidewall, sidewall_L, sidewall_W, sidewalls
     )
     none = np.zeros(m.mesh.n_nodes, dtype=bool)
     omega, sym, _, _, _ = _modes(m, mass, m.u_inf, none, K_kink, False, n_modes, None, None, 0, 2)

@@ -34,7 +34,6 @@ docs/dynamics.md compares the frequencies these give with published tire data.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from ..errors import InputError, OutOfRangeError
@@ -54,39 +53,18 @@ def mass_specs() -> tuple[ParamSpec, ParamSpec]:
 
 
 def _checked(spec: ParamSpec, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        try:
-            value = float(value)  # numpy scalars, numeric strings from a form
-        except (TypeError, ValueError):
-            raise InputError(
-                f"{spec.name} must be a number in {spec.unit}, got {value!r}"
-            ) from None
-    value = float(value)
-    if not math.isfinite(value):
-        raise InputError(
-            f"{spec.name} = {value} is not a finite number; allowed range {spec.range_text()}"
-        )
-    if value <= 0.0:
+    """:meth:`ParamSpec.check`, with its own message for a mass ≤ 0."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and value <= 0.0:
         raise OutOfRangeError(
             f"{spec.name} = {value:g} {spec.unit} must be positive (a belt has mass); "
             f"allowed range {spec.range_text()}",
             quantity=spec.name,
-            value=value,
+            value=float(value),
             unit=spec.unit,
             low=spec.minimum,
             high=spec.maximum,
         )
-    if not spec.minimum <= value <= spec.maximum:
-        raise OutOfRangeError(
-            f"{spec.name} = {value:g} {spec.unit} is out of range; allowed range "
-            f"{spec.range_text()}",
-            quantity=spec.name,
-            value=value,
-            unit=spec.unit,
-            low=spec.minimum,
-            high=spec.maximum,
-        )
-    return value
+    return spec.check(value)
 
 
 @dataclass(frozen=True)

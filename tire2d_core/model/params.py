@@ -84,6 +84,34 @@ class ParamSpec:
         """The allowed range in SI, for error messages."""
         return f"[{self.minimum:g}, {self.maximum:g}] {self.unit}"
 
+    def check(self, value: object) -> float:
+        """``value`` as a float [SI] if it is a finite number in the range; otherwise an
+        :class:`InputError` (not a number, not finite) or :class:`OutOfRangeError` naming
+        the input, its value and the allowed range."""
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise InputError(
+                    f"{self.name} must be a number in {self.unit}, got {value!r}"
+                ) from None
+        value = float(value)
+        if not math.isfinite(value):
+            raise InputError(
+                f"{self.name} = {value} is not a finite number; allowed range {self.range_text()}"
+            )
+        if not self.minimum <= value <= self.maximum:
+            raise OutOfRangeError(
+                f"{self.name} = {value:g} {self.unit} is out of range; allowed range "
+                f"{self.range_text()}",
+                quantity=self.name,
+                value=value,
+                unit=self.unit,
+                low=self.minimum,
+                high=self.maximum,
+            )
+        return value
+
 
 def _spec(**kw: Any) -> dict[str, ParamSpec]:
     return {"spec": ParamSpec(**kw)}
@@ -288,31 +316,7 @@ class TireParams:
 
     def __post_init__(self) -> None:
         for spec in parameter_specs():
-            value = getattr(self, spec.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                try:
-                    value = float(value)
-                except (TypeError, ValueError):
-                    raise InputError(
-                        f"{spec.name} must be a number in {spec.unit}, got {value!r}"
-                    ) from None
-            value = float(value)
-            object.__setattr__(self, spec.name, value)
-            if not math.isfinite(value):
-                raise InputError(
-                    f"{spec.name} = {value} is not a finite number; allowed range "
-                    f"{spec.range_text()}"
-                )
-            if not spec.minimum <= value <= spec.maximum:
-                raise OutOfRangeError(
-                    f"{spec.name} = {value:g} {spec.unit} is out of range; allowed range "
-                    f"{spec.range_text()}",
-                    quantity=spec.name,
-                    value=value,
-                    unit=spec.unit,
-                    low=spec.minimum,
-                    high=spec.maximum,
-                )
+            object.__setattr__(self, spec.name, spec.check(getattr(self, spec.name)))
         limit = self.P * self.b
         if self.F_p > limit * (1 + 1e-12):
             why = "(the sidewall cannot pull harder than the air pushes)"

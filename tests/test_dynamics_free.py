@@ -182,6 +182,8 @@ def test_branches_labelled_once_each_and_ascending():
         assert np.all(np.diff(fm.f_Hz, axis=1) >= 0)
         for row in fm.branch:
             assert sorted(row) == ["extensional", "flexural", "shear"]
+        line = fm.branch_f_Hz("flexural")
+        assert line.shape == (31,) and line[5] == fm.frequency(5, "flexural")
 
 
 def test_labels_follow_the_physics_in_the_thin_limit():

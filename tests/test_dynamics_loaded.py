@@ -63,11 +63,13 @@ def test_fe_free_modes_symmetry_labels():
     """Each n ≥ 1 frequency comes once symmetric and once antisymmetric; the breathing
     (n = 0 extensional) is symmetric, the rotation antisymmetric."""
     p = preset("thesis-0bar")
-    om, sym = fe_free_modes(p, RHO_A, RHO_I, n_modes=9, n_elements=180)
+    om, sym = fe_free_modes(p, RHO_A, RHO_I, n_modes=120, n_elements=180)
     fm = free_modes(p, RHO_A, RHO_I, n_max=10)
     f = om / (2 * np.pi)
-    i_rot = int(np.argmin(np.abs(f - fm.frequency(0, "flexural"))))
-    assert sym[i_rot] == "antisymmetric"
+    assert f[-1] > fm.frequency(0, "extensional")
+    for branch, family in (("flexural", "antisymmetric"), ("extensional", "symmetric")):
+        near = np.abs(f - fm.frequency(0, branch)) < 1e-3 * fm.frequency(0, branch)
+        assert list(np.array(sym)[near]) == [family]
     for n in (2, 3):
         near = np.abs(f - fm.frequency(n, "flexural")) < 1e-3 * f.max()
         assert sorted(np.array(sym)[near]) == ["antisymmetric", "symmetric"]
@@ -139,6 +141,19 @@ def test_loaded_modes_results():
     assert np.all(slip.f_Hz <= lm.f_Hz * (1 + 1e-9))  # fewer constraints, lower modes
     rows = lm.rows()
     assert rows[0].keys() == {"f_Hz", "symmetry"}
+    assert len(lm.dominant_n) == 20 and lm.dominant_n[2:6] == (2, 2, 3, 3)
+
+
+def test_dominant_wavenumber_of_a_shape():
+    from tire2d_core.dynamics.loaded import _dominant_n
+
+    theta = np.linspace(-np.pi, np.pi, 720, endpoint=False)
+    for n in (0, 1, 4, 9):
+        ur, ut = np.cos(n * theta), -np.sin(n * theta) / max(n, 1)
+        ux = ur * np.sin(theta) + ut * np.cos(theta)
+        uy = -ur * np.cos(theta) + ut * np.sin(theta)
+        shape = np.stack([ux, uy, 0 * ux])[None]
+        assert _dominant_n(theta, shape) == (n,)
 
 
 def test_prescribed_load_and_angle():

@@ -215,6 +215,9 @@ class LoadedModes:
         Static (loaded) node positions [m].
     shapes : ndarray, shape (modes, 3, nodes)
         (u_x [m], u_y [m], φ [rad]) of each mode, scaled to max(|u_x|, |u_y|) = 1.
+    dominant_n : tuple of int
+        Each mode's strongest circumferential harmonic n of (u_r, u_θ) around the ring (the
+        wavenumber to draw it at beside the free modes).
     vertical_stiffness : float
         dF/dD of the static state from the tangent with the patch sliding, the FE's static
         contact [N/m] (the slope of its load–deflection curve at D).
@@ -237,6 +240,7 @@ class LoadedModes:
     x: np.ndarray = field(repr=False)
     y: np.ndarray = field(repr=False)
     shapes: np.ndarray = field(repr=False)
+    dominant_n: tuple[int, ...] = ()
     vertical_stiffness: float = 0.0
     asymmetry: float = 0.0
 
@@ -379,6 +383,16 @@ def _modes(m, mass, u, active, K_kink, slip, n_modes, cancel, progress, step0, t
     )
 
 
+def _dominant_n(theta: np.ndarray, shapes: np.ndarray) -> tuple[int, ...]:
+    """Strongest harmonic of the radial and circumferential displacement of each shape
+    (nodes equally spaced in Θ around the full ring)."""
+    s, c = np.sin(theta), np.cos(theta)
+    ur = shapes[:, 0] * s[None] - shapes[:, 1] * c[None]  # e_r = (sin Θ, −cos Θ)
+    ut = shapes[:, 0] * c[None] + shapes[:, 1] * s[None]  # e_θ = (cos Θ, sin Θ)
+    power = np.abs(np.fft.rfft(ur, axis=1)) ** 2 + np.abs(np.fft.rfft(ut, axis=1)) ** 2
+    return tuple(int(k) for k in np.argmax(power, axis=1))
+
+
 def _positions(m: _Model, u: np.ndarray):
     mesh = m.mesh
     x = mesh.X[:, 0] + u[0::3]
@@ -493,6 +507,7 @@ def loaded_modes(
         x=x,
         y=y,
         shapes=shapes,
+        dominant_n=_dominant_n(theta, shapes),
         vertical_stiffness=_vertical_stiffness(m, K, st.active),
         asymmetry=skew,
     )

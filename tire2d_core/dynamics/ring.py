@@ -296,6 +296,12 @@ class FreeModes:
         """Frequencies [Hz], shape (N, 3), ascending within each n."""
         return self.omega / (2.0 * math.pi)
 
+    def branch_f_Hz(self, branch: str) -> np.ndarray:
+        """One branch's frequencies [Hz] over n = 0 … n_max (a line of frequency against n)."""
+        if branch not in BRANCHES:
+            raise InputError(f"branch = {branch!r}; choose one of {', '.join(BRANCHES)}")
+        return np.array([self.f_Hz[k][self.branch[k] == branch][0] for k in range(len(self.n))])
+
     def frequency(self, n: int, branch: str) -> float:
         """The frequency [Hz] of one branch at wavenumber ``n``."""
         k = self._index(n)

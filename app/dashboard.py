@@ -32,6 +32,7 @@ from .tabs.design import DesignTab
 from .tabs.design_space import DesignSpace
 from .tabs.fe_check import FECheck
 from .tabs.fit import FitTab
+from .tabs.modes import ModesTab
 from .tabs.sensitivity import SensitivityTab
 from .tabs.sidewall import SidewallTab
 
@@ -43,6 +44,7 @@ STUDY_TABS: dict[str, type] = {
     "Fit to data": FitTab,
     "Design space": DesignSpace,
     "Sidewall": SidewallTab,
+    "Modes": ModesTab,
 }
 
 
@@ -135,8 +137,7 @@ class Dashboard(pn.viewable.Viewer):
 
     def tab(self, title: str) -> Any:
         """The study tab called ``title`` ("Sensitivity", "Fit to data", "Design space",
-        "Sidewall"),
-        built now if it has not been opened yet."""
+        "Sidewall", "Modes"), built now if it has not been opened yet."""
         study = self.studies.get(title)
         if study is None:
             study = STUDY_TABS[title](self.state)

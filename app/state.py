@@ -4,9 +4,10 @@ The ten model inputs are declared from the core's :class:`~tire2d_core.model.par
 metadata (name, range, label, unit and description are never retyped here), plus the contact
 half-angle θ_L [deg] or, instead of it, a prescribed load [N] or deflection [m]
 (:attr:`DesignState.prescribe`), the model options, the display magnification, the display
-units and the preset. Values are SI, as in :class:`~tire2d_core.TireParams`, whatever the
-display units. Widgets are made from these parameters and the
-dashboard watches them; tabs use the :class:`~app.design.DesignSource` methods.
+units and the preset, and the belt's mass ρA, ρI (the Modes tab's inputs, issue 23; a preset
+loads its :func:`~tire2d_core.dynamics.mass_preset`). Values are SI, as in
+:class:`~tire2d_core.TireParams`, whatever the display units. Widgets are made from these
+parameters and the dashboard watches them; tabs use the :class:`~app.design.DesignSource` methods.
 
 The ranges are ``softbounds`` (slider ends), not hard bounds: the state holds whatever the user
 typed, out of range included, so that the core's validation (:class:`~tire2d_core.TireParams`)
@@ -21,12 +22,15 @@ from typing import Any
 
 import param
 
+from tire2d_core.dynamics.mass import mass_preset
 from tire2d_core.errors import InputError
 from tire2d_core.model.params import (
     DEFLECTION_SPEC,
     LOAD_SPEC,
     PRESET_TITLES,
     PRESETS,
+    RHO_A_SPEC,
+    RHO_I_SPEC,
     THETA_L_MAX_DEG,
     THETA_L_SPEC,
     ParamSpec,
@@ -101,6 +105,9 @@ ModelInputs = param.parameterized_class(
 
 class DesignState(ModelInputs):
     """The sidebar's design. ``state.EI = 12.0`` (SI) redraws the dashboard that owns it."""
+
+    rho_A = _input(RHO_A_SPEC, mass_preset(DEFAULT_PRESET).rho_A)
+    rho_I = _input(RHO_I_SPEC, mass_preset(DEFAULT_PRESET).rho_I)
 
     theta_L_deg = param.Number(
         default=DEFAULTS["theta_L_deg"],
@@ -190,14 +197,21 @@ class DesignState(ModelInputs):
         "mag",
     )
 
+    #: the belt's mass (the Modes tab watches these; the static design does not use them)
+    MASS_PARAMETERS = ("rho_A", "rho_I")
+
     @param.depends("preset", watch=True)
     def _load_preset(self) -> None:
-        self.param.update(**PRESETS[self.preset].to_dict())
+        self.param.update(**PRESETS[self.preset].to_dict(), **mass_preset(self.preset).to_dict())
 
     # ------------------------------------------------------------------------------ reading
     def si_values(self) -> dict[str, float]:
         """The ten model inputs by name [SI] (as typed: possibly invalid)."""
         return {n: getattr(self, n) for n in INPUT_NAMES}
+
+    def mass_values(self) -> dict[str, float]:
+        """``{"rho_A": [kg/m], "rho_I": [kg·m]}`` as typed (possibly invalid)."""
+        return {n: getattr(self, n) for n in self.MASS_PARAMETERS}
 
     @property
     def series_m(self) -> int | None:
@@ -233,10 +247,11 @@ class DesignState(ModelInputs):
         self.param.update(**params.to_dict())
 
     def reset(self) -> None:
-        """Back to the selected preset, θ_L = 10° prescribed, converged series, ×1 (one
-        update; the units stay)."""
+        """Back to the selected preset (its belt mass too), θ_L = 10° prescribed, converged
+        series, ×1 (one update; the units stay)."""
         self.param.update(
             **PRESETS[self.preset].to_dict(),
+            **mass_preset(self.preset).to_dict(),
             prescribe=DEFAULTS["prescribe"],
             theta_L_deg=DEFAULTS["theta_L_deg"],
             m=CONVERGED,

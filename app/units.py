@@ -15,12 +15,17 @@ N·m²      N·m²                   lbf·in²
 N/m       N/m                    lbf/in
 1/m       1/m                    1/in
 rad       deg                    deg
+kg/m      kg/m                   lb/in
+kg·m      kg·m                   lb·in
+m/s       km/h                   mph
+Hz        Hz                     Hz
 ========  =====================  ======================
 
 A model input keeps its own engineering unit in SI (:attr:`ParamSpec.display_unit`: EA and GA
 in kN, the sidewall stiffnesses in kPa); in US it takes the unit of its SI dimension (EA in
 lbf, EI in lbf·in², K_θ in psi, F_p in lbf/in). The factors are exact by definition:
-1 in = 0.0254 m, 1 lbf = 0.45359237 kg × 9.80665 m/s² = 4.4482216152605 N, 1 psi = 1 lbf/in².
+1 in = 0.0254 m, 1 lb = 0.45359237 kg, 1 lbf = 1 lb × 9.80665 m/s² = 4.4482216152605 N,
+1 psi = 1 lbf/in², 1 mile = 1609.344 m.
 
 A tab may show a quantity in SI in another engineering unit of the same dimension than the
 table's (kPa for the sidewall stiffnesses, kN/m for a sidewall load, kN/mm for a vertical
@@ -43,7 +48,9 @@ from tire2d_core.model.params import ParamSpec
 
 __all__ = [
     "INCH",
+    "LB",
     "LBF",
+    "MILE",
     "PSI",
     "UNIT_SYSTEMS",
     "Unit",
@@ -59,8 +66,12 @@ __all__ = [
 
 #: One inch [m] (exact).
 INCH = 0.0254
+#: One avoirdupois pound [kg] (exact).
+LB = 0.45359237
 #: One pound-force [N] (exact: the avoirdupois pound times standard gravity).
-LBF = 0.45359237 * 9.80665
+LBF = LB * 9.80665
+#: One statute mile [m] (exact).
+MILE = 1609.344
 #: One pound-force per square inch [Pa] (≈ 6894.757).
 PSI = LBF / INCH**2
 #: The unit systems offered (label -> key; the key is the URL's ``units=`` value).
@@ -124,11 +135,16 @@ _TABLE: dict[str, dict[str, Unit]] = {
     "N/m": {"si": Unit("N/m", 1.0), "us": Unit("lbf/in", INCH / LBF, 5)},
     "1/m": {"si": Unit("1/m", 1.0), "us": Unit("1/in", INCH, 5)},
     "rad": {"si": Unit("deg", _DEG), "us": Unit("deg", _DEG)},
+    "kg/m": {"si": Unit("kg/m", 1.0), "us": Unit("lb/in", INCH / LB, 5)},
+    "kg·m": {"si": Unit("kg·m", 1.0), "us": Unit("lb·in", 1.0 / (LB * INCH), 5)},
+    "m/s": {"si": Unit("km/h", 3.6), "us": Unit("mph", 3600.0 / MILE, 5)},
+    "Hz": {"si": Unit("Hz", 1.0), "us": Unit("Hz", 1.0)},
 }
 #: Other SI engineering units a tab uses, by SI unit (``unit(..., si=label)``).
 SI_ALTERNATIVES: dict[str, dict[str, Unit]] = {
     "Pa": {"kPa": Unit("kPa", 1e-3)},
     "N/m": {"kN/m": Unit("kN/m", 1e-3), "kN/mm": Unit("kN/mm", 1e-6)},
+    "kg·m": {"g·m": Unit("g·m", 1e3)},
 }
 
 

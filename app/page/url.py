@@ -14,6 +14,7 @@ from typing import Any
 
 import panel as pn
 
+from tire2d_core.dynamics.mass import mass_preset, mass_specs
 from tire2d_core.model.params import (
     DEFLECTION_SPEC,
     LOAD_SPEC,
@@ -57,7 +58,7 @@ MAX_QUERY_CHARS = 2000
 BOKEH_ARGUMENT_PREFIX = "bokeh-"
 BOKEH_ARGUMENTS = frozenset({"resources"})
 #: Most URL problems listed one by one (one per parameter the page reads); the rest are counted.
-MAX_URL_NOTICES = 30  # more than the 21 keys the page reads, each with its own message
+MAX_URL_NOTICES = 30  # more than the 23 keys the page reads, each with its own message
 
 
 def session_query() -> dict[str, str]:
@@ -108,7 +109,7 @@ def apply_query(st: DesignState, query: dict[str, str]) -> list[str]:
     values = st.si_values()
     options: dict[str, Any] = {}
     known = set(specs) | {"theta_L_deg", "m", "corrected", "law", "mag", "preset", "mode"}
-    known |= {"prescribe", "load", "deflection", "units"}
+    known |= {"prescribe", "load", "deflection", "units", *DesignState.MASS_PARAMETERS}
     for key, text in query.items():
         if key not in known:
             notices.append(f"unknown URL parameter {key!r} ignored")
@@ -185,7 +186,8 @@ def apply_query(st: DesignState, query: dict[str, str]) -> list[str]:
         else:
             notices.append(f"units={query['units']!r} is not si or us; using si")
     prescribed = _prescribed_query(query, notices)
-    st.param.update(**values, **options, **prescribed)
+    mass = _mass_query(query, st.preset, notices)
+    st.param.update(**values, **options, **prescribed, **mass)
     if st.prescribe != "theta_L":
         try:
             st.current_design()
@@ -226,6 +228,28 @@ def _prescribed_query(query: dict[str, str], notices: list[str]) -> dict[str, An
     return out
 
 
+def _mass_query(query: dict[str, str], preset_key: str, notices: list[str]) -> dict[str, float]:
+    """``rho_A`` [kg/m] and ``rho_I`` [kg·m], each in its spec's range (else the preset's)."""
+    out = {}
+    base = mass_preset(preset_key).to_dict()
+    for spec in mass_specs():
+        if spec.name not in query:
+            continue
+        text = query[spec.name]
+        try:
+            v = float(text)
+        except ValueError:
+            v = float("nan")
+        if math.isfinite(v) and spec.minimum <= v <= spec.maximum:
+            out[spec.name] = v
+        else:
+            notices.append(
+                f"{spec.name}={text!r} is not a number in {spec.range_text()}; "
+                f"using the preset's {base[spec.name]:g} {spec.unit}"
+            )
+    return out
+
+
 def design_query(st: DesignState) -> dict[str, str]:
     """The URL query of the current design (SI values, as in the JSON download)."""
     q = {"preset": st.preset}
@@ -239,6 +263,10 @@ def design_query(st: DesignState) -> dict[str, str]:
     if st.prescribe != "theta_L":
         q[st.prescribe] = f"{getattr(st, st.prescribe):.12g}"
     q["units"] = st.units
+    base = mass_preset(st.preset).to_dict()
+    for name, v in st.mass_values().items():
+        if v != base[name]:  # the belt mass only when it is not the preset's (issue 23)
+            q[name] = f"{v:.12g}"
     return q
 
 

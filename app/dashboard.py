@@ -78,7 +78,10 @@ class Dashboard(pn.viewable.Viewer):
         self.player = self.sidebar.player
         self.player.pace_by(self.plots.point)  # the θ_L marker moves with every frame
         self.downloads = Downloads(
-            self.state, lambda: self.design.last_result, lambda: self.design.pins
+            self.state,
+            lambda: self.design.last_result,
+            lambda: self.design.pins,
+            lambda: self.studies["Modes"].shown_data() if "Modes" in self.studies else None,
         )
         self.fe_check = FECheck(self.state, self.plots)
         self.design = DesignTab(

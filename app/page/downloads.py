@@ -17,6 +17,7 @@ import panel as pn
 from tire2d_core.model.results import REGION_CODES
 
 from ..design import Design, cached_curve, diff_text
+from ..plots.modes import ModesShown
 from ..state import DesignState
 from ..units import csv_suffix, unit
 from .report import report_filename, report_html
@@ -40,17 +41,19 @@ class Downloads(pn.viewable.Viewer):
     """The four download buttons under the results card.
 
     ``shown()`` is the (design, solution, load curve) on screen, or None before the first;
-    ``pins()`` the pinned designs (the report draws their curves)."""
+    ``pins()`` the pinned designs (the report draws their curves); ``modes()`` what the Modes
+    tab shows, or None (never opened: the report has no modes)."""
 
     def __init__(
         self,
         state: DesignState,
         shown: Callable[[], tuple[Design, Any, Any] | None],
         pins: Callable[[], list[Design]],
+        modes: Callable[[], ModesShown | None] = lambda: None,
         **params: Any,
     ) -> None:
         super().__init__(**params)
-        self.state, self.shown, self.pins = state, shown, pins
+        self.state, self.shown, self.pins, self.modes = state, shown, pins, modes
         self.download_fields = pn.widgets.FileDownload(
             callback=self.fields_csv,
             filename="tire2d_fields.csv",
@@ -230,5 +233,6 @@ class Downloads(pn.viewable.Viewer):
                 mag=self.state.mag,
                 pins=pins,
                 units=self.state.units,
+                modes=self.modes(),
             )
         )

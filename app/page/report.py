@@ -2,11 +2,12 @@
 
 It holds the Design tab's plots (a fresh :class:`~app.plots.design.Plots` drawn from the same
 solution, so the live session's figures are never moved into another document), the results
-table, the parameters against the preset's, the model options and the model's cautions;
-its title is the date and what differs from the preset. BokehJS is inlined, so the file
-opens offline; every text is HTML-escaped. Units: those the page shows (SI: mm, kN, bar,
-deg and each input's own unit; US: in, lbf, psi, deg; :mod:`app.units`), named in the
-report, as the user saw them.
+table, the parameters against the preset's, the model options and the model's cautions, and,
+once the Modes tab has been opened, its figures and frequency table
+(:func:`app.plots.modes.modes_figures`, new figures too); its title is the date and what
+differs from the preset. BokehJS is inlined, so the file opens offline; every text is
+HTML-escaped. Units: those the page shows (SI: mm, kN, bar, deg and each input's own unit;
+US: in, lbf, psi, deg; :mod:`app.units`), named in the report, as the user saw them.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from tire2d_core.model.params import PRESET_TITLES, PRESETS, parameter_specs
 
 from ..design import Design
 from ..plots.design import Plots
+from ..plots.modes import ModesShown, modes_figures, modes_table_html
 from ..units import spec_unit, unit
 from .accessibility import describe_figures
 
@@ -145,12 +147,14 @@ def report_html(
     notes: Sequence[str] = (),
     day: dt.date | None = None,
     units: str = "si",
+    modes: ModesShown | None = None,
 ) -> str:
     """The whole report as one HTML document (inline BokehJS; opens offline).
 
     ``sol``/``curve`` are the design's :class:`~tire2d_core.Solution` and load curve,
     ``pins`` the pinned designs' ``(curve, label)``, ``notes`` further cautions to list,
-    ``units`` the page's display units ("si" or "us")."""
+    ``units`` the page's display units ("si" or "us"), ``modes`` what the Modes tab showed
+    (its figures and table are added; None: the tab was never opened)."""
     day = day or dt.date.today()
     plots = Plots(units)
     plots.update_solution(sol, mag)
@@ -219,11 +223,31 @@ def report_html(
             else "<p>None: the solution is within the model's assumptions.</p>"
         )
     )
+    n_design = len(roots)
+    modes_html = ""
+    if modes is not None:
+        figs = modes_figures(modes)
+        roots += figs.figs
+        mass = modes.free.mass
+        modes_html = (
+            "<h2>Modes (in-plane vibration)</h2>"
+            f"<div class='note modes-note'>Belt mass ρA = {_e(_num(mass.rho_A, 4))} kg/m, "
+            f"ρI = {_e(_num(mass.rho_I, 4))} kg·m; {_e(modes.free.foundation.text())}. "
+            "Undamped, in-plane, rim fixed (docs/dynamics.md); the mode drawn at "
+            f"{_e(_num(modes.amplitude_pct, 3))} % of the radius.</div>"
+        )
     script, divs = components(roots)
+    fig_divs = "".join(f"<div class='fig'>{d}</div>" for d in divs[:n_design])
+    if modes is not None:
+        modes_html += (
+            "<div class='figs modes-figs'>"
+            + "".join(f"<div class='fig'>{d}</div>" for d in divs[n_design:])
+            + "</div>"
+            + modes_table_html(modes.free, modes.loaded)
+        )
     return (
         "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
         f"<title>{_e(title)}</title><style>{_STYLE}</style>{_inline_bokeh_js()}</head>"
-        f"<body>{header}<div class='figs'>"
-        + "".join(f"<div class='fig'>{d}</div>" for d in divs)
-        + f"</div>{tables}{script}</body></html>"
+        f"<body>{header}<div class='figs'>{fig_divs}</div>{tables}{modes_html}"
+        f"{script}</body></html>"
     )

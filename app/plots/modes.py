@@ -44,9 +44,11 @@ __all__ = [
     "SYMMETRY_STYLE",
     "ModeShape",
     "ModesFigures",
+    "ModesShown",
     "free_shape",
     "loaded_shape",
     "modes_csv",
+    "modes_figures",
     "modes_table_html",
 ]
 
@@ -154,6 +156,20 @@ def loaded_shape(lm: LoadedModes, i: int) -> ModeShape:
     )
 
 
+@dataclass(frozen=True)
+class ModesShown:
+    """What the Modes tab shows (the report redraws it): the free modes, the loaded ones and
+    the Campbell diagram (None: not computed), the mode drawn and its amplitude [% of the
+    radius], the units."""
+
+    free: FreeModes
+    loaded: LoadedModes | None
+    campbell: Campbell | None
+    mode: ModeShape | None
+    amplitude_pct: float
+    units: str
+
+
 def _legend(fig, where: str = "top_left") -> None:
     fig.legend.location = where
     fig.legend.label_text_font_size = "10px"
@@ -188,6 +204,7 @@ class ModesFigures:
             height=430,
             tools=TOOLS,
             y_axis_type="log",
+            y_range=Range1d(10.0, 1e5),
             name="fig_modes_freq",
         )
         f.xaxis.axis_label = "circumferential wavenumber n"
@@ -234,14 +251,15 @@ class ModesFigures:
             legend_label="drawn at the right",
         )
         f.add_tools(HoverTool(tooltips=[("", "@what")]))
-        _legend(f, "bottom_right")
+        _legend(f, "top_left")
+        f.legend.ncols = 2  # in the decade left free above the highest frequency
 
     def _build_shape(self) -> None:
         lim = 1.0
         f = self.shape = figure(
             title="Mode shape",
-            width=430,
-            height=430,
+            frame_width=330,
+            frame_height=330,
             tools=TOOLS,
             x_range=Range1d(-lim, lim),
             y_range=Range1d(-lim, lim),
@@ -318,12 +336,22 @@ class ModesFigures:
         """Redraw what is shown in ``units`` (the results are SI; nothing is recomputed)."""
         self.units = units
         self.labels.apply(units)
-        if self._mode is not None:
-            self.show_mode(self._mode)
         self.update_campbell(self._campbell)
+
+    def _frequency_range(self) -> None:
+        """The log axis from below the lowest mode to a decade above the highest (room for
+        the legend)."""
+        f = [self._free.f_Hz.ravel()] if self._free is not None else []
+        if self._loaded is not None:
+            f.append(self._loaded.f_Hz)
+        f = np.concatenate(f) if f else np.array([10.0, 1e4])
+        f = f[f > 0]
+        lo, hi = (float(f.min()), float(f.max())) if f.size else (10.0, 1e4)
+        self.freq.y_range.update(start=lo / 1.6, end=hi * 12.0)
 
     def update_free(self, fm: FreeModes) -> None:
         self._free = fm
+        self._frequency_range()
         for b, src in self.branch_sources.items():
             f = fm.branch_f_Hz(b)
             src.data = {
@@ -336,6 +364,7 @@ class ModesFigures:
 
     def update_loaded(self, lm: LoadedModes | None) -> None:
         self._loaded = lm
+        self._frequency_range()
         for sym, src in self.loaded_sources.items():
             if lm is None:
                 src.data = {"n": [], "f": [], "what": []}
@@ -358,18 +387,29 @@ class ModesFigures:
         else:
             self.selected_source.data = {"n": [n], "f": [f_Hz]}
 
-    def show_mode(self, shape: ModeShape) -> None:
-        """Draw ``shape`` at rest; the browser animates it (:data:`ANIMATE_JS`)."""
+    def show_mode(self, shape: ModeShape, amplitude_pct: float) -> None:
+        """Draw ``shape`` at its largest displacement, ``amplitude_pct`` of the radius; the
+        browser animates it (:data:`ANIMATE_JS`)."""
         self._mode = shape
         L = unit("m", self.units)
         x0, y0 = L.to_display(shape.x0), L.to_display(shape.y0)
         dx, dy = L.to_display(shape.dx), L.to_display(shape.dy)
+        s = amplitude_pct / 100.0
         self.rest_source.data = {"x": x0, "y": y0}
-        self.shape_source.data = {"x0": x0, "y0": y0, "dx": dx, "dy": dy, "x": x0, "y": y0}
+        self.shape_source.data = {
+            "x0": x0,
+            "y0": y0,
+            "dx": dx,
+            "dy": dy,
+            "x": x0 + s * dx,
+            "y": y0 + s * dy,
+        }
         k = np.linspace(0, len(x0) - 1, _N_SECTIONS, endpoint=False).astype(int)
         r = np.hypot(x0[k], y0[k])
         h = np.full(len(k), 0.06 * L.to_display(shape.radius))
         nx, ny = x0[k] / r, y0[k] / r
+        cx, cy, rot = x0[k] + s * dx[k], y0[k] + s * dy[k], s * shape.dphi[k]
+        ex, ey = nx * np.cos(rot) - ny * np.sin(rot), nx * np.sin(rot) + ny * np.cos(rot)
         self.section_source.data = {
             "x0": x0[k],
             "y0": y0[k],
@@ -379,10 +419,10 @@ class ModesFigures:
             "nx": nx,
             "ny": ny,
             "h": h,
-            "xa": x0[k] - h * nx,
-            "ya": y0[k] - h * ny,
-            "xb": x0[k] + h * nx,
-            "yb": y0[k] + h * ny,
+            "xa": cx - h * ex,
+            "ya": cy - h * ey,
+            "xb": cx + h * ex,
+            "yb": cy + h * ey,
         }
         lim = L.to_display(shape.radius) * (1.0 + MAX_AMPLITUDE_PCT / 100.0 + 0.1)
         self.shape.x_range.update(start=-lim, end=lim)
@@ -479,3 +519,15 @@ def modes_csv(fm: FreeModes | None, lm: LoadedModes | None) -> str:
         for f, s, n in zip(lm.f_Hz, lm.symmetry, lm.dominant_n, strict=True):
             w.writerow(["loaded", n, "", s, f"{f:.10g}"])
     return out.getvalue()
+
+
+def modes_figures(shown: ModesShown) -> ModesFigures:
+    """New figures drawing what the tab showed (the report: the live ones stay in the
+    session's document)."""
+    figs = ModesFigures(shown.units)
+    figs.update_free(shown.free)
+    figs.update_loaded(shown.loaded)
+    figs.update_campbell(shown.campbell)
+    if shown.mode is not None:
+        figs.show_mode(shown.mode, shown.amplitude_pct)
+    return figs

@@ -21,7 +21,6 @@ from __future__ import annotations
 import io
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
@@ -46,6 +45,7 @@ from ..plots.modes import (
     MAX_AMPLITUDE_PCT,
     ModesFigures,
     ModeShape,
+    ModesShown,
     free_shape,
     loaded_shape,
     modes_csv,
@@ -87,18 +87,6 @@ def mass_inputs(rho_A: float, rho_I: float, units: str = "si") -> BeltMass:
                 f"{u.label}"
             )
     return BeltMass(rho_A, rho_I)
-
-
-@dataclass(frozen=True)
-class ModesShown:
-    """What the tab shows (the report redraws it): the free modes, the loaded ones and the
-    Campbell diagram (None: not computed), and the mode drawn."""
-
-    free: FreeModes
-    loaded: LoadedModes | None
-    campbell: Campbell | None
-    mode: ModeShape | None
-    units: str
 
 
 class ModesTab(pn.viewable.Viewer):
@@ -164,7 +152,6 @@ class ModesTab(pn.viewable.Viewer):
             label="Centrifugal hoop force carried by",
             options=HOOP_OPTIONS,
             value=1.0,
-            button_type="default",
             css_classes=["modes-hoop"],
             margin=(5, 10),
         )
@@ -341,6 +328,8 @@ class ModesTab(pn.viewable.Viewer):
             self.rho_A_control.set_unit(spec_unit(RHO_A_SPEC, units))
             self.rho_I_control.set_unit(spec_unit(RHO_I_SPEC, units))
             self.figs.set_units(units)
+            if self.mode_shape is not None:
+                self.figs.show_mode(self.mode_shape, self.mag_slider.value)
             if self.status.visible:  # the message again, in these units
                 self._free_key = None
                 self.request()
@@ -539,7 +528,7 @@ class ModesTab(pn.viewable.Viewer):
             return
         with pn.io.hold():
             self.mode_shape = shape
-            self.figs.show_mode(shape)
+            self.figs.show_mode(shape, self.mag_slider.value)
             self.figs.mark(*mark)
 
     def _table(self) -> None:
@@ -558,7 +547,14 @@ class ModesTab(pn.viewable.Viewer):
         """What the tab shows, for the report (None before the first free modes)."""
         if self.free is None:
             return None
-        return ModesShown(self.free, self.loaded, self.campbell_result, self.mode_shape, self.units)
+        return ModesShown(
+            self.free,
+            self.loaded,
+            self.campbell_result,
+            self.mode_shape,
+            self.mag_slider.value,
+            self.units,
+        )
 
 
 def _campbell(

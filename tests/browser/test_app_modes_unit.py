@@ -221,3 +221,19 @@ def test_campbell_marks_the_standing_wave_when_the_sidewall_carries_the_hoop_for
     assert tab.figs.critical.location == pytest.approx(c.critical_speed * 3.6, rel=1e-12)
     assert f"n = {c.critical_n}" in tab.caption.object
     assert math.isclose(c.speed_kmh[-1], 250.0)
+
+
+def test_the_report_has_the_modes_only_once_the_tab_was_opened():
+    d = Dashboard(query={})
+    d.__panel__()
+    assert "Modes (in-plane vibration)" not in d.downloads.report().getvalue()
+    d.tabs.active = d.tab_index("Modes")
+    tab = d.tab("Modes")
+    tab.loaded_check.value = False
+    html = d.downloads.report().getvalue()
+    assert "Modes (in-plane vibration)" in html
+    for name in ("fig_modes_freq", "fig_modes_shape", "fig_modes_campbell"):
+        assert name in html
+    assert f"data-q='free-2-flexural'>{tab.free.frequency(2, 'flexural'):.2f}<" in html
+    # the report's figures are new ones: the live ones stay in the session
+    assert tab.figs.freq.id not in html

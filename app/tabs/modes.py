@@ -26,16 +26,17 @@ from typing import Any
 
 import panel as pn
 import param
+from panel.io.state import set_curdoc
 
 from tire2d_core.dynamics.loaded import LoadedModes, loaded_modes
 from tire2d_core.dynamics.mass import BeltMass
 from tire2d_core.dynamics.ring import BRANCHES, SIDEWALL_TANGENTS, FreeModes, free_modes
 from tire2d_core.dynamics.rolling import Campbell, campbell
 from tire2d_core.errors import ConvergenceError
-from tire2d_core.model.params import RHO_A_SPEC, RHO_I_SPEC
+from tire2d_core.model.params import RHO_A_SPEC, RHO_I_SPEC, TireParams
 
 from ..design import Design
-from ..jobs import Job, JobContext, Outcome
+from ..jobs import Cancelled, Job, JobContext, Outcome
 from ..page.controls import ParamControl
 from ..page.url import push_url
 from ..plots.modes import (
@@ -51,7 +52,7 @@ from ..plots.modes import (
     modes_csv,
     modes_table_html,
 )
-from ..state import DesignState
+from ..state import INPUT_NAMES, DesignState
 from ..text import message_box
 from ..units import error_text, spec_unit, unit
 
@@ -70,6 +71,8 @@ assert set(SIDEWALL_OPTIONS.values()) == set(SIDEWALL_TANGENTS)
 #: who carries the rolling ring's centrifugal hoop force (label -> ``hoop_share``)
 HOOP_OPTIONS = {"the belt (no standing wave)": 1.0, "the sidewall (standing wave)": 0.0}
 DEFAULT_MODE = ("free", 2, "flexural")
+#: the background runs start once the inputs have rested this long [s]
+SETTLE_S = 0.3
 
 
 def mass_inputs(rho_A: float, rho_I: float, units: str = "si") -> BeltMass:
@@ -116,12 +119,14 @@ class ModesTab(pn.viewable.Viewer):
         self._loaded_key: tuple | None = None  # shown or in flight
         self._wanted_mode: tuple = DEFAULT_MODE
         self._listing = False
+        self._settling: dict[str, object] = {}
         self.campbell_job = Job("tire2d-campbell", "the Campbell diagram")
         self.loaded_job = Job("tire2d-loaded-modes", "the loaded modes")
         self._build_widgets()
         state.on_design(self._on_design)
         state.on_units(self.set_units)
         state.param.watch(self._on_mass, list(DesignState.MASS_PARAMETERS))
+        state.param.watch(self._on_inputs, list(INPUT_NAMES))
 
     # ------------------------------------------------------------------------------ widgets
     def _build_widgets(self) -> None:
@@ -294,6 +299,13 @@ class ModesTab(pn.viewable.Viewer):
         if self.shown:
             self.request()
 
+    def _on_inputs(self, *events) -> None:
+        """A model input changed: the free modes follow now, before the sidebar's design is
+        solved and drawn (they need only the inputs; the tab shown is updated first), the
+        loaded modes and the Campbell diagram once it is (:meth:`_on_design`)."""
+        if self.shown:
+            self.request(free_only=True)
+
     def _on_mass(self, *events) -> None:
         with pn.io.hold():
             self.rho_A_control.flush()
@@ -342,32 +354,38 @@ class ModesTab(pn.viewable.Viewer):
             self._draw_mode()
 
     def cancel_loaded(self, event=None) -> None:
-        """Stop the loaded modes' computation (the "Cancel" button)."""
+        """Stop the loaded modes' computation (the "Cancel" button), or its start if it is
+        still waiting for the inputs to settle."""
+        if self._settling.pop("loaded", None) is not None:
+            self._loaded_done(self._loaded_key, Outcome(error=Cancelled("cancelled")))
+            return
         self.loaded_job.cancel()
 
     # ------------------------------------------------------------------------------ work
-    def _inputs(self) -> tuple[Design, BeltMass]:
-        design = self.state.current_design()
-        mass = mass_inputs(self.state.rho_A, self.state.rho_I, self.units)
-        return design, mass
-
-    def request(self, force_loaded: bool = False) -> None:
+    def request(self, force_loaded: bool = False, free_only: bool = False) -> None:
         """Recompute what the current inputs change: the free modes now, the Campbell
-        diagram and the loaded modes in their jobs (while shown)."""
+        diagram and the loaded modes in their jobs (while shown). ``free_only``: the free
+        modes of the sidebar's inputs, without solving its design (θ_L)."""
         if not self.shown:
             return
         try:
-            design, mass = self._inputs()
+            if free_only:
+                params = TireParams(**self.state.si_values())
+                design = None
+            else:
+                design = self.state.current_design()
+                params = design.params
+            mass = mass_inputs(self.state.rho_A, self.state.rho_I, self.units)
         except ValueError as e:
             self._show_error(f"Invalid input: {error_text(e, self.units)}")
             return
         sidewall, n_max = self.sidewall_select.value, int(self.n_max_select.value)
-        free_key = (design.params, mass, n_max, sidewall)
+        free_key = (params, mass, n_max, sidewall)
+        if free_only and free_key == self._free_key:
+            return
         try:
             if free_key != self._free_key:
-                fm = free_modes(
-                    design.params, mass.rho_A, mass.rho_I, n_max=n_max, sidewall=sidewall
-                )
+                fm = free_modes(params, mass.rho_A, mass.rho_I, n_max=n_max, sidewall=sidewall)
             else:
                 fm = self.free
         except ValueError as e:
@@ -379,28 +397,64 @@ class ModesTab(pn.viewable.Viewer):
                 self.free, self._free_key = fm, free_key
                 self.figs.update_free(fm)
                 self.compute_count += 1
+            if design is None:  # the rest once the design is solved
+                if self.loaded is not None and self.loaded.params != params:
+                    self._set_loaded(None)
+                self._options()
+                self._table()
+                return
             loaded_key = (design.params, mass, design.theta_L_deg, sidewall, self.slip_check.value)
             if not self.loaded_check.value:
+                self._settling.pop("loaded", None)
                 self.loaded_job.drop()
                 self._loaded_key = None
                 self._set_loaded(None)
                 self._loaded_busy(False, "")
             elif force_loaded or loaded_key != self._loaded_key:
+                self.loaded_job.drop()  # stop the run for older inputs now
                 self._set_loaded(None)
-                self._start_loaded(loaded_key, design, mass, sidewall)
+                self._loaded_key = loaded_key
+                self._loaded_busy(
+                    True, f"loaded modes at θ_L = {design.theta_L_deg:.4g}°: computing…"
+                )
+                self._after_settling(
+                    "loaded", partial(self._start_loaded, loaded_key, design, mass, sidewall)
+                )
             self._options()
             self._table()
             campbell_key = (*free_key, self.hoop_select.value)
             if campbell_key != self._campbell_key:
+                self.campbell_job.drop()
                 self._campbell_key = campbell_key
-                self.campbell_job.start(
+                start = partial(
+                    self.campbell_job.start,
                     partial(_campbell, design, mass, n_max, sidewall, self.hoop_select.value),
                     partial(self._campbell_done, campbell_key),
                 )
+                self._after_settling("campbell", start)
+
+    def _after_settling(self, what: str, start: Callable[[], None]) -> None:
+        """``start()`` once the inputs have rested :data:`SETTLE_S` (in a session; now
+        otherwise): a value typed or dragged past costs no background run, and no worker
+        thread competes with the next value's free modes for the interpreter. A newer
+        request for ``what`` replaces an older one still waiting."""
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            start()
+            return
+        self._settling[what] = token = object()
+
+        def fire() -> None:
+            if self._settling.get(what) is token:
+                del self._settling[what]
+                with set_curdoc(doc):
+                    start()
+
+        doc.add_timeout_callback(fire, int(SETTLE_S * 1e3))
 
     def _start_loaded(self, key: tuple, design: Design, mass: BeltMass, sidewall: str) -> None:
-        self._loaded_key = key
-        self._loaded_busy(True, f"loaded modes at θ_L = {design.theta_L_deg:.4g}°: computing…")
+        if key != self._loaded_key:  # the inputs changed again, or the box was unticked
+            return
         self.loaded_job.start(
             partial(_loaded, design, mass, sidewall, self.slip_check.value, self._progress),
             partial(self._loaded_done, key),

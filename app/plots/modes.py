@@ -205,6 +205,7 @@ class ModesFigures:
             tools=TOOLS,
             y_axis_type="log",
             y_range=Range1d(10.0, 1e5),
+            toolbar_location="above",
             name="fig_modes_freq",
         )
         f.xaxis.axis_label = "circumferential wavenumber n"
@@ -263,6 +264,7 @@ class ModesFigures:
             tools=TOOLS,
             x_range=Range1d(-lim, lim),
             y_range=Range1d(-lim, lim),
+            toolbar_location="above",
             name="fig_modes_shape",
         )
         self.labels.add(f.xaxis[0], "axis_label", "x [{m}]")
@@ -286,6 +288,7 @@ class ModesFigures:
             width=560,
             height=430,
             tools=TOOLS,
+            toolbar_location="above",
             name="fig_modes_campbell",
         )
         self.labels.add(f.xaxis[0], "axis_label", "rolling speed V [{m/s}]")
@@ -325,7 +328,15 @@ class ModesFigures:
         )
         f.add_layout(self.critical)
         self.critical_label = Label(
-            x=0, y=5, text="", text_font_size="10px", visible=False, y_units="screen"
+            x=0,
+            y=8,
+            text="",
+            text_font_size="10px",
+            text_align="right",
+            visible=False,
+            y_units="screen",
+            background_fill_color="white",
+            background_fill_alpha=0.8,
         )
         f.add_layout(self.critical_label)
         f.add_tools(HoverTool(tooltips=[("n", "@n")]))
@@ -464,7 +475,7 @@ class ModesFigures:
         if crit is not None:
             self.critical.location = V.to_display(crit)
             self.critical_label.x = V.to_display(crit)
-            self.critical_label.text = f" standing wave: n = {c.critical_n} at {V.text(crit)}"
+            self.critical_label.text = f"standing wave n = {c.critical_n}: {V.text(crit)} "
 
 
 # ---------------------------------------------------------------------------------- numbers

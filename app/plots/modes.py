@@ -74,6 +74,15 @@ DISPLAY_PERIOD_S = 1.5
 #: largest amplitude offered [% of the radius] (the ranges leave room for it)
 MAX_AMPLITUDE_PCT = 30.0
 
+#: what a screen reader is told of each figure (Bokeh draws on a canvas)
+FIGURE_LABELS = (
+    "Plot: natural frequencies [Hz, log scale] against the circumferential wavenumber n of the "
+    "free inflated tire (flexural, extensional and shear branches) and of the loaded tire "
+    "(symmetric and antisymmetric modes, at their strongest n)",
+    "Plot: the mode chosen, drawn as the deformed ring over the ring at rest (animated)",
+    "Plot: Campbell diagram, frequencies seen from the ground [Hz] of the forward and backward "
+    "flexural waves against the rolling speed, the standing-wave speed marked if any",
+)
 #: One animation frame loop per source: ``cb_obj`` is the play toggle (``active``),
 #: ``src`` the shape source, ``sec`` the section lines, ``mag`` the magnification slider.
 #: ``window.__tire2d_mode_frames`` counts the frames drawn (tests, benchmark).
@@ -194,6 +203,8 @@ class ModesFigures:
         self._build_shape()
         self._build_campbell()
         self.figs = [self.freq, self.shape, self.campbell]
+        for fig, what in zip(self.figs, FIGURE_LABELS, strict=True):
+            fig.html_attributes = {**fig.html_attributes, "role": "img", "aria-label": what}
         self.labels.apply(units)
 
     # ------------------------------------------------------------------------------ build

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from app.dashboard import Dashboard
+from app.jobs import Job
 from app.plots.modes import LOADED_OFFSET
 from app.units import INCH, LB
 from tire2d_core import preset
@@ -197,19 +198,22 @@ def test_the_loaded_modes_are_the_core_ones_at_the_sidebar_theta_L():
     np.testing.assert_allclose(np.asarray(s["dy"])[on_ground], 0.0, atol=1e-9)
 
 
-def test_a_cancelled_loaded_run_says_so_and_offers_to_run_again(dash):
+def test_cancel_stops_the_loaded_run_and_offers_to_run_it_again(dash):
+    """A worker thread as in a session: Cancel sets its event, the FE stops (the core raises
+    Cancelled), the page says so and offers the run again, which then delivers."""
     tab = dash.tab("Modes")
-    tab.loaded_check.value = True  # inline: cancel before it starts by setting the event
-    tab.loaded_job.cancel()
-    assert tab.loaded is not None  # inline jobs finish before a cancel can arrive
-    tab._loaded_done(None, _cancelled())
-    assert tab.loaded_note.object == "loaded modes cancelled" and tab.rerun_button.visible
-
-
-def _cancelled():
-    from app.jobs import Cancelled, Outcome
-
-    return Outcome(error=Cancelled("cancelled"))
+    tab.loaded_job = Job("test-loaded", threaded=True)
+    tab.loaded_check.value = True
+    assert tab.loaded_job.running and tab.cancel_button.visible and tab.progress.visible
+    tab.cancel_button.clicks += 1
+    tab.loaded_job.join(60)
+    assert tab.loaded is None and not tab.loaded_job.running
+    assert tab.loaded_note.object == "loaded modes cancelled"
+    assert tab.rerun_button.visible and not tab.cancel_button.visible
+    tab.rerun_button.clicks += 1
+    tab.loaded_job.join(120)
+    assert tab.loaded is not None and tab.loaded.f_Hz[0] > 0
+    assert tab.progress.value == 3 and "patch nodes held" in tab.loaded_note.object
 
 
 def test_campbell_marks_the_standing_wave_when_the_sidewall_carries_the_hoop_force(dash):

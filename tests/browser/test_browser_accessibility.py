@@ -16,7 +16,7 @@ from tire2d_core.model.params import parameter_specs
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(300)]
 
-TABS = ("Design", "Sensitivity", "Fit to data", "Design space")
+TABS = ("Design", "Sensitivity", "Fit to data", "Design space", "Modes")
 
 #: the focused element (through shadow roots) and the CSS classes of it and its hosts
 FOCUS_JS = """() => { let a = document.activeElement;

@@ -39,6 +39,7 @@ from tire2d_core.dynamics.rolling import Campbell
 from ..units import Labels, number_text, unit
 
 __all__ = [
+    "AMPLITUDE_JS",
     "ANIMATE_JS",
     "BRANCH_STYLE",
     "SYMMETRY_STYLE",
@@ -83,16 +84,11 @@ FIGURE_LABELS = (
     "Plot: Campbell diagram, frequencies seen from the ground [Hz] of the forward and backward "
     "flexural waves against the rolling speed, the standing-wave speed marked if any",
 )
-#: One animation frame loop per source: ``cb_obj`` is the play toggle (``active``),
-#: ``src`` the shape source, ``sec`` the section lines, ``mag`` the magnification slider.
-#: ``window.__tire2d_mode_frames`` counts the frames drawn (tests, benchmark).
-ANIMATE_JS = """
-if (src._tire2d_raf) { cancelAnimationFrame(src._tire2d_raf); src._tire2d_raf = null; }
-if (!cb_obj.active) return;
-const t0 = performance.now();
-window.__tire2d_mode_frames = window.__tire2d_mode_frames || 0;
-function frame(now) {
-  const s = mag.value / 100 * Math.sin(2 * Math.PI * (now - t0) / (1000 * period));
+#: ``draw(s)``: the ring and its section lines at ``s`` × the stored displacement, in place
+#: (``src`` the shape source, ``sec`` the section lines; ``change.emit()`` redraws without
+#: setting a property, so nothing is sent to the server)
+_DRAW_JS = """
+function draw(s) {
   const d = src.data;
   const x = d.x, y = d.y, x0 = d.x0, y0 = d.y0, dx = d.dx, dy = d.dy;
   for (let i = 0; i < x.length; i++) { x[i] = x0[i] + s * dx[i]; y[i] = y0[i] + s * dy[i]; }
@@ -104,11 +100,31 @@ function frame(now) {
     e.xa[i] = cx - nx; e.ya[i] = cy - ny; e.xb[i] = cx + nx; e.yb[i] = cy + ny;
   }
   src.change.emit(); sec.change.emit();
+}
+"""
+#: The play toggle's callback (``cb_obj``; ``mag`` the amplitude slider [% of the radius],
+#: ``period`` [s]): one animation-frame loop per source while active; paused, the mode is
+#: drawn at its full amplitude. ``window.__tire2d_mode_frames`` counts the frames drawn
+#: (tests, benchmark).
+ANIMATE_JS = (
+    _DRAW_JS
+    + """
+if (src._tire2d_raf) { cancelAnimationFrame(src._tire2d_raf); src._tire2d_raf = null; }
+cb_obj.label = cb_obj.active ? '❚❚ Pause' : '▶ Animate';
+if (!cb_obj.active) { draw(mag.value / 100); return; }
+const t0 = performance.now();
+window.__tire2d_mode_frames = window.__tire2d_mode_frames || 0;
+function frame(now) {
+  draw(mag.value / 100 * Math.sin(2 * Math.PI * (now - t0) / (1000 * period)));
   window.__tire2d_mode_frames += 1;
   src._tire2d_raf = requestAnimationFrame(frame);
 }
 src._tire2d_raf = requestAnimationFrame(frame);
 """
+)
+#: The amplitude slider's callback: while paused, the mode at the new amplitude (playing,
+#: the next frame reads it).
+AMPLITUDE_JS = _DRAW_JS + "if (!src._tire2d_raf) draw(cb_obj.value / 100);"
 
 
 @dataclass(frozen=True)

@@ -40,6 +40,7 @@ from ..jobs import Cancelled, Job, JobContext, Outcome
 from ..page.controls import ParamControl
 from ..page.url import push_url
 from ..plots.modes import (
+    AMPLITUDE_JS,
     ANIMATE_JS,
     DISPLAY_PERIOD_S,
     LOADED_OFFSET,
@@ -221,6 +222,10 @@ class ModesTab(pn.viewable.Viewer):
                 "mag": self.mag_slider,
                 "period": DISPLAY_PERIOD_S,
             },
+        )
+        self.mag_slider.jscallback(
+            value=AMPLITUDE_JS,
+            args={"src": self.figs.shape_source, "sec": self.figs.section_source},
         )
         self.status = message_box("modes-status")
         self.table = pn.pane.HTML("", width=1060, margin=(5, 10), css_classes=["modes-table"])

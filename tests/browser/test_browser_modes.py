@@ -57,6 +57,7 @@ def test_free_and_loaded_modes_and_the_animation_runs_in_the_browser(app):
     assert "loaded 1:" in " ".join(app.page.locator(".modes-mode select option").all_inner_texts())
     # the animation started by itself; choose another mode: it is drawn and animated
     app.page.wait_for_function(f"() => ({FRAMES_JS})() > 0")
+    assert "Pause" in app.page.locator(".modes-play button").inner_text()
     choose_mode(app, "n = 3, flexural")
     app.page.wait_for_function(
         """() => Bokeh.documents[0].get_model_by_name('fig_modes_shape').title.text
@@ -80,6 +81,21 @@ def test_free_and_loaded_modes_and_the_animation_runs_in_the_browser(app):
     paused = app.page.evaluate(FRAMES_JS)
     app.page.wait_for_timeout(500)
     assert app.page.evaluate(FRAMES_JS) == paused
+    assert "Animate" in app.page.locator(".modes-play button").inner_text()
+    # paused, the mode is drawn at its full amplitude, and the amplitude follows the slider
+    d = {c: app.source("modes_shape_source", c) for c in ("x", "x0", "dx")}
+    assert all(
+        math.isclose(x, a + 0.08 * b, abs_tol=1e-9) for x, a, b in zip(*d.values(), strict=True)
+    )
+    app.page.evaluate(
+        """() => { const doc = Bokeh.documents[0];
+          const models = doc.all_models ? [...doc.all_models] : [...doc._all_models.values()];
+          models.find(m => m.css_classes && m.css_classes.includes('modes-mag')).value = 20; }"""
+    )
+    d = {c: app.source("modes_shape_source", c) for c in ("x", "x0", "dx")}
+    assert all(
+        math.isclose(x, a + 0.2 * b, abs_tol=1e-9) for x, a, b in zip(*d.values(), strict=True)
+    )
     app.page.screenshot(path="/tmp/shots/modes_tab.png", full_page=True)
     assert app.errors == []
 

@@ -59,9 +59,13 @@ def test_tablet_sidebar_collapses_and_nothing_overflows(browser, server, tmp_pat
     try:
         sidebar = page.locator(".sidebar").first
         expect(sidebar).to_be_hidden()
-        for title in ("Design", "Sensitivity", "Fit to data", "Design space"):
+        for title in ("Design", "Sensitivity", "Fit to data", "Design space", "Modes"):
             page.get_by_text(title, exact=True).first.click()
             page.locator(".bk-tab.bk-active").filter(has_text=title).wait_for()
+            if title == "Modes":  # built on opening: measured once it is drawn
+                page.locator(".modes-tab .modes-table table").first.wait_for()
+                page.wait_for_timeout(1000)
+                page.screenshot(path="/tmp/shots/tablet_modes.png", full_page=True)
             width, inner = page.evaluate(SCROLL_WIDTH_JS)
             assert inner == 768 and width <= 768, title
         page.get_by_text("Design", exact=True).first.click()

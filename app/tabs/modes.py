@@ -312,11 +312,17 @@ class ModesTab(pn.viewable.Viewer):
             self.request(free_only=True)
 
     def _on_mass(self, *events) -> None:
+        """A belt mass typed (or loaded with a preset): the modes follow; a valid one goes
+        into the link (as the sidebar's inputs do after a successful redraw)."""
         with pn.io.hold():
             self.rho_A_control.flush()
             self.rho_I_control.flush()
-            push_url(self.state)  # the link keeps the belt mass
             self.request()
+            try:
+                mass_inputs(self.state.rho_A, self.state.rho_I)
+            except ValueError:
+                return  # the message says why; the link keeps the last valid mass
+            push_url(self.state)
 
     def _on_widget(self, event=None) -> None:
         self.request()

@@ -110,8 +110,12 @@ def test_a_typed_mass_redraws_and_a_bad_one_is_a_message(app):
         for a, b in zip(f, ref.branch_f_Hz("flexural"), strict=True)
     )
     box = app.page.locator(".input-rho_A input")
+    box.fill("3.9")
+    box.press("Enter")
+    app.page.wait_for_function("() => window.location.search.includes('rho_A=3.9')")
     box.fill("0")
     box.press("Enter")
     app.page.locator(".modes-status").filter(has_text="a belt has mass").wait_for()
     assert "0.05 … 100 kg/m" in app.text()
+    assert "rho_A=3.9" in app.page.evaluate("() => window.location.search")  # the last valid
     assert app.errors == []

@@ -400,7 +400,12 @@ class ModesTab(pn.viewable.Viewer):
             else:
                 fm = self.free
         except ValueError as e:
-            self._show_error(f"No free modes: {error_text(e, self.units)}")
+            hint = (
+                " (here: choose a bilinear 'Sidewall stiffness for vibration')"
+                if sidewall == "membrane"
+                else ""
+            )
+            self._show_error(f"No free modes: {error_text(e, self.units)}{hint}")
             return
         with pn.io.hold():
             self.status.visible = False

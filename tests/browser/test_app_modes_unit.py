@@ -80,6 +80,7 @@ def test_follows_the_sidebar_and_the_tab_inputs(dash):
     assert tab.status.visible and "membrane sidewall needs an inflation pressure" in (
         tab.status.object
     )
+    assert "choose a bilinear 'Sidewall stiffness for vibration'" in tab.status.object
     tab.sidewall_select.value = "mean"
     np_mass = mass_preset("non-pneumatic")
     assert not tab.status.visible and tab.free.mass == np_mass

@@ -21,6 +21,7 @@ import html
 import io
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from bokeh.models import (
@@ -32,9 +33,12 @@ from bokeh.models import (
 )
 from bokeh.plotting import figure
 
-from tire2d_core.dynamics.loaded import LoadedModes
-from tire2d_core.dynamics.ring import BRANCHES, FreeModes
-from tire2d_core.dynamics.rolling import Campbell
+from tire2d_core.dynamics.ring import BRANCHES
+
+if TYPE_CHECKING:  # the results are only read here (the FE's modules load with the tab)
+    from tire2d_core.dynamics.loaded import LoadedModes
+    from tire2d_core.dynamics.ring import FreeModes
+    from tire2d_core.dynamics.rolling import Campbell
 
 from ..units import Labels, number_text, unit
 

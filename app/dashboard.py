@@ -51,7 +51,9 @@ class Dashboard(pn.viewable.Viewer):
 
     The design lives in :attr:`state` (a :class:`~app.state.DesignState`): set a parameter,
     e.g. ``dash.state.EI = 12.0``, and the page redraws (in a server session on the next tick,
-    one solve for any number of changes). The parts: :attr:`sidebar`, :attr:`design` (the
+    one solve for any number of changes; a design that is not memoized is computed off the
+    event loop, :meth:`DesignTab.wait <app.tabs.design.DesignTab.wait>` waits for it). The
+    parts: :attr:`sidebar`, :attr:`design` (the
     Design tab; after each redraw its ``last_result`` holds the design, solution and load
     curve shown), :attr:`downloads`, :attr:`fe_check` and the study tabs (:meth:`tab`).
     Tabs see only the state, never the dashboard."""

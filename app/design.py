@@ -4,11 +4,12 @@ design without knowing the dashboard."""
 
 from __future__ import annotations
 
-import functools
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Generic, NamedTuple, Protocol, TypeVar
 
 from tire2d_core.model import solver
 from tire2d_core.model.inverse import BRACKET_DEG
@@ -18,7 +19,9 @@ from .units import number_text, spec_unit
 
 __all__ = [
     "Design",
+    "DesignRequest",
     "DesignSource",
+    "Memo",
     "cached_solve",
     "cached_curve",
     "m_choices",
@@ -33,8 +36,61 @@ def m_choices() -> tuple[int, ...]:
     return tuple(solver.M_CHOICES)
 
 
-@functools.lru_cache(maxsize=256)
-def cached_solve(
+T = TypeVar("T")
+
+
+class CacheInfo(NamedTuple):
+    hits: int
+    misses: int
+    maxsize: int
+    currsize: int
+
+
+class Memo(Generic[T]):
+    """``functools.lru_cache`` for the page's solves, plus :meth:`cached`: whether a call
+    would be answered from memory. The Design tab draws a memoized design at once and
+    computes any other off the event loop (:mod:`app.tabs.design`). Safe to call from
+    worker threads (the lock guards the table, not the computation)."""
+
+    def __init__(self, fn: Callable[..., T], maxsize: int) -> None:
+        self.__wrapped__ = fn
+        self.__doc__ = fn.__doc__
+        self.maxsize = maxsize
+        self._table: OrderedDict[tuple, T] = OrderedDict()
+        self._lock = threading.Lock()
+        self._hits = self._misses = 0
+
+    def __call__(self, *args: Any) -> T:
+        with self._lock:
+            if args in self._table:
+                self._table.move_to_end(args)
+                self._hits += 1
+                return self._table[args]
+            self._misses += 1
+        value = self.__wrapped__(*args)
+        with self._lock:
+            self._table[args] = value
+            self._table.move_to_end(args)
+            while len(self._table) > self.maxsize:
+                self._table.popitem(last=False)
+        return value
+
+    def cached(self, *args: Any) -> bool:
+        """Whether ``self(*args)`` would return at once (a value kept from an earlier call)."""
+        with self._lock:
+            return args in self._table
+
+    def cache_clear(self) -> None:
+        with self._lock:
+            self._table.clear()
+            self._hits = self._misses = 0
+
+    def cache_info(self) -> CacheInfo:
+        with self._lock:
+            return CacheInfo(self._hits, self._misses, self.maxsize, len(self._table))
+
+
+def _solve(
     params: TireParams, theta_L_deg: float, m: int | None, corrected: bool, sidewall_law: str
 ):
     return solver.solve(
@@ -42,12 +98,17 @@ def cached_solve(
     )
 
 
-@functools.lru_cache(maxsize=256)
-def cached_curve(params: TireParams, m: int | None, corrected: bool, sidewall_law: str):
+def _curve(params: TireParams, m: int | None, corrected: bool, sidewall_law: str):
     return solver.load_curve(params, None, m=m, corrected=corrected, sidewall_law=sidewall_law)
 
 
-def prescribed_theta_L(
+#: the solution shown for (params, θ_L [deg], m, corrected, sidewall_law)
+cached_solve = Memo(_solve, maxsize=256)
+#: the 40-angle load curve of (params, m, corrected, sidewall_law)
+cached_curve = Memo(_curve, maxsize=256)
+
+
+def _prescribed_theta_L(
     params: TireParams,
     quantity: str,
     value: float,
@@ -55,14 +116,14 @@ def prescribed_theta_L(
     corrected: bool,
     sidewall_law: str,
 ) -> float:
-    """The θ_L [deg] that gives a prescribed ``"load"`` [N] or ``"deflection"`` [m] (the
-    core caches it); ``ValueError`` naming the reachable range when no θ_L gives it."""
+    """The θ_L [deg] that gives a prescribed ``"load"`` [N] or ``"deflection"`` [m];
+    ``ValueError`` naming the reachable range when no θ_L gives it."""
     return solver.theta_L_for(
         params, **{quantity: value}, m=m, corrected=corrected, sidewall_law=sidewall_law
     )
 
 
-def reachable_range(
+def _reachable_range(
     params: TireParams, quantity: str, m: int | None, corrected: bool, sidewall_law: str
 ) -> tuple[float, float]:
     """Smallest and largest ``"load"`` [N] or ``"deflection"`` [m] over θ_L ∈ [0.5°, 30°]
@@ -75,6 +136,12 @@ def reachable_range(
         for a in BRACKET_DEG
     ]
     return float(min(v.min() for v in values)), float(max(v.max() for v in values))
+
+
+#: ``prescribed_theta_L(params, quantity, value, m, corrected, sidewall_law)`` [deg]
+prescribed_theta_L = Memo(_prescribed_theta_L, maxsize=256)
+#: ``reachable_range(params, quantity, m, corrected, sidewall_law)`` [N] or [m]
+reachable_range = Memo(_reachable_range, maxsize=256)
 
 
 @dataclass(frozen=True)
@@ -91,6 +158,37 @@ class Design:
         series = "converged" if self.m is None else f"m = {self.m}"
         corr = "P* correction on" if self.corrected else "linear (no P* correction)"
         return f"{series}, {corr}, {self.sidewall_law} sidewall law"
+
+
+@dataclass(frozen=True)
+class DesignRequest:
+    """What the sidebar asks for, before any solve: the inputs, and θ_L [deg] or the
+    prescribed ``"load"`` [N] or ``"deflection"`` [m] (``prescribe``) with its ``value``."""
+
+    params: TireParams
+    prescribe: str
+    value: float
+    m: int | None
+    corrected: bool
+    sidewall_law: str
+
+    @property
+    def curve_key(self) -> tuple:
+        """What the load curve depends on: (params, m, corrected, sidewall_law)."""
+        return (self.params, self.m, self.corrected, self.sidewall_law)
+
+    def design(self, cached_only: bool = False) -> Design | None:
+        """The :class:`Design` (θ_L solved for under a prescribed load or deflection:
+        ``ValueError`` if out of reach). ``cached_only``: None instead of solving for θ_L
+        when that root find is not memoized."""
+        if self.prescribe == "theta_L":
+            theta = self.value
+        else:
+            args = (self.params, self.prescribe, self.value, *self.curve_key[1:])
+            if cached_only and not prescribed_theta_L.cached(*args):
+                return None
+            theta = prescribed_theta_L(*args)
+        return Design(self.params, float(theta), self.m, self.corrected, self.sidewall_law)
 
 
 class DesignSource(Protocol):

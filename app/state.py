@@ -34,7 +34,7 @@ from tire2d_core.model.params import (
     parameter_specs,
 )
 
-from .design import Design, m_choices, prescribed_theta_L
+from .design import Design, DesignRequest, m_choices
 from .plots.design import MAGNIFICATIONS
 from .units import UNIT_SYSTEMS
 
@@ -204,28 +204,30 @@ class DesignState(ModelInputs):
         """:attr:`m` as the solver takes it (None: converged)."""
         return None if self.m == CONVERGED else int(self.m)
 
+    def design_request(self) -> DesignRequest:
+        """What the state asks for, before any solve (cheap); raises ValueError naming a bad
+        input or a θ_L out of range."""
+        params = TireParams(**self.si_values())
+        if self.prescribe != "theta_L":
+            value = getattr(self, self.prescribe)
+        else:
+            value = self.theta_L_deg
+            if not (math.isfinite(value) and THETA_L_MIN_DEG <= value <= THETA_L_MAX_DEG):
+                raise InputError(
+                    f"θ_L = {value:g}° is out of range; allowed range "
+                    f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg"
+                )
+            value = float(value)
+        return DesignRequest(
+            params, self.prescribe, value, self.series_m, self.corrected, self.sidewall_law
+        )
+
     def current_design(self) -> Design:
         """The design the state describes; raises ValueError naming a bad input (or a load or
         deflection out of reach, naming the reachable range)."""
-        params = TireParams(**self.si_values())
-        if self.prescribe != "theta_L":
-            quantity = self.prescribe
-            t = prescribed_theta_L(
-                params,
-                quantity,
-                getattr(self, quantity),
-                self.series_m,
-                self.corrected,
-                self.sidewall_law,
-            )
-            return Design(params, t, self.series_m, self.corrected, self.sidewall_law)
-        t = self.theta_L_deg
-        if not (math.isfinite(t) and THETA_L_MIN_DEG <= t <= THETA_L_MAX_DEG):
-            raise InputError(
-                f"θ_L = {t:g}° is out of range; allowed range "
-                f"[{THETA_L_MIN_DEG:g}, {THETA_L_MAX_DEG:g}] deg"
-            )
-        return Design(params, float(t), self.series_m, self.corrected, self.sidewall_law)
+        design = self.design_request().design()
+        assert design is not None
+        return design
 
     # ------------------------------------------------------------------------------ writing
     def apply_params(self, params: TireParams) -> None:

@@ -14,7 +14,6 @@ import panel as pn
 
 from tire2d_core.model.params import DEFLECTION_SPEC, LOAD_SPEC, THETA_L_SPEC, parameter_specs
 
-from ..design import Design, reachable_range
 from ..plots.design import MAX_PINS
 from ..state import THETA_L_MIN_DEG, DesignState
 from ..units import number_text, spec_unit, unit
@@ -175,16 +174,15 @@ class Sidebar(pn.viewable.Viewer):
         """Whether the change being handled comes from a slider still held."""
         return any(ctl.dragging for ctl in (*self.controls.values(), self.theta_control))
 
-    def update_reach_note(self, design: Design, sol) -> None:
-        """Under a prescribed load or deflection: the θ_L found and the range reachable."""
+    def update_reach_note(self, sol, reach: tuple[float, float] | None) -> None:
+        """Under a prescribed load or deflection: the θ_L found and the range reachable,
+        ``reach`` = :func:`app.design.reachable_range` of the design (computed with it)."""
         quantity = self.state.prescribe
-        if quantity == "theta_L":
+        if quantity == "theta_L" or reach is None:
             return
         spec = LOAD_SPEC if quantity == "load" else DEFLECTION_SPEC
         u = unit(spec.unit, self.state.units)
-        lo, hi = reachable_range(
-            design.params, quantity, design.m, design.corrected, design.sidewall_law
-        )
+        lo, hi = reach
         self.reach_note.object = (
             f"<div style='font-size:12px;color:#444'>θ_L = <span data-q='reach_theta'>"
             f"{sol.theta_L_deg:.4f}</span>° gives {spec.symbol} = "

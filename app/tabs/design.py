@@ -3,7 +3,9 @@ seven figures of the sidebar's design, the FE check and the teaching text; and t
 
 The state's watchers ask for a redraw; a server session runs it on the next tick of the
 event loop (the newest state wins: one solve for any number of changes), inside one
-``pn.io.hold()``. After each redraw :attr:`DesignTab.last_result` holds the design, the
+``pn.io.hold()``. A design that is not memoized is computed in a worker thread meanwhile
+(:meth:`DesignTab.refresh`): one session never holds the event loop, and so never the other
+pages of the server. After each redraw :attr:`DesignTab.last_result` holds the design, the
 solution and the load curve shown.
 """
 
@@ -12,6 +14,7 @@ from __future__ import annotations
 import logging
 import math
 import time
+from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
@@ -19,7 +22,15 @@ import panel as pn
 
 from tire2d_core.errors import ConvergenceError
 
-from ..design import Design, cached_curve, cached_solve, diff_text
+from ..design import (
+    Design,
+    DesignRequest,
+    cached_curve,
+    cached_solve,
+    diff_text,
+    reachable_range,
+)
+from ..jobs import Job, Outcome
 from ..page.downloads import Downloads
 from ..page.present import PRESENT, projector_grid
 from ..page.sidebar import Sidebar
@@ -30,7 +41,15 @@ from ..state import DesignState
 from ..text import TextAlert, literal
 from ..units import error_text, number_text, unit
 
-__all__ = ["DesignTab", "LIVE_INTERVAL_S", "LIVE_DELAY_S", "LIVE_CURVE_INTERVAL_S"]
+__all__ = [
+    "DesignTab",
+    "COMPUTING_TEXT",
+    "compute",
+    "is_memoized",
+    "LIVE_INTERVAL_S",
+    "LIVE_DELAY_S",
+    "LIVE_CURVE_INTERVAL_S",
+]
 
 log = logging.getLogger("tire2d.app")
 
@@ -40,6 +59,83 @@ log = logging.getLogger("tire2d.app")
 LIVE_INTERVAL_S = 0.06
 LIVE_DELAY_S = 0.02
 LIVE_CURVE_INTERVAL_S = 0.3
+
+
+#: a page computes at most MAX_WORKERS designs at once: a newer request starts beside a slow
+#: one (whose result will be dropped), beyond that it waits for the newest worker
+MAX_WORKERS = 2
+#: a computation longer than this [s] is worth a line in the server's log
+SLOW_S = 0.5
+#: the status line while a design is computed off the event loop
+COMPUTING_TEXT = "computing… (this design takes a while; the page stays live meanwhile)"
+
+
+@dataclass(frozen=True)
+class Computed:
+    """What one redraw shows: the design, its solution, its load ``curve`` (None when a held
+    slider's redraw leaves the curves), the pins' curves with their labels, the range a
+    prescribed load or deflection can reach, and the ``seconds`` it took."""
+
+    design: Design
+    sol: Any
+    curve: Any
+    pin_curves: list[tuple[Any, str]]
+    reach: tuple[float, float] | None
+    seconds: float
+
+
+def compute(
+    request: DesignRequest, pins: tuple[Design, ...], with_curves: bool, units: str
+) -> Computed:
+    """Everything a redraw of ``request`` needs (thread-safe: the memoized solves only)."""
+    t0 = time.perf_counter()
+    design = request.design()
+    sol = cached_solve(
+        design.params, design.theta_L_deg, design.m, design.corrected, design.sidewall_law
+    )
+    curve, pin_curves = None, []
+    if with_curves:
+        curve = cached_curve(*request.curve_key)
+        pin_curves = [
+            (
+                cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
+                f"pin {k + 1}: {diff_text(p, design, units)}",
+            )
+            for k, p in enumerate(pins)
+        ]
+    reach = None
+    if request.prescribe != "theta_L":
+        reach = reachable_range(request.params, request.prescribe, *request.curve_key[1:])
+    return Computed(design, sol, curve, pin_curves, reach, time.perf_counter() - t0)
+
+
+def _timed(work, ctx) -> Computed:
+    """``work()`` in a worker thread; a computation longer than the event loop may wait
+    (:data:`SLOW_S`) is logged."""
+    result = work()
+    if result.seconds > SLOW_S:
+        log.info("a design took %.2f s to compute (off the event loop)", result.seconds)
+    return result
+
+
+def is_memoized(request: DesignRequest, pins: tuple[Design, ...], with_curves: bool) -> bool:
+    """Whether :func:`compute` would only read memoized results (then it is drawn at once)."""
+    design = request.design(cached_only=True)
+    if design is None:
+        return False
+    calls: list[tuple[Any, tuple]] = [
+        (
+            cached_solve,
+            (design.params, design.theta_L_deg, design.m, design.corrected, design.sidewall_law),
+        )
+    ]
+    if with_curves:
+        calls.append((cached_curve, request.curve_key))
+        calls += [(cached_curve, (p.params, p.m, p.corrected, p.sidewall_law)) for p in pins]
+    if request.prescribe != "theta_L":
+        calls.append((reachable_range, (request.params, request.prescribe, *request.curve_key[1:])))
+    # a stand-in without a memory (tests replace cached_solve) counts as not memoized
+    return all(getattr(fn, "cached", lambda *a: False)(*args) for fn, args in calls)
 
 
 class DesignTab(pn.viewable.Viewer):
@@ -72,6 +168,13 @@ class DesignTab(pn.viewable.Viewer):
         self._curve_key: tuple | None = None  # what the load curves shown were computed for
         self._curve_at = -math.inf
         self.update_count = 0
+        #: computes a design that is not memoized, off the event loop (:meth:`refresh`)
+        self.job = Job("tire2d-design", "the Design tab's solve")
+        self._token = 0  # of the newest request; a worker's result for an older one is dropped
+        self._queued: tuple | None = None  # (notices, live) of a request waiting for a worker
+        self._workers: list = []  # this page's worker threads still running (dropped ones too)
+        #: a design is being computed by the worker (or waits for it); :meth:`wait`
+        self.computing = False
         self.last_update_ms = float("nan")
         self.status = TextAlert(
             "", alert_type="info", visible=False, width=1060, css_classes=["status"], margin=(5, 10)
@@ -223,7 +326,15 @@ class DesignTab(pn.viewable.Viewer):
             self.refresh(live=live)
 
     def refresh(self, notices: list[str] | None = None, live: bool = False) -> None:
-        """Solve the current design and redraw everything in one message (now).
+        """Solve the current design and redraw everything in one message.
+
+        A design whose solves are memoized (the usual case under a held slider, a preset, a
+        design seen before) and every design outside a server session is drawn now. Any
+        other is computed by a worker thread (:attr:`job`, :func:`compute`) while the status
+        says :data:`COMPUTING_TEXT`, so the event loop, and every other page of the server,
+        never waits on it; it is drawn when done unless a newer request came meanwhile: the
+        newest wins (a stale result is dropped and the newest is computed next, one worker
+        at a time). :meth:`wait` waits for it (scripts and tests driving a served page).
 
         ``live`` (a held slider): the deformed shape, the numbers and the other plots of the
         solution follow; the load curves follow too if they are those of the last curve
@@ -231,66 +342,111 @@ class DesignTab(pn.viewable.Viewer):
         (a curve costs about ten solves); the release redraws everything. The study tabs
         and the downloads follow the released design only."""
         t0 = time.perf_counter()
+        self._token += 1
+        token = self._token
+        self._queued = None
         try:
-            design = self.state.current_design()
-            sol = cached_solve(
-                design.params, design.theta_L_deg, design.m, design.corrected, design.sidewall_law
-            )
-            key = (design.params, design.m, design.corrected, design.sidewall_law)
-            with_curves = (
-                not live
-                or key == self._curve_key
-                or time.monotonic() - self._curve_at >= LIVE_CURVE_INTERVAL_S
-            )
-            curve, pin_curves = None, []
-            if with_curves:
-                curve = cached_curve(*key)
-                pin_curves = [
-                    (
-                        cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
-                        f"pin {k + 1}: {diff_text(p, design, self.state.units)}",
-                    )
-                    for k, p in enumerate(self.pins)
-                ]
-            compute_ms = (time.perf_counter() - t0) * 1e3
-        except (ValueError, ConvergenceError) as e:
+            request = self.state.design_request()
+        except ValueError as e:
+            self._failed(e, notices)
+            return
+        with_curves = (
+            not live
+            or request.curve_key == self._curve_key
+            or time.monotonic() - self._curve_at >= LIVE_CURVE_INTERVAL_S
+        )
+        pins = tuple(self.pins)
+        work = partial(compute, request, pins, with_curves, self.state.units)
+        doc = pn.state.curdoc
+        if doc is None or doc.session_context is None or is_memoized(request, pins, with_curves):
+            try:
+                result = work()
+            except Exception as e:
+                self._failed(e, notices, log_it=True)
+                return
+            self._show_result(result, notices, live, t0)
+            return
+        self.computing = True
+        self._show("info", "\n".join([*(notices or []), COMPUTING_TEXT]))
+        self._workers = [t for t in self._workers if t.is_alive()]
+        if self.job.running and len(self._workers) >= MAX_WORKERS:
+            self._queued = (notices, live)  # runs when the newest worker is done
+            return
+        # a worker's result may only be posted once the session is served (app.jobs)
+        pn.state.onload(partial(self._start, token, work, notices, live, t0))
+
+    def _start(self, token: int, work, notices, live: bool, t0: float) -> None:
+        """Compute ``work`` in a new worker; a run still going is dropped (the solver cannot
+        be interrupted: its thread ends by itself, and what it returns is ignored)."""
+        self.job.start(partial(_timed, work), partial(self._computed, token, notices, live, t0))
+        self._workers.append(self.job.thread)
+
+    def wait(self, timeout: float = 120.0) -> tuple[Design, Any, Any] | None:
+        """Wait until no design is being computed (a worker's result has been drawn, or its
+        error shown) and return :attr:`last_result`. For code driving a served page from
+        another thread; outside a server session :meth:`refresh` has already drawn."""
+        deadline = time.monotonic() + timeout
+        while self.computing:
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"the design was still being computed after {timeout:g} s")
+            time.sleep(0.01)
+        return self.last_result
+
+    def _computed(self, token: int, notices, live: bool, t0: float, outcome: Outcome) -> None:
+        """A worker's result, on the event loop: drawn if it is still the newest request."""
+        if token != self._token:  # a newer request came meanwhile
+            if self._queued is not None:
+                notices, live = self._queued
+                self.refresh(notices, live)  # memoized now if the state came back
+            return
+        if not outcome.ok:
+            self._failed(outcome.error, notices)
+            return
+        self._show_result(outcome.value, notices, live, t0)
+
+    def _failed(self, e: BaseException, notices: list[str] | None, log_it: bool = False) -> None:
+        if isinstance(e, (ValueError, ConvergenceError)):
             kind = "Invalid input" if isinstance(e, ValueError) else "The solver did not converge"
             self._error(f"{kind}: {error_text(e, self.state.units)}", notices)
             return
-        except Exception as e:  # never a traceback in the page
-            log.exception("unexpected error while solving")
-            self._error(f"Unexpected error while solving ({type(e).__name__}: {e})", notices)
-            return
-        card = self._card_html(design, sol, update=self.update_count + 1, compute_ms=compute_ms)
+        if log_it:  # (a worker's unexpected error is logged by the Job)
+            log.error("unexpected error while solving", exc_info=e)
+        self._error(f"Unexpected error while solving ({type(e).__name__}: {e})", notices)
+
+    def _show_result(self, result: Computed, notices, live: bool, t0: float) -> None:
+        design, sol, curve = result.design, result.sol, result.curve
+        self.computing = False
+        card = self._card_html(
+            design, sol, update=self.update_count + 1, compute_ms=result.seconds * 1e3
+        )
         if live:  # the numbers first, in a message of their own; the plots on the next tick
             with pn.io.hold():
                 self.sidebar.flush()
                 self.card.object = card
-            pn.state.execute(
-                partial(self._draw, design, sol, curve, pin_curves, with_curves, notices, live),
-                schedule=True,
-            )
+            pn.state.execute(partial(self._draw, result, notices, live), schedule=True)
         else:
-            self._draw(design, sol, curve, pin_curves, with_curves, notices, live, card)
+            self._draw(result, notices, live, card)
         self.update_count += 1
-        if with_curves:
+        if curve is not None:
             self.last_result = (design, sol, curve)
-            self._curve_key, self._curve_at = key, time.monotonic()
+            self._curve_key = (design.params, design.m, design.corrected, design.sidewall_law)
+            self._curve_at = time.monotonic()
         if not live:
             self.state.set_last_design(design)  # tells the tabs (DesignState.on_design)
         self.last_update_ms = (time.perf_counter() - t0) * 1e3
 
-    def _draw(self, design, sol, curve, pin_curves, with_curves, notices, live, card=None) -> None:
+    def _draw(self, result: Computed, notices, live: bool, card: str | None = None) -> None:
         """The plots (and ``card``, when given) of one solved design, in one message."""
+        design, sol, curve = result.design, result.sol, result.curve
         with pn.io.hold():
             self.sidebar.flush()
             self.plots.update_solution(sol, self.state.mag)
-            if with_curves:
-                self.plots.update_curves(curve, sol, pin_curves)
+            if curve is not None:
+                self.plots.update_curves(curve, sol, result.pin_curves)
             if card is not None:
                 self.card.object = card
             self._update_pins_list(design)
-            self.sidebar.update_reach_note(design, sol)
+            self.sidebar.update_reach_note(sol, result.reach)
             cautions = [
                 f"Outside the model's assumptions: {w}" for w in getattr(sol, "warnings", ())
             ]
@@ -300,10 +456,11 @@ class DesignTab(pn.viewable.Viewer):
                 self._show("info", "")
             if not live:  # the address follows the released value
                 push_url(self.state)
-            if with_curves:
+            if curve is not None:
                 self.fe_check.design_changed(design.params)
 
     def _error(self, text: str, notices: list[str] | None) -> None:
+        self.computing = False
         # a frame of Play θ_L that cannot be drawn ends the play: its button says Play again
         # (the player would otherwise wait for a redraw that never comes)
         self.sidebar.player.stop()

@@ -1,0 +1,50 @@
+"""``tire2d serve`` with a solver made slow on purpose for one design, for the tests that the
+server never waits on one session (issue 22).
+
+``python -m tests.support.slow_server PORT`` serves the dashboard on 127.0.0.1:PORT; a
+solve of a design with ``GA ==`` :data:`SLOW_GA` first spends :data:`SLOW_S` seconds busy
+in Python (holding the GIL between the interpreter's switches, as the real solver's Python
+parts do), then solves as usual. Every other design is solved as usual. Test support, not
+part of the product.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+#: the shear stiffness GA [N] that makes a solve slow (inside the slider's range)
+SLOW_GA = 1234.5
+#: how long such a solve spends before solving [s]
+SLOW_S = 20.0
+
+
+def _busy(seconds: float) -> None:
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        sum(range(1000))
+
+
+def install() -> None:
+    """Make :func:`tire2d_core.model.solver.solve` slow for GA == SLOW_GA."""
+    from tire2d_core.model import solver
+
+    solve = solver.solve
+
+    def slow_solve(params, *args, **kwargs):
+        if params.GA == SLOW_GA:
+            _busy(SLOW_S)
+        return solve(params, *args, **kwargs)
+
+    solver.solve = slow_solve
+
+
+def main(argv: list[str]) -> int:
+    from app.serve.server import serve
+
+    install()
+    return serve(port=int(argv[0]), address="127.0.0.1")
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

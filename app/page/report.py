@@ -62,6 +62,8 @@ h1{font-size:20px;margin:0 0 4px} h2{font-size:16px;margin:18px 0 6px}
 table{border-collapse:collapse;font-size:13px} td,th{padding:2px 8px;border-bottom:1px solid #ddd;
 text-align:left} td.v{text-align:right;font-family:monospace}
 .figs{display:flex;flex-wrap:wrap;gap:12px} .note{color:#555;font-size:12px}
+.assumptions{margin:10px 0;padding:6px 10px;border-left:4px solid #b35c00;background:#fff4e5;
+color:#5a2e00} .assumptions ul{margin:4px 0 0;padding-left:20px}
 """
 
 
@@ -134,6 +136,17 @@ def _table(head: Sequence[str], rows: Sequence[Sequence[str]], css: str) -> str:
     return f"<table class='{css}'><tr>{th}</tr>{body}</table>"
 
 
+def _assumptions(warnings: Sequence[str]) -> str:
+    """The report's "outside the model's assumptions: …" box, or "" inside them."""
+    if not warnings:
+        return ""
+    items = "".join(f"<li>{_e(w)}</li>" for w in warnings)
+    return (
+        "<div class='assumptions' data-q='assumptions' role='alert'>"
+        f"<b>Outside the model's assumptions:</b><ul>{items}</ul></div>"
+    )
+
+
 def report_html(
     design: Design,
     sol,
@@ -171,7 +184,8 @@ def report_html(
         f"<div class='note'>Preset: {_e(PRESET_TITLES.get(preset_key, preset_key))}. "
         f"Made with the tire2d dashboard on {_e(day.isoformat())}; analytical 2-D model "
         f"after T. R. Lewis. Units: {UNITS_TEXT[units]}.</div>"
-        "<h2>Differences from the preset</h2>"
+        + _assumptions(sol.assumption_warnings)
+        + "<h2>Differences from the preset</h2>"
         + (
             "<ul>" + "".join(f"<li>{_e(d)}</li>" for d in diffs) + "</ul>"
             if diffs
@@ -204,7 +218,7 @@ def report_html(
         (_e("Sidewall law"), _e(design.sidewall_law), ""),
         (_e("Display magnification (deformed belt)"), _e(f"×{mag}"), ""),
     ]
-    cautions = [*getattr(sol, "warnings", ()), *notes]
+    cautions = [*sol.warnings, *notes]
     tables = (
         f"<h2>Results at θ_L = {_e(_num(design.theta_L_deg, 4))}°</h2>"
         + _table(("quantity", "value", "unit"), results, "results")

@@ -43,6 +43,7 @@ from ..units import error_text, number_text, unit
 
 __all__ = [
     "DesignTab",
+    "assumptions_html",
     "COMPUTING_TEXT",
     "compute",
     "is_memoized",
@@ -107,6 +108,20 @@ def compute(
     if request.prescribe != "theta_L":
         reach = reachable_range(request.params, request.prescribe, *request.curve_key[1:])
     return Computed(design, sol, curve, pin_curves, reach, time.perf_counter() - t0)
+
+
+def assumptions_html(warnings: tuple[str, ...]) -> str:
+    """The card's "outside the model's assumptions: …" box (each phrase as text), or ""
+    when the design is inside them."""
+    if not warnings:
+        return ""
+    items = "".join(f"<li>{literal(w)}</li>" for w in warnings)
+    return (
+        "<div data-q='assumptions' role='alert' style='margin:4px 0;padding:4px 8px;"
+        "border-left:4px solid #b35c00;background:#fff4e5;color:#5a2e00;font-size:12px'>"
+        "<b>Outside the model's assumptions:</b>"
+        f"<ul style='margin:2px 0 0 0;padding-left:18px'>{items}</ul></div>"
+    )
 
 
 def _timed(work, ctx) -> Computed:
@@ -447,8 +462,11 @@ class DesignTab(pn.viewable.Viewer):
                 self.card.object = card
             self._update_pins_list(design)
             self.sidebar.update_reach_note(sol, result.reach)
+            # the card lists the assumptions left (assumptions_html); the status line adds
+            # the solver's own longer explanations of the same (what to change)
+            short = set(sol.assumption_warnings)
             cautions = [
-                f"Outside the model's assumptions: {w}" for w in getattr(sol, "warnings", ())
+                f"Outside the model's assumptions: {w}" for w in sol.warnings if w not in short
             ]
             if notices or cautions:
                 self._show("warning", "\n".join([*(notices or []), *cautions]))
@@ -557,6 +575,7 @@ class DesignTab(pn.viewable.Viewer):
             f"{region_text}{f' ({n_switch} switches)' if n_switch > 1 else ''}"
             f"</td></tr>"
         )
+        outside = assumptions_html(sol.assumption_warnings)
         stale_note = (
             "<div data-q='stale' style='color:#a00;font-weight:600'>Last valid design "
             "(the current inputs have an error)</div>"
@@ -571,7 +590,7 @@ class DesignTab(pn.viewable.Viewer):
             f"<span data-q='theta_L'>{design.theta_L_deg:.2f}</span>°, "
             f"P = {number_text(P.to_display(p.P), 3)} {P.label}</div>"
             f"<div style='color:#555;font-size:12px'>{design.model_text()}</div>{stale_note}"
-            f"<table class='res'>{body}</table>"
+            f"{outside}<table class='res'>{body}</table>"
             f"<span data-q='update' style='display:none'>{update}</span>"
             f"<span data-q='compute_ms' style='display:none'>{compute_ms:.1f}</span>"
             # the solved numbers exactly [SI], whatever the units shown (tests compare them)

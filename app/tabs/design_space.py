@@ -6,6 +6,11 @@ from Python). Columns are shown in engineering units with their labels; the file
 SI. The current design's point is computed with the sweep's own settings (stored in the
 file), so it is comparable with the sweep's points; it follows the sidebar, and so do the
 units shown (SI or US, :mod:`app.units`; the file stays SI).
+
+A design with an entry in the sweep's ``assumption_warnings`` column (outside the model's
+assumptions somewhere on its curve, :mod:`tire2d_core.model.validity`) is drawn hollow, its
+outline in the colour of the scale, under the legend entry "outside the model's
+assumptions"; its hover says which; the "hide" box takes them off the plot.
 """
 
 from __future__ import annotations
@@ -20,7 +25,14 @@ from typing import Any
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColorBar, ColumnDataSource, HoverTool, LinearColorMapper
+from bokeh.models import (
+    BooleanFilter,
+    CDSView,
+    ColorBar,
+    ColumnDataSource,
+    HoverTool,
+    LinearColorMapper,
+)
 from bokeh.palettes import Viridis256
 from bokeh.plotting import figure
 
@@ -37,6 +49,8 @@ MAX_UPLOAD_BYTES = 100 * 2**20
 #: Most points drawn; a larger sweep is shown as a fixed random sample of this size.
 MAX_POINTS = 20_000
 _METADATA_KEY = b"tire2d.sweep"
+#: the legend entry of the designs outside the model's assumptions
+WARNED_LABEL = "outside the model's assumptions"
 _SPECS = {s.name: s for s in parameter_specs()}
 
 
@@ -158,7 +172,19 @@ class DesignSpace(pn.viewable.Viewer):
         self.c_select = pn.widgets.Select(label="colour", css_classes=["ds-c"], **common)
         self.logx = pn.widgets.Checkbox(label="log x", css_classes=["ds-logx"], disabled=True)
         self.logy = pn.widgets.Checkbox(label="log y", css_classes=["ds-logy"], disabled=True)
-        for w in (self.x_select, self.y_select, self.c_select, self.logx, self.logy):
+        self.hide_warned = pn.widgets.Checkbox(
+            label="hide designs outside the model's assumptions",
+            css_classes=["ds-hide-warned"],
+            disabled=True,
+        )
+        for w in (
+            self.x_select,
+            self.y_select,
+            self.c_select,
+            self.logx,
+            self.logy,
+            self.hide_warned,
+        ):
             w.param.watch(self._on_axes, "value")
         self.message = TextAlert(
             "", alert_type="danger", visible=False, width=1040, css_classes=["ds-message"]
@@ -169,7 +195,12 @@ class DesignSpace(pn.viewable.Viewer):
             width=1040,
             css_classes=["ds-summary"],
         )
-        self.points = ColumnDataSource({"x": [], "y": [], "c": [], "design": []}, name="ds_points")
+        self.points = ColumnDataSource(
+            {"x": [], "y": [], "c": [], "design": [], "assumptions": []}, name="ds_points"
+        )
+        # the designs inside the model's assumptions, and those outside (drawn hollow)
+        self.inside_filter = BooleanFilter(booleans=[], name="ds_inside")
+        self.warned_filter = BooleanFilter(booleans=[], name="ds_warned")
         self.current = ColumnDataSource({"x": [], "y": []}, name="ds_current")
         self.mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0, nan_color="#bbbbbb")
         f = figure(
@@ -180,15 +211,29 @@ class DesignSpace(pn.viewable.Viewer):
             name="ds_figure",
             title="Design space",
         )
+        colour = {"field": "c", "transform": self.mapper}
         r = f.scatter(
             "x",
             "y",
             source=self.points,
+            view=CDSView(filter=self.inside_filter),
             size=6,
             alpha=0.8,
             line_color=None,
-            fill_color={"field": "c", "transform": self.mapper},
+            fill_color=colour,
             legend_label="designs of the sweep",
+        )
+        self.warned_renderer = f.scatter(
+            "x",
+            "y",
+            source=self.points,
+            view=CDSView(filter=self.warned_filter),
+            size=7,
+            fill_color=None,
+            line_color=colour,
+            line_width=2,
+            legend_label=WARNED_LABEL,
+            name="ds_warned_points",
         )
         f.scatter(
             "x",
@@ -205,15 +250,17 @@ class DesignSpace(pn.viewable.Viewer):
             color_mapper=self.mapper, title="", width=14, title_text_font_size="11px"
         )
         f.add_layout(self.colorbar, "right")
+        tips = [
+            ("design", "@design"),
+            ("x", "@x{0.[000]}"),
+            ("y", "@y{0.[000]}"),
+            ("colour", "@c{0.[000]}"),
+        ]
+        f.add_tools(HoverTool(renderers=[r], tooltips=tips))
         f.add_tools(
             HoverTool(
-                renderers=[r],
-                tooltips=[
-                    ("design", "@design"),
-                    ("x", "@x{0.[000]}"),
-                    ("y", "@y{0.[000]}"),
-                    ("colour", "@c{0.[000]}"),
-                ],
+                renderers=[self.warned_renderer],
+                tooltips=[*tips, (WARNED_LABEL, "@assumptions")],  # field values are text
             )
         )
         f.legend.location = "top_left"
@@ -235,6 +282,7 @@ class DesignSpace(pn.viewable.Viewer):
                 self.y_select,
                 self.logy,
                 self.c_select,
+                self.hide_warned,
                 width=340,
             )
             self._layout = pn.Column(
@@ -312,6 +360,12 @@ class DesignSpace(pn.viewable.Viewer):
         info = {k: v for k, v in column_info(settings, carried, self.units).items() if k in numeric}
         data = {n: table.column(n).to_numpy(zero_copy_only=False).astype(float) for n in info}
         data["design"] = table.column("design").to_numpy(zero_copy_only=False)
+        has_validity = "assumption_warnings" in table.column_names
+        if has_validity:
+            texts = table.column("assumption_warnings").to_pylist()
+            data["assumptions"] = np.array([t or "" for t in texts], dtype=object)
+        else:  # a sweep written before the validity figures (format 1)
+            data["assumptions"] = np.full(table.num_rows, "", dtype=object)
         status = np.asarray(table.column("status").to_pylist(), dtype=object)
         n_err = int(np.sum(status == "error"))
         n = table.num_rows
@@ -326,6 +380,8 @@ class DesignSpace(pn.viewable.Viewer):
             self._notes.append(f"showing a random sample of {MAX_POINTS:,}".replace(",", " "))
         if n_err:
             self._notes.append(f"{n_err} with errors (status “error”, no outputs) not plotted")
+        if not has_validity:
+            self._notes.append("no assumption warnings in this file (a sweep made before them)")
         self._set_options(inputs, carried)
         with pn.io.hold():
             self.message.visible = False
@@ -358,7 +414,14 @@ class DesignSpace(pn.viewable.Viewer):
                 self.c_select.options, self.c_select.value = cs, c0
                 self.logx.value = bool(_SPECS.get(x0) and _SPECS[x0].log and np.all(data[x0] > 0))
                 self.logy.value = False
-                for w in (self.x_select, self.y_select, self.c_select, self.logx, self.logy):
+                for w in (
+                    self.x_select,
+                    self.y_select,
+                    self.c_select,
+                    self.logx,
+                    self.logy,
+                    self.hide_warned,
+                ):
                     w.disabled = False
             finally:
                 self._suspend = False
@@ -414,9 +477,22 @@ class DesignSpace(pn.viewable.Viewer):
         lo, hi = (float(finite_c.min()), float(finite_c.max())) if finite_c.size else (0.0, 1.0)
         if hi <= lo:
             hi = lo + (abs(lo) or 1.0) * 1e-9
-        shown = int(np.sum(np.isfinite(x) & np.isfinite(y)))
+        warned = d["assumptions"] != ""
+        hide = self.hide_warned.value
+        on_plot = np.isfinite(x) & np.isfinite(y)
+        shown = int(np.sum(on_plot & ~warned)) if hide else int(np.sum(on_plot))
+        n_warned = int(np.sum(on_plot & warned))
         with pn.io.hold():
-            self.points.data = {"x": x, "y": y, "c": c, "design": d["design"]}
+            self.points.data = {
+                "x": x,
+                "y": y,
+                "c": c,
+                "design": d["design"],
+                "assumptions": d["assumptions"],
+            }
+            self.inside_filter.booleans = (~warned).tolist()
+            self.warned_filter.booleans = warned.tolist()
+            self.warned_renderer.visible = not hide
             self.mapper.update(low=lo, high=hi)
             self.colorbar.title = plain(self._info[cn].title())
             self.figure.xaxis.axis_label = plain(self._info[xn].title(self.logx.value))
@@ -424,6 +500,9 @@ class DesignSpace(pn.viewable.Viewer):
             self.figure.title.text = plain(f"{self._info[yn].label} against {self._info[xn].label}")
             note = self._update_marker()
             notes = [*self._notes, f"{shown} points on this plot"]
+            if n_warned:
+                how = "hidden" if hide else "hollow"
+                notes.append(f"{n_warned} outside the model's assumptions ({how})")
             if note:
                 notes.append(note)
             text = "; ".join(notes) + "."
@@ -495,6 +574,8 @@ class DesignSpace(pn.viewable.Viewer):
             "y": self.y_select.value,
             "c": self.c_select.value,
             "n": len(self.points.data["x"]),
+            "n_warned": int(sum(self.warned_filter.booleans)),
+            "warned_shown": self.warned_renderer.visible,
             "current": dict(self.current.data),
             "message": self.message.object if self.message.visible else "",
         }

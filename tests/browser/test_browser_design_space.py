@@ -114,3 +114,40 @@ def test_too_large_a_file_is_refused_in_the_browser(app, tmp_path):
     app.wait_card_change("load", load)
     assert "Traceback" not in app.text()
     assert app.errors == []
+
+
+def test_warned_designs_hollow_and_hidden(app, small_sweep, tmp_path):
+    """The sweep's designs outside the model's assumptions (all of the small sweep's ok
+    ones: the P* membrane term carries most of their load) are drawn hollow under their
+    own legend entry; the box hides them. Screenshot: design_space_warned.png."""
+    from app.tabs.design_space import WARNED_LABEL
+
+    sweep_file, _ = small_sweep
+    _open_tab(app)
+    page = app.page
+    page.locator(".ds-upload input[type=file]").set_input_files(str(sweep_file))
+    page.wait_for_function("""() => { const s = Bokeh.documents[0]
+        .get_model_by_name('ds_points'); return s && s.data.x && s.data.x.length === 12; }""")
+    table = pq.read_table(sweep_file).to_pydict()
+    warned = [bool(w) for w in table["assumption_warnings"]]
+    assert any(warned)
+    got = page.evaluate(
+        "() => Bokeh.documents[0].get_model_by_name('ds_warned').booleans.map(Boolean)"
+    )
+    assert got == warned
+    visible = """() => Bokeh.documents[0].get_model_by_name('ds_warned_points').visible"""
+    assert page.evaluate(visible) is True
+    labels = page.evaluate("""() => Bokeh.documents[0].get_model_by_name('ds_figure')
+        .center.find(m => m.items !== undefined).items.map(it => {
+          const l = it.label; return String((l && typeof l === 'object') ? l.value : l); })""")
+    assert WARNED_LABEL in labels
+    n_ok = table["status"].count("ok")
+    assert f"{n_ok} outside the model's assumptions (hollow)" in app.text()
+    page.screenshot(path=str(tmp_path / "design_space_warned.png"), full_page=True)
+    page.locator(".ds-hide-warned input").check()
+    page.wait_for_function(f"() => !({visible})()")
+    page.get_by_text("(hidden)").first.wait_for()
+    assert "0 points on this plot" in app.text()
+    page.locator(".ds-hide-warned input").uncheck()
+    page.wait_for_function(visible)
+    assert app.errors == []

@@ -118,3 +118,62 @@ def test_large_sweeps_are_sampled(sweep_file):
     assert view.load_table(big, "big")
     assert view.state()["n"] == MAX_POINTS
     assert "random sample" in view.summary.object
+
+
+def _mixed(sweep_file) -> tuple[pa.Table, list[bool]]:
+    """The small sweep with the assumption warnings of every other ok design removed (the
+    view reads only that column), one of them hostile text."""
+    t = pq.read_table(sweep_file)
+    texts = t.column("assumption_warnings").to_pylist()
+    ok = [s == "ok" for s in t.column("status").to_pylist()]
+    assert all(texts[i] for i in range(len(ok)) if ok[i])  # the sweep's own: all warned
+    keep = [k % 2 == 0 for k in range(len(texts))]
+    texts = [w if k else "" for w, k in zip(texts, keep, strict=True)]
+    texts[keep.index(True)] = "<b>bold</b> [x](javascript:y)"
+    col = t.schema.get_field_index("assumption_warnings")
+    t = t.set_column(col, "assumption_warnings", pa.array(texts))
+    return t, [bool(w) for w in texts]
+
+
+def test_warned_designs_are_drawn_hollow_and_can_be_hidden(sweep_file):
+    from app.tabs.design_space import WARNED_LABEL
+
+    table, warned = _mixed(sweep_file)
+    view = DesignSpace()
+    assert view.hide_warned.disabled
+    assert view.load_table(table, "mixed")
+    assert not view.hide_warned.disabled and not view.hide_warned.value
+    st = view.state()
+    assert st["n"] == 12 and st["n_warned"] == sum(warned) and st["warned_shown"]
+    assert view.warned_filter.booleans == warned
+    assert view.inside_filter.booleans == [not w for w in warned]
+    assert view.points.data["assumptions"][0] == "<b>bold</b> [x](javascript:y)"  # as text
+    # hollow: no fill, the outline in the colour of the scale; its own legend entry
+    glyph = view.warned_renderer.glyph
+    assert glyph.fill_color is None and glyph.line_color["field"] == "c"
+    labels = [item.label.value for item in view.figure.legend[0].items]
+    assert WARNED_LABEL in labels
+    x = np.asarray(view.points.data["x"])
+    y = np.asarray(view.points.data["y"])
+    on_plot = np.isfinite(x) & np.isfinite(y)
+    n_warned = int(np.sum(on_plot & np.array(warned)))
+    assert 0 < n_warned < int(on_plot.sum())
+    assert f"{int(on_plot.sum())} points on this plot" in view.summary.object
+    assert f"{n_warned} outside the model&#39;s assumptions &#40;hollow&#41;" in (
+        view.summary.object
+    )
+    view.hide_warned.value = True
+    assert not view.state()["warned_shown"]
+    assert f"{int(on_plot.sum()) - n_warned} points on this plot" in view.summary.object
+    assert "&#40;hidden&#41;" in view.summary.object
+    view.hide_warned.value = False
+    assert view.state()["warned_shown"]
+
+
+def test_a_sweep_without_assumption_warnings_is_drawn_as_before(sweep_file):
+    t = pq.read_table(sweep_file)
+    old = t.drop_columns(["assumption_warnings"])
+    view = DesignSpace()
+    assert view.load_table(old, "format1")
+    assert view.state()["n_warned"] == 0 and view.state()["n"] == 12
+    assert "no assumption warnings in this file" in view.summary.object

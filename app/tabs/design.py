@@ -67,6 +67,8 @@ LIVE_CURVE_INTERVAL_S = 0.3
 MAX_WORKERS = 2
 #: a computation longer than this [s] is worth a line in the server's log
 SLOW_S = 0.5
+#: the status says COMPUTING_TEXT when a worker has not answered within this [s]
+COMPUTING_DELAY_S = 0.25
 #: the status line while a design is computed off the event loop
 COMPUTING_TEXT = "computing… (this design takes a while; the page stays live meanwhile)"
 
@@ -382,7 +384,9 @@ class DesignTab(pn.viewable.Viewer):
             self._show_result(result, notices, live, t0)
             return
         self.computing = True
-        self._show("info", "\n".join([*(notices or []), COMPUTING_TEXT]))
+        # said only if it takes a while: a quick result then comes without a flicker
+        say = partial(self._say_computing, token, notices)
+        doc.add_timeout_callback(say, int(COMPUTING_DELAY_S * 1e3))
         self._workers = [t for t in self._workers if t.is_alive()]
         if self.job.running and len(self._workers) >= MAX_WORKERS:
             self._queued = (notices, live)  # runs when the newest worker is done
@@ -395,6 +399,10 @@ class DesignTab(pn.viewable.Viewer):
         be interrupted: its thread ends by itself, and what it returns is ignored)."""
         self.job.start(partial(_timed, work), partial(self._computed, token, notices, live, t0))
         self._workers.append(self.job.thread)
+
+    def _say_computing(self, token: int, notices: list[str] | None) -> None:
+        if self.computing and token == self._token:
+            self._show("info", "\n".join([*(notices or []), COMPUTING_TEXT]))
 
     def wait(self, timeout: float = 120.0) -> tuple[Design, Any, Any] | None:
         """Wait until no design is being computed (a worker's result has been drawn, or its

@@ -2,11 +2,14 @@
 handle, i.e. a released move) to the updated plots and numbers on screen.
 
     python benchmarks/bench_dashboard.py [--url URL] [--n 40] [--prescribe load] [--units us]
+    python benchmarks/bench_dashboard.py --against OLD_URL [--rounds 3] [--n 20]
 
 Starts ``tire2d serve`` on a free port unless --url is given. Each change is a new design (no
 cache hits). Prints the median, the 90th percentile and the server's compute share.
 Target: median <= 250 ms. ``--prescribe load`` (or ``deflection``) times the page with a
 prescribed load: its slider replaces θ_L's, and every change solves for θ_L.
+``--against OLD_URL`` (e.g. an older tree's ``tire2d serve``) alternates rounds of --n
+changes on this tree's server and on that one and prints both medians and their ratio.
 """
 
 from __future__ import annotations
@@ -84,13 +87,39 @@ def run(url: str, n: int, prescribe: str = "theta_L") -> dict[str, float]:
     }
 
 
+def compare(args: argparse.Namespace) -> int:
+    """Alternate rounds on this tree's server (--url or a new one) and on --against."""
+    ctx = contextlib.nullcontext((args.url, None)) if args.url else running_server()
+    query = f"?prescribe={args.prescribe}&units={args.units}"
+    new, old = [], []
+    with ctx as (url, _proc):
+        for k in range(args.rounds):
+            for times, base in ((new, url), (old, args.against)):
+                r = run(base.rstrip("/") + "/" + query, args.n, args.prescribe)
+                times.append(r["median_ms"])
+                print(
+                    f"  round {k + 1} {'new' if times is new else 'old'}: {r['median_ms']:.0f} ms"
+                )
+    m_new, m_old = statistics.median(new), statistics.median(old)
+    print(
+        f"slider change -> updated plots and numbers, median of {args.rounds} round medians "
+        f"(n = {args.n} each): this tree {m_new:.0f} ms, {args.against} {m_old:.0f} ms, "
+        f"ratio new/old {m_new / m_old:.2f}"
+    )
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--url", help="a running dashboard (default: start one)")
     ap.add_argument("--n", type=int, default=40, help="number of slider changes timed")
     ap.add_argument("--prescribe", choices=("theta_L", "load", "deflection"), default="theta_L")
     ap.add_argument("--units", choices=("si", "us"), default="si")
+    ap.add_argument("--against", metavar="OLD_URL", help="compare with another dashboard")
+    ap.add_argument("--rounds", type=int, default=3, help="alternating rounds (--against)")
     args = ap.parse_args()
+    if args.against:
+        return compare(args)
     ctx = contextlib.nullcontext((args.url, None)) if args.url else running_server()
     query = f"?prescribe={args.prescribe}&units={args.units}"
     with ctx as (url, _proc):

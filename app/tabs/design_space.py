@@ -15,7 +15,6 @@ assumptions"; its hover says which; the "hide" box takes them off the plot.
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 from dataclasses import dataclass
@@ -38,7 +37,8 @@ from bokeh.plotting import figure
 
 from tire2d_core.model.params import TireParams, parameter_specs
 
-from ..design import Design, DesignSource
+from ..design import Design, DesignSource, Memo
+from ..jobs import Job
 from ..text import TextAlert, literal, plain
 from ..units import Unit, spec_unit, unit
 
@@ -110,8 +110,7 @@ def column_info(settings: Any, carried: list[str], units: str = "si") -> dict[st
     return out
 
 
-@functools.lru_cache(maxsize=64)
-def _current_outputs(params: TireParams, settings: Any) -> tuple[dict[str, float], str]:
+def _outputs(params: TireParams, settings: Any) -> tuple[dict[str, float], str]:
     from tire2d_core.studies.sweep_outputs import evaluate_design
 
     try:
@@ -119,6 +118,11 @@ def _current_outputs(params: TireParams, settings: Any) -> tuple[dict[str, float
     except Exception as e:  # shown as a note, never raised into the page
         return {}, f"{type(e).__name__}: {e}"
     return values, ""
+
+
+#: the current design's outputs with a sweep's settings, and the error if it has none (a
+#: load curve: computed off the event loop in a server session, :meth:`DesignSpace._point`)
+_current_outputs = Memo(_outputs, maxsize=64)
 
 
 class DesignSpace(pn.viewable.Viewer):
@@ -140,6 +144,9 @@ class DesignSpace(pn.viewable.Viewer):
         self._design: Any = None
         self._stale = False
         self._carried: list[str] = []
+        #: computes the current design's point off the event loop (a load curve)
+        self.marker_job = Job("tire2d-design-space", "the design space's current point")
+        self._marker_key: tuple | None = None
         self.units = "si" if source is None else source.units
         self._build()
         if source is not None:
@@ -553,6 +560,8 @@ class DesignSpace(pn.viewable.Viewer):
                 v = getattr(params, name)
             else:
                 if not values:
+                    if not self._point_ready(params):
+                        return "current design: computing its point…"
                     values, err = _current_outputs(params, self._settings)
                     if err:
                         return f"current design not marked: {err}"
@@ -565,6 +574,19 @@ class DesignSpace(pn.viewable.Viewer):
             )
         self.current.data = {"x": [coords[0]], "y": [coords[1]]}
         return ""
+
+    def _point_ready(self, params: TireParams) -> bool:
+        """Whether the current design's outputs can be read now; in a server session one
+        that is not memoized is computed by :attr:`marker_job` and the plot redrawn then
+        (the newest design wins)."""
+        key = (params, self._settings)
+        doc = pn.state.curdoc
+        if _current_outputs.cached(*key) or doc is None or doc.session_context is None:
+            return True
+        if key != self._marker_key or not self.marker_job.running:
+            self._marker_key = key
+            self.marker_job.start(lambda ctx: _current_outputs(*key), lambda out: self._redraw())
+        return False
 
     # ------------------------------------------------------------------------------ testing
     def state(self) -> dict[str, Any]:

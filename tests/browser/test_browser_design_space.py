@@ -49,6 +49,9 @@ def test_upload_change_axes_current_design_marked(app, small_sweep, tmp_path):
     assert _axis_label(app, "y") == "Load at D = 10 mm [kN]"
     # the current design (sidebar: the 2 bar preset) is marked with the sweep's settings
     expect, _ = evaluate_design(preset("thesis-2bar"), settings)
+    # (computed off the event loop: it may follow the points)
+    page.wait_for_function("""() => Bokeh.documents[0]
+        .get_model_by_name('ds_current').data.y.length === 1""")
     assert app.source("ds_current", "y") == [pytest.approx(expect["load_N_at_D_0.01m"] * 1e-3)]
     body = app.text()
     assert "small_sweep.parquet" in body and "12 designs" in body

@@ -186,7 +186,7 @@ def apply_query(st: DesignState, query: dict[str, str]) -> list[str]:
             notices.append(f"units={query['units']!r} is not si or us; using si")
     prescribed = _prescribed_query(query, notices)
     st.param.update(**values, **options, **prescribed)
-    if st.prescribe != "theta_L":
+    if st.prescribe != "theta_L" and _can_check_now(st):
         try:
             st.current_design()
         except ValueError as e:
@@ -196,6 +196,20 @@ def apply_query(st: DesignState, query: dict[str, str]) -> list[str]:
         rest = len(notices) - MAX_URL_NOTICES
         notices = [*notices[:MAX_URL_NOTICES], f"… and {rest} more problems in the link"]
     return ["URL: " + n for n in notices]
+
+
+def _can_check_now(st: DesignState) -> bool:
+    """Whether the prescribed load or deflection can be checked while the page is built: not
+    in a server session when its root find is not memoized (that can take seconds, and the
+    event loop would wait: issue 22). The Design tab then computes it in its worker and, if
+    it is out of reach, says so with the reachable range."""
+    doc = pn.state.curdoc
+    if doc is None or doc.session_context is None:
+        return True
+    try:
+        return st.design_request().design(cached_only=True) is not None
+    except ValueError:
+        return True  # an invalid input: said at once
 
 
 def _prescribed_query(query: dict[str, str], notices: list[str]) -> dict[str, Any]:

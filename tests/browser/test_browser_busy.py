@@ -116,3 +116,17 @@ def test_the_newest_request_wins_over_a_slow_one(browser, slow_server):
         assert a.errors == []
     finally:
         a.page.context.close()
+
+
+def test_a_link_with_an_unreachable_load_says_so_without_holding_the_loop(browser, slow_server):
+    """The reach of a prescribed load is not checked while a served page is built (its root
+    find is computed in the Design tab's worker): an unreachable one is said with the range."""
+    base, _ = slow_server
+    a = _page(browser, base)
+    try:
+        a.page.goto(f"{base}/?prescribe=load&load=5000000&EI=7.7")
+        text = a.wait_status("out of reach", timeout=60_000)
+        assert "Invalid input: load" in text and "θ_L from 0.5° to 30° gives" in text
+        assert a.errors == []
+    finally:
+        a.page.context.close()

@@ -6,11 +6,15 @@ from Python). Columns are shown in engineering units with their labels; the file
 SI. The current design's point is computed with the sweep's own settings (stored in the
 file), so it is comparable with the sweep's points; it follows the sidebar, and so do the
 units shown (SI or US, :mod:`app.units`; the file stays SI).
+
+A design with an entry in the sweep's ``assumption_warnings`` column (outside the model's
+assumptions somewhere on its curve, :mod:`tire2d_core.model.validity`) is drawn hollow, its
+outline in the colour of the scale, under the legend entry "outside the model's
+assumptions"; its hover says which; the "hide" box takes them off the plot.
 """
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 from dataclasses import dataclass
@@ -20,13 +24,21 @@ from typing import Any
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColorBar, ColumnDataSource, HoverTool, LinearColorMapper
+from bokeh.models import (
+    BooleanFilter,
+    CDSView,
+    ColorBar,
+    ColumnDataSource,
+    HoverTool,
+    LinearColorMapper,
+)
 from bokeh.palettes import Viridis256
 from bokeh.plotting import figure
 
 from tire2d_core.model.params import TireParams, parameter_specs
 
-from ..design import Design, DesignSource
+from ..design import Design, DesignSource, Memo
+from ..jobs import Job
 from ..text import TextAlert, literal, plain
 from ..units import Unit, spec_unit, unit
 
@@ -37,6 +49,8 @@ MAX_UPLOAD_BYTES = 100 * 2**20
 #: Most points drawn; a larger sweep is shown as a fixed random sample of this size.
 MAX_POINTS = 20_000
 _METADATA_KEY = b"tire2d.sweep"
+#: the legend entry of the designs outside the model's assumptions
+WARNED_LABEL = "outside the model's assumptions"
 _SPECS = {s.name: s for s in parameter_specs()}
 
 
@@ -96,8 +110,7 @@ def column_info(settings: Any, carried: list[str], units: str = "si") -> dict[st
     return out
 
 
-@functools.lru_cache(maxsize=64)
-def _current_outputs(params: TireParams, settings: Any) -> tuple[dict[str, float], str]:
+def _outputs(params: TireParams, settings: Any) -> tuple[dict[str, float], str]:
     from tire2d_core.studies.sweep_outputs import evaluate_design
 
     try:
@@ -105,6 +118,11 @@ def _current_outputs(params: TireParams, settings: Any) -> tuple[dict[str, float
     except Exception as e:  # shown as a note, never raised into the page
         return {}, f"{type(e).__name__}: {e}"
     return values, ""
+
+
+#: the current design's outputs with a sweep's settings, and the error if it has none (a
+#: load curve: computed off the event loop in a server session, :meth:`DesignSpace._point`)
+_current_outputs = Memo(_outputs, maxsize=64)
 
 
 class DesignSpace(pn.viewable.Viewer):
@@ -126,6 +144,9 @@ class DesignSpace(pn.viewable.Viewer):
         self._design: Any = None
         self._stale = False
         self._carried: list[str] = []
+        #: computes the current design's point off the event loop (a load curve)
+        self.marker_job = Job("tire2d-design-space", "the design space's current point")
+        self._marker_key: tuple | None = None
         self.units = "si" if source is None else source.units
         self._build()
         if source is not None:
@@ -158,7 +179,19 @@ class DesignSpace(pn.viewable.Viewer):
         self.c_select = pn.widgets.Select(label="colour", css_classes=["ds-c"], **common)
         self.logx = pn.widgets.Checkbox(label="log x", css_classes=["ds-logx"], disabled=True)
         self.logy = pn.widgets.Checkbox(label="log y", css_classes=["ds-logy"], disabled=True)
-        for w in (self.x_select, self.y_select, self.c_select, self.logx, self.logy):
+        self.hide_warned = pn.widgets.Checkbox(
+            label="hide designs outside the model's assumptions",
+            css_classes=["ds-hide-warned"],
+            disabled=True,
+        )
+        for w in (
+            self.x_select,
+            self.y_select,
+            self.c_select,
+            self.logx,
+            self.logy,
+            self.hide_warned,
+        ):
             w.param.watch(self._on_axes, "value")
         self.message = TextAlert(
             "", alert_type="danger", visible=False, width=1040, css_classes=["ds-message"]
@@ -169,7 +202,12 @@ class DesignSpace(pn.viewable.Viewer):
             width=1040,
             css_classes=["ds-summary"],
         )
-        self.points = ColumnDataSource({"x": [], "y": [], "c": [], "design": []}, name="ds_points")
+        self.points = ColumnDataSource(
+            {"x": [], "y": [], "c": [], "design": [], "assumptions": []}, name="ds_points"
+        )
+        # the designs inside the model's assumptions, and those outside (drawn hollow)
+        self.inside_filter = BooleanFilter(booleans=[], name="ds_inside")
+        self.warned_filter = BooleanFilter(booleans=[], name="ds_warned")
         self.current = ColumnDataSource({"x": [], "y": []}, name="ds_current")
         self.mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0, nan_color="#bbbbbb")
         f = figure(
@@ -180,15 +218,29 @@ class DesignSpace(pn.viewable.Viewer):
             name="ds_figure",
             title="Design space",
         )
+        colour = {"field": "c", "transform": self.mapper}
         r = f.scatter(
             "x",
             "y",
             source=self.points,
+            view=CDSView(filter=self.inside_filter),
             size=6,
             alpha=0.8,
             line_color=None,
-            fill_color={"field": "c", "transform": self.mapper},
+            fill_color=colour,
             legend_label="designs of the sweep",
+        )
+        self.warned_renderer = f.scatter(
+            "x",
+            "y",
+            source=self.points,
+            view=CDSView(filter=self.warned_filter),
+            size=7,
+            fill_color=None,
+            line_color=colour,
+            line_width=2,
+            legend_label=WARNED_LABEL,
+            name="ds_warned_points",
         )
         f.scatter(
             "x",
@@ -205,15 +257,17 @@ class DesignSpace(pn.viewable.Viewer):
             color_mapper=self.mapper, title="", width=14, title_text_font_size="11px"
         )
         f.add_layout(self.colorbar, "right")
+        tips = [
+            ("design", "@design"),
+            ("x", "@x{0.[000]}"),
+            ("y", "@y{0.[000]}"),
+            ("colour", "@c{0.[000]}"),
+        ]
+        f.add_tools(HoverTool(renderers=[r], tooltips=tips))
         f.add_tools(
             HoverTool(
-                renderers=[r],
-                tooltips=[
-                    ("design", "@design"),
-                    ("x", "@x{0.[000]}"),
-                    ("y", "@y{0.[000]}"),
-                    ("colour", "@c{0.[000]}"),
-                ],
+                renderers=[self.warned_renderer],
+                tooltips=[*tips, (WARNED_LABEL, "@assumptions")],  # field values are text
             )
         )
         f.legend.location = "top_left"
@@ -235,6 +289,7 @@ class DesignSpace(pn.viewable.Viewer):
                 self.y_select,
                 self.logy,
                 self.c_select,
+                self.hide_warned,
                 width=340,
             )
             self._layout = pn.Column(
@@ -312,6 +367,12 @@ class DesignSpace(pn.viewable.Viewer):
         info = {k: v for k, v in column_info(settings, carried, self.units).items() if k in numeric}
         data = {n: table.column(n).to_numpy(zero_copy_only=False).astype(float) for n in info}
         data["design"] = table.column("design").to_numpy(zero_copy_only=False)
+        has_validity = "assumption_warnings" in table.column_names
+        if has_validity:
+            texts = table.column("assumption_warnings").to_pylist()
+            data["assumptions"] = np.array([t or "" for t in texts], dtype=object)
+        else:  # a sweep written before the validity figures (format 1)
+            data["assumptions"] = np.full(table.num_rows, "", dtype=object)
         status = np.asarray(table.column("status").to_pylist(), dtype=object)
         n_err = int(np.sum(status == "error"))
         n = table.num_rows
@@ -326,6 +387,8 @@ class DesignSpace(pn.viewable.Viewer):
             self._notes.append(f"showing a random sample of {MAX_POINTS:,}".replace(",", " "))
         if n_err:
             self._notes.append(f"{n_err} with errors (status “error”, no outputs) not plotted")
+        if not has_validity:
+            self._notes.append("no assumption warnings in this file (a sweep made before them)")
         self._set_options(inputs, carried)
         with pn.io.hold():
             self.message.visible = False
@@ -358,7 +421,14 @@ class DesignSpace(pn.viewable.Viewer):
                 self.c_select.options, self.c_select.value = cs, c0
                 self.logx.value = bool(_SPECS.get(x0) and _SPECS[x0].log and np.all(data[x0] > 0))
                 self.logy.value = False
-                for w in (self.x_select, self.y_select, self.c_select, self.logx, self.logy):
+                for w in (
+                    self.x_select,
+                    self.y_select,
+                    self.c_select,
+                    self.logx,
+                    self.logy,
+                    self.hide_warned,
+                ):
                     w.disabled = False
             finally:
                 self._suspend = False
@@ -414,9 +484,22 @@ class DesignSpace(pn.viewable.Viewer):
         lo, hi = (float(finite_c.min()), float(finite_c.max())) if finite_c.size else (0.0, 1.0)
         if hi <= lo:
             hi = lo + (abs(lo) or 1.0) * 1e-9
-        shown = int(np.sum(np.isfinite(x) & np.isfinite(y)))
+        warned = d["assumptions"] != ""
+        hide = self.hide_warned.value
+        on_plot = np.isfinite(x) & np.isfinite(y)
+        shown = int(np.sum(on_plot & ~warned)) if hide else int(np.sum(on_plot))
+        n_warned = int(np.sum(on_plot & warned))
         with pn.io.hold():
-            self.points.data = {"x": x, "y": y, "c": c, "design": d["design"]}
+            self.points.data = {
+                "x": x,
+                "y": y,
+                "c": c,
+                "design": d["design"],
+                "assumptions": d["assumptions"],
+            }
+            self.inside_filter.booleans = (~warned).tolist()
+            self.warned_filter.booleans = warned.tolist()
+            self.warned_renderer.visible = not hide
             self.mapper.update(low=lo, high=hi)
             self.colorbar.title = plain(self._info[cn].title())
             self.figure.xaxis.axis_label = plain(self._info[xn].title(self.logx.value))
@@ -424,6 +507,9 @@ class DesignSpace(pn.viewable.Viewer):
             self.figure.title.text = plain(f"{self._info[yn].label} against {self._info[xn].label}")
             note = self._update_marker()
             notes = [*self._notes, f"{shown} points on this plot"]
+            if n_warned:
+                how = "hidden" if hide else "hollow"
+                notes.append(f"{n_warned} outside the model's assumptions ({how})")
             if note:
                 notes.append(note)
             text = "; ".join(notes) + "."
@@ -474,6 +560,8 @@ class DesignSpace(pn.viewable.Viewer):
                 v = getattr(params, name)
             else:
                 if not values:
+                    if not self._point_ready(params):
+                        return "current design: computing its point…"
                     values, err = _current_outputs(params, self._settings)
                     if err:
                         return f"current design not marked: {err}"
@@ -487,6 +575,19 @@ class DesignSpace(pn.viewable.Viewer):
         self.current.data = {"x": [coords[0]], "y": [coords[1]]}
         return ""
 
+    def _point_ready(self, params: TireParams) -> bool:
+        """Whether the current design's outputs can be read now; in a server session one
+        that is not memoized is computed by :attr:`marker_job` and the plot redrawn then
+        (the newest design wins)."""
+        key = (params, self._settings)
+        doc = pn.state.curdoc
+        if _current_outputs.cached(*key) or doc is None or doc.session_context is None:
+            return True
+        if key != self._marker_key or not self.marker_job.running:
+            self._marker_key = key
+            self.marker_job.start(lambda ctx: _current_outputs(*key), lambda out: self._redraw())
+        return False
+
     # ------------------------------------------------------------------------------ testing
     def state(self) -> dict[str, Any]:
         """What is shown (for tests): axes, number of points, marker."""
@@ -495,6 +596,8 @@ class DesignSpace(pn.viewable.Viewer):
             "y": self.y_select.value,
             "c": self.c_select.value,
             "n": len(self.points.data["x"]),
+            "n_warned": int(sum(self.warned_filter.booleans)),
+            "warned_shown": self.warned_renderer.visible,
             "current": dict(self.current.data),
             "message": self.message.object if self.message.visible else "",
         }

@@ -32,8 +32,8 @@ _SWITCH_TOL = 1e-7
 _MAX_ITER = 60
 
 
-def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tuple[float, float]:
-    y = sup.Y[node]
+def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, k: int) -> tuple[float, float]:
+    y = sup.Y[k]  # state at boundary k
     return float(y[0]), float(y[1] - y[2] + coef.s * y[4])  # w, w′ = u − φ + V R/GA
 
 
@@ -89,7 +89,7 @@ def _coupled_step(
             sup = solve_support(family, model.props, t, kind)
         except ConvergenceError:
             return fallback
-        J[:, j] = (sup.Y[sup.boundary_nodes[1:-1], 0] - w) / h
+        J[:, j] = (sup.Y[1:-1, 0] - w) / h
     try:
         step = np.linalg.solve(J, -w)
     except np.linalg.LinAlgError:
@@ -132,7 +132,7 @@ def _newton_switches(
                 return sup, s, kind
             break
         prev = sig
-        slope = np.array([_w_and_slope(sup, model.coef, node) for node in sup.boundary_nodes[1:-1]])
+        slope = np.array([_w_and_slope(sup, model.coef, k) for k in range(1, len(s) + 1)])
         w, wp = slope[:, 0], slope[:, 1]
         step = np.where(wp != 0.0, -w / np.where(wp != 0.0, wp, 1.0), 0.0)
         if len(s) > 1 and it >= 4:
@@ -222,7 +222,14 @@ def _consistent(
 def _bilinear_newton(
     model: LoadedRing, family: ContactFamily, cand: list[float], kind: str
 ) -> tuple[SupportSolution, list[float]]:
+    seen = set()
     for _ in range(_MAX_ITER):
+        # the iteration is deterministic: a start seen before would repeat the cycle that
+        # did not settle, to the same error after _MAX_ITER rounds
+        start = (kind, tuple(cand))
+        if start in seen:
+            break
+        seen.add(start)
         sup, s, kind = _newton_switches(model, family, cand, kind)
         ok, roots, kind_ok = _consistent(model, sup, s, kind)
         if ok:
@@ -299,7 +306,7 @@ def _three_region_bracketed(
 
     def F(x: float) -> float:
         sup = solve_support(family, model.props, [x], "compression")
-        return float(sup.Y[sup.boundary_nodes[1], 0])
+        return float(sup.Y[1, 0])
 
     grid = theta_L + (np.pi - theta_L) * np.linspace(0.0, 1.0, 33)[1:-1] ** 2
     lo, flo = theta_L + 1e-9, F(theta_L + 1e-9)
@@ -326,11 +333,12 @@ def _three_region_bracketed(
 def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float], law: str) -> None:
     """Refuse a solution whose switches are not roots of u_r − u_r0, or (bilinear law)
     whose regions disagree with its sign."""
-    w_nodes = np.abs(sup.Y[:, 0]).max()
-    bad = [
-        x for x in switches if abs(sup.evaluate_w(np.array([x]), model.props)[0]) > 1e-8 * w_nodes
-    ]
-    if bad or (law == "bilinear" and _violation(sup, model) > 1e-7):
+    lo = sup.boundaries[0]
+    scan = np.linspace(lo, np.pi, max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1))
+    scale = max(np.abs(sup.Y[:, 0]).max(), np.abs(sup.evaluate_w(scan, model.props)).max())
+    w_switch = sup.evaluate_w(np.asarray(switches, dtype=float), model.props)
+    bad = np.abs(w_switch) > 1e-8 * scale
+    if bad.any() or (law == "bilinear" and _violation(sup, model) > 1e-7):
         raise ConvergenceError(
             f"sidewall regions are not consistent at θ_L = "
             f"{math.degrees(sup.boundaries[0]):.4g}° (u_r − u_r0 changes sign where the "

@@ -16,13 +16,14 @@ i.e. y′ = A y + p̂ f(θ) with p̂ = p R b / F0 and f = (0, 0, 0, −sinθ, co
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 import scipy.linalg
 
-from ..errors import InputError
+from ..errors import ConvergenceError, InputError
 from .params import TireParams
 
 __all__ = [
@@ -138,24 +139,22 @@ def system_matrix(c: RingCoefficients, k_r: float) -> np.ndarray:
     )
 
 
-class Propagator:
-    """Exact solution operator exp(A τ) of a constant-coefficient region.
+class _Exponential:
+    """exp(B τ) of a small matrix B at τ ≥ 0, where it does not grow much: a mode group's
+    generator taken in the direction in which its modes decay (or barely grow).
 
     Uses the eigen-decomposition when it is well conditioned (fast, vectorized over τ) and
-    the matrix exponential (scaling and squaring) otherwise, e.g. for K_θ = 0 where A is
-    defective.  ``growth`` is the largest |Re λ|: multiple shooting keeps every step
-    ``τ ≤ STEP_GROWTH / growth`` so no step amplifies by more than e^STEP_GROWTH.
+    the matrix exponential (scaling and squaring) otherwise, e.g. the defective group of
+    K_θ = 0.
     """
 
-    #: Largest exponent per shooting step (exp(5) ≈ 150).
-    STEP_GROWTH = 5.0
-    #: Eigenvector condition number above which exp(A τ) is computed by expm.
+    #: Eigenvector condition number above which exp(B τ) is computed by expm.
     MAX_EIG_COND = 1e5
 
-    def __init__(self, A: np.ndarray) -> None:
-        self.A = A
-        lam, vec = np.linalg.eig(A)
-        self.growth = float(np.max(np.abs(lam.real)))
+    def __init__(self, B: np.ndarray) -> None:
+        self.B = B
+        self.n = B.shape[0]
+        lam, vec = np.linalg.eig(B)
         try:
             inv = np.linalg.inv(vec)
             cond = np.linalg.norm(vec, 1) * np.linalg.norm(inv, 1)
@@ -168,35 +167,43 @@ class Propagator:
             self.vec_inv = inv
 
     def matrix(self, tau: float) -> np.ndarray:
-        """exp(A τ) for one τ."""
+        """exp(B τ) for one τ."""
         if self.modal:
             return ((self.vec * np.exp(self.lam * tau)) @ self.vec_inv).real
-        return scipy.linalg.expm(self.A * tau)
+        return scipy.linalg.expm(self.B * tau)
 
     def apply(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
-        """exp(A τ_j) y0 for an array of τ; returns shape (6, len(τ))."""
+        """exp(B τ_j) y0 for an array of τ; returns shape (n, len(τ))."""
         tau = np.asarray(tau, dtype=float)
         if self.modal:
             coef = self.vec_inv @ y0
             return (self.vec @ (np.exp(np.outer(self.lam, tau)) * coef[:, None])).real
         if tau.size == 0:
-            return np.zeros((6, 0))
+            return np.zeros((self.n, 0))
         return self._march(tau, y0)
 
+    def apply_row(self, tau: np.ndarray, y0: np.ndarray, row: np.ndarray) -> np.ndarray:
+        """row · exp(B τ_j) y0 for an array of τ (one component of the state)."""
+        tau = np.asarray(tau, dtype=float)
+        if self.modal:
+            coef = (self.vec_inv @ y0) * (row @ self.vec)
+            return (np.exp(np.outer(tau, self.lam)) @ coef).real
+        return row @ self.apply(tau, y0)
+
     def _march(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
-        """exp(A τ_j) y0 without eigenvectors: step from one sorted τ to the next with
-        exp(A Δτ), reusing the exponential of equal steps (grids are mostly uniform).
-        Every τ here lies within one shooting step (growth ≤ e⁵), so marching is stable."""
+        """exp(B τ_j) y0 without eigenvectors: step from one sorted τ to the next with
+        exp(B Δτ), reusing the exponential of equal steps (grids are mostly uniform).
+        exp(B τ) does not grow much on the τ used, so marching is stable."""
         order = np.argsort(tau)
         ts = tau[order]
-        out = np.empty((6, tau.size))
+        out = np.empty((self.n, tau.size))
         gaps = np.diff(ts)
         if ts.size > 8 and gaps[0] > 0.0 and np.all(np.abs(gaps - gaps[0]) <= 1e-9 * gaps[0]):
-            # a uniform grid (sign scans): powers of exp(A h) by doubling, vectorized
-            y1 = scipy.linalg.expm(self.A * ts[0]) @ y0
-            powers = np.empty((ts.size, 6, 6))
-            powers[0] = np.eye(6)
-            powers[1] = scipy.linalg.expm(self.A * gaps[0])
+            # a uniform grid (sign scans): powers of exp(B h) by doubling, vectorized
+            y1 = scipy.linalg.expm(self.B * ts[0]) @ y0
+            powers = np.empty((ts.size, self.n, self.n))
+            powers[0] = np.eye(self.n)
+            powers[1] = scipy.linalg.expm(self.B * gaps[0])
             k = 2
             while k < ts.size:
                 m = min(k, ts.size - k)
@@ -212,22 +219,160 @@ class Propagator:
                 key = round(d, 15)
                 mat = steps.get(key)
                 if mat is None:
-                    mat = steps[key] = scipy.linalg.expm(self.A * d)
+                    mat = steps[key] = scipy.linalg.expm(self.B * d)
                 y = mat @ y
                 t_prev = t
             out[:, order[j]] = y
         return out
 
-    def apply_w(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
-        """First component (w) of exp(A τ_j) y0 for an array of τ."""
-        if self.modal:
-            coef = (self.vec_inv @ y0) * self.vec[0]
-            return (np.exp(np.outer(tau, self.lam)) @ coef).real
-        return self.apply(tau, y0)[0]
 
-    def pieces(self, length: float) -> int:
-        """Number of equal shooting steps for an interval of this length."""
-        return max(1, int(np.ceil(length * self.growth / self.STEP_GROWTH)))
+@dataclass(frozen=True, eq=False)
+class _ModeGroup:
+    """Modes of one region kind spanning an invariant subspace of A (orthonormal basis Q).
+
+    In a region [a, b] the group contributes Q exp(A_g (θ − a)) x (decaying and central
+    groups) or Q exp(A_g (θ − b)) x (growing group, ``from_end``), x its coordinates:
+    ``exp`` is exp(B τ) with B = A_g or −A_g and τ = θ − a or b − θ ≥ 0.
+    """
+
+    basis: np.ndarray
+    exp: _Exponential
+    from_end: bool
+
+
+class Propagator:
+    """Exact solution of a constant-coefficient region, y′ = A y, in modes scaled at their
+    own ends, so that no exponential grows across the region however long and stiff it is.
+
+    The spectrum of A is split into three groups: growing modes (Re λ > t), decaying modes
+    (Re λ < −t) and central modes (|Re λ| ≤ t), each spanning an invariant subspace with an
+    orthonormal basis from an ordered real Schur form (no eigenvectors, so a defective A,
+    e.g. K_θ = 0, needs nothing special).  In a region [a, b] the decaying and central
+    groups are scaled at a and the growing group at b: y(θ) = Σ_g Q_g exp(A_g (θ − ref_g)) x_g
+    with every |exp(λ (θ − ref))| ≤ 1 except the central group's, which is at most
+    exp(π t_c) (``central_growth`` = t_c, its largest |Re λ|).  The threshold t is chosen
+    among the gaps of |Re λ| so that this growth stays small and the groups stay well
+    separated (``basis_cond`` = cond [Q_G Q_C Q_D], the price of the split).
+    """
+
+    #: Largest accepted condition number of the joint basis of the mode groups.
+    MAX_BASIS_COND = 1e8
+    #: A split whose basis is conditioned better than this is taken without trying others.
+    GOOD_BASIS_COND = 1e3
+
+    def __init__(self, A: np.ndarray) -> None:
+        self.A = A
+        lam = np.linalg.eigvals(A)
+        self.growth = float(np.max(np.abs(lam.real)))
+        best = None
+        for growth, t in _split_thresholds(A, lam):
+            groups = _mode_groups(A, lam, t)
+            if groups is None:
+                continue
+            cond = float(np.linalg.cond(np.column_stack([g.basis for g in groups])))
+            if cond > self.MAX_BASIS_COND:
+                continue
+            cost = math.log(cond) + growth
+            if best is None or cost < best[0]:
+                best = (cost, groups, cond, t)
+            if cond <= self.GOOD_BASIS_COND:
+                break
+        if best is None:
+            if math.pi * self.growth > _MAX_UNSPLIT_GROWTH:
+                raise ConvergenceError(
+                    "the ring equations' modes cannot be separated into growing and decaying "
+                    "ones (no well-conditioned invariant subspaces) for these stiffnesses"
+                )
+            best = (0.0, (_ModeGroup(np.eye(6), _Exponential(A), False),), 1.0, np.inf)
+        _, groups, cond, t = best
+        self.groups: tuple[_ModeGroup, ...] = groups
+        self.basis_cond = cond
+        central = np.abs(lam.real)[np.abs(lam.real) <= t]
+        self.central_growth = float(central.max()) if central.size else 0.0
+        cuts = np.cumsum([0] + [g.basis.shape[1] for g in groups])
+        self._slices = [slice(int(i), int(j)) for i, j in zip(cuts[:-1], cuts[1:], strict=True)]
+
+    def end_states(self, length: float) -> tuple[np.ndarray, np.ndarray]:
+        """Matrices Y_a, Y_b (6×6) with y(a) = Y_a x and y(b) = Y_b x for a region of this
+        length and coordinates x; every entry bounded by the bases (no growth)."""
+        ya = np.empty((6, 6))
+        yb = np.empty((6, 6))
+        for g, sl in zip(self.groups, self._slices, strict=True):
+            far = g.basis @ g.exp.matrix(length)
+            ya[:, sl], yb[:, sl] = (far, g.basis) if g.from_end else (g.basis, far)
+        return ya, yb
+
+    def states(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
+        """States (6, n) at θ = a + τ (0 ≤ τ ≤ length) of the region with coordinates x."""
+        tau = np.asarray(tau, dtype=float)
+        out = np.zeros((6, tau.size))
+        for g, sl in zip(self.groups, self._slices, strict=True):
+            out += g.basis @ g.exp.apply(length - tau if g.from_end else tau, x[sl])
+        return out
+
+    def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
+        """First component (w) of :meth:`states`."""
+        tau = np.asarray(tau, dtype=float)
+        out = np.zeros(tau.size)
+        for g, sl in zip(self.groups, self._slices, strict=True):
+            arg = length - tau if g.from_end else tau
+            out += g.exp.apply_row(arg, x[sl], g.basis[0])
+        return out
+
+
+#: Largest growth exponent accepted for a region solved without splitting its modes.
+_MAX_UNSPLIT_GROWTH = 30.0
+
+
+def _split_thresholds(A: np.ndarray, lam: np.ndarray) -> list[tuple[float, float]]:
+    """Candidate thresholds t between the distinct levels of |Re λ|, best first, each with
+    the growth exponent π t_c of its central group.
+
+    Central modes |Re λ| ≤ t are scaled at the region's start and grow by up to
+    exp(π t_c) over the longest region; splitting modes whose real parts are close costs
+    about ‖A‖ / gap in the conditioning of the basis.  Rank by the sum of both exponents.
+    """
+    r = np.sort(np.abs(lam.real))
+    spread = 1e-6 * max(1.0, float(r[-1]))
+    levels = [float(r[0])]
+    for x in r[1:]:
+        if x - levels[-1] > spread:
+            levels.append(float(x))
+    norm = float(np.linalg.norm(A, 1))
+    ranked = []
+    for k in range(len(levels) + 1):
+        growth = math.pi * levels[k - 1] if k else 0.0
+        if k == len(levels):
+            t, gap = np.inf, np.inf
+        elif k == 0:
+            t, gap = 0.5 * levels[0], 2.0 * levels[0]
+        else:
+            t, gap = 0.5 * (levels[k - 1] + levels[k]), levels[k] - levels[k - 1]
+        if gap <= spread:
+            continue
+        split = max(0.0, math.log(norm / gap)) if math.isfinite(gap) else 0.0
+        ranked.append((growth + split, growth, t))
+    return [(growth, t) for _, growth, t in sorted(ranked)]
+
+
+def _mode_groups(A: np.ndarray, lam: np.ndarray, t: float) -> tuple[_ModeGroup, ...] | None:
+    """The growing, central and decaying groups for threshold t (None if an ordered Schur
+    form does not give the expected dimensions)."""
+    tests = (
+        (lambda re, im: re > t, True, -1.0),
+        (lambda re, im: abs(re) <= t, False, 1.0),
+        (lambda re, im: re < -t, False, 1.0),
+    )
+    groups = []
+    for select, from_end, sign in tests:
+        n = int(np.count_nonzero(select(lam.real, lam.imag)))
+        if n == 0:
+            continue
+        T, Z, sdim = scipy.linalg.schur(A, output="real", sort=select)
+        if sdim != n:
+            return None
+        groups.append(_ModeGroup(Z[:, :n], _Exponential(sign * T[:n, :n]), from_end))
+    return tuple(groups)
 
 
 @dataclass(frozen=True, eq=False)

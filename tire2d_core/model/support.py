@@ -1,13 +1,13 @@
 """The support regions θ_L ≤ θ ≤ π and the global boundary-value problem.
 
 Outside the contact patch the ring equations have constant coefficients in each region
-(K_r = K_r^C where u_r < u_r0, K_r^T where u_r > u_r0), so the exact solution operator of a
-region is exp(A τ).  The regions are tied together by multiple shooting: the unknowns are
-the states at nodes θ_L = t_0 < … < t_K = π (region boundaries, plus equal sub-steps where a
-region is stiff), with y(t_{k+1}) = exp(A τ_k) y(t_k).  Continuity of all six states at θ_L
-and θ_S (2.5.5) is built in (the nodes are shared); symmetry at π gives u = φ = V = 0.
-At θ_L the state must belong to the contact family (3 free coordinates). No step grows by
-more than e⁵, so the linear system is well conditioned whatever the stiffness.
+(K_r = K_r^C where u_r < u_r0, K_r^T where u_r > u_r0), so each region's solution is exact:
+y(θ) = Σ_g Q_g exp(A_g (θ − ref_g)) x_g over its mode groups (``ring.Propagator``), the
+decaying and central modes scaled at the region's start and the growing modes at its end,
+so no exponential grows across a region however long or stiff it is and no region needs
+sub-steps.  The unknowns are the three coordinates of the contact family and six mode
+coordinates per region; the equations are continuity of all six states at θ_L and at every
+switch θ_S… (2.5.5), and symmetry at π (u = φ = V = 0): 3 + 6 n unknowns for n regions.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ __all__ = ["SupportSolution", "solve_support"]
 
 @dataclass(frozen=True, eq=False)
 class SupportSolution:
-    """Node states of the support regions and the contact-family coordinates.
+    """Mode coordinates of the support regions and the contact-family coordinates.
 
     Attributes
     ----------
@@ -33,47 +33,46 @@ class SupportSolution:
         Region boundaries θ_L, switches…, π [rad].
     kinds : tuple of str
         Region kind of each interval between boundaries.
-    nodes : ndarray
-        All shooting nodes [rad].
-    node_kind : tuple of str
-        Kind of the interval starting at each node (last entry: the last interval's).
-    Y : ndarray (K+1, 6)
-        Dimensionless states at the nodes.
+    Y : ndarray (n + 1, 6)
+        Dimensionless states at the boundaries (at a switch, from the region it starts).
     c : ndarray (3,)
         Coordinates in the contact family.
-    boundary_nodes : ndarray of int
-        Index into ``nodes`` of each boundary.
+    x : ndarray (n, 6)
+        Mode coordinates of each region (:class:`ring.Propagator`).
+    ends : ndarray
+        The boundaries the modes are scaled at (those solved for; ``boundaries`` may be
+        replaced by polished switch angles, which moves the regions' limits only).
     """
 
     boundaries: np.ndarray
     kinds: tuple[str, ...]
-    nodes: np.ndarray
-    node_kind: tuple[str, ...]
     Y: np.ndarray
     c: np.ndarray
-    boundary_nodes: np.ndarray
+    x: np.ndarray
+    ends: np.ndarray
+
+    def _regions(self, theta: np.ndarray) -> list[tuple[int, np.ndarray]]:
+        """(region, indices into θ) of each region holding some θ ∈ [θ_L, π]."""
+        idx = np.searchsorted(self.boundaries, theta, side="right") - 1
+        idx = np.clip(idx, 0, len(self.kinds) - 1)
+        return [(int(k), np.flatnonzero(idx == k)) for k in np.unique(idx)]
 
     def evaluate_w(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
-        """Dimensionless w at increasing θ ∈ [θ_L, π] (for sign scans)."""
+        """Dimensionless w at θ ∈ [θ_L, π] (for sign scans)."""
         theta = np.asarray(theta, dtype=float)
-        cut = np.searchsorted(theta, self.nodes[1:-1], side="right")
-        parts = np.split(theta, cut)
-        out = [
-            props[self.node_kind[k]].apply_w(t - self.nodes[k], self.Y[k])
-            for k, t in enumerate(parts)
-            if t.size
-        ]
-        return np.concatenate(out) if out else np.zeros(0)
+        out = np.empty(theta.size)
+        for k, sel in self._regions(theta):
+            a, b = self.ends[k], self.ends[k + 1]
+            out[sel] = props[self.kinds[k]].w(theta[sel] - a, b - a, self.x[k])
+        return out
 
     def evaluate(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
-        """Dimensionless states (6, n) at θ ∈ [θ_L, π] (exact, from the left node)."""
+        """Dimensionless states (6, n) at θ ∈ [θ_L, π] (exact)."""
         theta = np.asarray(theta, dtype=float)
         out = np.empty((6, theta.size))
-        idx = np.clip(np.searchsorted(self.nodes, theta, side="right") - 1, 0, len(self.nodes) - 2)
-        for k in np.unique(idx):
-            sel = idx == k
-            prop = props[self.node_kind[k]]
-            out[:, sel] = prop.apply(theta[sel] - self.nodes[k], self.Y[k])
+        for k, sel in self._regions(theta):
+            a, b = self.ends[k], self.ends[k + 1]
+            out[:, sel] = props[self.kinds[k]].states(theta[sel] - a, b - a, self.x[k])
         return out
 
 
@@ -98,59 +97,37 @@ def solve_support(
     """
     theta_L = family.theta_L
     bounds = np.concatenate([[theta_L], np.asarray(switches, dtype=float), [np.pi]])
+    lengths = np.diff(bounds)
+    if not np.all(lengths > 0.0):
+        raise ConvergenceError("sidewall regions: switch angles are not increasing")
     other = {"compression": "tension", "tension": "compression"}
-    kinds = []
-    kind = first_kind
-    for _ in range(len(bounds) - 1):
-        kinds.append(kind)
-        kind = other[kind]
-    nodes = [theta_L]
-    node_kind: list[str] = []
-    mats: list[np.ndarray] = []
-    boundary_nodes = [0]
-    for i, kind in enumerate(kinds):
-        length = bounds[i + 1] - bounds[i]
-        if not length > 0.0:
-            raise ConvergenceError("sidewall regions: switch angles are not increasing")
-        prop = props[kind]
-        n = prop.pieces(length)
-        step = prop.matrix(length / n)
-        for j in range(n):
-            nodes.append(bounds[i] + length * (j + 1) / n if j < n - 1 else bounds[i + 1])
-            node_kind.append(kind)
-            mats.append(step)
-        boundary_nodes.append(len(nodes) - 1)
-    node_kind.append(kinds[-1])
-    K = len(mats)
-    size = 3 + 6 * (K + 1)
+    kinds = [first_kind]
+    for _ in range(len(lengths) - 1):
+        kinds.append(other[kinds[-1]])
+    n = len(kinds)
+    size = 3 + 6 * n
     G = np.zeros((size, size))
     h = np.zeros(size)
-    eye = np.eye(6)
+    ends = [props[kind].end_states(length) for kind, length in zip(kinds, lengths, strict=True)]
+    # θ_L: the first region's state belongs to the contact family (2.5.5)
     G[0:6, 0:3] = -family.edge_basis
-    G[0:6, 3:9] = eye
     h[0:6] = family.edge_particular
-    for k, phi in enumerate(mats):
-        r = 6 + 6 * k
-        G[r : r + 6, 3 + 6 * k : 9 + 6 * k] = -phi
-        G[r : r + 6, 9 + 6 * k : 15 + 6 * k] = eye
-    last = 3 + 6 * K
-    for r, comp in zip(range(size - 3, size), (1, 2, 4), strict=True):  # u = φ = V = 0, θ = π
-        G[r, last + comp] = 1.0
+    for k, (ya, yb) in enumerate(ends):
+        col = 3 + 6 * k
+        G[6 * k : 6 * k + 6, col : col + 6] = ya  # continuity at the region's start
+        if k + 1 < n:
+            G[6 * k + 6 : 6 * k + 12, col : col + 6] = -yb  # ... and at its end (a switch)
+    last = ends[-1][1]
+    G[size - 3 :, size - 6 :] = last[[1, 2, 4]]  # u = φ = V = 0 at θ = π
     try:
-        x = np.linalg.solve(G, h)
+        sol = np.linalg.solve(G, h)
     except np.linalg.LinAlgError:
         raise ConvergenceError(
             "the loaded ring has no unique solution (singular system): the sidewall "
             "gives no support; make K_rT, K_rC or K_theta positive"
         ) from None
-    if not np.all(np.isfinite(x)):
+    if not np.all(np.isfinite(sol)):
         raise ConvergenceError("the loaded ring's linear system gave non-finite values")
-    return SupportSolution(
-        boundaries=bounds,
-        kinds=tuple(kinds),
-        nodes=np.asarray(nodes),
-        node_kind=tuple(node_kind),
-        Y=x[3:].reshape(K + 1, 6),
-        c=x[:3],
-        boundary_nodes=np.asarray(boundary_nodes),
-    )
+    x = sol[3:].reshape(n, 6)
+    Y = np.array([ya @ xk for (ya, _), xk in zip(ends, x, strict=True)] + [last @ x[-1]])
+    return SupportSolution(boundaries=bounds, kinds=tuple(kinds), Y=Y, c=sol[:3], x=x, ends=bounds)

@@ -166,12 +166,6 @@ class _Exponential:
             self.vec = vec
             self.vec_inv = inv
 
-    def matrix(self, tau: float) -> np.ndarray:
-        """exp(B τ) for one τ."""
-        if self.modal:
-            return ((self.vec * np.exp(self.lam * tau)) @ self.vec_inv).real
-        return scipy.linalg.expm(self.B * tau)
-
     def apply(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
         """exp(B τ_j) y0 for an array of τ; returns shape (n, len(τ))."""
         tau = np.asarray(tau, dtype=float)
@@ -226,7 +220,6 @@ class _Exponential:
         return out
 
 
-@dataclass(frozen=True, eq=False)
 class _ModeGroup:
     """Modes of one region kind spanning an invariant subspace of A (orthonormal basis Q).
 
@@ -235,9 +228,17 @@ class _ModeGroup:
     ``exp`` is exp(B τ) with B = A_g or −A_g and τ = θ − a or b − θ ≥ 0.
     """
 
-    basis: np.ndarray
-    exp: _Exponential
-    from_end: bool
+    def __init__(self, basis: np.ndarray, exp: _Exponential, from_end: bool) -> None:
+        self.basis = basis
+        self.exp = exp
+        self.from_end = from_end
+        self._qv = basis @ exp.vec if exp.modal else None
+
+    def far(self, length: float) -> np.ndarray:
+        """Q exp(B length): the group's modes at the region's other end."""
+        if self._qv is not None:
+            return ((self._qv * np.exp(self.exp.lam * length)) @ self.exp.vec_inv).real
+        return self.basis @ scipy.linalg.expm(self.exp.B * length)
 
 
 class Propagator:
@@ -262,19 +263,23 @@ class Propagator:
 
     def __init__(self, A: np.ndarray) -> None:
         self.A = A
-        lam = np.linalg.eigvals(A)
+        # balance first (A_b = S⁻¹ A S, S diagonal): the states' scales differ by decades
+        # when EI, GA and K_r do, and the invariant subspaces are far better separated in
+        # the balanced coordinates (basis condition ~1 instead of ~1e4)
+        Ab, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
+        lam = np.linalg.eigvals(Ab)
         self.growth = float(np.max(np.abs(lam.real)))
         best = None
-        for growth, t in _split_thresholds(A, lam):
-            groups = _mode_groups(A, lam, t)
-            if groups is None:
+        for growth, t in _split_thresholds(Ab, lam):
+            split = _invariant_subspaces(Ab, lam, t)
+            if split is None:
                 continue
-            cond = float(np.linalg.cond(np.column_stack([g.basis for g in groups])))
+            cond = float(np.linalg.cond(np.column_stack([q for q, _, _ in split])))
             if cond > self.MAX_BASIS_COND:
                 continue
             cost = math.log(cond) + growth
             if best is None or cost < best[0]:
-                best = (cost, groups, cond, t)
+                best = (cost, split, cond, t)
             if cond <= self.GOOD_BASIS_COND:
                 break
         if best is None:
@@ -283,13 +288,16 @@ class Propagator:
                     "the ring equations' modes cannot be separated into growing and decaying "
                     "ones (no well-conditioned invariant subspaces) for these stiffnesses"
                 )
-            best = (0.0, (_ModeGroup(np.eye(6), _Exponential(A), False),), 1.0, np.inf)
-        _, groups, cond, t = best
-        self.groups: tuple[_ModeGroup, ...] = groups
+            best = (0.0, [(np.eye(6), Ab, False)], 1.0, np.inf)
+        _, split, cond, t = best
+        self.groups = tuple(
+            _ModeGroup(scale[:, None] * q, _Exponential(-Tg if end else Tg), end)
+            for q, Tg, end in split
+        )
         self.basis_cond = cond
         central = np.abs(lam.real)[np.abs(lam.real) <= t]
         self.central_growth = float(central.max()) if central.size else 0.0
-        cuts = np.cumsum([0] + [g.basis.shape[1] for g in groups])
+        cuts = np.cumsum([0] + [g.basis.shape[1] for g in self.groups])
         self._slices = [slice(int(i), int(j)) for i, j in zip(cuts[:-1], cuts[1:], strict=True)]
 
     def end_states(self, length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -298,7 +306,7 @@ class Propagator:
         ya = np.empty((6, 6))
         yb = np.empty((6, 6))
         for g, sl in zip(self.groups, self._slices, strict=True):
-            far = g.basis @ g.exp.matrix(length)
+            far = g.far(length)
             ya[:, sl], yb[:, sl] = (far, g.basis) if g.from_end else (g.basis, far)
         return ya, yb
 
@@ -355,24 +363,27 @@ def _split_thresholds(A: np.ndarray, lam: np.ndarray) -> list[tuple[float, float
     return [(growth, t) for _, growth, t in sorted(ranked)]
 
 
-def _mode_groups(A: np.ndarray, lam: np.ndarray, t: float) -> tuple[_ModeGroup, ...] | None:
-    """The growing, central and decaying groups for threshold t (None if an ordered Schur
-    form does not give the expected dimensions)."""
+def _invariant_subspaces(
+    A: np.ndarray, lam: np.ndarray, t: float
+) -> list[tuple[np.ndarray, np.ndarray, bool]] | None:
+    """(orthonormal basis Q, block A_g = Qᵀ A Q, scaled at the end?) of the growing, central
+    and decaying groups for threshold t, from ordered real Schur forms (None if one does not
+    give the expected dimension)."""
     tests = (
-        (lambda re, im: re > t, True, -1.0),
-        (lambda re, im: abs(re) <= t, False, 1.0),
-        (lambda re, im: re < -t, False, 1.0),
+        (lambda re, im: re > t, True),
+        (lambda re, im: abs(re) <= t, False),
+        (lambda re, im: re < -t, False),
     )
-    groups = []
-    for select, from_end, sign in tests:
+    out = []
+    for select, from_end in tests:
         n = int(np.count_nonzero(select(lam.real, lam.imag)))
         if n == 0:
             continue
         T, Z, sdim = scipy.linalg.schur(A, output="real", sort=select)
         if sdim != n:
             return None
-        groups.append(_ModeGroup(Z[:, :n], _Exponential(sign * T[:n, :n]), from_end))
-    return tuple(groups)
+        out.append((Z[:, :n], T[:n, :n], from_end))
+    return out
 
 
 @dataclass(frozen=True, eq=False)

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+import scipy.linalg
+from scipy.linalg import lapack
 
 from ..errors import ConvergenceError
 from . import chebyshev as cheb
@@ -209,13 +211,7 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
     rows[4 * n, 0] = 1.0  # h(0) = 0   (u(0) = 0)
     rows[4 * n + 1, m] = 1.0  # φ(0) = 0
     if stiff:
-        # null space from a complete QR: robust when the modes grow strongly over the patch
-        q, r = np.linalg.qr(rows.T, mode="complete")
-        diag = np.abs(np.diag(r[:k, :k]))
-        if diag.min() <= 1e-14 * diag.max():
-            raise ConvergenceError("contact region: collocation equations are singular")
-        x_p = q[:, :k] @ np.linalg.solve(r[:k, :k].T, rhs)
-        null = q[:, k:]
+        x_p, null = _null_space_lu(rows, rhs)
     else:
         # initial-value form: M(0), X(0) and D free (cheaper; the patch is not stiff)
         try:
@@ -264,6 +260,39 @@ def _make_family(
     )
 
 
+def _null_space_lu(rows: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Minimal-norm solution of rows x = rhs and an orthonormal basis of the null space of
+    rows (k × (k+3)), from an LU factorization of rows^T with partial pivoting.
+
+    rows^T = P L U with L = [L1; L2] unit lower trapezoidal: rows x = 0 exactly when
+    L^T P^T x = 0, so the null space is P [−L1^{-T} L2^T; I] (|L| ≤ 1 by pivoting, the free
+    unknowns being those the pivoting leaves, i.e. the best determined ones are eliminated).
+    A fifth of the work of a complete QR, and as robust when the modes grow strongly over
+    the patch (the initial-value form is not: its free unknowns are fixed at θ = 0).
+    """
+    k, size = rows.shape
+    lu, piv, info = lapack.dgetrf(rows.T)
+    diag = np.abs(np.diag(lu[:k]))
+    if info < 0 or diag.min() <= 1e-14 * diag.max():
+        raise ConvergenceError("contact region: collocation equations are singular")
+    perm = np.arange(size)
+    for i, j in enumerate(piv):  # the row interchanges of rows^T, in order
+        perm[i], perm[j] = perm[j], perm[i]
+    top = lu[:k]
+    v = np.zeros((size, 4))
+    # particular: U^T w = rhs, L1^T v1 = w;  null space: L1^T v1 = −L2^T, v2 = I
+    w = scipy.linalg.solve_triangular(top, rhs, trans="T", lower=False)
+    v[:k] = scipy.linalg.solve_triangular(
+        top, np.column_stack([w, -lu[k:].T]), trans="T", lower=True, unit_diagonal=True
+    )
+    v[k:, 1:] = np.eye(size - k)
+    x = np.empty_like(v)
+    x[perm] = v
+    null, _ = np.linalg.qr(x[:, 1:])
+    x_p = x[:, 0] - null @ (null.T @ x[:, 0])
+    return x_p, null
+
+
 @lru_cache(maxsize=16)
 def _kron_unit(n: int) -> np.ndarray:
     k = np.kron(np.eye(4), cheb.diff_matrix(n, -1.0, 1.0))
@@ -276,7 +305,14 @@ def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]) -> l
     where the patch is not stiff; same results)."""
     th = np.asarray(thetas, dtype=float)
     if th.size == 0 or _growth(coef) * th.max() > 2.0:
-        return [exact_contact_family(coef, t) for t in th]
+        # one by one, in increasing θ_L, each starting at the degree the last one needed
+        # (the degree needed grows with θ_L): the lower degrees would only be discarded
+        out: list[ContactFamily | None] = [None] * th.size
+        start = CHEB_DEGREES[0]
+        for i in np.argsort(th):
+            out[i] = exact_contact_family(coef, float(th[i]), start)
+            start = out[i]._n
+        return out  # type: ignore[return-value]
     n = CHEB_DEGREES[0]
     m = n + 1
     x = (1.0 - np.cos(np.pi * np.arange(m) / n)) / 2.0  # points on [0, 1]
@@ -339,11 +375,14 @@ def _growth(coef: RingCoefficients) -> float:
     return max(float(np.max(np.abs(np.linalg.eigvals(b).real))) for b in B)
 
 
-def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamily:
-    """The exact contact-region family for half-angle θ_L [rad], resolved adaptively.
+def exact_contact_family(
+    coef: RingCoefficients, theta_L: float, start: int = CHEB_DEGREES[0]
+) -> ContactFamily:
+    """The exact contact-region family for half-angle θ_L [rad], resolved adaptively
+    (Chebyshev degrees from ``start`` up).
 
     When the reduced equations grow strongly over the patch (largest |Re λ| of B(θ) times
-    θ_L above 2) the null space is taken from a complete QR factorization (robust),
+    θ_L above 2) the null space is taken from a pivoted LU factorization (robust),
     otherwise from the initial-value form (faster).
 
     Raises
@@ -353,7 +392,7 @@ def exact_contact_family(coef: RingCoefficients, theta_L: float) -> ContactFamil
     """
     tail = np.inf
     stiff = _growth(coef) * theta_L > 2.0
-    for n in CHEB_DEGREES:
+    for n in (d for d in CHEB_DEGREES if d >= start):
         fam = _family(coef, theta_L, n, stiff)
         tail = fam.residual_tail()
         # at high degree, round-off in the derived pressure sets a floor near n²·1e-17

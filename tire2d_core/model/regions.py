@@ -349,24 +349,29 @@ def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float]
 
 def refine_roots(model: LoadedRing, sup: SupportSolution, s: list[float]) -> list[float]:
     """Newton on w(θ) of the final solution, so that each reported switch is a root of the
-    reported solution (it already is to O(step²) in the solution; this polishes θ_S)."""
-    out = []
-    for i, x in enumerate(s):
-        lo = sup.boundaries[0] if i == 0 else s[i - 1]
-        hi = np.pi if i == len(s) - 1 else s[i + 1]
-        t = x
-        for _ in range(6):
-            y = sup.evaluate(np.array([t]), model.props)[:, 0]
-            w, wp = y[0], y[1] - y[2] + model.coef.s * y[4]
-            if wp == 0.0:
-                break
-            nxt = t - w / wp
-            if not lo < nxt < hi or abs(nxt - x) > 1e-3:
-                t = x
-                break
-            done = abs(nxt - t) < 1e-15
-            t = nxt
-            if done:
-                break
-        out.append(float(t))
-    return out
+    reported solution (it already is to O(step²) in the solution; this polishes θ_S).
+    Each root keeps to its own bracket; all are iterated together."""
+    if not s:
+        return []
+    x = np.asarray(s, dtype=float)
+    lo = np.concatenate([[sup.boundaries[0]], x[:-1]])
+    hi = np.concatenate([x[1:], [np.pi]])
+    t = x.copy()
+    active = np.ones(x.size, dtype=bool)
+    for _ in range(6):
+        idx = np.flatnonzero(active)
+        if not idx.size:
+            break
+        y = sup.evaluate(t[idx], model.props)
+        w, wp = y[0], y[1] - y[2] + model.coef.s * y[4]
+        for j, i in enumerate(idx):
+            if wp[j] == 0.0:
+                active[i] = False
+                continue
+            nxt = t[i] - w[j] / wp[j]
+            if not lo[i] < nxt < hi[i] or abs(nxt - x[i]) > 1e-3:
+                t[i], active[i] = x[i], False
+                continue
+            active[i] = not abs(nxt - t[i]) < 1e-15
+            t[i] = nxt
+    return [float(v) for v in t]

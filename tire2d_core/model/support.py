@@ -51,10 +51,12 @@ class SupportSolution:
     x: np.ndarray
     ends: np.ndarray
 
-    def _regions(self, theta: np.ndarray) -> list[tuple[int, np.ndarray]]:
+    def _regions(self, theta: np.ndarray) -> list[tuple[int, np.ndarray | slice]]:
         """(region, indices into θ) of each region holding some θ ∈ [θ_L, π]."""
         idx = np.searchsorted(self.boundaries, theta, side="right") - 1
         idx = np.clip(idx, 0, len(self.kinds) - 1)
+        if idx.size and idx[0] == idx[-1] and np.all(idx == idx[0]):
+            return [(int(idx[0]), slice(None))]
         return [(int(k), np.flatnonzero(idx == k)) for k in np.unique(idx)]
 
     def evaluate_w(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:

@@ -1,0 +1,197 @@
+"""Issue 22's regression set: the solver's answers over the whole allowed box are unchanged.
+
+tests/reference/box_regression.json holds 226 seeded random designs (each input uniform
+over its ParamSpec range, in its logarithm where the spec is logarithmic; F_p a fraction of
+P·b; θ_L in 0.5°–20°; plus designs with K_rC = 0 or K_θ = 0 and the two the issue names) and
+the answers of the solver *before* its support regions were reformulated (the file's header
+names the commit; tests/reference/make_box_regression.py made it).  Both formulations are
+exact in each region and converged to round-off, so they must agree far below any physical
+resolution.
+
+Tolerance: 1e-9 relative, on a scale that is the largest of the quantities of the same kind
+in that design (lengths, forces, pressures); fields at the recorded angles relative to the
+largest of the solver's dimensionless states (w/R, u/R, φ, N_s/GA, V/GA, M/(GA R): the
+variables both solvers solve for, whose round-off is relative to the largest of them); angles
+to 1e-9 rad.  The old solver's own round-off: varying its shooting step (e⁵ → e^2.5 per step)
+changes its answers by ~1e-15; the new agrees to 1.4e-10 at worst (2e-14 median); any wrong
+change of formulation (a mis-scaled mode, a missed region, a switch off by 1e-7 rad) is far
+above 1e-9.
+
+Three differences are allowed, and checked instead: where the old solver raised and the new
+one answers, the answer must satisfy the sidewall law on its own (every switch a root of
+u_r − u_r0 and the sign right in every region); switch angles may differ by up to 1e-4 rad
+on at most MAX_MOVED designs if the new switches are verified roots (box-44, whose old
+answer depends on the BLAS thread count and on the run: second switch 0.421486 or
+0.421499 rad, the new solver giving the latter to 1e-14, a stiff region where the old
+iteration stalled before converging); and on the designs of OLD_ERROR, where the old
+answer is off by more than 1e-9 (its residual of the ring equations shows it), the
+comparison is at the old answer's own error and the new answer satisfies the equations
+1000 times better (tests/test_stiff_contrast.py).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tire2d_core import TireParams, fields_at, load_curve, solve
+from tire2d_core.errors import ConvergenceError, InputError
+
+DATA = json.loads((Path(__file__).parent / "reference" / "box_regression.json").read_text())
+DESIGNS = DATA["designs"]
+RTOL = 1e-9
+ANGLE_TOL = 1e-9  # rad
+#: Designs of the set whose switch angles may move (see the module docstring).
+MAX_MOVED = 2
+#: Designs whose old answer is itself off by more than RTOL, compared at that error instead
+#: (the new one is verified on its own): box-63's old solution leaves a residual of 2.3e-7
+#: of its forces in the ring equations (new: 2e-11; tests/test_stiff_contrast.py), its
+#: fields differ from the new by 1.6e-6 of the largest state and its second switch by
+#: 2.6e-5 rad.
+OLD_ERROR = {"box-63": 1e-5}
+GROUPS = (
+    ("deflection", "counter_deflection", "contact_length", "u_r0", "R_i"),
+    ("load", "load_structural"),
+    ("p_star", "mean_pressure", "peak_pressure"),
+    ("N_edge",),
+)
+ERRORS = {"ConvergenceError": ConvergenceError, "InputError": InputError}
+
+
+def _ids(d: dict) -> str:
+    return f"{d['label']}-{d['theta_L_deg']:.2f}deg"
+
+
+def _attempt(fn):
+    try:
+        return fn(), None
+    except (ValueError, RuntimeError) as exc:
+        return None, exc
+
+
+def _check_error(expected: dict, got: Exception | None, what: str) -> None:
+    if got is not None:
+        assert isinstance(got, ERRORS[expected["error"]]), f"{what}: {got!r}"
+
+
+def _check_regions_hold(sol, what: str) -> None:
+    """Where the old solver gave up, a result of the new one must satisfy the sidewall law
+    on its own: every switch a root of u_r − u_r0, and its sign that of each region."""
+    theta = np.linspace(sol.theta_L, np.pi, 4001)
+    w = fields_at(sol, theta).u_r - sol.u_r0
+    scale = np.abs(w).max()
+    at = fields_at(sol, list(sol.switch_angles)).u_r - sol.u_r0
+    assert np.all(np.abs(at) <= 1e-8 * scale), f"{what}: a switch is not a root"
+    for r in sol.regions[1:]:
+        inside = (theta > r.start) & (theta < r.end)
+        sign = 1.0 if r.kind == "tension" else -1.0
+        assert np.all(sign * w[inside] >= -1e-7 * scale), f"{what}: {r.kind} region sign"
+
+
+def _state(sol, get) -> np.ndarray:
+    """The solver's dimensionless state (w/R, u/R, φ, N_s/GA, V/GA, M/(GA R)) from fields."""
+    p, R = sol.params, sol.R_i
+    n_inflation = R * (p.P * p.b - p.F_p)
+    return np.array(
+        [
+            (np.asarray(get("u_r")) - sol.u_r0) / R,
+            np.asarray(get("u_theta")) / R,
+            np.asarray(get("phi")),
+            (np.asarray(get("N")) - n_inflation) / p.GA,
+            np.asarray(get("V")) / p.GA,
+            np.asarray(get("M")) / (p.GA * R),
+        ]
+    )
+
+
+def _switches_agree(sol, ref: dict, what: str) -> bool:
+    """True if the switch angles agree to ANGLE_TOL; False if they differ by at most 1e-4 rad
+    with the new ones verified roots (see the module docstring); fails otherwise."""
+    new, old = np.asarray(sol.switch_angles), np.asarray(ref["switch_angles"])
+    assert new.shape == old.shape, f"{what}: switches {new} vs {old}"
+    if np.all(np.abs(new - old) <= ANGLE_TOL):
+        return True
+    assert np.all(np.abs(new - old) <= 1e-4), f"{what}: switches {new} vs {old}"
+    _check_regions_hold(sol, what)
+    return False
+
+
+def _check_solution(sol, ref: dict, what: str, rtol: float = RTOL) -> bool:
+    for group in GROUPS:
+        scale = max(abs(ref[k]) for k in group if ref[k] is not None)
+        for k in group:
+            new = float(getattr(sol, k))
+            if ref[k] is None:
+                assert not math.isfinite(new), f"{what}: {k}"
+                continue
+            assert abs(new - ref[k]) <= rtol * scale, f"{what}: {k} {new!r} vs {ref[k]!r}"
+    assert [r.kind for r in sol.regions] == ref["region_kinds"], f"{what}: regions"
+    agree = _switches_agree(sol, ref, what)
+    if ref["theta_s"] is None:
+        assert math.isnan(sol.theta_s), what
+    elif agree:
+        assert abs(sol.theta_s - ref["theta_s"]) <= ANGLE_TOL, f"{what}: θ_S"
+    if "fields" in ref:
+        fields = fields_at(sol, ref["field_angles"])
+        old = _state(sol, lambda n: ref["fields"][n])
+        new = _state(sol, lambda n: getattr(fields, n))
+        err = np.abs(new - old).max() / np.abs(old).max()
+        assert err <= rtol, f"{what}: fields differ by {err:.2e} of the largest state"
+        p_old = np.asarray(ref["fields"]["pressure"])
+        scale = max(np.abs(p_old).max(), 1e-12 * sol.params.P)
+        np.testing.assert_allclose(fields.pressure, p_old, rtol=0, atol=rtol * scale)
+    return agree
+
+
+_MOVED: list[str] = []  # designs whose switches moved (within 1e-4 rad, new ones verified)
+
+
+@pytest.mark.parametrize("design", DESIGNS, ids=_ids)
+def test_box_design_answers_unchanged(design):
+    p = TireParams(**design["params"])
+    theta = design["theta_L_deg"]
+    cases = [("solve", {})]
+    if "three_region" in design:
+        cases += [("three_region", {"sidewall_law": "three-region"}), ("m6", {"m": 6})]
+    for key, options in cases:
+        what = f"{design['label']} {key}"
+        sol, err = _attempt(lambda options=options: solve(p, theta, **options))
+        if "error" in design[key]:
+            _check_error(design[key], err, what)
+            if sol is not None and options.get("m") is None:
+                _check_regions_hold(sol, what)
+        else:
+            assert err is None, f"{what}: {err!r}"
+            rtol = OLD_ERROR.get(design["label"], RTOL)
+            agree = _check_solution(sol, design[key], what, rtol)
+            if not agree and design["label"] not in _MOVED:
+                _MOVED.append(design["label"])
+    assert len(_MOVED) <= MAX_MOVED, f"switches moved in {_MOVED}"
+
+
+@pytest.mark.parametrize("design", [d for d in DESIGNS if "curve" in d], ids=_ids)
+def test_box_design_load_curve_unchanged(design):
+    p = TireParams(**design["params"])
+    ref = design["curve"]
+    curve, err = _attempt(lambda: load_curve(p))
+    if "error" in ref:
+        _check_error(ref, err, design["label"])
+        return
+    assert err is None, f"{design['label']}: {err!r}"
+    keep = slice(0, None, 4)
+    np.testing.assert_allclose(curve.theta_L_deg[keep], ref["theta_L_deg"], rtol=0, atol=1e-12)
+    for k in ("deflection", "load"):
+        values = np.asarray(ref[k], dtype=float)
+        np.testing.assert_allclose(
+            getattr(curve, k)[keep],
+            values,
+            rtol=0,
+            atol=RTOL * np.abs(values).max(),
+            err_msg=f"{design['label']}: {k}",
+        )
+    ts = np.asarray([np.nan if x is None else x for x in ref["theta_s"]])
+    np.testing.assert_allclose(curve.theta_s[keep], ts, rtol=0, atol=ANGLE_TOL, equal_nan=True)

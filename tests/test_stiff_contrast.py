@@ -51,6 +51,14 @@ DESIGNS = {
         P=778967.5420852364, R=0.901289379960613, b=0.35640481879663255,
         F_p=216107.87376359556,
     ),
+    # the bilinear fixed-point fallback found its regions with the switches not yet roots
+    # (1.3e-6 of max |w| off, second switch 3e-3 rad away) and was refused until polished
+    "box-109": dict(
+        EA=46463669.89686289, EI=14.949420178709547, GA=54825.96846599574,
+        K_theta=1041.9874321930827, K_rT=829.7212940936233, K_rC=1078082.0110997644,
+        P=13221.639513306127, R=0.7051952022861044, b=0.989645433495403,
+        F_p=3118.7835105181616,
+    ),
 }  # fmt: skip
 CASES = [
     ("issue-profile", 22.0),
@@ -59,6 +67,7 @@ CASES = [
     ("box-66", 7.44478060898513),
     ("box-110", 4.991473728864458),
     ("box-63", 0.5298374302722748),
+    ("box-109", 2.229221544958576),
 ]
 
 

@@ -259,12 +259,31 @@ def _bilinear_fixed_point(
         settled = len(new) == len(roots) and (
             not roots or np.max(np.abs(np.subtract(new, roots))) < 1e-9
         )
-        if settled or _violation(sup, model) < _VIOLATION_TOL:
+        if settled:
             return sup, roots
+        if _violation(sup, model) < _VIOLATION_TOL:
+            # the regions agree with the sign but the switches are not yet roots (the
+            # fixed point converges only linearly): finish with Newton from here
+            return _polish(model, family, sup, roots, kind)
         roots = new
     raise ConvergenceError(
         f"sidewall regions (bilinear law) did not settle at θ_L = {math.degrees(theta_L):.4g}°"
     )
+
+
+def _polish(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution, s: list[float], kind: str
+) -> tuple[SupportSolution, list[float]]:
+    """Switches s whose regions agree with the sign of w, moved onto the roots of w by the
+    diagonal Newton iteration (quadratic this close to the fixed point); s unchanged if
+    that does not keep the same regions."""
+    try:
+        new_sup, new, new_kind = _newton_switches(model, family, s, kind, max_iter=12)
+    except ConvergenceError:
+        return sup, s
+    if new_kind != kind or len(new) != len(s) or _violation(new_sup, model) > _VIOLATION_TOL:
+        return sup, s
+    return new_sup, new
 
 
 def _three_region(

@@ -53,6 +53,26 @@ MAX_MOVED = 2
 #: fields differ from the new by 1.6e-6 of the largest state and its second switch by
 #: 2.6e-5 rad.
 OLD_ERROR = {"box-63": 1e-5}
+#: m = 6 solves the old solver answered although its finite series could not be summed in
+#: float64: the sum of the moduli of its power-series terms exceeds the value at θ_L by the
+#: factor given (up to 1.8e15; the solver refuses above 1e6 since the bound counts every
+#: term, before it counted only the products already summed over the unknowns), and the old
+#: answer's fields jump at θ_L, between the contact series and the support region, by
+#: 1.9 (box-87), 4.1e-4, 2.0e-4, 4.1e-8 and 6.1e-9 of the field's largest value.  The new
+#: solver refuses them (ConvergenceError), and test_series_fields_continuous_at_theta_L
+#: checks that every m = 6 answer it gives is continuous there.
+#: Load curves whose θ_S at 0.5° the old solver reported unpolished (the bilinear
+#: fixed-point fallback's switch, not yet a root of u_r − u_r0 of its own solution: box-79
+#: 0.1630911 rad, 9.8e-6 from the root 0.1631010 that the old and new solve give at that
+#: angle; box-103 1.2e-6 rad): the new curve reports the polished root, as solve does.
+CURVE_UNPOLISHED = {"box-79", "box-103"}
+SERIES_REFUSED = {
+    "box-87": 1.8e15,
+    "box-30": 1.2e11,
+    "box-68": 5.7e9,
+    "box-157": 7.2e6,
+    "box-47": 3.4e6,
+}
 GROUPS = (
     ("deflection", "counter_deflection", "contact_length", "u_r0", "R_i"),
     ("load", "load_structural"),
@@ -160,7 +180,9 @@ def test_box_design_answers_unchanged(design):
     for key, options in cases:
         what = f"{design['label']} {key}"
         sol, err = _attempt(lambda options=options: solve(p, theta, **options))
-        if "error" in design[key]:
+        if key == "m6" and design["label"] in SERIES_REFUSED:
+            assert isinstance(err, ConvergenceError), f"{what}: {err!r}"
+        elif "error" in design[key]:
             _check_error(design[key], err, what)
             if sol is not None and options.get("m") is None:
                 _check_regions_hold(sol, what)
@@ -194,4 +216,35 @@ def test_box_design_load_curve_unchanged(design):
             err_msg=f"{design['label']}: {k}",
         )
     ts = np.asarray([np.nan if x is None else x for x in ref["theta_s"]])
-    np.testing.assert_allclose(curve.theta_s[keep], ts, rtol=0, atol=ANGLE_TOL, equal_nan=True)
+    new = curve.theta_s[keep]
+    moved = np.flatnonzero(np.abs(new - ts) > ANGLE_TOL)
+    if design["label"] in CURVE_UNPOLISHED:
+        # θ_S moved onto the root: it must be the solve's θ_S at that angle, verified
+        assert 0 < moved.size <= 2, f"{design['label']}: θ_S moved at {moved}"
+        for i in moved:
+            assert abs(new[i] - ts[i]) <= 1e-4, f"{design['label']}: θ_S {new[i]} vs {ts[i]}"
+            sol = solve(p, float(curve.theta_L_deg[keep][i]))
+            assert abs(new[i] - sol.theta_s) <= ANGLE_TOL, design["label"]
+            _check_regions_hold(sol, design["label"])
+        ts[moved] = new[moved]
+    np.testing.assert_allclose(new, ts, rtol=0, atol=ANGLE_TOL, equal_nan=True)
+
+
+FIELD_NAMES = ("u_r", "u_theta", "phi", "N", "V", "M")
+
+
+@pytest.mark.parametrize("design", [d for d in DESIGNS if "m6" in d], ids=_ids)
+def test_series_fields_continuous_at_theta_L(design):
+    """Every m = 6 answer is continuous at θ_L: the contact series summed at θ_L and the
+    support region's solution just beyond agree to RTOL of each field's largest value (the
+    old solver's answers on SERIES_REFUSED jumped by 6e-9 to 1.9 there)."""
+    sol, err = _attempt(lambda: solve(TireParams(**design["params"]), design["theta_L_deg"], m=6))
+    if err is not None:
+        assert isinstance(err, ConvergenceError), f"{design['label']}: {err!r}"
+        return
+    at = fields_at(sol, [sol.theta_L, np.nextafter(sol.theta_L, np.pi)])
+    every = fields_at(sol, np.linspace(0.0, np.pi, 721))
+    for name in FIELD_NAMES:
+        f = getattr(at, name)
+        scale = np.abs(getattr(every, name)).max()
+        assert abs(f[0] - f[1]) <= RTOL * scale, f"{design['label']}: {name} jumps at θ_L"

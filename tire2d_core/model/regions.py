@@ -276,7 +276,9 @@ def _polish(
 ) -> tuple[SupportSolution, list[float]]:
     """Switches s whose regions agree with the sign of w, moved onto the roots of w by the
     diagonal Newton iteration (quadratic this close to the fixed point); s unchanged if
-    that does not keep the same regions."""
+    that does not keep the same regions, or if refine_roots already makes them roots."""
+    if _are_roots(model, sup, refine_roots(model, sup, s)):
+        return sup, s
     try:
         new_sup, new, new_kind = _newton_switches(model, family, s, kind, max_iter=12)
     except ConvergenceError:
@@ -352,18 +354,24 @@ def _three_region_bracketed(
 def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float], law: str) -> None:
     """Refuse a solution whose switches are not roots of u_r − u_r0, or (bilinear law)
     whose regions disagree with its sign."""
-    lo = sup.boundaries[0]
-    scan = np.linspace(lo, np.pi, max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1))
-    scale = max(np.abs(sup.Y[:, 0]).max(), np.abs(sup.evaluate_w(scan, model.props)).max())
-    w_switch = sup.evaluate_w(np.asarray(switches, dtype=float), model.props)
-    bad = np.abs(w_switch) > 1e-8 * scale
-    if bad.any() or (law == "bilinear" and _violation(sup, model) > 1e-7):
+    if not _are_roots(model, sup, switches) or (
+        law == "bilinear" and _violation(sup, model) > 1e-7
+    ):
         raise ConvergenceError(
             f"sidewall regions are not consistent at θ_L = "
             f"{math.degrees(sup.boundaries[0]):.4g}° (u_r − u_r0 changes sign where the "
             "sidewall law does not): no self-consistent set of regions was found for "
             "these inputs"
         )
+
+
+def _are_roots(model: LoadedRing, sup: SupportSolution, switches: list[float]) -> bool:
+    """Whether w = u_r − u_r0 vanishes at every switch to 1e-8 of its largest value."""
+    lo = sup.boundaries[0]
+    scan = np.linspace(lo, np.pi, max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1))
+    scale = max(np.abs(sup.Y[:, 0]).max(), np.abs(sup.evaluate_w(scan, model.props)).max())
+    w_switch = sup.evaluate_w(np.asarray(switches, dtype=float), model.props)
+    return bool(np.all(np.abs(w_switch) <= 1e-8 * scale))
 
 
 def refine_roots(model: LoadedRing, sup: SupportSolution, s: list[float]) -> list[float]:

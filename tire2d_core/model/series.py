@@ -33,7 +33,8 @@ from .ring import RingCoefficients, system_matrix
 
 __all__ = ["SeriesContactFamily", "series_contact_family"]
 
-#: Largest ratio of a series term to the series' value accepted (cancellation bound).
+#: Largest ratio of the sum of the series terms' moduli to the series' value accepted: its
+#: round-off bound relative to the value, ε × this (at most 1e-10; cancellation bound).
 MAX_CANCELLATION = 1e6
 _MAX_TERMS = 400
 
@@ -177,12 +178,14 @@ def series_contact_family(coef: RingCoefficients, theta_L: float, m: int) -> Ser
     null = vt[rank:].T / scale[:, None]
     null, _ = np.linalg.qr(null)
     cols = np.column_stack([x_p, null])
-    # states at θ_L (s = 1) and cancellation check
-    terms = np.einsum("kiu,uc->kic", Y, cols[:-1])
-    edge = terms.sum(axis=0)
+    # states at θ_L (s = 1) and cancellation check: the sum over the terms and the
+    # unknowns, Σ_k Y_k x, has round-off ε Σ_k |Y_k| |x| (the series of single unknowns
+    # can be 1e15 times larger than their combination, e.g. λ θ_L ≈ 42)
+    edge = np.einsum("kiu,uc->ic", Y, cols[:-1])
+    bound = np.einsum("kiu,uc->ic", np.abs(Y), np.abs(cols[:-1]))
     for j in range(cols.shape[1]):
         value = np.abs(edge[:, j]).max()
-        worst = np.abs(terms[:, :, j]).max()
+        worst = bound[:, j].max()
         if value > 0 and worst > MAX_CANCELLATION * value:
             raise ConvergenceError(
                 f"finite series (m = {m}) loses accuracy in float64 for these inputs "

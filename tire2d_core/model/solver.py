@@ -505,7 +505,10 @@ def _curve_cached(
         family = families[i] if families is not None else _family(model, theta[i], m)
         sup, switches, verified = sidewall_regions(model, family, law, guess)
         if not verified:
-            check_regions(model, sup, refine_roots(model, sup, switches), law)
+            # report the polished switches, as solve does (a fixed-point answer's switches
+            # are roots only to 1e-6 rad before)
+            switches = refine_roots(model, sup, switches)
+            check_regions(model, sup, switches, law)
         if switches and sup.kinds[0] == "compression":
             history = [h for h in history[-2:] if len(h[1]) == len(switches)]
             history.append((theta[i], list(switches)))

@@ -17,16 +17,18 @@ changes its answers by ~1e-15; the new agrees to 1.4e-10 at worst (2e-14 median)
 change of formulation (a mis-scaled mode, a missed region, a switch off by 1e-7 rad) is far
 above 1e-9.
 
-Three differences are allowed, and checked instead: where the old solver raised and the new
-one answers, the answer must satisfy the sidewall law on its own (every switch a root of
-u_r − u_r0 and the sign right in every region); switch angles may differ by up to 1e-4 rad
-on at most MAX_MOVED designs if the new switches are verified roots (box-44, whose old
-answer depends on the BLAS thread count and on the run: second switch 0.421486 or
-0.421499 rad, the new solver giving the latter to 1e-14, a stiff region where the old
-iteration stalled before converging); and on the designs of OLD_ERROR, where the old
-answer is off by more than 1e-9 (its residual of the ring equations shows it), the
-comparison is at the old answer's own error and the new answer satisfies the equations
-1000 times better (tests/test_stiff_contrast.py).
+Other differences are allowed, and checked instead: where the old solver raised and the
+new one answers, the answer must satisfy the sidewall law on its own (every switch a root
+of u_r − u_r0 and the sign right in every region); switch angles may differ by up to 1e-4
+rad on at most MAX_MOVED designs if the new switches are verified roots (box-63, below);
+on the designs of OLD_ERROR, where the old answer is off by more than 1e-9 (its residual
+of the ring equations shows it), the comparison is at the old answer's own error and the
+new answer satisfies the equations 1000 times better (tests/test_stiff_contrast.py); the
+curves of CURVE_UNPOLISHED give the solve's θ_S where the old curve's was not a root; and
+the m = 6 solves of SERIES_REFUSED, which the old solver answered with a series it could
+not sum, are refused.  box-44 has two self-consistent second switches (0.4214856 and
+0.4214990 rad), and the old tree's default solve gives one or the other with 1 or 2 BLAS
+threads; the file holds the one-thread answers, which the new solver gives with either.
 """
 
 from __future__ import annotations
@@ -46,7 +48,7 @@ DESIGNS = DATA["designs"]
 RTOL = 1e-9
 ANGLE_TOL = 1e-9  # rad
 #: Designs of the set whose switch angles may move (see the module docstring).
-MAX_MOVED = 2
+MAX_MOVED = 1
 #: Designs whose old answer is itself off by more than RTOL, compared at that error instead
 #: (the new one is verified on its own): box-63's old solution leaves a residual of 2.3e-7
 #: of its forces in the ring equations (new: 2e-11; tests/test_stiff_contrast.py), its
@@ -58,7 +60,8 @@ OLD_ERROR = {"box-63": 1e-5}
 #: factor given (up to 1.8e15; the solver refuses above 1e6 since the bound counts every
 #: term, before it counted only the products already summed over the unknowns), and the old
 #: answer's fields jump at θ_L, between the contact series and the support region, by
-#: 1.9 (box-87), 4.1e-4, 2.0e-4, 4.1e-8 and 6.1e-9 of the field's largest value.  The new
+#: 1.9 (box-87), 4.1e-4 (box-30), 2.0e-4 (box-68), 6.1e-9 (box-157) and 4.1e-8
+#: (box-47) of the field's largest value.  The new
 #: solver refuses them (ConvergenceError), and test_series_fields_continuous_at_theta_L
 #: checks that every m = 6 answer it gives is continuous there.
 #: Load curves whose θ_S at 0.5° the old solver reported unpolished (the bilinear

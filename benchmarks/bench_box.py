@@ -2,6 +2,7 @@
 
     git worktree add --detach /tmp/old <REV>
     python benchmarks/bench_box.py /tmp/old . [--chunks 10] [--old-curve-every 5] [--cap 3]
+    python benchmarks/bench_box.py /tmp/old . --presets-only [--chunks 10]
 
 The designs are the 200 seeded random designs of the regression set
 (tests/reference/box_regression.json, made by tests/reference/make_box_regression.py:
@@ -12,7 +13,8 @@ cache cleared first, in fresh processes pinned to one core; the designs are cut 
 and each chunk is measured by the old tree and the new one in turn, the order swapped every
 chunk.  The old tree's load curves take up to minutes on stiff designs, so they are measured
 on every ``--old-curve-every``-th design only and stopped after ``--cap`` seconds of wall time
-(counted at the cap, and said so).  Then the presets, old and new alternately.
+(counted at the cap, and said so).  Then the presets, old and new alternately
+(``--presets-only``: only these, in ``--chunks`` alternating runs; a minute, not an hour).
 
 Figures are also given at the README's solver speed: scaled by 1.7 ms (the README's
 ``bench_solver.py`` solve of the 2 bar tire, today's code) over the old tree's time for the
@@ -110,9 +112,12 @@ def main() -> None:
     parser.add_argument("--old-curve-every", type=int, default=5)
     parser.add_argument("--cap", type=float, default=3.0, help="old tree's curve cap [s]")
     parser.add_argument("--core", type=int, default=max(os.sched_getaffinity(0)))
+    parser.add_argument("--presets-only", action="store_true", help="skip the 200 designs")
     args = parser.parse_args()
     trees = {"old": args.old.resolve(), "new": args.new.resolve()}
     designs = [d for d in json.loads(DATA.read_text())["designs"] if d["label"].startswith("box-")]
+    if args.presets_only:
+        designs = []
     n = len(designs)
     times: dict[str, dict[str, list]] = {t: {"solve": [], "curve": []} for t in trees}
     for t in trees:
@@ -152,6 +157,9 @@ def main() -> None:
         f"speed scale: README thesis-2bar solve {README_SOLVE_MS} ms / this run's old tree "
         f"{med['old']['thesis-2bar'] * 1e3:.2f} ms = {scale:.3f}\n"
     )
+    if args.presets_only:
+        _print_presets(presets, med)
+        return
     sub = [i for i in range(n) if times["old"]["curve"][i] is not None]
     capped = sum(1 for i in sub if times["old"]["curve"][i][1])
     rows = []
@@ -182,6 +190,10 @@ def main() -> None:
         verdict = "met" if value <= target else "NOT met"
         print(f"  {what}: {value:7.1f} ms (target ≤ {target:g} ms) {verdict}")
     print(f"  solve median {np.median(new_solve):.1f} ms, curve median {np.median(new_curve):.1f}")
+    _print_presets(presets, med)
+
+
+def _print_presets(presets: dict[str, list], med: dict[str, dict[str, float]]) -> None:
     print("\npresets (medians over chunks of medians) old / new [ms], ratio new/old:")
     for name in med["old"]:
         so = med["old"][name] * 1e3

@@ -31,6 +31,7 @@ __all__ = [
     "RingCoefficients",
     "system_matrix",
     "Propagator",
+    "propagator",
     "STATE_NAMES",
     "LoadedRing",
     "loaded_ring",
@@ -408,6 +409,15 @@ class LoadedRing:
     props: dict[str, Propagator]
 
 
+@lru_cache(maxsize=512)
+def propagator(a: float, s: float, e: float, k_theta: float, k_r: float) -> Propagator:
+    """The :class:`Propagator` of one region kind's coefficients (cached: building the mode
+    split is a quarter of a preset solve, and a design that changes only K_rT, K_rC or
+    θ_L keeps the other kind's matrix A)."""
+    c = RingCoefficients(R=1.0, F0=1.0, a=a, s=s, e=e, k_theta=k_theta, k_rT=k_r, k_rC=k_r)
+    return Propagator(system_matrix(c, k_r))
+
+
 @lru_cache(maxsize=256)
 def loaded_ring(params: TireParams) -> LoadedRing:
     """The :class:`LoadedRing` of a parameter set (cached)."""
@@ -422,6 +432,7 @@ def loaded_ring(params: TireParams) -> LoadedRing:
         params.EA, params.EI, params.GA, params.K_theta, params.K_rT, params.K_rC, R_i
     )
     props = {
-        kind: Propagator(system_matrix(coef, coef.k_r(kind))) for kind in ("compression", "tension")
+        kind: propagator(coef.a, coef.s, coef.e, coef.k_theta, coef.k_r(kind))
+        for kind in ("compression", "tension")
     }
     return LoadedRing(params=params, R_i=R_i, coef=coef, props=props)

@@ -556,7 +556,7 @@ def _curve_cached(
 def clear_caches() -> None:
     """Empty the solver's memo caches (solutions, curves, loaded-ring models): for timing cold
     solves, or to free memory after a long parameter study."""
-    from .ring import loaded_ring
+    from .ring import loaded_ring, propagator
 
-    for cached in (_solve_cached, _internal, _curve_cached, _theta_for, loaded_ring):
+    for cached in (_solve_cached, _internal, _curve_cached, _theta_for, loaded_ring, propagator):
         cached.cache_clear()

@@ -32,8 +32,8 @@ _SWITCH_TOL = 1e-7
 _MAX_ITER = 60
 
 
-def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, node: int) -> tuple[float, float]:
-    y = sup.Y[node]
+def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, k: int) -> tuple[float, float]:
+    y = sup.Y[k]  # state at boundary k
     return float(y[0]), float(y[1] - y[2] + coef.s * y[4])  # w, w′ = u − φ + V R/GA
 
 
@@ -89,7 +89,7 @@ def _coupled_step(
             sup = solve_support(family, model.props, t, kind)
         except ConvergenceError:
             return fallback
-        J[:, j] = (sup.Y[sup.boundary_nodes[1:-1], 0] - w) / h
+        J[:, j] = (sup.Y[1:-1, 0] - w) / h
     try:
         step = np.linalg.solve(J, -w)
     except np.linalg.LinAlgError:
@@ -132,7 +132,7 @@ def _newton_switches(
                 return sup, s, kind
             break
         prev = sig
-        slope = np.array([_w_and_slope(sup, model.coef, node) for node in sup.boundary_nodes[1:-1]])
+        slope = np.array([_w_and_slope(sup, model.coef, k) for k in range(1, len(s) + 1)])
         w, wp = slope[:, 0], slope[:, 1]
         step = np.where(wp != 0.0, -w / np.where(wp != 0.0, wp, 1.0), 0.0)
         if len(s) > 1 and it >= 4:
@@ -222,7 +222,14 @@ def _consistent(
 def _bilinear_newton(
     model: LoadedRing, family: ContactFamily, cand: list[float], kind: str
 ) -> tuple[SupportSolution, list[float]]:
+    seen = set()
     for _ in range(_MAX_ITER):
+        # the iteration is deterministic: a start seen before would repeat the cycle that
+        # did not settle, to the same error after _MAX_ITER rounds
+        start = (kind, tuple(cand))
+        if start in seen:
+            break
+        seen.add(start)
         sup, s, kind = _newton_switches(model, family, cand, kind)
         ok, roots, kind_ok = _consistent(model, sup, s, kind)
         if ok:
@@ -252,12 +259,33 @@ def _bilinear_fixed_point(
         settled = len(new) == len(roots) and (
             not roots or np.max(np.abs(np.subtract(new, roots))) < 1e-9
         )
-        if settled or _violation(sup, model) < _VIOLATION_TOL:
+        if settled:
             return sup, roots
+        if _violation(sup, model) < _VIOLATION_TOL:
+            # the regions agree with the sign but the switches are not yet roots (the
+            # fixed point converges only linearly): finish with Newton from here
+            return _polish(model, family, sup, roots, kind)
         roots = new
     raise ConvergenceError(
         f"sidewall regions (bilinear law) did not settle at θ_L = {math.degrees(theta_L):.4g}°"
     )
+
+
+def _polish(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution, s: list[float], kind: str
+) -> tuple[SupportSolution, list[float]]:
+    """Switches s whose regions agree with the sign of w, moved onto the roots of w by the
+    diagonal Newton iteration (quadratic this close to the fixed point); s unchanged if
+    that does not keep the same regions, or if refine_roots already makes them roots."""
+    if _are_roots(model, sup, refine_roots(model, sup, s)):
+        return sup, s
+    try:
+        new_sup, new, new_kind = _newton_switches(model, family, s, kind, max_iter=12)
+    except ConvergenceError:
+        return sup, s
+    if new_kind != kind or len(new) != len(s) or _violation(new_sup, model) > _VIOLATION_TOL:
+        return sup, s
+    return new_sup, new
 
 
 def _three_region(
@@ -299,7 +327,7 @@ def _three_region_bracketed(
 
     def F(x: float) -> float:
         sup = solve_support(family, model.props, [x], "compression")
-        return float(sup.Y[sup.boundary_nodes[1], 0])
+        return float(sup.Y[1, 0])
 
     grid = theta_L + (np.pi - theta_L) * np.linspace(0.0, 1.0, 33)[1:-1] ** 2
     lo, flo = theta_L + 1e-9, F(theta_L + 1e-9)
@@ -326,11 +354,9 @@ def _three_region_bracketed(
 def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float], law: str) -> None:
     """Refuse a solution whose switches are not roots of u_r − u_r0, or (bilinear law)
     whose regions disagree with its sign."""
-    w_nodes = np.abs(sup.Y[:, 0]).max()
-    bad = [
-        x for x in switches if abs(sup.evaluate_w(np.array([x]), model.props)[0]) > 1e-8 * w_nodes
-    ]
-    if bad or (law == "bilinear" and _violation(sup, model) > 1e-7):
+    if not _are_roots(model, sup, switches) or (
+        law == "bilinear" and _violation(sup, model) > 1e-7
+    ):
         raise ConvergenceError(
             f"sidewall regions are not consistent at θ_L = "
             f"{math.degrees(sup.boundaries[0]):.4g}° (u_r − u_r0 changes sign where the "
@@ -339,26 +365,40 @@ def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float]
         )
 
 
+def _are_roots(model: LoadedRing, sup: SupportSolution, switches: list[float]) -> bool:
+    """Whether w = u_r − u_r0 vanishes at every switch to 1e-8 of its largest value."""
+    lo = sup.boundaries[0]
+    scan = np.linspace(lo, np.pi, max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1))
+    scale = max(np.abs(sup.Y[:, 0]).max(), np.abs(sup.evaluate_w(scan, model.props)).max())
+    w_switch = sup.evaluate_w(np.asarray(switches, dtype=float), model.props)
+    return bool(np.all(np.abs(w_switch) <= 1e-8 * scale))
+
+
 def refine_roots(model: LoadedRing, sup: SupportSolution, s: list[float]) -> list[float]:
     """Newton on w(θ) of the final solution, so that each reported switch is a root of the
-    reported solution (it already is to O(step²) in the solution; this polishes θ_S)."""
-    out = []
-    for i, x in enumerate(s):
-        lo = sup.boundaries[0] if i == 0 else s[i - 1]
-        hi = np.pi if i == len(s) - 1 else s[i + 1]
-        t = x
-        for _ in range(6):
-            y = sup.evaluate(np.array([t]), model.props)[:, 0]
-            w, wp = y[0], y[1] - y[2] + model.coef.s * y[4]
-            if wp == 0.0:
-                break
-            nxt = t - w / wp
-            if not lo < nxt < hi or abs(nxt - x) > 1e-3:
-                t = x
-                break
-            done = abs(nxt - t) < 1e-15
-            t = nxt
-            if done:
-                break
-        out.append(float(t))
-    return out
+    reported solution (it already is to O(step²) in the solution; this polishes θ_S).
+    Each root keeps to its own bracket; all are iterated together."""
+    if not s:
+        return []
+    x = np.asarray(s, dtype=float)
+    lo = np.concatenate([[sup.boundaries[0]], x[:-1]])
+    hi = np.concatenate([x[1:], [np.pi]])
+    t = x.copy()
+    active = np.ones(x.size, dtype=bool)
+    for _ in range(6):
+        idx = np.flatnonzero(active)
+        if not idx.size:
+            break
+        y = sup.evaluate(t[idx], model.props)
+        w, wp = y[0], y[1] - y[2] + model.coef.s * y[4]
+        for j, i in enumerate(idx):
+            if wp[j] == 0.0:
+                active[i] = False
+                continue
+            nxt = t[i] - w[j] / wp[j]
+            if not lo[i] < nxt < hi[i] or abs(nxt - x[i]) > 1e-3:
+                t[i], active[i] = x[i], False
+                continue
+            active[i] = not abs(nxt - t[i]) < 1e-15
+            t[i] = nxt
+    return [float(v) for v in t]

@@ -555,7 +555,10 @@ def _curve_cached(
         family = families[i] if families is not None else _family(model, theta[i], m)
         sup, switches, verified = sidewall_regions(model, family, law, guess)
         if not verified:
-            check_regions(model, sup, refine_roots(model, sup, switches), law)
+            # report the polished switches, as solve does (a fixed-point answer's switches
+            # are roots only to 1e-6 rad before)
+            switches = refine_roots(model, sup, switches)
+            check_regions(model, sup, switches, law)
         if switches and sup.kinds[0] == "compression":
             history = [h for h in history[-2:] if len(h[1]) == len(switches)]
             history.append((theta[i], list(switches)))
@@ -605,7 +608,7 @@ def _curve_cached(
 def clear_caches() -> None:
     """Empty the solver's memo caches (solutions, curves, loaded-ring models): for timing cold
     solves, or to free memory after a long parameter study."""
-    from .ring import loaded_ring
+    from .ring import loaded_ring, propagator
 
-    for cached in (_solve_cached, _internal, _curve_cached, _theta_for, loaded_ring):
+    for cached in (_solve_cached, _internal, _curve_cached, _theta_for, loaded_ring, propagator):
         cached.cache_clear()

@@ -19,6 +19,7 @@ from app.state import CONVERGED, DEFAULT_PRESET, PRESCRIBED_INPUTS, SIDEWALL_LAW
 from app.units import UNIT_SYSTEMS
 from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import PRESETS, THETA_L_MAX_DEG, TireParams, parameter_specs
+from tire2d_core.model.solver import theta_L_for
 
 SPECS = {s.name: s for s in parameter_specs()}
 #: significant digits of the link's values (app.page.url.design_query): the designs drawn
@@ -111,6 +112,18 @@ def links(draw) -> tuple[dict[str, str], dict, str]:
             assume(False)
         target = _rounded(float(getattr(sol, prescribe)))
         assume(target > 0)
+        # and reaches at one θ_L only: where the load is not monotone in θ_L the page
+        # rightly says so (a URL notice) and takes θ_L instead
+        try:
+            theta_L_for(
+                sol.params,
+                **{prescribe: target},
+                m=None if m == CONVERGED else m,
+                corrected=corrected,
+                sidewall_law=law,
+            )
+        except (ValueError, ConvergenceError):
+            assume(False)
         query["prescribe"] = prescribe
         query[prescribe] = repr(target)
         expected[prescribe] = target

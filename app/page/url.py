@@ -15,6 +15,7 @@ from typing import Any
 import panel as pn
 
 from tire2d_core.dynamics.mass import mass_preset, mass_specs
+from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import (
     DEFLECTION_SPEC,
     LOAD_SPEC,
@@ -191,7 +192,7 @@ def apply_query(st: DesignState, query: dict[str, str]) -> list[str]:
     if st.prescribe != "theta_L" and _can_check_now(st):
         try:
             st.current_design()
-        except ValueError as e:
+        except (ValueError, ConvergenceError) as e:  # out of reach, or not solvable here
             notices.append(f"{e}; prescribing θ_L instead")
             st.prescribe = "theta_L"
     if len(notices) > MAX_URL_NOTICES:

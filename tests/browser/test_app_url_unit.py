@@ -165,3 +165,29 @@ def test_the_link_reproduces_the_design(link):
     assert again.query() == d.query()  # the same link, character for character
     assert again.mode == d.mode
     assert _state(again) == _state(d)
+
+
+def test_a_prescribed_value_the_series_cannot_solve_is_a_notice_not_a_traceback():
+    """The round trip's first CI run drew this link: with m = 4 the root find's bracket meets
+    an angle where the finite series loses accuracy (a ConvergenceError, not a ValueError),
+    which escaped the page's construction. It is a notice, and θ_L is prescribed instead."""
+    query = {
+        "preset": "thesis-0bar",
+        "EI": "39.2605608179",
+        "GA": "961.771356883",
+        "K_rC": "1296299.15677",
+        "K_theta": "0.0",
+        "P": "120.0",
+        "R": "1.0",
+        "b": "1.0",
+        "F_p": "75.6737513525",
+        "theta_L_deg": "11.4232433607",
+        "m": "4",
+        "corrected": "off",
+        "prescribe": "deflection",
+        "deflection": "0.00156527642458",
+    }
+    d = Dashboard(query=query)
+    notices = _url_notices(d)
+    assert "loses accuracy in float64" in notices and "prescribing θ_L instead" in notices
+    assert d.state.prescribe == "theta_L" and d.state.theta_L_deg == 11.4232433607

@@ -156,4 +156,10 @@ def test_corrected_load_increases_with_theta_L_for_presets():
 def test_warnings_flag_results_outside_the_model_assumptions():
     bad = solve(preset("non-pneumatic").replace(GA=10.0), 30.0)
     assert any("negative" in w for w in bad.warnings)
-    assert solve(preset("thesis-2bar"), 10.0).warnings == ()
+    # inside every range: no warning at all
+    assert solve(preset("thesis-0bar"), 10.0).warnings == ()
+    assert solve(preset("thesis-2bar"), 10.0, corrected=False).warnings == ()
+    # the 2 bar tire's P*-corrected load is 94 % membrane term, beyond the 25 % the nonlinear
+    # FE with these springs supports (docs/solver.md, validity): that, and only that, is said
+    (only,) = solve(preset("thesis-2bar"), 10.0).warnings
+    assert only.startswith("the membrane term (P − P*)·A of the P* correction carries 93.8 %")

@@ -29,6 +29,9 @@ the m = 6 solves of SERIES_REFUSED, which the old solver answered with a series 
 not sum, are refused.  box-44 has two self-consistent second switches (0.4214856 and
 0.4214990 rad), and the old tree's default solve gives one or the other with 1 or 2 BLAS
 threads; the file holds the one-thread answers, which the new solver gives with either.
+Two m = 6 solves have two exact solutions each, and the solver's switch Newton step (exact
+Jacobian since issue 22's speed work, differences before) reaches the other one: see
+TWO_ROOTS.
 """
 
 from __future__ import annotations
@@ -55,6 +58,14 @@ MAX_MOVED = 1
 #: fields differ from the new by 1.6e-6 of the largest state and its second switch by
 #: 2.6e-5 rad.
 OLD_ERROR = {"box-63": 1e-5}
+#: Solves with two self-consistent sets of switch angles: in both the old answer and the
+#: new one, u_r − u_r0 at every switch is below 6e-16 of its largest value and has the
+#: region's sign everywhere (20001 points) — box-31 m6: second switch 0.75405293 (old) and
+#: 0.75405427 rad (new), loads differing by 5.3e-9; box-44 m6: 0.4214856 (old, and the
+#: other root of box-44's default solve) and 0.4214990 (new, the root of the default solve in
+#: the file), 2.6e-9.  Compared at the difference of two exact solutions (1e-5 of the
+#: largest quantity), the new switches verified roots, not counted in MAX_MOVED.
+TWO_ROOTS = {"box-31 m6": 1e-5, "box-44 m6": 1e-5}
 #: m = 6 solves the old solver answered although its finite series could not be summed in
 #: float64: the sum of the moduli of its power-series terms exceeds the value at θ_L by the
 #: factor given (up to 1.8e15; the solver refuses above 1e6 since the bound counts every
@@ -191,9 +202,11 @@ def test_box_design_answers_unchanged(design):
                 _check_regions_hold(sol, what)
         else:
             assert err is None, f"{what}: {err!r}"
-            rtol = OLD_ERROR.get(design["label"], RTOL)
+            rtol = OLD_ERROR.get(design["label"], TWO_ROOTS.get(what, RTOL))
             agree = _check_solution(sol, design[key], what, rtol)
-            if not agree and design["label"] not in _MOVED:
+            if what in TWO_ROOTS:
+                assert not agree, f"{what}: the same root as the file's: drop it from TWO_ROOTS"
+            elif not agree and design["label"] not in _MOVED:
                 _MOVED.append(design["label"])
     assert len(_MOVED) <= MAX_MOVED, f"switches moved in {_MOVED}"
 

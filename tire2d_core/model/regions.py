@@ -30,6 +30,11 @@ _SCAN_STEP = math.radians(0.5)
 #: switch only through ∫ w over the step, so its error is O(step²) ≈ 1e-16 relative.
 _SWITCH_TOL = 1e-7
 _MAX_ITER = 60
+#: Iterations of the switch Newton iteration.  A spurious switch that a step would carry
+#: past π (or a neighbour) is damped towards it, halving the gap each step until the region
+#: drops (~20 steps each); with the exact Jacobian a step costs one solve, and box-44
+#: (tests/test_box_regression.py) needs 100 to drop its four spurious back switches.
+_NEWTON_ITER = 100
 
 
 def _w_and_slope(sup: SupportSolution, coef: RingCoefficients, k: int) -> tuple[float, float]:
@@ -72,24 +77,36 @@ def _drop_region(s: list[float], kind: str, i: int) -> tuple[list[float], str]:
 
 
 def _coupled_step(
-    model: LoadedRing,
-    family: ContactFamily,
-    s: list[float],
-    kind: str,
+    sup: SupportSolution,
+    coef: RingCoefficients,
     w: np.ndarray,
+    wp: np.ndarray,
     fallback: np.ndarray,
 ) -> np.ndarray:
-    """Newton step for the switch vector with the full Jacobian ∂w(s_i)/∂s_j."""
-    h = 1e-7
-    J = np.empty((len(s), len(s)))
-    for j in range(len(s)):
-        t = list(s)
-        t[j] += h
-        try:
-            sup = solve_support(family, model.props, t, kind)
-        except ConvergenceError:
-            return fallback
-        J[:, j] = (sup.Y[1:-1, 0] - w) / h
+    """Newton step for the switch vector with the full Jacobian ∂w(s_i)/∂s_j.
+
+    Moving switch s_j by ds lets the region before it reach ds further: over ds the
+    radial spring is k_r of that region instead of the next one's, so V′ = N + k_r w
+    (ring.py) differs by (k_before − k_after) w(s_j).  To first order that is a jump of
+    (k_before − k_after) w(s_j) ds in V at a switch that stays where it is: one more
+    right-hand side of the same system G (continuity rows at s_j), whose solution gives
+    the state change at every switch.  Evaluating w at the moved s_i adds w′(s_i) on the
+    diagonal.  Exact, and one solve with n right-hand sides instead of n re-assemblies.
+    """
+    G = sup.system
+    n = len(w)
+    rhs = np.zeros((G.shape[0], n))
+    for j in range(1, n + 1):
+        jump = coef.k_r(sup.kinds[j - 1]) - coef.k_r(sup.kinds[j])
+        rhs[6 * j + 4, j - 1] = jump * w[j - 1]
+    try:
+        dx = np.linalg.solve(G, rhs)
+    except np.linalg.LinAlgError:
+        return fallback
+    J = np.diag(wp)
+    for i in range(1, n + 1):
+        cols = slice(3 + 6 * i, 9 + 6 * i)
+        J[i - 1] += G[6 * i, cols] @ dx[cols]  # w at the start of region i: row 0 of Y_a
     try:
         step = np.linalg.solve(J, -w)
     except np.linalg.LinAlgError:
@@ -102,7 +119,7 @@ def _newton_switches(
     family: ContactFamily,
     switches: list[float],
     first_kind: str,
-    max_iter: int = _MAX_ITER,
+    max_iter: int = _NEWTON_ITER,
 ) -> tuple[SupportSolution, list[float], str]:
     """Move each switch to the root of w of the solution it defines.
 
@@ -136,8 +153,8 @@ def _newton_switches(
         w, wp = slope[:, 0], slope[:, 1]
         step = np.where(wp != 0.0, -w / np.where(wp != 0.0, wp, 1.0), 0.0)
         if len(s) > 1 and it >= 4:
-            # coupled switches far from the fixed point: full Newton, Jacobian by differences
-            step = _coupled_step(model, family, s, kind, w, step)
+            # coupled switches far from the fixed point: full Newton
+            step = _coupled_step(sup, model.coef, w, wp, step)
         old = np.asarray(s)
         alpha = 1.0
         while alpha > 1e-6:

@@ -42,6 +42,8 @@ class SupportSolution:
     ends : ndarray
         The boundaries the modes are scaled at (those solved for; ``boundaries`` may be
         replaced by polished switch angles, which moves the regions' limits only).
+    system : ndarray (3 + 6 n, 3 + 6 n)
+        The assembled boundary-value system G (for the switches' sensitivities).
     """
 
     boundaries: np.ndarray
@@ -50,6 +52,7 @@ class SupportSolution:
     c: np.ndarray
     x: np.ndarray
     ends: np.ndarray
+    system: np.ndarray
 
     def _regions(self, theta: np.ndarray) -> list[tuple[int, np.ndarray | slice]]:
         """(region, indices into θ) of each region holding some θ ∈ [θ_L, π]."""
@@ -132,4 +135,6 @@ def solve_support(
         raise ConvergenceError("the loaded ring's linear system gave non-finite values")
     x = sol[3:].reshape(n, 6)
     Y = np.array([ya @ xk for (ya, _), xk in zip(ends, x, strict=True)] + [last @ x[-1]])
-    return SupportSolution(boundaries=bounds, kinds=tuple(kinds), Y=Y, c=sol[:3], x=x, ends=bounds)
+    return SupportSolution(
+        boundaries=bounds, kinds=tuple(kinds), Y=Y, c=sol[:3], x=x, ends=bounds, system=G
+    )

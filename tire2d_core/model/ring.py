@@ -186,38 +186,37 @@ class _Exponential:
         return row @ self.apply(tau, y0)
 
     def _march(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
-        """exp(B τ_j) y0 without eigenvectors: step from one sorted τ to the next with
-        exp(B Δτ), reusing the exponential of equal steps (grids are mostly uniform).
-        exp(B τ) does not grow much on the τ used, so marching is stable."""
+        """exp(B τ_j) y0 without eigenvectors.  Grids are mostly uniform with a few points
+        added (the patch's edge, region boundaries): the points on the lattice of the
+        commonest step h, from where a run of it starts, take powers of exp(B h) (by
+        doubling, vectorized); every other point its own exp(B τ_j).  exp(B τ) does not grow
+        much on the τ used, so the powers are stable (error ~ k ε after k steps)."""
+        n = tau.size
+        out = np.empty((self.n, n))
         order = np.argsort(tau)
         ts = tau[order]
-        out = np.empty((self.n, tau.size))
         gaps = np.diff(ts)
-        if ts.size > 8 and gaps[0] > 0.0 and np.all(np.abs(gaps - gaps[0]) <= 1e-9 * gaps[0]):
-            # a uniform grid (sign scans): powers of exp(B h) by doubling, vectorized
-            y1 = scipy.linalg.expm(self.B * ts[0]) @ y0
-            powers = np.empty((ts.size, self.n, self.n))
+        positive = gaps[gaps > 0.0]
+        on = np.zeros(n, dtype=bool)
+        if n > 8 and positive.size:
+            h = float(np.median(positive))
+            base = ts[int(np.argmax(np.abs(gaps - h) <= 1e-9 * h))]  # where a run of h starts
+            k = np.rint((ts - base) / h).astype(np.intp)
+            on = (k >= 0) & (np.abs(ts - base - k * h) <= 1e-9 * h)
+            kmax = int(k[on].max())
+            powers = np.empty((kmax + 1, self.n, self.n))
             powers[0] = np.eye(self.n)
-            powers[1] = scipy.linalg.expm(self.B * gaps[0])
-            k = 2
-            while k < ts.size:
-                m = min(k, ts.size - k)
-                powers[k : k + m] = (powers[k - 1] @ powers[1]) @ powers[:m]
-                k += m
-            out[:, order] = (powers @ y1).T
-            return out
-        steps: dict[float, np.ndarray] = {}
-        y, t_prev = y0, 0.0
-        for j, t in enumerate(ts):
-            d = t - t_prev
-            if d != 0.0:
-                key = round(d, 15)
-                mat = steps.get(key)
-                if mat is None:
-                    mat = steps[key] = scipy.linalg.expm(self.B * d)
-                y = mat @ y
-                t_prev = t
-            out[:, order[j]] = y
+            if kmax:
+                powers[1] = scipy.linalg.expm(self.B * h)
+            j = 2
+            while j <= kmax:
+                m = min(j, kmax + 1 - j)
+                powers[j : j + m] = (powers[j - 1] @ powers[1]) @ powers[:m]
+                j += m
+            y1 = scipy.linalg.expm(self.B * base) @ y0
+            out[:, order[on]] = (powers[k[on]] @ y1).T
+        for j in np.flatnonzero(~on):
+            out[:, order[j]] = scipy.linalg.expm(self.B * ts[j]) @ y0
         return out
 
 

@@ -241,15 +241,23 @@ def _validity(
             ]
         )
     )
-    f = _fields(model, family, sup, sc, t)
+    # only the states the figures need, not the full Fields (a load curve takes one per
+    # angle: the full fields were half of a preset's curve)
+    patch = t <= sc.theta_L
+    y = np.empty((6, t.size))
+    y[:, patch], pr = family.states(t[patch], sup.c)
+    y[:, ~patch] = sup.evaluate(t[~patch], model.props)
+    scale = model.coef.state_scale() * sc.sigma
+    N = y[3] * scale[3] + model.R_i * (p.P * p.b - p.F_p)
+    pressure = pr * model.coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct)
     load = sc.load
-    p_min = float(np.min(f.pressure[t <= sc.theta_L]))
+    p_min = float(np.min(pressure))
     p_mean = _mean_pressure(model, sc)
     return Validity(
         inflation_strain=inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) / p.R,  # (2.4.3)
-        belt_strain=float(np.max(np.abs(f.N))) / p.EA,
-        rotation=float(np.max(np.abs(f.phi))),
-        shear_angle=float(np.max(np.abs(f.V))) / p.GA,
+        belt_strain=float(np.max(np.abs(N))) / p.EA,
+        rotation=float(np.max(np.abs(y[2] * scale[2]))),
+        shear_angle=float(np.max(np.abs(y[4] * scale[4]))) / p.GA,
         deflection_ratio=float(sc.deflection) / p.R,
         min_contact_pressure=p_min,
         contact_pressure_ratio=p_min / p_mean if p_mean > 0.0 else math.nan,

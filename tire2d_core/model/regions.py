@@ -185,8 +185,11 @@ def sidewall_regions(
 
     Three-region law (thesis): compression on (θ_L, θ_S), tension on (θ_S, π), θ_S the
     first root of u_r = u_r0.  Bilinear law (notes §5): start from the three-region
-    solution, add every further sign change of u_r − u_r0 as a region boundary and iterate
-    until the regions and the signs agree.  The flag says whether the returned regions were
+    solution with its next sign change of u_r − u_r0 as a further region boundary, then
+    add the sign changes of each solution until the regions and the signs agree.  (Not all
+    of the three-region solution's sign changes at once: on stiff, soft-shear designs it
+    oscillates through a dozen of them that the bilinear solution does not have, and Newton
+    spent ~100 solves removing them.)  The flag says whether the returned regions were
     already verified against a full sign scan of the returned solution.
     """
     sup, s, further = _three_region(model, family, guess[:1] if guess else None)
@@ -196,7 +199,7 @@ def sidewall_regions(
     w0 = float(sup.Y[0, 0])
     if not further and ((w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13):
         return sup, s, True  # the three-region solution is self-consistent
-    cand = s + further
+    cand = s + further[:1]
     if guess and len(guess) > 1 and s:
         cand = [s[0], *guess[1:]]
     try:
@@ -239,7 +242,11 @@ def _consistent(
 def _bilinear_newton(
     model: LoadedRing, family: ContactFamily, cand: list[float], kind: str
 ) -> tuple[SupportSolution, list[float]]:
+    """Newton on the switches, then on the sign changes of that solution, until the regions
+    and the signs agree.  A solution whose only disagreement is a negligible dip
+    (:data:`_VIOLATION_TOL`) is kept, and returned if resolving the dip does not settle."""
     seen = set()
+    negligible = None
     for _ in range(_MAX_ITER):
         # the iteration is deterministic: a start seen before would repeat the cycle that
         # did not settle, to the same error after _MAX_ITER rounds
@@ -247,15 +254,22 @@ def _bilinear_newton(
         if start in seen:
             break
         seen.add(start)
-        sup, s, kind = _newton_switches(model, family, cand, kind)
+        try:
+            sup, s, kind = _newton_switches(model, family, cand, kind)
+        except ConvergenceError:
+            if negligible is None:
+                raise
+            break
         ok, roots, kind_ok = _consistent(model, sup, s, kind)
         if ok:
             return sup, s
-        if _violation(sup, model) < _VIOLATION_TOL:
-            return sup, s  # only a negligible (tangential) dip is unresolved
+        if negligible is None and _violation(sup, model) < _VIOLATION_TOL:
+            negligible = (sup, s)  # only a negligible (tangential) dip is unresolved
         if not kind_ok:
             kind = _flip(kind)
         cand = roots
+    if negligible is not None:
+        return negligible
     raise ConvergenceError(
         f"sidewall regions (bilinear law) did not settle at θ_L = "
         f"{math.degrees(family.theta_L):.4g}°"

@@ -152,15 +152,23 @@ class _Exponential:
     #: Eigenvector condition number above which exp(B τ) is computed by expm.
     MAX_EIG_COND = 1e5
 
-    def __init__(self, B: np.ndarray) -> None:
+    def __init__(
+        self, B: np.ndarray, eig: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    ) -> None:
+        """``eig``: B's eigenvalues, eigenvectors and their inverse, if already known to
+        be well conditioned."""
         self.B = B
         self.n = B.shape[0]
-        lam, vec = np.linalg.eig(B)
-        try:
-            inv = np.linalg.inv(vec)
-            cond = np.linalg.norm(vec, 1) * np.linalg.norm(inv, 1)
-        except np.linalg.LinAlgError:
-            cond = np.inf
+        if eig is not None:
+            lam, vec, inv = eig
+            cond = 0.0
+        else:
+            lam, vec = np.linalg.eig(B)
+            try:
+                inv = np.linalg.inv(vec)
+                cond = np.linalg.norm(vec, 1) * np.linalg.norm(inv, 1)
+            except np.linalg.LinAlgError:
+                cond = np.inf
         self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
         if self.modal:
             self.lam = lam
@@ -266,15 +274,19 @@ class Propagator:
         # balance first (A_b = S⁻¹ A S, S diagonal): the states' scales differ by decades
         # when EI, GA and K_r do, and the invariant subspaces are far better separated in
         # the balanced coordinates (basis condition ~1 instead of ~1e4)
-        Ab, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
-        lam = np.linalg.eigvals(Ab)
+        # (LAPACK's gebal directly: scipy.linalg.matrix_balance is the same call with ten
+        # times its cost in argument checks, a tenth of a preset's solve over its regions)
+        Ab, _, _, scale, _ = scipy.linalg.lapack.dgebal(A, scale=1, permute=0)
+        lam, vec = np.linalg.eig(Ab)
         self.growth = float(np.max(np.abs(lam.real)))
         best = None
         for growth, t in _split_thresholds(Ab, lam):
-            split = _invariant_subspaces(Ab, lam, t)
+            # well-conditioned eigenvectors span the groups directly (and give each group's
+            # eigen-decomposition); otherwise (e.g. the defective K_θ = 0) ordered Schur forms
+            split = _eigen_subspaces(Ab, lam, vec, t) or _invariant_subspaces(Ab, lam, t)
             if split is None:
                 continue
-            cond = float(np.linalg.cond(np.column_stack([q for q, _, _ in split])))
+            cond = float(np.linalg.cond(np.column_stack([q for q, *_ in split])))
             if cond > self.MAX_BASIS_COND:
                 continue
             cost = math.log(cond) + growth
@@ -288,11 +300,17 @@ class Propagator:
                     "the ring equations' modes cannot be separated into growing and decaying "
                     "ones (no well-conditioned invariant subspaces) for these stiffnesses"
                 )
-            best = (0.0, [(np.eye(6), Ab, False)], 1.0, np.inf)
+            best = (0.0, [(np.eye(6), Ab, False, None)], 1.0, np.inf)
         _, split, cond, t = best
         self.groups = tuple(
-            _ModeGroup(scale[:, None] * q, _Exponential(-Tg if end else Tg), end)
-            for q, Tg, end in split
+            _ModeGroup(
+                scale[:, None] * q,
+                _Exponential(
+                    -Tg if end else Tg, None if e is None else (-e[0], *e[1:]) if end else e
+                ),
+                end,
+            )
+            for q, Tg, end, e in split
         )
         self.basis_cond = cond
         central = np.abs(lam.real)[np.abs(lam.real) <= t]
@@ -365,7 +383,7 @@ def _split_thresholds(A: np.ndarray, lam: np.ndarray) -> list[tuple[float, float
 
 def _invariant_subspaces(
     A: np.ndarray, lam: np.ndarray, t: float
-) -> list[tuple[np.ndarray, np.ndarray, bool]] | None:
+) -> list[tuple[np.ndarray, np.ndarray, bool, None]] | None:
     """(orthonormal basis Q, block A_g = Qᵀ A Q, scaled at the end?) of the growing, central
     and decaying groups for threshold t, from ordered real Schur forms (None if one does not
     give the expected dimension)."""
@@ -382,7 +400,49 @@ def _invariant_subspaces(
         T, Z, sdim = scipy.linalg.schur(A, output="real", sort=select)
         if sdim != n:
             return None
-        out.append((Z[:, :n], T[:n, :n], from_end))
+        out.append((Z[:, :n], T[:n, :n], from_end, None))
+    return out
+
+
+def _orthonormal(X: np.ndarray) -> np.ndarray:
+    """Orthonormal basis of the columns of X (n×k, full rank) by Householder QR: LAPACK's
+    geqrf/orgqr directly (numpy.linalg.qr costs 15 times more on a 6×3 matrix)."""
+    a, tau, _, _ = scipy.linalg.lapack.dgeqrf(X)
+    q, _, _ = scipy.linalg.lapack.dorgqr(a, tau)
+    return q
+
+
+def _eigen_subspaces(
+    A: np.ndarray, lam: np.ndarray, vec: np.ndarray, t: float
+) -> list[tuple[np.ndarray, np.ndarray, bool, tuple[np.ndarray, ...]]] | None:
+    """As :func:`_invariant_subspaces`, from the eigenvectors: each group's orthonormal
+    basis Q from a QR of its real eigenvectors and of the real and imaginary parts of one
+    of each conjugate pair (both have the same Re λ, so a pair stays in one group), with the
+    group's own eigen-decomposition (λ, Qᵀ v and its inverse) for its exponential.  None if
+    a group's eigenvectors are not well conditioned (then the Schur forms are used)."""
+    out = []
+    for select, from_end in (
+        (lam.real > t, True),
+        (np.abs(lam.real) <= t, False),
+        (lam.real < -t, False),
+    ):
+        idx = np.flatnonzero(select)
+        if not idx.size:
+            continue
+        v = vec[:, idx]
+        im = lam.imag[idx]
+        real = np.column_stack([v[:, im >= 0.0].real, v[:, im > 0.0].imag])
+        if real.shape[1] != idx.size:
+            return None  # an unpaired complex eigenvalue: leave it to the Schur form
+        q = _orthonormal(real)
+        vg = q.T @ v
+        try:
+            inv = np.linalg.inv(vg)
+        except np.linalg.LinAlgError:
+            return None
+        if np.linalg.norm(vg, 1) * np.linalg.norm(inv, 1) >= _Exponential.MAX_EIG_COND:
+            return None
+        out.append((q, q.T @ A @ q, from_end, (lam[idx], vg, inv)))
     return out
 
 

@@ -196,9 +196,10 @@ class _Exponential:
     def _march(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
         """exp(B τ_j) y0 without eigenvectors.  Grids are mostly uniform with a few points
         added (the patch's edge, region boundaries): the points on the lattice of the
-        commonest step h, from where a run of it starts, take powers of exp(B h) (by
-        doubling, vectorized); every other point its own exp(B τ_j).  exp(B τ) does not grow
-        much on the τ used, so the powers are stable (error ~ k ε after k steps)."""
+        commonest step h, from where a run of it starts, are stepped from the lattice's
+        first point by exp(B h)^k (blocks doubled with squared exponentials, vectorized);
+        every other point takes its own exp(B τ_j), all in one batched expm.  exp(B τ) does
+        not grow much on the τ used, so the stepping is stable (error ~ log k ε)."""
         n = tau.size
         out = np.empty((self.n, n))
         order = np.argsort(tau)
@@ -206,25 +207,28 @@ class _Exponential:
         gaps = np.diff(ts)
         positive = gaps[gaps > 0.0]
         on = np.zeros(n, dtype=bool)
+        h = base = 0.0
         if n > 8 and positive.size:
             h = float(np.median(positive))
             base = ts[int(np.argmax(np.abs(gaps - h) <= 1e-9 * h))]  # where a run of h starts
             k = np.rint((ts - base) / h).astype(np.intp)
             on = (k >= 0) & (np.abs(ts - base - k * h) <= 1e-9 * h)
+        off = np.flatnonzero(~on)
+        # one expm call for the step, the lattice's start and every point off the lattice
+        args = np.concatenate([[h, base] if on.any() else [], ts[off]])
+        exps = scipy.linalg.expm(self.B[None, :, :] * args[:, None, None])
+        if on.any():
             kmax = int(k[on].max())
-            powers = np.empty((kmax + 1, self.n, self.n))
-            powers[0] = np.eye(self.n)
-            if kmax:
-                powers[1] = scipy.linalg.expm(self.B * h)
-            j = 2
-            while j <= kmax:
-                m = min(j, kmax + 1 - j)
-                powers[j : j + m] = (powers[j - 1] @ powers[1]) @ powers[:m]
-                j += m
-            y1 = scipy.linalg.expm(self.B * base) @ y0
-            out[:, order[on]] = (powers[k[on]] @ y1).T
-        for j in np.flatnonzero(~on):
-            out[:, order[j]] = scipy.linalg.expm(self.B * ts[j]) @ y0
+            z = np.empty((self.n, kmax + 1))
+            z[:, 0] = exps[1] @ y0
+            step, m = exps[0], 1
+            while m <= kmax:
+                cnt = min(m, kmax + 1 - m)
+                z[:, m : m + cnt] = step @ z[:, :cnt]
+                step, m = step @ step, 2 * m
+            out[:, order[on]] = z[:, k[on]]
+            exps = exps[2:]
+        out[:, order[off]] = (exps @ y0).T
         return out
 
 

@@ -1,20 +1,26 @@
-"""Cost of one dashboard session on the server: build time and Bokeh models, old tree vs new.
+"""Server CPU of one dashboard session: build, Panel→Bokeh, serialization; models. Old vs new.
 
     git worktree add /tmp/before <REV>
     python benchmarks/bench_session.py [/tmp/before] [--rounds 6] [--sessions 8]
 
-A session is what a bare ``GET /`` makes the server do: ``Dashboard()`` (the URL's design,
-the widgets, the first solve and load curve) and its Bokeh models (``get_root`` on a fresh
-document). Each tree is measured in fresh processes pinned to one core, alternating old/new
+A session is what a bare ``GET /`` makes the server do, in three parts timed apart (CPU):
+
+- build: ``Dashboard()`` and its ``__panel__()`` (the URL's design, the Panel objects, the
+  first solve and load curve);
+- Panel→Bokeh: ``get_root`` on a fresh document and ``add_root`` (every Bokeh model made);
+- serialization: the document as the server sends it to the browser, the ``PULL-DOC-REPLY``
+  message's JSON (``Document.to_json`` and ``serialize_json``, as bokeh.server does).
+
+Each tree is measured in fresh processes pinned to one core, alternating old/new
 every round (these machines are shared; only figures from one run compare). In each process
 the first session is reported apart (it fills the per-process caches: imports, the preset's
-solution and curve, the teaching text); the median is over the sessions after it. Prints CPU
+solution and curve, the teaching text); the medians are over the sessions after it. Prints CPU
 medians, the models per session and the ratios new / old. Opening a study tab for the first
 time is timed too (new tree: built then; old tree: built with the page, so ~0 here).
 Both trees run with the allocator ``tire2d serve`` uses (``PYTHONMALLOC=malloc``, see
-app/serve/memory.py) unless ``PYTHONMALLOC`` is set. Not in these figures: what the server does
-after the build (Bokeh's document check, skipped by ``tire2d serve`` since issue 11, and the
-document's serialization for the browser): ``benchmarks/classroom.py`` has the whole cost.
+app/serve/memory.py) unless ``PYTHONMALLOC`` is set. Not in these figures: Bokeh's document
+check (skipped by ``tire2d serve`` since issue 11) and the session's bookkeeping in the server;
+``benchmarks/classroom.py`` has the whole cost.
 """
 
 from __future__ import annotations
@@ -31,22 +37,29 @@ MEASURE = r"""
 import json, sys, time
 import panel as pn
 from bokeh.document import Document
+from bokeh.protocol import Protocol
 pn.extension(notifications=False)
 from app.dashboard import Dashboard
 n = int(sys.argv[1])
+clock = time.process_time
 def one():
-    c0 = time.process_time()
+    c0 = clock()
     d = Dashboard(query={})
+    view = d.__panel__()
+    c1 = clock()
     doc = Document()
-    root = d.__panel__().get_root(doc)
-    doc.add_root(root)
-    build = time.process_time() - c0
+    doc.add_root(view.get_root(doc))
+    c2 = clock()
+    sent = Protocol().create("PULL-DOC-REPLY", "bench", doc).content_json
+    c3 = clock()
     models = len(doc.models)
-    c0 = time.process_time()
     for title in ("Sensitivity", "Fit to data", "Design space"):
         d.tabs.active = d.tab_index(title)
-    tabs = time.process_time() - c0
-    return build * 1e3, models, tabs * 1e3, len(doc.models)
+    tabs = clock() - c3
+    ms = lambda t: t * 1e3
+    return {"build": ms(c1 - c0), "convert": ms(c2 - c1), "serialize": ms(c3 - c2),
+            "total": ms(c3 - c0), "models": models, "kB": len(sent) / 1e3, "tabs": ms(tabs),
+            "models_all_tabs": len(doc.models)}
 first = one()
 rest = [one() for _ in range(n)]
 print(json.dumps({"first": first, "rest": rest}))
@@ -93,24 +106,23 @@ def main() -> None:
         f"{args.rounds} rounds x {args.sessions} sessions, alternating, core {args.core}; "
         f"PYTHONMALLOC={ALLOCATOR}; load average {os.getloadavg()[0]:.2f}"
     )
-    summary = {}
-    for name, runs in results.items():
-        rest = [s for r in runs for s in r["rest"]]
-        summary[name] = {
-            "build": statistics.median(s[0] for s in rest),
-            "first": statistics.median(r["first"][0] for r in runs),
-            "models": statistics.median(s[1] for s in rest),
-            "tabs": statistics.median(s[2] for s in rest),
-            "models_all_tabs": statistics.median(s[3] for s in rest),
-        }
-        print(f"{name}: {trees[name]}")
     rows = [
-        ("session build, CPU median [ms]", "build"),
+        ("session total, CPU median [ms]", "total"),
+        ("  build (Dashboard, Panel) [ms]", "build"),
+        ("  Panel→Bokeh (get_root) [ms]", "convert"),
+        ("  serialization (JSON) [ms]", "serialize"),
         ("first session of a process [ms]", "first"),
         ("Bokeh models per session", "models"),
+        ("document JSON [kB]", "kB"),
         ("opening the 3 study tabs [ms]", "tabs"),
         ("models with all tabs opened", "models_all_tabs"),
     ]
+    summary = {}
+    for name, runs in results.items():
+        rest = [s for r in runs for s in r["rest"]]
+        summary[name] = {k: statistics.median(s[k] for s in rest) for k in rest[0]}
+        summary[name]["first"] = statistics.median(r["first"]["total"] for r in runs)
+        print(f"{name}: {trees[name]}")
     head = f"{'':<34}" + "".join(f"{n:>10}" for n in trees)
     print(head + ("   new/old" if "old" in trees else ""))
     for label, key in rows:

@@ -32,6 +32,7 @@ from bokeh.plotting import figure
 from tire2d_core.model.results import REGION_CODES
 
 from ..units import unit
+from .tools import TOOLS
 
 __all__ = [
     "REGION_STYLE",
@@ -57,7 +58,6 @@ REGION_HATCH = {"contact": " ", "compression": "/", "tension": "\\"}
 MAGNIFICATIONS = (1, 2, 5, 10, 20, 50, 100)
 PIN_COLORS = ("#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf")
 MAX_PINS = len(PIN_COLORS)
-TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
 
 def _empty(*cols: str) -> dict[str, list]:

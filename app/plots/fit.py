@@ -21,10 +21,9 @@ from tire2d_core.studies.measurements import (
 )
 
 from ..units import Labels, unit
+from .tools import TOOLS
 
 __all__ = ["FitFigures", "InflationTorsionFigures", "pressure_colors"]
-
-TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 
 
 def pressure_colors(n: int) -> list[str]:

@@ -41,6 +41,7 @@ if TYPE_CHECKING:  # the results are only read here (the FE's modules load with 
     from tire2d_core.dynamics.rolling import Campbell
 
 from ..units import Labels, number_text, unit
+from .tools import TOOLS
 
 __all__ = [
     "AMPLITUDE_JS",
@@ -57,7 +58,6 @@ __all__ = [
     "modes_table_html",
 ]
 
-TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 #: marker and colour of each free branch (Okabe–Ito colours)
 BRANCH_STYLE = {
     "flexural": ("circle", "#0072B2"),

@@ -17,10 +17,10 @@ from tire2d_core.model.params import ParamSpec, parameter_specs
 from tire2d_core.studies.sensitivity import ParameterSweep, Sensitivity
 
 from ..units import Labels, Unit, spec_unit, unit
+from .tools import TOOLS
 
 __all__ = ["SweepFigures", "TornadoFigure", "level_colors", "level_label"]
 
-TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 _SPECS: dict[str, ParamSpec] = {s.name: s for s in parameter_specs()}
 #: the two bars of each parameter: (source column, legend text, colour)
 TORNADO_BARS = (

@@ -16,10 +16,10 @@ from bokeh.plotting import figure
 from tire2d_core.sidewall import SidewallSummary, deformed_sidewall
 
 from ..units import Labels, unit
+from .tools import TOOLS
 
 __all__ = ["SidewallFigures", "arc_points"]
 
-TOOLS = "pan,wheel_zoom,box_zoom,reset,save"
 _N_ARC = 81
 #: The deformed shapes drawn besides the inflated one: (name, colour, where in the fit range)
 _SHAPES = (

@@ -39,6 +39,7 @@ from tire2d_core.model.params import TireParams, parameter_specs
 
 from ..design import Design, DesignSource, Memo
 from ..jobs import Job
+from ..plots.tools import TOOLS
 from ..text import TextAlert, literal, plain
 from ..units import Unit, spec_unit, unit
 
@@ -213,7 +214,7 @@ class DesignSpace(pn.viewable.Viewer):
         f = figure(
             width=880,
             height=560,
-            tools="pan,wheel_zoom,box_zoom,reset,save",
+            tools=TOOLS,
             output_backend="webgl",
             name="ds_figure",
             title="Design space",

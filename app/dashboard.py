@@ -16,8 +16,10 @@ import panel as pn
 
 from .page.accessibility import describe_figures, install_page_access, readable_code
 from .page.downloads import Downloads
+from .page.help import PageHelp
 from .page.present import (
     PRESENT,
+    TOGGLE_HELP,
     collapsible,
     fit_narrow_screens,
     mode_from_query,
@@ -94,10 +96,16 @@ class Dashboard(pn.viewable.Viewer):
         self.studies: dict[str, Any] = {}
         #: what the tabs hold: one column per study, empty until the study is built
         self._study_slots = {title: pn.Column(margin=0) for title in STUDY_TABS}
+        #: the controls' help texts, one "?" each (:mod:`app.page.help`)
+        self.help = PageHelp()
+        self._update_help()
+        # after the sidebar's own watchers: the texts in the new units, a new prescribed box
+        self.state.param.watch(self._update_help, ["units", "prescribe"], precedence=1)
         self.design.refresh(notices=notices)
         if in_server:
             pn.state.onload(local_stylesheets)
             install_page_access(doc, self.sidebar.slider_names())
+            self.help.install(doc)
 
     def __panel__(self):
         if getattr(self, "_layout", None) is not None:
@@ -129,12 +137,23 @@ class Dashboard(pn.viewable.Viewer):
         self._layout = pn.Row(
             sidebar,
             pn.Column(pn.Row(toggle, header, margin=0), self.tabs, margin=0),
+            self.help.model,
             margin=0,
             css_classes=["page"],
         )
         fit_narrow_screens(self._layout, keep=[sidebar])
         readable_code(self._layout)
         return self._layout
+
+    def _update_help(self, event=None) -> None:
+        self.help.set(
+            {
+                **self.sidebar.help_texts(),
+                **TOGGLE_HELP,
+                **self.downloads.HELP_TEXTS,
+                **self.fe_check.HELP_TEXTS,
+            }
+        )
 
     def query(self) -> dict[str, str]:
         """The URL query of the page: the current design (SI values, as in the JSON download)

@@ -110,7 +110,7 @@ class ParamControl:
 
     def set_unit(self, unit: Unit, si_value: float | None = None) -> None:
         """Show the control in another display unit (the state's value is not touched): the
-        slider's range and step, the box's label and tooltip, and both values."""
+        slider's range and step, the box's label and help text, and both values."""
         spec = self.spec
         self.unit = unit
         if si_value is None:
@@ -136,10 +136,9 @@ class ParamControl:
                 tip += (
                     " The slider is logarithmic; type an exact value (0 too, where allowed) here."
                 )
-            self.input.param.update(
-                label=f"{spec.symbol} [{unit.label}]" if unit.label else spec.symbol,
-                description=tip,
-            )
+            #: the box's help text (shown by :class:`app.page.help.PageHelp`)
+            self.help_text = tip
+            self.input.label = f"{spec.symbol} [{unit.label}]" if unit.label else spec.symbol
         finally:
             self._silent = False
         self.set_si(si_value)

@@ -90,8 +90,6 @@ class Downloads(pn.viewable.Viewer):
             width=310,
             css_classes=["download-report"],
             embed=False,
-            description="One self-contained HTML file of this design: the plots, the results "
-            "table, the parameters and the model options; opens offline.",
         )
 
     def __panel__(self):
@@ -105,6 +103,15 @@ class Downloads(pn.viewable.Viewer):
                 width=460,
             )
         return self._layout
+
+    #: the report's help text (:class:`app.page.help.PageHelp`)
+    HELP_TEXTS = {
+        "download-report": (
+            "Report",
+            "One self-contained HTML file of this design: the plots, the results table, the "
+            "parameters and the model options; opens offline.",
+        )
+    }
 
     def set_units(self) -> None:
         """The heading says the CSV files' units (those shown)."""

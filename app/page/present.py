@@ -127,6 +127,10 @@ sidebar.css_classes = [...cls, shown ? 'sidebar-closed' : 'sidebar-open'];
 """
 
 
+#: the help text of the button :func:`collapsible` makes (:class:`app.page.help.PageHelp`)
+TOGGLE_HELP = {"sidebar-toggle": ("Controls", "Show or hide the design controls.")}
+
+
 def collapsible(sidebar: pn.viewable.Viewable, closed: bool = False) -> pn.widgets.Button:
     """A "☰ Controls" button that hides and shows ``sidebar`` in the browser.
 
@@ -141,7 +145,6 @@ def collapsible(sidebar: pn.viewable.Viewable, closed: bool = False) -> pn.widge
         width=110,
         margin=(8, 10),
         css_classes=["sidebar-toggle"],
-        description="Show or hide the design controls",
     )
     button.js_on_click(args={"sidebar": sidebar}, code=_TOGGLE_JS)
     _forget_when_closed(button)

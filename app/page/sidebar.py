@@ -37,18 +37,21 @@ class Sidebar(pn.viewable.Viewer):
         self._specs = parameter_specs()
         w = SIDEBAR_WIDTH - 20
         self.preset_select = pn.widgets.Select.from_param(
-            st.param.preset, width=w, css_classes=["preset-select"]
+            st.param.preset, width=w, css_classes=["preset-select"], description=None
         )
         self.reset_button = pn.widgets.Button(
             label="Reset to preset",
             color="default",
             width=w // 2 - 5,
             css_classes=["reset-button"],
-            description="Back to the selected preset, θ_L = 10°, converged series.",
         )
         self.reset_button.on_click(lambda event: st.reset())
         self.units_select = pn.widgets.RadioButtonGroup.from_param(
-            st.param.units, width=w, css_classes=["units-select"], color="default"
+            st.param.units,
+            width=w,
+            css_classes=["units-select"],
+            color="default",
+            description=None,
         )
         self.controls = {
             spec.name: ParamControl(spec, st, unit=spec_unit(spec, st.units), width=w)
@@ -67,7 +70,11 @@ class Sidebar(pn.viewable.Viewer):
         self.prescribed_controls = {"theta_L": self.theta_control}
         self._prescribed_box = pn.Column(self.theta_control.panel, margin=0)
         self.prescribe_select = pn.widgets.RadioButtonGroup.from_param(
-            st.param.prescribe, width=w, css_classes=["prescribe-select"], color="default"
+            st.param.prescribe,
+            width=w,
+            css_classes=["prescribe-select"],
+            color="default",
+            description=None,
         )
         self.reach_note = pn.pane.HTML(
             "", width=w, margin=(0, 5), css_classes=["reach-note"], visible=False
@@ -75,21 +82,22 @@ class Sidebar(pn.viewable.Viewer):
         self.show_prescribed()
         self.player = ThetaPlayer(st, width=w)
         self.mag_select = pn.widgets.Select.from_param(
-            st.param.mag, width=w, css_classes=["mag-select"]
+            st.param.mag, width=w, css_classes=["mag-select"], description=None
         )
-        self.m_select = pn.widgets.Select.from_param(st.param.m, width=w, css_classes=["m-select"])
+        self.m_select = pn.widgets.Select.from_param(
+            st.param.m, width=w, css_classes=["m-select"], description=None
+        )
         self.corrected_box = pn.widgets.Checkbox.from_param(
             st.param.corrected, css_classes=["corrected-box"]
         )
         self.law_select = pn.widgets.Select.from_param(
-            st.param.sidewall_law, width=w, css_classes=["law-select"]
+            st.param.sidewall_law, width=w, css_classes=["law-select"], description=None
         )
         self.pin_button = pn.widgets.Button(
             label="Pin this design",
             color="primary",
             width=w // 2 - 5,
             css_classes=["pin-button"],
-            description=f"Keep the current design's curves for comparison (up to {MAX_PINS}).",
         )
 
     def __panel__(self):
@@ -137,6 +145,33 @@ class Sidebar(pn.viewable.Viewer):
             f"slider-{ctl.spec.name}": f"{ctl.spec.label} ({ctl.spec.symbol})"
             for ctl in (*self.controls.values(), self.theta_control)
         }
+
+    def help_texts(self) -> dict[str, tuple[str, str]]:
+        """The sidebar's help texts (:class:`app.page.help.PageHelp`): the number boxes' (in
+        the units shown), the buttons' and the choices' (their parameters' docs)."""
+        st = self.state.param
+        texts = {
+            f"input-{ctl.spec.name}": (f"{ctl.spec.label} ({ctl.spec.symbol})", ctl.help_text)
+            for ctl in (*self.controls.values(), *self.prescribed_controls.values())
+        }
+        texts["reset-button"] = (
+            "Reset to preset",
+            "Back to the selected preset, θ_L = 10°, converged series.",
+        )
+        texts["pin-button"] = (
+            "Pin this design",
+            f"Keep the current design's curves for comparison (up to {MAX_PINS}).",
+        )
+        for key, name in (
+            ("preset-select", "preset"),
+            ("units-select", "units"),
+            ("prescribe-select", "prescribe"),
+            ("m-select", "m"),
+            ("law-select", "sidewall_law"),
+            ("mag-select", "mag"),
+        ):
+            texts[key] = (st[name].label, st[name].doc)
+        return texts
 
     def show_prescribed(self) -> None:
         """Show the control of the prescribed input (made when first chosen), hide the others."""

@@ -154,8 +154,6 @@ class FECheck(pn.viewable.Viewer):
             value="membrane",
             width=230,
             css_classes=["fe-sidewall-law"],
-            description="Membrane: the inflated inextensible sidewall of thesis 2.1 (its pull "
-            "follows from P, L and W; needs P > 0). Springs: F_p, K_r^T, K_r^C as entered.",
         )
         self.units = source.units
         # the boxes hold L and W in SI; they show them in the page's units (the names stay)
@@ -185,8 +183,6 @@ class FECheck(pn.viewable.Viewer):
             color="primary",
             width=200,
             css_classes=["fe-check-button"],
-            description="Compute the geometrically nonlinear finite-element load curve of "
-            "this design (docs/fe.md) and overlay it on the load curves.",
         )
         self.button.on_click(self.start)
         self.cancel_button = pn.widgets.Button(
@@ -234,6 +230,20 @@ class FECheck(pn.viewable.Viewer):
             W=float("nan") if W is None else float(W),
             count=int(self.count.value),
         )
+
+    #: the help texts of the law's choice and the button (:class:`app.page.help.PageHelp`)
+    HELP_TEXTS = {
+        "fe-sidewall-law": (
+            "FE sidewall law",
+            "Membrane: the inflated inextensible sidewall of thesis 2.1 (its pull follows from "
+            "P, L and W; needs P > 0). Springs: F_p, K_r^T, K_r^C as entered.",
+        ),
+        "fe-check-button": (
+            "Check with nonlinear FE",
+            "Compute the geometrically nonlinear finite-element load curve of this design "
+            "(docs/fe.md) and overlay it on the load curves.",
+        ),
+    }
 
     def set_units(self, units: str) -> None:
         """The boxes and the result shown in ``units`` (the curve itself: the Plots)."""

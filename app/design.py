@@ -195,7 +195,17 @@ class DesignSource(Protocol):
     """What a tab needs of the sidebar (:class:`app.state.DesignState` provides it)."""
 
     def current_design(self) -> Design:
-        """The design the sidebar describes; ``ValueError`` naming a bad input."""
+        """The design the sidebar describes; ``ValueError`` naming a bad input. May solve
+        (for θ_L, under a prescribed load or deflection): not on the event loop."""
+        ...
+
+    def current_params(self) -> TireParams:
+        """The sidebar's model inputs, no solve; ``ValueError`` naming a bad input."""
+        ...
+
+    def design_request(self) -> DesignRequest:
+        """What the sidebar asks for, no solve (:meth:`DesignRequest.design` solves);
+        ``ValueError`` naming a bad input or a θ_L out of range."""
         ...
 
     def apply_params(self, params: TireParams) -> None:

@@ -218,10 +218,15 @@ class DesignState(ModelInputs):
         """:attr:`m` as the solver takes it (None: converged)."""
         return None if self.m == CONVERGED else int(self.m)
 
+    def current_params(self) -> TireParams:
+        """The ten model inputs as :class:`~tire2d_core.TireParams` (cheap: no solve); raises
+        ValueError naming a bad input."""
+        return TireParams(**self.si_values())
+
     def design_request(self) -> DesignRequest:
         """What the state asks for, before any solve (cheap); raises ValueError naming a bad
         input or a θ_L out of range."""
-        params = TireParams(**self.si_values())
+        params = self.current_params()
         if self.prescribe != "theta_L":
             value = getattr(self, self.prescribe)
         else:
@@ -238,7 +243,9 @@ class DesignState(ModelInputs):
 
     def current_design(self) -> Design:
         """The design the state describes; raises ValueError naming a bad input (or a load or
-        deflection out of reach, naming the reachable range)."""
+        deflection out of reach, naming the reachable range). Under a prescribed load or
+        deflection this solves for θ_L (seconds for some designs): a page's callbacks use
+        :meth:`current_params` or :meth:`design_request` and solve in a worker (issue 22)."""
         design = self.design_request().design()
         assert design is not None
         return design

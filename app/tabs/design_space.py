@@ -141,7 +141,7 @@ class DesignSpace(pn.viewable.Viewer):
         self._settings: Any = None
         self._name = ""
         self._notes: list[str] = []
-        self._design: Any = None
+        self._params: TireParams | None = None  # of the sidebar's last valid design
         self._stale = False
         self._carried: list[str] = []
         #: computes the current design's point off the event loop (a load curve)
@@ -152,9 +152,9 @@ class DesignSpace(pn.viewable.Viewer):
         if source is not None:
             source.on_units(self.set_units)
             try:
-                self._design = source.current_design()
+                self._params = source.current_params()  # the marker needs no solve
             except ValueError:
-                self._design = None
+                self._params = None
             source.on_design(self._on_design)
 
     # ------------------------------------------------------------------------------ widgets
@@ -518,7 +518,7 @@ class DesignSpace(pn.viewable.Viewer):
     # ------------------------------------------------------------------------------ marker
     def _on_design(self, design: Design) -> None:
         """The sidebar's design changed (and solved): move the marker, now if shown."""
-        self._design = design
+        self._params = design.params
         if self._data is None:
             return
         if not self.shown:
@@ -544,9 +544,9 @@ class DesignSpace(pn.viewable.Viewer):
     def _update_marker(self) -> str:
         """Put the current design's point on the plot; return a note if it cannot be."""
         self.current.data = {"x": [], "y": []}
-        if self._design is None:
+        params = self._params
+        if params is None:
             return "" if self.source is None else "current design not marked: it is invalid"
-        params = self._design.params
         values: dict[str, float] = {}
         coords = []
         for name, log10 in (

@@ -210,7 +210,7 @@ class FECheck(pn.viewable.Viewer):
             "", width=1000, visible=False, css_classes=["fe-why"], margin=(0, 5, 5, 5)
         )
         try:
-            self._default_law(source.current_design().params)
+            self._default_law(source.current_params())  # no solve
         except ValueError:
             pass
         self._sync_fields()
@@ -281,7 +281,7 @@ class FECheck(pn.viewable.Viewer):
         if self.running:
             return
         try:
-            params = self.source.current_design().params
+            params = self.source.current_params()
             choice = self.choice()
             choice.check(params, self.units)
         except ValueError as e:

@@ -671,7 +671,7 @@ class FitTab(pn.viewable.Viewer):
         """fit() keyword arguments from the widgets and the sidebar; ValueError if bad."""
         if self.data is None:
             raise InputError("no data: upload a CSV or use the example data first")
-        design = self.source.current_design()
+        design = self.source.design_request()  # the inputs and options: no solve
         linear = self.k_linear.value
         free = [
             n
@@ -779,7 +779,7 @@ class FitTab(pn.viewable.Viewer):
         self.warnings.visible = bool(lines)
         opts = self._apply_options(r)
         try:
-            sidebar_P = self.source.current_design().params.P
+            sidebar_P = self.source.current_params().P
         except ValueError:
             sidebar_P = r.params.P
         nearest = min(opts.values(), key=lambda P: abs(P - sidebar_P))

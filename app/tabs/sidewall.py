@@ -100,7 +100,7 @@ class SidewallTab(pn.viewable.Viewer):
         self.units = source.units
         self.figs = SidewallFigures(self.units)
         try:
-            P = source.current_design().params.P
+            P = source.current_params().P  # no solve: the tab opens at once
         except ValueError:
             P = 2e5
         self._sidebar_P = P
@@ -294,10 +294,10 @@ class SidewallTab(pn.viewable.Viewer):
         if s is None:
             return
         try:
-            base = self.source.current_design().params
+            base = self.source.current_params()
         except ValueError as e:
             self._show_error(
-                f"The sidebar's design is invalid, nothing applied: {error_text(e, self.units)}"
+                f"The sidebar's inputs are invalid, nothing applied: {error_text(e, self.units)}"
             )
             return
         values = {"P": s.P, "K_rT": s.K_rT, "K_rC": s.K_rC, "F_p": s.F_p}

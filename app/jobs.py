@@ -33,11 +33,14 @@ from panel.io.state import set_curdoc
 
 from tire2d_core.errors import Cancelled, ConvergenceError
 
-__all__ = ["Job", "JobContext", "Outcome", "Cancelled", "EXPECTED_ERRORS"]
+__all__ = ["Job", "JobContext", "Outcome", "Cancelled", "EXPECTED_ERRORS", "COMPUTING"]
 
 log = logging.getLogger(__name__)
 
 T = TypeVar("T")
+
+#: what a page says (as text) while a job computes what it will show
+COMPUTING = "computing…"
 
 #: Errors a study reports as a message; anything else is logged with its traceback too.
 EXPECTED_ERRORS: tuple[type[BaseException], ...] = (Cancelled, ValueError, ConvergenceError)

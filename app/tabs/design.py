@@ -30,7 +30,7 @@ from ..design import (
     diff_text,
     reachable_range,
 )
-from ..jobs import Job, Outcome
+from ..jobs import COMPUTING, Job, Outcome
 from ..page.downloads import Downloads
 from ..page.present import PRESENT, projector_grid
 from ..page.sidebar import Sidebar
@@ -70,7 +70,7 @@ SLOW_S = 0.5
 #: the status says COMPUTING_TEXT when a worker has not answered within this [s]
 COMPUTING_DELAY_S = 0.25
 #: the status line while a design is computed off the event loop
-COMPUTING_TEXT = "computing… (this design takes a while; the page stays live meanwhile)"
+COMPUTING_TEXT = f"{COMPUTING} (this design takes a while; the page stays live meanwhile)"
 
 
 @dataclass(frozen=True)

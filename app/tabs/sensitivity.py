@@ -3,9 +3,11 @@
 One input varied over levels (the curve families of Figs. 4.1–4.13) and a tornado chart of
 the normalized sensitivities ∂ln F/∂ln p of the seven stiffnesses, P, R and b. The study
 follows the sidebar: when the design changes it is recomputed (in a worker thread in a
-server session, so the sidebar stays responsive), but only while the tab is shown; otherwise
-on the next visit. Its numbers, axes and messages are in the sidebar's units (SI or US,
-:mod:`app.units`); switching them redraws what is shown and computes nothing.
+server session, so the sidebar stays responsive, the tab saying "computing…"; the θ_L of a
+prescribed load or deflection is solved for there too, never on the event loop), but only
+while the tab is shown; otherwise on the next visit. Its numbers, axes and messages are in
+the sidebar's units (SI or US, :mod:`app.units`); switching them redraws what is shown and
+computes nothing.
 """
 
 from __future__ import annotations
@@ -27,8 +29,8 @@ from tire2d_core.studies.sensitivity import (
     parameter_sweep,
 )
 
-from ..design import Design, DesignSource, cached_solve
-from ..jobs import Job, JobContext, Outcome
+from ..design import Design, DesignRequest, DesignSource, cached_solve
+from ..jobs import COMPUTING, Job, JobContext, Outcome
 from ..page.controls import UnitInput
 from ..plots.sensitivity import SweepFigures, TornadoFigure
 from ..text import message_box
@@ -128,6 +130,13 @@ class SensitivityTab(pn.viewable.Viewer):
         self.spinner = pn.indicators.LoadingSpinner(
             value=False, size=28, margin=(22, 10), visible=False, css_classes=["sens-busy"]
         )
+        self.busy_text = pn.pane.HTML(
+            f"<span style='color:#444'>{COMPUTING} the curve families and the tornado (the "
+            "page stays live meanwhile)</span>",
+            visible=False,
+            margin=(28, 5),
+            css_classes=["sens-busy-text"],
+        )
         self.status = message_box("sens-status")
         self.caption = pn.pane.HTML("", width=1060, margin=(0, 10), css_classes=["sens-caption"])
 
@@ -150,6 +159,7 @@ class SensitivityTab(pn.viewable.Viewer):
                 self.n_input,
                 self.d_input,
                 self.spinner,
+                self.busy_text,
                 margin=(0, 5),
             ),
             self.status,
@@ -201,8 +211,8 @@ class SensitivityTab(pn.viewable.Viewer):
         self.request()
 
     # ------------------------------------------------------------------------------ work
-    def _inputs(self) -> tuple[Any, np.ndarray, float | None]:
-        design = self.source.current_design()
+    def _inputs(self) -> tuple[DesignRequest, np.ndarray, float | None]:
+        request = self.source.design_request()  # no solve: the worker solves (issue 22)
         levels = study_levels(self.lo_input.value, self.hi_input.value, self.n_input.value)
         d = self.d_box.si_value
         if d is not None and (not math.isfinite(d) or d <= 0.0):
@@ -211,30 +221,38 @@ class SensitivityTab(pn.viewable.Viewer):
                 f"Deflection D for the tornado = {self.d_box.display_value} {u} is not "
                 f"allowed; give D > 0 {u}, or leave it empty for the sidebar design's D"
             )
-        return design, levels, d
+        return request, levels, d
 
     def request(self) -> None:
         """Recompute for the current inputs unless they are already shown."""
         try:
-            design, levels, d = self._inputs()
+            design_request, levels, d = self._inputs()
         except ValueError as e:
             self._show_error(error_text(e, self.units))
             return
         name = self.name_select.value
-        key = (design, name, tuple(levels), d)
+        key = (design_request, name, tuple(levels), d)
         if key == self._shown_key and not self.job.running:
             return
         if key == self._pending_key and self.job.running:
             return  # the run in flight computes exactly this: restarting it would only delay it
         self._pending_key = key
-        self.spinner.value = self.spinner.visible = True
-        self.job.start(partial(self._compute, design, name, levels, d), partial(self._apply, key))
+        self._busy(True)
+        self.job.start(
+            partial(self._compute, design_request, name, levels, d), partial(self._apply, key)
+        )
+
+    def _busy(self, busy: bool) -> None:
+        self.spinner.value = self.spinner.visible = self.busy_text.visible = busy
 
     @staticmethod
     def _compute(
-        design: Design, name: str, levels: np.ndarray, d: float | None, ctx: JobContext
-    ) -> tuple[Any, Any, float]:
-        """(sweep, sensitivities, D [m]); ValueError naming a bad input."""
+        request: DesignRequest, name: str, levels: np.ndarray, d: float | None, ctx: JobContext
+    ) -> tuple[Any, Any, float, Design]:
+        """(sweep, sensitivities, D [m], the base design); ValueError naming a bad input
+        (or a prescribed load or deflection out of reach)."""
+        design = request.design()
+        assert design is not None
         opts = {"m": design.m, "corrected": design.corrected, "sidewall_law": design.sidewall_law}
         if d is None:
             d = cached_solve(
@@ -263,11 +281,11 @@ class SensitivityTab(pn.viewable.Viewer):
                 )
         sweep = parameter_sweep(design.params, name, levels, **opts)
         sens = normalized_sensitivities(design.params, d, **opts)
-        return sweep, sens, d
+        return sweep, sens, d, design
 
     def _apply(self, key: tuple, outcome: Outcome) -> None:
         with pn.io.hold():
-            self.spinner.value = self.spinner.visible = False
+            self._busy(False)
             e = outcome.error
             if isinstance(e, (ValueError, ConvergenceError)):
                 kind = (
@@ -280,9 +298,9 @@ class SensitivityTab(pn.viewable.Viewer):
                     f"Unexpected error in the sensitivity study ({type(e).__name__}: {e})"
                 )
                 return
-            sweep, sens, d = outcome.value
+            sweep, sens, d, design = outcome.value
             self.sweep_figs.update(sweep)
-            self._show_study(key[0], sens, d)
+            self._show_study(design, sens, d)
             self.status.visible = False
             self._shown_key = key
             self.compute_count += 1
@@ -298,6 +316,6 @@ class SensitivityTab(pn.viewable.Viewer):
         )
 
     def _show_error(self, text: str) -> None:
-        self.spinner.value = self.spinner.visible = False
+        self._busy(False)
         self.status.object = text + " — the plots still show the last valid study."
         self.status.visible = True

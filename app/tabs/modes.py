@@ -35,8 +35,8 @@ from tire2d_core.dynamics.rolling import Campbell, campbell
 from tire2d_core.errors import ConvergenceError
 from tire2d_core.model.params import RHO_A_SPEC, RHO_I_SPEC, TireParams
 
-from ..design import Design
-from ..jobs import Cancelled, Job, JobContext, Outcome
+from ..design import Design, DesignRequest
+from ..jobs import COMPUTING, Cancelled, Job, JobContext, Outcome
 from ..page.controls import ParamControl
 from ..page.url import push_url
 from ..plots.modes import (
@@ -376,16 +376,18 @@ class ModesTab(pn.viewable.Viewer):
     def request(self, force_loaded: bool = False, free_only: bool = False) -> None:
         """Recompute what the current inputs change: the free modes now, the Campbell
         diagram and the loaded modes in their jobs (while shown). ``free_only``: the free
-        modes of the sidebar's inputs, without solving its design (θ_L)."""
+        modes of the sidebar's inputs, without solving its design (θ_L). Nothing here solves
+        on the event loop: the θ_L of a prescribed load or deflection is found in the loaded
+        modes' worker (issue 22)."""
         if not self.shown:
             return
         try:
             if free_only:
-                params = TireParams(**self.state.si_values())
-                design = None
+                params = self.state.current_params()
+                wanted = None
             else:
-                design = self.state.current_design()
-                params = design.params
+                wanted = self.state.design_request()
+                params = wanted.params
             mass = mass_inputs(self.state.rho_A, self.state.rho_I, self.units)
         except ValueError as e:
             self._show_error(f"Invalid input: {error_text(e, self.units)}")
@@ -413,13 +415,13 @@ class ModesTab(pn.viewable.Viewer):
                 self.free, self._free_key = fm, free_key
                 self.figs.update_free(fm)
                 self.compute_count += 1
-            if design is None:  # the rest once the design is solved
+            if wanted is None:  # the rest once the design is asked for
                 if self.loaded is not None and self.loaded.params != params:
                     self._set_loaded(None)
                 self._options()
                 self._table()
                 return
-            loaded_key = (design.params, mass, design.theta_L_deg, sidewall, self.slip_check.value)
+            loaded_key = (params, mass, _where(wanted), sidewall, self.slip_check.value)
             if not self.loaded_check.value:
                 self._settling.pop("loaded", None)
                 self.loaded_job.drop()
@@ -430,11 +432,9 @@ class ModesTab(pn.viewable.Viewer):
                 self.loaded_job.drop()  # stop the run for older inputs now
                 self._set_loaded(None)
                 self._loaded_key = loaded_key
-                self._loaded_busy(
-                    True, f"loaded modes at θ_L = {design.theta_L_deg:.4g}°: computing…"
-                )
+                self._loaded_busy(True, f"loaded modes at {self._where_text(wanted)}: {COMPUTING}")
                 self._after_settling(
-                    "loaded", partial(self._start_loaded, loaded_key, design, mass, sidewall)
+                    "loaded", partial(self._start_loaded, loaded_key, wanted, mass, sidewall)
                 )
             self._options()
             self._table()
@@ -444,7 +444,7 @@ class ModesTab(pn.viewable.Viewer):
                 self._campbell_key = campbell_key
                 start = partial(
                     self.campbell_job.start,
-                    partial(_campbell, design, mass, n_max, sidewall, self.hoop_select.value),
+                    partial(_campbell, params, mass, n_max, sidewall, self.hoop_select.value),
                     partial(self._campbell_done, campbell_key),
                 )
                 self._after_settling("campbell", start)
@@ -468,11 +468,21 @@ class ModesTab(pn.viewable.Viewer):
 
         doc.add_timeout_callback(fire, int(SETTLE_S * 1e3))
 
-    def _start_loaded(self, key: tuple, design: Design, mass: BeltMass, sidewall: str) -> None:
+    def _where_text(self, request: DesignRequest) -> str:
+        """Where the loaded tire is, as the sidebar prescribes it (θ_L, D or F)."""
+        if request.prescribe == "theta_L":
+            return f"θ_L = {request.value:.4g}°"
+        if request.prescribe == "load":
+            return f"F = {unit('N', self.units).text(request.value, 3)}"
+        return f"D = {unit('m', self.units).text(request.value, 3)}"
+
+    def _start_loaded(
+        self, key: tuple, wanted: DesignRequest, mass: BeltMass, sidewall: str
+    ) -> None:
         if key != self._loaded_key:  # the inputs changed again, or the box was unticked
             return
         self.loaded_job.start(
-            partial(_loaded, design, mass, sidewall, self.slip_check.value, self._progress),
+            partial(_loaded, wanted, mass, sidewall, self.slip_check.value, self._progress),
             partial(self._loaded_done, key),
         )
 
@@ -627,22 +637,30 @@ class ModesTab(pn.viewable.Viewer):
         )
 
 
+def _where(request: DesignRequest) -> tuple:
+    """What the loaded tire's θ_L depends on: θ_L itself, or the prescribed load or
+    deflection with the model options that the root find uses."""
+    if request.prescribe == "theta_L":
+        return (request.value,)
+    return (request.prescribe, request.value, *request.curve_key[1:])
+
+
 def _campbell(
-    design: Design, mass: BeltMass, n_max: int, sidewall: str, hoop: float, ctx: JobContext
+    params: TireParams, mass: BeltMass, n_max: int, sidewall: str, hoop: float, ctx: JobContext
 ) -> Campbell:
-    return campbell(
-        design.params, mass.rho_A, mass.rho_I, n_max=n_max, sidewall=sidewall, hoop_share=hoop
-    )
+    return campbell(params, mass.rho_A, mass.rho_I, n_max=n_max, sidewall=sidewall, hoop_share=hoop)
 
 
 def _loaded(
-    design: Design,
+    request: DesignRequest,
     mass: BeltMass,
     sidewall: str,
     slip: bool,
     on_progress: Callable[[int, int], None],
     ctx: JobContext,
 ) -> LoadedModes:
+    design = request.design()  # the θ_L root find of a prescribed load or deflection, here
+    assert design is not None
     return loaded_modes(
         design.params,
         mass.rho_A,

@@ -134,7 +134,8 @@ class SensitivityTab(pn.viewable.Viewer):
             f"<span style='color:#444'>{COMPUTING} the curve families and the tornado (the "
             "page stays live meanwhile)</span>",
             visible=False,
-            margin=(28, 5),
+            width=1060,
+            margin=(0, 10),
             css_classes=["sens-busy-text"],
         )
         self.status = message_box("sens-status")
@@ -159,9 +160,9 @@ class SensitivityTab(pn.viewable.Viewer):
                 self.n_input,
                 self.d_input,
                 self.spinner,
-                self.busy_text,
                 margin=(0, 5),
             ),
+            self.busy_text,
             self.status,
             self.caption,
             pn.Row(*(pn.pane.Bokeh(f, margin=(5, 10)) for f in self.sweep_figs.figs)),

@@ -4,8 +4,10 @@ server never waits on one session (issue 22).
 ``python -m tests.support.slow_server PORT`` serves the dashboard on 127.0.0.1:PORT; a
 solve of a design with ``GA ==`` :data:`SLOW_GA` first spends :data:`SLOW_S` seconds busy
 in Python (holding the GIL between the interpreter's switches, as the real solver's Python
-parts do), then solves as usual. Every other design is solved as usual. Test support, not
-part of the product.
+parts do), then solves as usual; the θ_L root find of a prescribed load or deflection
+(:func:`~tire2d_core.model.solver.theta_L_for`) of a design with ``GA ==``
+:data:`SLOW_ROOT_GA` does the same (the solves of that design are as usual). Every other
+design is solved as usual. Test support, not part of the product.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ import time
 
 #: the shear stiffness GA [N] that makes a solve slow (inside the slider's range)
 SLOW_GA = 1234.5
+#: the shear stiffness GA [N] that makes the root find for a prescribed load slow
+SLOW_ROOT_GA = 1234.25
 #: how long such a solve spends before solving [s]
 SLOW_S = 20.0
 
@@ -26,17 +30,24 @@ def _busy(seconds: float) -> None:
 
 
 def install() -> None:
-    """Make :func:`tire2d_core.model.solver.solve` slow for GA == SLOW_GA."""
+    """Make :func:`tire2d_core.model.solver.solve` slow for GA == SLOW_GA and
+    :func:`~tire2d_core.model.solver.theta_L_for` slow for GA == SLOW_ROOT_GA."""
     from tire2d_core.model import solver
 
-    solve = solver.solve
+    solve, theta_L_for = solver.solve, solver.theta_L_for
 
     def slow_solve(params, *args, **kwargs):
         if params.GA == SLOW_GA:
             _busy(SLOW_S)
         return solve(params, *args, **kwargs)
 
+    def slow_theta_L_for(params, *args, **kwargs):
+        if params.GA == SLOW_ROOT_GA:
+            _busy(SLOW_S)
+        return theta_L_for(params, *args, **kwargs)
+
     solver.solve = slow_solve
+    solver.theta_L_for = slow_theta_L_for
 
 
 def main(argv: list[str]) -> int:

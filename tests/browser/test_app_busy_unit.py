@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import pytest
 
-from app.dashboard import Dashboard
+from app.dashboard import STUDY_TABS, Dashboard
 from app.design import Memo, cached_curve, cached_solve, prescribed_theta_L
+from app.state import DesignState
 from app.tabs.design import compute, is_memoized
+from app.tabs.fe_check import FECheck
 from tire2d_core import preset, solve
 from tire2d_core.model.solver import theta_L_for
 
@@ -87,3 +89,43 @@ def test_wait_returns_at_once_outside_a_server_session():
     assert not d.design.computing
     result = d.design.wait(timeout=0.0)
     assert result is d.design.last_result and result[0].params.EI == 12.5
+
+
+def test_no_tab_callback_solves_the_sidebars_design(monkeypatch):
+    """Under a prescribed load :meth:`DesignState.current_design` runs the θ_L root find,
+    which in a server session would hold the event loop (seconds for some designs). The study
+    tabs and the FE check read the inputs (``current_params``, ``design_request``) and find
+    θ_L in their jobs: made to fail here, every tab still opens, follows the sidebar and shows
+    the core's result for the prescribed load."""
+    d = Dashboard(query={"prescribe": "load", "load": "3000"})
+    d.__panel__()
+
+    def on_the_loop(self):
+        raise AssertionError("current_design() called from a page's callback")
+
+    monkeypatch.setattr(DesignState, "current_design", on_the_loop)
+    FECheck(d.state, d.plots)  # built with the page
+    for title in STUDY_TABS:
+        d.tabs.active = d.tab_index(title)
+    d.tabs.active = d.tab_index("Sensitivity")
+    d.state.P = 2.75e5  # the Design tab draws it (inline here); the tab shown follows
+    p = preset("thesis-2bar").replace(P=2.75e5)
+    theta = theta_L_for(p, load=3000.0)
+    assert d.design.last_result[0].theta_L_deg == theta
+    sens = d.tab("Sensitivity")
+    assert not sens.status.visible, sens.status.object
+    assert sens._shown[0].theta_L_deg == theta  # the study's base design
+    assert sens._shown[2] == solve(p, theta).deflection  # the tornado at its D
+    d.tabs.active = d.tab_index("Sidewall")
+    assert d.tab("Sidewall").summary.P == 2.75e5  # follows the sidebar's P
+    d.tabs.active = d.tab_index("Modes")
+    modes = d.tab("Modes")
+    assert not modes.status.visible, modes.status.object
+    assert modes.loaded is not None and modes.loaded.params == p
+    d.tabs.active = d.tab_index("Design space")
+    assert d.tab("Design space")._params == p
+    fit_tab = d.tab("Fit to data")
+    fit_tab.use_example()
+    fit_tab.run()
+    assert not fit_tab.status.visible, fit_tab.status.object
+    assert fit_tab.result is not None and fit_tab.apply_select.value == 3e5  # nearest 2.75 bar

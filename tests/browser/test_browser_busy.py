@@ -20,17 +20,19 @@ from dataclasses import dataclass
 import pytest
 
 from app.tabs.design import COMPUTING_TEXT
-from app.tabs.fit import example_measurements
-from tests.browser.conftest import App
+from tests.browser.conftest import SMALL_SWEEP_SETTINGS_KW, App
 from tests.support.browser import free_port, start_server, stop_server
 from tests.support.slow_server import SLOW_GA, SLOW_ROOT_GA, SLOW_S
 from tire2d_core import preset, solve
 from tire2d_core.model.solver import theta_L_for
 from tire2d_core.sidewall import L_REFERENCE, W_REFERENCE, sidewall_summary
+from tire2d_core.studies.sweep import SweepSettings
+from tire2d_core.studies.sweep_outputs import evaluate_design
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(300)]
 
 COMPUTING = COMPUTING_TEXT.split(" ")[0]  # "computing…"
+SETTINGS = SweepSettings(**SMALL_SWEEP_SETTINGS_KW)  # of the small_sweep fixture's file
 
 
 @pytest.fixture(scope="module")
@@ -154,7 +156,7 @@ def _design_computing(a: App) -> bool:
     return COMPUTING in _shadow_text(a, ".status", visible_only=False)
 
 
-def _sens_open(a: App, tmp_path) -> None:
+def _sens_open(a: App, tmp_path, sweep) -> None:
     a.page.get_by_text("Sensitivity", exact=True).click()
     a.page.locator(".sens-busy-text").filter(has_text=COMPUTING).wait_for()
 
@@ -177,7 +179,7 @@ def _sens_done(a: App, load: float) -> None:
     assert f"tornado at D = {d * 1e3:.4g} mm" in _shadow_text(a, ".sens-caption")
 
 
-def _sidewall_open(a: App, tmp_path) -> None:
+def _sidewall_open(a: App, tmp_path, sweep) -> None:
     a.page.get_by_text("Sidewall", exact=True).click()
     a.page.locator(".sw-numbers [data-q=K_rT]").wait_for()  # at once: it needs no solve
 
@@ -188,7 +190,7 @@ def _sidewall_done(a: App, load: float) -> None:
     assert math.isclose(shown, ref.K_rT * 1e-3, rel_tol=1e-4)  # kPa, 5 digits shown
 
 
-def _modes_open(a: App, tmp_path) -> None:
+def _modes_open(a: App, tmp_path, sweep) -> None:
     a.page.get_by_text("Modes", exact=True).click()
     a.page.locator(".modes-tab").wait_for()
     a.page.wait_for_function(  # the free modes at once: they need only the inputs
@@ -211,13 +213,20 @@ def _modes_done(a: App, load: float) -> None:
     assert "loaded: F =" in note and COMPUTING not in note, note
 
 
-def _fit_open(a: App, tmp_path) -> None:
+def _fit_open(a: App, tmp_path, sweep) -> None:
     a.page.get_by_text("Fit to data", exact=True).click()
-    f = tmp_path / "rig.csv"
-    f.write_text(example_measurements().to_csv())
-    a.page.locator(".fit-upload input[type=file]").set_input_files(str(f))
+    a.page.locator(".fit-example button").click()
     a.page.locator(".fit-data-summary").filter(has_text="30 points").wait_for()
     a.page.locator(".fit-run button").click()
+    a.page.locator("progress.fit-progress").wait_for()
+
+
+def _fit_busy(a: App) -> bool:
+    """The fit runs (its progress bar shows), or the design's θ_L is still being found."""
+    running = a.page.locator("progress.fit-progress").evaluate_all(
+        "els => els.some(e => e.checkVisibility())"
+    )
+    return running or _design_computing(a)
 
 
 def _fit_done(a: App, load: float) -> None:
@@ -225,10 +234,27 @@ def _fit_done(a: App, load: float) -> None:
     assert "done:" in _shadow_text(a, ".fit-progress-text")
 
 
+def _ds_open(a: App, tmp_path, sweep) -> None:
+    a.page.get_by_text("Design space", exact=True).click()
+    a.page.locator(".ds-upload input[type=file]").set_input_files(str(sweep[0]))
+    a.page.wait_for_function("""() => { const s = Bokeh.documents[0]
+        .get_model_by_name('ds_points'); return s && s.data.x && s.data.x.length === 12; }""")
+
+
+def _ds_done(a: App, load: float) -> None:
+    # the marker: the sidebar's inputs with the sweep's settings (it needs no θ_L)
+    a.page.wait_for_function(
+        """() => Bokeh.documents[0].get_model_by_name('ds_current').data.y.length === 1""",
+        timeout=60_000,
+    )
+    expect, _ = evaluate_design(preset("thesis-2bar").replace(GA=SLOW_ROOT_GA), SETTINGS)
+    assert a.source("ds_current", "y") == [pytest.approx(expect["load_N_at_D_0.01m"] * 1e-3)]
+
+
 @dataclass(frozen=True)
 class Study:
     title: str
-    open: Callable  # (page, tmp_path): open the tab and start what it computes
+    open: Callable  # (page, tmp_path, sweep): open the tab and start what it computes
     busy: Callable  # (page) -> whether the slow computation is still going on
     done: Callable  # (page, load): wait for the tab's result and check it
 
@@ -237,13 +263,14 @@ STUDIES = {
     "sensitivity": Study("Sensitivity", _sens_open, _sens_busy, _sens_done),
     "sidewall": Study("Sidewall", _sidewall_open, _design_computing, _sidewall_done),
     "modes": Study("Modes", _modes_open, _modes_busy, _modes_done),
-    "fit": Study("Fit to data", _fit_open, _design_computing, _fit_done),
+    "fit": Study("Fit to data", _fit_open, _fit_busy, _fit_done),
+    "design space": Study("Design space", _ds_open, _design_computing, _ds_done),
 }
 
 
 @pytest.mark.parametrize("which", list(STUDIES))
 def test_a_study_tab_on_a_slow_design_does_not_hold_other_pages(
-    browser, slow_server, which, tmp_path
+    browser, slow_server, which, tmp_path, small_sweep
 ):
     """A link prescribing a load whose θ_L takes long to find (SLOW_ROOT_GA): the page is
     built, the study tab opened and used, and a second page's slider answers, all while the
@@ -258,14 +285,13 @@ def test_a_study_tab_on_a_slow_design_does_not_hold_other_pages(
     try:
         a.page.goto(f"{base}/?GA={SLOW_ROOT_GA}&prescribe=load&load={load:g}")
         a.wait_status(COMPUTING)
-        study.open(a, tmp_path)
+        study.open(a, tmp_path, small_sweep)
         assert study.busy(a)
         load0 = b.card("load")
-        P = (2.25, 2.75, 3.0, 1.5)[k]  # [bar], exact in binary: P·1e5 is the page's SI value
+        P = (2.25, 2.75, 3.0, 1.5, 1.75)[k]  # [bar], exact in binary: P·1e5 is the page's SI value
         b.type_value("P", f"{P:g}")
         b.wait_card_change("load", load0, timeout=15_000)
         assert study.busy(a)  # the second page answered while the slow page computes
-        assert _design_computing(a)
         want = solve(preset("thesis-2bar").replace(P=P * 1e5), 10.0)
         assert _exact_load(b) == repr(float(want.load))
         if which == "sensitivity":

@@ -22,7 +22,7 @@ import pytest
 from app.tabs.design import COMPUTING_TEXT
 from tests.browser.conftest import SMALL_SWEEP_SETTINGS_KW, App
 from tests.support.browser import free_port, start_server, stop_server
-from tests.support.slow_server import SLOW_GA, SLOW_ROOT_GA, SLOW_S
+from tests.support.slow_server import SLOW_GA, SLOW_ROOT_GA, SLOW_ROOT_S, SLOW_S
 from tire2d_core import preset, solve
 from tire2d_core.model.solver import theta_L_for
 from tire2d_core.sidewall import L_REFERENCE, W_REFERENCE, sidewall_summary
@@ -170,7 +170,7 @@ def _sens_done(a: App, load: float) -> None:
         """() => { const l = Array.from(Bokeh.documents[0]
             .get_model_by_name('sens_sweep_source').data.label);
             return l.length === 5 && l.every(x => x.startsWith('GA ×')); }""",
-        timeout=(SLOW_S + 90) * 1e3,
+        timeout=(SLOW_ROOT_S + 90) * 1e3,
     )
     assert not _sens_busy(a)
     # the tornado is at the base design's D: that of the θ_L the prescribed load needs
@@ -207,7 +207,7 @@ def _modes_done(a: App, load: float) -> None:
     a.page.wait_for_function(
         """() => Bokeh.documents[0].get_model_by_name('modes_loaded_symmetric')
             .data.f.length > 0""",
-        timeout=(SLOW_S + 150) * 1e3,
+        timeout=(SLOW_ROOT_S + 150) * 1e3,
     )
     note = _shadow_text(a, ".modes-loaded-note")
     assert "loaded: F =" in note and COMPUTING not in note, note
@@ -299,7 +299,7 @@ def test_a_study_tab_on_a_slow_design_does_not_hold_other_pages(
         study.done(a, load)
         # the Design tab drew the design of the prescribed load too
         a.page.locator(".results-card [data-q=exact_si]").wait_for(
-            state="attached", timeout=(SLOW_S + 60) * 1e3
+            state="attached", timeout=(SLOW_ROOT_S + 60) * 1e3
         )
         q = preset("thesis-2bar").replace(GA=SLOW_ROOT_GA)
         assert _exact_load(a) == repr(float(solve(q, theta_L_for(q, load=load)).load))

@@ -6,7 +6,8 @@ solve of a design with ``GA ==`` :data:`SLOW_GA` first spends :data:`SLOW_S` sec
 in Python (holding the GIL between the interpreter's switches, as the real solver's Python
 parts do), then solves as usual; the θ_L root find of a prescribed load or deflection
 (:func:`~tire2d_core.model.solver.theta_L_for`) of a design with ``GA ==``
-:data:`SLOW_ROOT_GA` does the same (the solves of that design are as usual). Every other
+:data:`SLOW_ROOT_GA` spends :data:`SLOW_ROOT_S` seconds so (the solves of that design are as
+usual). Every other
 design is solved as usual. Test support, not part of the product.
 """
 
@@ -21,6 +22,9 @@ SLOW_GA = 1234.5
 SLOW_ROOT_GA = 1234.25
 #: how long such a solve spends before solving [s]
 SLOW_S = 20.0
+#: how long such a root find spends before finding [s] (longer: a study tab's test opens the
+#: tab and runs the study within it, which on a busy 2-core machine took over 20 s)
+SLOW_ROOT_S = 40.0
 
 
 def _busy(seconds: float) -> None:
@@ -43,7 +47,7 @@ def install() -> None:
 
     def slow_theta_L_for(params, *args, **kwargs):
         if params.GA == SLOW_ROOT_GA:
-            _busy(SLOW_S)
+            _busy(SLOW_ROOT_S)
         return theta_L_for(params, *args, **kwargs)
 
     solver.solve = slow_solve

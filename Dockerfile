@@ -7,6 +7,8 @@
 # Without a registry: bash scripts/container-base makes the base image (README, Container).
 # TIRE2D_NUM_PROCS: server processes sharing the port (0: one per core); several containers
 # behind a proxy with session affinity: docs/deploy.md.
+# TIRE2D_PREBUILD: pages' figures and controls each process builds ahead while idle, for a
+# class opening at once (0: none; about 3 MiB each, docs/deploy.md).
 
 # --- locked: a virtual environment in /opt/venv with exactly the locked packages -----------
 FROM docker.io/library/python:3.11-slim AS locked
@@ -58,7 +60,8 @@ ENV PATH=/opt/tire2d/bin:/opt/venv/bin:$PATH \
     OPENBLAS_NUM_THREADS=1 \
     PYTHONMALLOC=malloc \
     TIRE2D_ALLOW_WEBSOCKET_ORIGIN=localhost:5006,127.0.0.1:5006 \
-    TIRE2D_NUM_PROCS=1
+    TIRE2D_NUM_PROCS=1 \
+    TIRE2D_PREBUILD=30
 
 RUN useradd --create-home --uid 10001 --shell /usr/sbin/nologin tire2d
 COPY --from=deps /opt/venv /opt/venv

@@ -38,7 +38,7 @@ from .tabs.modes import ModesTab
 from .tabs.sensitivity import SensitivityTab
 from .tabs.sidewall import SidewallTab
 
-__all__ = ["Dashboard", "STUDY_TABS"]
+__all__ = ["Dashboard", "Parts", "STUDY_TABS"]
 
 #: the tabs after "Design": studies that start from the design in the sidebar, by title
 STUDY_TABS: dict[str, type] = {
@@ -48,6 +48,20 @@ STUDY_TABS: dict[str, type] = {
     "Sidewall": SidewallTab,
     "Modes": ModesTab,
 }
+
+
+class Parts:
+    """What a page is built from before its URL is read: the state at its defaults, the seven
+    figures with their sources and tools, the sidebar's widgets (most of a session's build,
+    issue 24). Made without a document: nothing here touches the session, so a set can be
+    made while the server is idle (:mod:`app.serve.pool`) and handed to one new page."""
+
+    def __init__(self) -> None:
+        self.state = DesignState()
+        self.plots = Plots()
+        describe_figures(self.plots)
+        self.sidebar = Sidebar(self.state)
+        self.sidebar.__panel__()  # its layout too: the same for every page
 
 
 class Dashboard(pn.viewable.Viewer):
@@ -60,17 +74,21 @@ class Dashboard(pn.viewable.Viewer):
     parts: :attr:`sidebar`, :attr:`design` (the
     Design tab; after each redraw its ``last_result`` holds the design, solution and load
     curve shown), :attr:`downloads`, :attr:`fe_check` and the study tabs (:meth:`tab`).
-    Tabs see only the state, never the dashboard."""
+    Tabs see only the state, never the dashboard.
 
-    def __init__(self, query: dict[str, str] | None = None, **params: Any) -> None:
+    ``parts``: the page's parts that do not depend on the URL, made beforehand
+    (:class:`Parts`, never used by another page); made here when not given."""
+
+    def __init__(
+        self, query: dict[str, str] | None = None, parts: Parts | None = None, **params: Any
+    ) -> None:
         super().__init__(**params)
-        self.state = DesignState()
         doc = pn.state.curdoc
         in_server = doc is not None and doc.session_context is not None
         if in_server:
             use_local_dist(doc)
-        self.plots = Plots()
-        describe_figures(self.plots)
+        parts = Parts() if parts is None else parts
+        self.state, self.plots, self.sidebar = parts.state, parts.plots, parts.sidebar
         query = session_query() if query is None else query
         #: "present" (projector mode, ``?mode=present``) or "" (the normal layout)
         self.mode, mode_notices = mode_from_query(query)
@@ -78,7 +96,7 @@ class Dashboard(pn.viewable.Viewer):
             projector_style(self.plots)
         notices = ["URL: " + n for n in mode_notices] + apply_query(self.state, query)
         self.plots.set_units(self.state.units)
-        self.sidebar = Sidebar(self.state)
+        self.sidebar.follow_state()  # the URL's units and prescribed input
         self.player = self.sidebar.player
         self.player.pace_by(self.plots.point)  # the θ_L marker moves with every frame
         self.downloads = Downloads(

@@ -35,6 +35,7 @@ class Sidebar(pn.viewable.Viewer):
         super().__init__(**params)
         self.state = st = state
         self._specs = parameter_specs()
+        self._units = st.units  # those the controls show
         w = SIDEBAR_WIDTH - 20
         self.preset_select = pn.widgets.Select.from_param(
             st.param.preset, width=w, css_classes=["preset-select"], description=None
@@ -191,8 +192,16 @@ class Sidebar(pn.viewable.Viewer):
             ctl.panel.visible = key == self.state.prescribe
         self.reach_note.visible = self.state.prescribe != "theta_L"
 
+    def follow_state(self) -> None:
+        """Show the state's units and prescribed input, after the state was set elsewhere
+        than by these controls (a page's URL, read after the sidebar was made)."""
+        if self.state.units != self._units:
+            self.set_units(self.state.units)
+        self.show_prescribed()
+
     def set_units(self, units: str) -> None:
         """Every control in ``units`` ("si"/"us"); the values (SI) do not change."""
+        self._units = units
         for spec in self._specs:
             self.controls[spec.name].set_unit(spec_unit(spec, units))
         self.theta_control.set_unit(unit("rad", units))

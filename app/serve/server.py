@@ -28,6 +28,8 @@ from typing import TYPE_CHECKING
 
 from tire2d_core.errors import UsageError
 
+from .pool import DEFAULT_PREBUILD, PREBUILD_ENV, Pool, prebuild_size
+
 if TYPE_CHECKING:
     import asyncio  # imported in the stop itself: `tire2d sidewall` loads this module too
 
@@ -181,7 +183,7 @@ def skip_document_validation() -> bool:
     return not settings.perform_document_validation()
 
 
-def _session():
+def _session(pool: Pool | None = None):
     import time
 
     import panel as pn
@@ -190,12 +192,27 @@ def _session():
     from .memory import release_soon
 
     t0 = time.perf_counter()
-    dash = Dashboard()
+    parts = pool.take() if pool is not None else None
+    dash = Dashboard(parts=parts)
     pn.state.on_session_destroyed(release_soon)
     logging.getLogger("tire2d.app").info(
-        "session built in %.1f ms (process %d)", (time.perf_counter() - t0) * 1e3, os.getpid()
+        "session built in %.1f ms (process %d)%s",
+        (time.perf_counter() - t0) * 1e3,
+        os.getpid(),
+        "" if pool is None else " from a prebuilt set" if parts is not None else ", pool empty",
     )
     return dash
+
+
+def _build_parts():
+    """One :class:`app.dashboard.Parts`, made outside any session's document."""
+    import panel as pn
+
+    from ..dashboard import Parts
+
+    if pn.state.curdoc is not None:  # never on a session's document: the set is for another
+        raise RuntimeError("a prebuilt set must not be made inside a session")
+    return Parts()
 
 
 def serve(
@@ -205,10 +222,12 @@ def serve(
     show: bool = False,
     max_sessions: int | None = None,
     procs: int | None = None,
+    prebuild: int | None = None,
 ) -> int:
     """Serve the dashboard at http://ADDRESS:PORT/ until Ctrl-C or SIGTERM (sessions closed
     first); returns the exit code. ``max_sessions``: the session cap of each process (default:
-    see :func:`session_limit`); ``procs``: server processes (see :func:`num_procs`)."""
+    see :func:`session_limit`); ``procs``: server processes (see :func:`num_procs`);
+    ``prebuild``: pages' parts kept ready in each process (see :mod:`app.serve.pool`)."""
     import panel as pn
 
     limit = session_limit(max_sessions)
@@ -217,6 +236,7 @@ def serve(
     origins = websocket_origins(port, allow_websocket_origin)
     try:
         n_procs = num_procs(procs)
+        n_ready = prebuild_size(prebuild)
     except ValueError as e:
         print(f"tire2d serve: error: {e}", file=sys.stderr, flush=True)
         return 2
@@ -229,12 +249,18 @@ def serve(
         f"(liveness: /liveness; websocket origins: {', '.join(origins)}; "
         f"at most {limit} sessions"
         + (f" per process; {n_procs or 'one per core'} processes" if n_procs != 1 else "")
+        + f"; {n_ready or 'no'} pages prebuilt"
         + ")",
         flush=True,
     )
     try:
+        pool = Pool(n_ready, _build_parts) if n_ready else None
+
+        def session():  # a plain function: Panel calls only those per session (a partial
+            return _session(pool)  # would be shown as a pane)
+
         server = pn.serve(
-            {"/": _session},
+            {"/": session},
             port=port,
             address=address,
             websocket_origin=origins,
@@ -248,6 +274,8 @@ def serve(
             num_procs=n_procs,
         )
         _stop_on_sigterm(server)
+        if pool is not None:  # after the fork of --num-procs: each process fills its own
+            pool.start(server.io_loop)
         server.start()
         server.io_loop.start()  # until Ctrl-C (Panel's SIGINT handler) or SIGTERM
     except KeyboardInterrupt:
@@ -338,6 +366,15 @@ def register(commands: argparse._SubParsersAction) -> None:
         "per core). A page's websocket may land on another process, which then builds the "
         "session again from the page's URL: see docs/deploy.md",
     )
+    p.add_argument(
+        "--prebuild",
+        type=int,
+        default=None,
+        metavar="N",
+        help="pages' figures and controls built ahead while the server is idle, for a class "
+        f"opening at once (default: ${PREBUILD_ENV}, else {DEFAULT_PREBUILD}; 0: none). "
+        "See docs/deploy.md for the memory it takes",
+    )
     p.add_argument("--show", action="store_true", help="open a browser")
     p.set_defaults(run=_run)
 
@@ -353,4 +390,5 @@ def _run(args: argparse.Namespace) -> int:
         show=args.show,
         max_sessions=args.max_sessions,
         procs=args.num_procs,
+        prebuild=args.prebuild,
     )

@@ -1,6 +1,7 @@
 """A classroom: N sessions opened at the same moment on one server, then slider changes.
 
     python benchmarks/classroom.py [--sessions 30] [--browsers 3] [--changes 4] [--tree DIR]
+                                   [--prebuild N]
 
 Starts ``tire2d serve`` (from ``--tree``, default this tree) pinned to one CPU with taskset
 (``--server-cpu``, default 0) and runs every client pinned to another (``--client-cpu``,
@@ -11,7 +12,10 @@ its Bokeh models); ``--browsers`` of them are headless Chromium
 pages. All start at the same moment. Prints:
 
 * the server's session build time (median and max, from its log; the new tree logs it) and
-  the server's CPU time per session while they opened (from /proc: any tree);
+  the server's CPU time per session until every session had opened, and for the whole run
+  with the changes (from /proc: any tree); with a prebuild pool (``--prebuild N``, passed to
+  ``tire2d serve``), how many sessions took a prebuilt set (the pool fills while the server
+  is idle after the warm-up; its refilling after the class is in the whole run's CPU);
 * the time until every session shows results (a light client: the document holds the
   solved design; a browser: the plots hold data);
 * after all have opened, ``--changes`` slider changes (key presses on a slider handle) per
@@ -79,13 +83,18 @@ def _pct(xs: list[float], q: float) -> float:
 class Run:
     """Shared clock and barriers of one classroom run."""
 
-    def __init__(self, url: str, n: int, changes: int) -> None:
+    def __init__(self, url: str, n: int, changes: int, pid: int) -> None:
         self.url = url
         self.changes = changes
         self.start = threading.Event()
         self.t0 = 0.0
-        self.opened = threading.Barrier(n)
+        #: the server's CPU time [s] when every session had opened (before the changes)
+        self.opened_cpu_s = float("nan")
+        self.opened = threading.Barrier(n, action=lambda: self._opened(pid))
         self.finished = threading.Barrier(n)
+
+    def _opened(self, pid: int) -> None:
+        self.opened_cpu_s = cpu_s(pid)
 
 
 def _import_panel_models() -> None:
@@ -201,7 +210,7 @@ def classroom(
 
     # a class opening at once waits for the server longer than tornado's 20 s default
     HTTPRequest._DEFAULTS.update(connect_timeout=600.0, request_timeout=600.0)
-    run = Run(url, sessions, changes)
+    run = Run(url, sessions, changes, pid)
     peak = [rss_kib(pid)]
     sampling = threading.Event()
 
@@ -244,6 +253,7 @@ def classroom(
         "rss_peak": peak[0],
         "rss_after": rss_kib(pid),
         "server_cpu_s": opened_cpu,
+        "open_cpu_s": run.opened_cpu_s - cpu0,
         "wall0": wall0,
     }
 
@@ -257,6 +267,13 @@ def main() -> int:
     ap.add_argument("--server-cpu", type=int, default=0)
     ap.add_argument("--client-cpu", type=int, default=1)
     ap.add_argument("--idle", type=float, default=45.0, help="s after closing, for memory")
+    ap.add_argument(
+        "--prebuild",
+        type=int,
+        default=None,
+        metavar="N",
+        help="the server's --prebuild (pages built ahead; default: the server's own)",
+    )
     ap.add_argument(
         "--no-warmup",
         action="store_true",
@@ -272,6 +289,8 @@ def main() -> int:
     cmd = ["taskset", "-c", str(args.server_cpu), sys.executable, "-P", "-m", "tire2d_core"]
     cmd += ["serve"]
     cmd += ["--port", str(port), "--address", "127.0.0.1"]
+    if args.prebuild is not None:
+        cmd += ["--prebuild", str(args.prebuild)]
     env = {"PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     env.update({k: os.environ[k] for k in ("PYTHONMALLOC",) if k in os.environ})
     proc = start_server(cmd, port, env=env, log_path=log)
@@ -317,6 +336,13 @@ def main() -> int:
         )
     else:
         print("  server session build: not logged by this tree")
+    print(
+        f"  server CPU until every session had opened: {r['open_cpu_s']:.1f} s "
+        f"({r['open_cpu_s'] / args.sessions * 1e3:.0f} ms per session)"
+    )
+    pooled = len(re.findall(r"session built in .* from a prebuilt set", log.read_text()))
+    if "pages prebuilt" in log.read_text():
+        print(f"  sessions from a prebuilt set: {pooled} (the warm-up's included)")
     print(
         f"  server CPU for the whole run: {r['server_cpu_s']:.1f} s "
         f"({r['server_cpu_s'] / args.sessions * 1e3:.0f} ms per session, its changes included)"

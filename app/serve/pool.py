@@ -8,7 +8,8 @@ and never within :data:`PAUSE_S` after a session was opened: a class arriving to
 the server's whole CPU for its pages. A new session takes a ready set (:meth:`Pool.take`) and
 fills in its own design from its URL; when none is ready it builds one itself, as without the
 pool. A set is made outside any document and handed out once, so nothing of one session can
-reach another.
+reach another. Each time the pool is full again its builds' garbage is collected and the free
+pages returned (:func:`app.serve.memory.release`), as after a class's sessions close.
 """
 
 from __future__ import annotations
@@ -60,11 +61,15 @@ def prebuild_size(value: int | None = None) -> int:
     return value
 
 
-def _released_rss_kib() -> int:
-    """Resident memory [KiB] once the garbage is collected and free pages returned."""
+def _release() -> None:
     from .memory import release
 
     release()
+
+
+def _released_rss_kib() -> int:
+    """Resident memory [KiB] once the garbage is collected and free pages returned."""
+    _release()
     try:
         with open("/proc/self/status") as f:
             for line in f:
@@ -126,6 +131,8 @@ class Pool:
         parts = self._build()
         self._ready.append(parts)
         if self._filled:
+            if len(self._ready) == self.size:  # full again after a class: its garbage goes too
+                _release()
             return True
         if len(self._ready) == 1:  # the first set also loads what a process loads once
             self._rss_first = _released_rss_kib()

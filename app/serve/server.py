@@ -11,6 +11,9 @@ unused-session lifetime). Tested with 2 processes (tests/browser/test_browser_pr
 The command joins the core's ``tire2d`` parser through the entry point ``serve`` of the group
 ``tire2d.commands`` (pyproject.toml): the app depends on the core's CLI, never the reverse.
 
+``--prebuild N`` (or ``$TIRE2D_PREBUILD``, default 30) keeps N pages' figures and sidebars
+built ahead in each process, made while it is idle (:mod:`app.serve.pool`, docs/deploy.md).
+
 Limits of a shared server (docs/security.md): at most ``--max-sessions`` sessions (else a new
 visitor gets a plain-text "server busy" page, HTTP 503) and a URL query of at most
 :data:`app.page.url.MAX_QUERY_CHARS` characters (else HTTP 414, plain text).

@@ -94,8 +94,12 @@ def start_server(
     log_path: Path | None = None,
     timeout: float = 60.0,
 ) -> subprocess.Popen:
-    """Start ``cmd`` (a server on ``port``) in its own process group; wait for /liveness."""
-    full_env = {**os.environ, **(env or {})}
+    """Start ``cmd`` (a server on ``port``) in its own process group; wait for /liveness.
+
+    The server's prebuild pool is 2 sets unless ``TIRE2D_PREBUILD`` is given: pages come from
+    prebuilt sets as in a class, without 30 background builds competing with every test (the
+    pool's own tests set its size)."""
+    full_env = {"TIRE2D_PREBUILD": "2", **os.environ, **(env or {})}
     out = open(log_path, "wb") if log_path else subprocess.DEVNULL  # noqa: SIM115
     proc = subprocess.Popen(
         list(cmd),

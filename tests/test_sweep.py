@@ -230,7 +230,10 @@ def _sweep_cmd(out: Path, n: int, chunk: int) -> list[str]:
 
 # ``tire2d sweep`` with a pause at a fixed point: after its PAUSE_AFTER-th chunk is written it
 # says "paused" on stdout and waits for a signal (the test's SIGKILL or SIGINT), so what is on
-# disk when the signal comes does not depend on how fast the machine is.
+# disk when the signal comes does not depend on how fast the machine is.  SIGINT is blocked
+# before "paused" is written and waited for with sigwait, then sent again unblocked: with
+# signal.pause(), a SIGINT arriving between the write and the pause (a loaded machine
+# descheduling the sweep there) was handled before the pause, which then waited for ever.
 _PAUSING_SWEEP = """
 import os, signal, sys
 from tire2d_core.cli import main
@@ -243,8 +246,11 @@ def write_then_pause(self, k, table):
     write_chunk(self, k, table)
     count[0] += 1
     if count[0] == PAUSE_AFTER:
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
         os.write(1, b"paused\\n")
-        signal.pause()
+        signal.sigwait({signal.SIGINT})
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        os.kill(os.getpid(), signal.SIGINT)
 
 sweep_store.ChunkStore.write_chunk = write_then_pause
 raise SystemExit(main(sys.argv[1:]))

@@ -229,13 +229,14 @@ def _sweep_cmd(out: Path, n: int, chunk: int) -> list[str]:
 
 
 # ``tire2d sweep`` with a pause at a fixed point: after its PAUSE_AFTER-th chunk is written it
-# says "paused" on stdout and waits for a signal (the test's SIGKILL or SIGINT), so what is on
-# disk when the signal comes does not depend on how fast the machine is.  SIGINT is blocked
-# before "paused" is written and waited for with sigwait, then sent again unblocked: with
-# signal.pause(), a SIGINT arriving between the write and the pause (a loaded machine
-# descheduling the sweep there) was handled before the pause, which then waited for ever.
+# says "paused" on stdout and waits on its stdin, which the test closes once it has sent its
+# signal (SIGKILL, or SIGINT), so what is on disk when the signal comes does not depend on how
+# fast the machine is.  Not signal.pause(): a SIGINT arriving between the write and the pause
+# (the sweep descheduled there on a loaded machine) was handled first and the pause then
+# waited for ever; the read ends when stdin closes, and a SIGINT delivered at any moment
+# before raises KeyboardInterrupt there.
 _PAUSING_SWEEP = """
-import os, signal, sys
+import os, sys, time
 from tire2d_core.cli import main
 from tire2d_core.studies import sweep_store
 
@@ -246,11 +247,9 @@ def write_then_pause(self, k, table):
     write_chunk(self, k, table)
     count[0] += 1
     if count[0] == PAUSE_AFTER:
-        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
         os.write(1, b"paused\\n")
-        signal.sigwait({signal.SIGINT})
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-        os.kill(os.getpid(), signal.SIGINT)
+        os.read(0, 1)
+        time.sleep(5)  # a SIGINT not yet handled when the read ended interrupts this
 
 sweep_store.ChunkStore.write_chunk = write_then_pause
 raise SystemExit(main(sys.argv[1:]))
@@ -263,6 +262,7 @@ def _paused_sweep(out: Path, n: int, chunk: int, pause_after: int) -> subprocess
     code = _PAUSING_SWEEP.replace("PAUSE_AFTER", str(pause_after))
     proc = subprocess.Popen(
         [sys.executable, "-c", code, *_sweep_cmd(out, n, chunk)[3:]],
+        stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -285,7 +285,7 @@ def test_interrupted_run_resumes_computing_only_the_missing_chunks(tmp_path, sig
     try:
         proc.send_signal(sig)
     finally:
-        _, err = proc.communicate(timeout=60)
+        _, err = proc.communicate(timeout=60)  # closes its stdin: the wait ends
     if sig == signal.SIGINT:
         assert proc.returncode == 130
         assert "interrupted; finished chunks are kept" in err and "Traceback" not in err

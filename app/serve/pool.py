@@ -22,6 +22,8 @@ from typing import Any
 
 from tire2d_core.errors import UsageError
 
+from .options import whole_number
+
 __all__ = [
     "Pool",
     "prebuild_size",
@@ -46,16 +48,7 @@ TICK_S = 0.25
 def prebuild_size(value: int | None = None) -> int:
     """Ready sets: ``value``, else $TIRE2D_PREBUILD, else :data:`DEFAULT_PREBUILD`;
     UsageError unless a whole number ≥ 0 (0: no pool)."""
-    source = "--prebuild"
-    if value is None:
-        text = os.environ.get(PREBUILD_ENV, "").strip()
-        if not text:
-            return DEFAULT_PREBUILD
-        source = f"${PREBUILD_ENV}"
-        try:
-            value = int(text)
-        except ValueError:
-            raise UsageError(f"{source} = {text!r} is not a whole number of sets") from None
+    value, source = whole_number(value, "--prebuild", PREBUILD_ENV, DEFAULT_PREBUILD, "sets")
     if value < 0:
         raise UsageError(f"{source} = {value}: give a number of sets >= 0 (0: none)")
     return value

@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING
 
 from tire2d_core.errors import UsageError
 
+from .options import whole_number
 from .pool import DEFAULT_PREBUILD, PREBUILD_ENV, Pool, prebuild_size
 
 if TYPE_CHECKING:
@@ -156,16 +157,7 @@ def _install_limits(limit: int) -> None:
 def num_procs(value: int | None = None) -> int:
     """Server processes: ``value``, else $TIRE2D_NUM_PROCS, else 1 (0: one per core).
     Raises ``UsageError`` naming the bad value."""
-    source = "--num-procs"
-    if value is None:
-        text = os.environ.get(PROCS_ENV, "").strip()
-        if not text:
-            return 1
-        source = f"${PROCS_ENV}"
-        try:
-            value = int(text)
-        except ValueError:
-            raise UsageError(f"{source} = {text!r} is not a whole number of processes") from None
+    value, source = whole_number(value, "--num-procs", PROCS_ENV, 1, "processes")
     if value < 0:
         raise UsageError(f"{source} = {value}: give a number of processes >= 1 (0: one per core)")
     if value != 1 and not hasattr(os, "fork"):

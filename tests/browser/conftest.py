@@ -116,10 +116,18 @@ class App:
             walk(document.body); return out.join(' '); }""")
 
     def status(self) -> str:
-        """Text of the visible status alert, "" when hidden (its text is in a shadow root)."""
+        """Text of the visible status alert, "" when hidden. Its text is in a shadow root beside
+        the root's <style> sheets, whose order Bokeh does not fix (a prebuilt page put the
+        message before them, a fresh one after), so only text outside <style> is read."""
         texts = self.page.locator(".status").evaluate_all(
-            """els => els.filter(e => e.checkVisibility())
-                        .map(e => (e.shadowRoot || e).textContent)"""
+            """els => els.filter(e => e.checkVisibility()).map(e => {
+                 const root = e.shadowRoot || e, parts = [];
+                 const walk = document.createTreeWalker(root, NodeFilter.SHOW_TEXT);
+                 for (let n = walk.nextNode(); n; n = walk.nextNode())
+                   if (!n.parentElement || n.parentElement.closest('style') === null)
+                     parts.push(n.textContent);
+                 return parts.join('');
+               })"""
         )
         return max((t.strip() for t in texts), key=len, default="")
 

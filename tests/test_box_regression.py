@@ -39,6 +39,7 @@ TWO_ROOTS.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -106,6 +107,16 @@ SERIES_REFUSED = {
     "box-157": 7.2e6,
     "box-47": 3.4e6,
 }
+#: The m = 6 answers are compared at RTOL or at ROUND_OFF_MARGIN times their own round-off
+#: spread, if larger: the spread of their values when every input is changed by one or two
+#: units in the last place (``_round_off_spread``).  The finite series' Taylor-matching
+#: system (tire2d_core/model/series.py) is conditioned ~1e2 on most designs but 1.5e6 on
+#: zero-13 (K_θ = 0), whose m = 6 deflection then moves by 1.4e-6 relative under 1-ulp
+#: changes of the inputs: the file's value (made with one BLAS, numpy 2.4.6) and one from
+#: another CPU's kernels (AMD EPYC, AVX-512: 8.5e-7 off, the old solver there too) differ
+#: by that much, whichever solver.  A real change of formulation moves answers by far more
+#: than ten times their round-off.
+ROUND_OFF_MARGIN = 10.0
 GROUPS = (
     ("deflection", "counter_deflection", "contact_length", "u_r0", "R_i"),
     ("load", "load_structural"),
@@ -117,6 +128,29 @@ ERRORS = {"ConvergenceError": ConvergenceError, "InputError": InputError}
 
 def _ids(d: dict) -> str:
     return f"{d['label']}-{d['theta_L_deg']:.2f}deg"
+
+
+def _round_off_spread(p: TireParams, theta: float, options: dict) -> float:
+    """Largest change of the compared quantities (relative to their group's scale, as in
+    ``_check_solution``) when every input is multiplied by 1 ± 1 or 2 ulp, in four
+    patterns: the answer's own round-off, whatever BLAS computes it."""
+    base = solve(p, theta, **options)
+    names = ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p", "P", "R", "b")
+    rng = np.random.default_rng(6)
+    spread = 0.0
+    for _ in range(4):
+        steps = rng.choice([-2, -1, 1, 2], size=len(names)) * np.finfo(float).eps
+        q = dataclasses.replace(
+            p, **{n: getattr(p, n) * (1.0 + e) for n, e in zip(names, steps, strict=True)}
+        )
+        other = solve(q, theta, **options)
+        for group in GROUPS:
+            values = [(getattr(base, k), getattr(other, k)) for k in group]
+            scale = max(abs(a) for a, _ in values if math.isfinite(a))
+            for a, b in values:
+                if math.isfinite(a):
+                    spread = max(spread, abs(b - a) / scale)
+    return spread
 
 
 def _attempt(fn):
@@ -175,18 +209,18 @@ def _resolved(sol, switches) -> int:
     return k
 
 
-def _angle_tol(sol, switches: np.ndarray) -> np.ndarray:
-    """ANGLE_TOL, or the angle a root moves when u_r − u_r0 moves by RTOL of its largest
-    value (the fields' own tolerance), if larger: RTOL max|w| / |w′| at a shallow root
+def _angle_tol(sol, switches: np.ndarray, rtol: float = RTOL) -> np.ndarray:
+    """ANGLE_TOL, or the angle a root moves when u_r − u_r0 moves by rtol of its largest
+    value (the fields' own tolerance), if larger: rtol max|w| / |w′| at a shallow root
     (box-133's second switch: w′ = 0.18 max|w| per rad, 1.3e-9 rad from the file's)."""
     theta = np.linspace(sol.theta_L, np.pi, 4001)
     scale = np.abs(fields_at(sol, theta).u_r - sol.u_r0).max()
     h = 1e-6
     slope = (fields_at(sol, switches + h).u_r - fields_at(sol, switches - h).u_r) / (2 * h)
-    return np.maximum(ANGLE_TOL, RTOL * scale / np.maximum(np.abs(slope), 1e-300))
+    return np.maximum(ANGLE_TOL, rtol * scale / np.maximum(np.abs(slope), 1e-300))
 
 
-def _switches_agree(sol, ref: dict, what: str) -> bool:
+def _switches_agree(sol, ref: dict, what: str, rtol: float = RTOL) -> bool:
     """True if the switch angles agree to ANGLE_TOL; False if they differ by at most 1e-4 rad
     with the new ones verified roots (see the module docstring); fails otherwise.  Only the
     switches where u_r − u_r0 is resolved (TAIL_RESOLVED) are compared; where the tail
@@ -212,14 +246,17 @@ def _switches_agree(sol, ref: dict, what: str) -> bool:
         return True
     new, old = new[:k], old[:k]
     assert new.shape == old.shape, f"{what}: switches {new} vs {old}"
-    if np.all(np.abs(new - old) <= _angle_tol(sol, new)):
+    if np.all(np.abs(new - old) <= _angle_tol(sol, new, rtol)):
         return True
     assert np.all(np.abs(new - old) <= 1e-4), f"{what}: switches {new} vs {old}"
     _check_regions_hold(sol, what)
     return False
 
 
-def _check_solution(sol, ref: dict, what: str, rtol: float = RTOL) -> bool:
+def _check_solution(sol, ref: dict, what: str, rtol: float = RTOL, round_off: float = RTOL) -> bool:
+    """Compare with the file at rtol (values, fields) and round_off (the rtol the switch
+    angles are compared at: RTOL, or ROUND_OFF_MARGIN times the answer's round-off spread)."""
+    rtol = max(rtol, round_off)
     for group in GROUPS:
         scale = max(abs(ref[k]) for k in group if ref[k] is not None)
         for k in group:
@@ -228,11 +265,14 @@ def _check_solution(sol, ref: dict, what: str, rtol: float = RTOL) -> bool:
                 assert not math.isfinite(new), f"{what}: {k}"
                 continue
             assert abs(new - ref[k]) <= rtol * scale, f"{what}: {k} {new!r} vs {ref[k]!r}"
-    agree = _switches_agree(sol, ref, what)
+    agree = _switches_agree(sol, ref, what, round_off)
     if ref["theta_s"] is None:
         assert math.isnan(sol.theta_s), what
     elif agree:
-        assert abs(sol.theta_s - ref["theta_s"]) <= ANGLE_TOL, f"{what}: θ_S"
+        tol = (
+            ANGLE_TOL if round_off == RTOL else _angle_tol(sol, np.array([sol.theta_s]), round_off)
+        )
+        assert abs(sol.theta_s - ref["theta_s"]) <= tol, f"{what}: θ_S"
     if "fields" in ref:
         fields = fields_at(sol, ref["field_angles"])
         old = _state(sol, lambda n: ref["fields"][n])
@@ -268,7 +308,10 @@ def test_box_design_answers_unchanged(design):
         else:
             assert err is None, f"{what}: {err!r}"
             rtol = OLD_ERROR.get(design["label"], TWO_ROOTS.get(what, RTOL))
-            agree = _check_solution(sol, design[key], what, rtol)
+            round_off = RTOL
+            if key == "m6":
+                round_off = max(RTOL, ROUND_OFF_MARGIN * _round_off_spread(p, theta, options))
+            agree = _check_solution(sol, design[key], what, rtol, round_off)
             if what in TWO_ROOTS:
                 assert not agree, f"{what}: the same root as the file's: drop it from TWO_ROOTS"
             elif not agree and design["label"] not in _MOVED:

@@ -253,6 +253,50 @@ class _ModeGroup:
         return self.basis @ scipy.linalg.expm(self.exp.B * length)
 
 
+class _Modes:
+    """All groups of a :class:`Propagator` at once when each has an eigen-decomposition:
+    the same sums Σ_g Q_g V_g exp(Λ_g τ_g) V_g⁻¹ x_g, with every mode's own argument
+    (τ = θ − a, or b − θ for a growing group's), in one exponential and one product
+    instead of one per group (the per-call cost of a group was most of a preset's load
+    curve: a w evaluation per scan and per root check).  A real matrix's complex modes
+    come in conjugate pairs whose terms are conjugate, so their sum is twice the real part
+    of one: only the modes with Im λ ≥ 0 are evaluated, those with Im λ > 0 counted twice."""
+
+    def __init__(self, groups: tuple[_ModeGroup, ...]) -> None:
+        lam = np.concatenate([g.exp.lam for g in groups])
+        from_end = np.concatenate([np.full(g.exp.lam.size, g.from_end) for g in groups])
+        qv = np.column_stack([g._qv for g in groups])  # Q_g V_g, column by column
+        inv = scipy.linalg.block_diag(*(g.exp.vec_inv for g in groups))  # V_g⁻¹
+        paired = np.count_nonzero(lam.imag > 0.0) == np.count_nonzero(lam.imag < 0.0)
+        keep = lam.imag >= 0.0 if paired else np.ones(lam.size, dtype=bool)
+        weight = np.where(paired & (lam.imag > 0.0), 2.0, 1.0)[keep]
+        self.lam = lam[keep]
+        self.from_end = from_end[keep]
+        self.qv = qv[:, keep] * weight
+        self.inv = inv[keep]
+        self.basis = np.column_stack([g.basis for g in groups])
+        self.basis_from_end = from_end
+
+    def _exp(self, tau: np.ndarray, length: float) -> np.ndarray:
+        """exp(λ_j τ_j) (n, modes kept), τ_j = length − τ for the modes scaled at the end."""
+        args = np.where(self.from_end, length - tau[:, None], tau[:, None])
+        return np.exp(args * self.lam)
+
+    def states(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
+        coef = self.inv @ x
+        return (self.qv @ (self._exp(tau, length) * coef).T).real
+
+    def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
+        return (self._exp(tau, length) @ (self.qv[0] * (self.inv @ x))).real
+
+    def end_states(self, length: float) -> tuple[np.ndarray, np.ndarray]:
+        far = ((self.qv * np.exp(self.lam * length)) @ self.inv).real  # Q_g exp(B_g length)
+        return (
+            np.where(self.basis_from_end, far, self.basis),
+            np.where(self.basis_from_end, self.basis, far),
+        )
+
+
 class Propagator:
     """Exact solution of a constant-coefficient region, y′ = A y, in modes scaled at their
     own ends, so that no exponential grows across the region however long and stiff it is.
@@ -321,10 +365,13 @@ class Propagator:
         self.central_growth = float(central.max()) if central.size else 0.0
         cuts = np.cumsum([0] + [g.basis.shape[1] for g in self.groups])
         self._slices = [slice(int(i), int(j)) for i, j in zip(cuts[:-1], cuts[1:], strict=True)]
+        self._modes = _Modes(self.groups) if all(g.exp.modal for g in self.groups) else None
 
     def end_states(self, length: float) -> tuple[np.ndarray, np.ndarray]:
         """Matrices Y_a, Y_b (6×6) with y(a) = Y_a x and y(b) = Y_b x for a region of this
         length and coordinates x; every entry bounded by the bases (no growth)."""
+        if self._modes is not None:
+            return self._modes.end_states(length)
         ya = np.empty((6, 6))
         yb = np.empty((6, 6))
         for g, sl in zip(self.groups, self._slices, strict=True):
@@ -335,6 +382,8 @@ class Propagator:
     def states(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
         """States (6, n) at θ = a + τ (0 ≤ τ ≤ length) of the region with coordinates x."""
         tau = np.asarray(tau, dtype=float)
+        if self._modes is not None:
+            return self._modes.states(tau, length, x)
         out = np.zeros((6, tau.size))
         for g, sl in zip(self.groups, self._slices, strict=True):
             out += g.basis @ g.exp.apply(length - tau if g.from_end else tau, x[sl])
@@ -343,6 +392,8 @@ class Propagator:
     def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
         """First component (w) of :meth:`states`."""
         tau = np.asarray(tau, dtype=float)
+        if self._modes is not None:
+            return self._modes.w(tau, length, x)
         out = np.zeros(tau.size)
         for g, sl in zip(self.groups, self._slices, strict=True):
             arg = length - tau if g.from_end else tau

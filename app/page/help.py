@@ -31,6 +31,13 @@ const CSS = `:host { position: relative; }
   font: bold 11px/15px sans-serif; text-align: center; cursor: pointer; z-index: 2;
   box-sizing: border-box; user-select: none; }
 .tire2d-help:focus-visible { outline: 2px solid #0b57d0; outline-offset: 1px; }`;
+// a button or a group of buttons has no label row to hold the "?" above it: the control
+// gives up 22 px on its right (its host's padding) and the "?" sits there, centred, off the
+// buttons (over their corner it hid part of the label and took clicks meant for them)
+const BESIDE = `:host { padding-right: 22px !important; }
+.tire2d-help { top: calc(50% - 8.5px); right: 1px; }`;
+const beside = (root) => root.querySelector('.bk-btn') !== null
+  && ![...root.querySelectorAll('label')].some(l => l.textContent.trim());
 let pop = null, owner = null;
 function close(refocus) {
   if (pop === null || pop.hidden) return;
@@ -78,7 +85,7 @@ function addButton(host, key, entry) {
   const root = host.shadowRoot;
   if (!root || [...root.children].some(n => n.classList.contains('tire2d-help'))) return;
   const style = document.createElement('style');
-  style.textContent = CSS;
+  style.textContent = beside(root) ? CSS + BESIDE : CSS;
   const button = document.createElement('span');
   button.className = 'tire2d-help';
   button.textContent = '?';

@@ -26,6 +26,22 @@ FOCUSED_JS = """() => { let a = document.activeElement;
   return a ? a.className : null; }"""
 
 
+#: per help button: its host's CSS classes and the controls of the host (buttons, inputs,
+#: selects) whose box it overlaps
+OVERLAPS_JS = """() => { const out = [];
+  const walk = (r) => { for (const el of r.querySelectorAll('*')) {
+      if (el.classList.contains('tire2d-help')) {
+        const b = el.getBoundingClientRect();
+        const hit = [...el.getRootNode().querySelectorAll('button, input, select, textarea')]
+          .filter(c => { const q = c.getBoundingClientRect();
+            return q.width > 0 && b.left < q.right && q.left < b.right
+              && b.top < q.bottom && q.top < b.bottom; })
+          .map(c => c.tagName.toLowerCase());
+        out.push([[...el.getRootNode().host.classList].join(' '), hit]); }
+      if (el.shadowRoot) walk(el.shadowRoot); } };
+  walk(document); return out; }"""
+
+
 @pytest.fixture(scope="module")
 def texts() -> dict[str, str]:
     """The help texts the server sends for a default page: name and text by CSS class."""
@@ -42,6 +58,17 @@ def test_one_help_button_per_control(app, texts):
     for key, entry in texts.items():
         button = app.page.locator(f".{key} .tire2d-help")
         expect(button).to_have_attribute("aria-label", f"Help: {entry['name']}")
+
+
+def test_help_buttons_cover_no_control(app, texts):
+    """A "?" never lies over its control's buttons or boxes: on a button (Reset, Pin,
+    Controls, the Report download, the FE check) or a group of them (units, prescribed
+    input) it sat over the top-right corner, hiding part of the label."""
+    app.open()
+    app.page.locator(".fe-check-button .tire2d-help").wait_for()
+    found = app.page.evaluate(OVERLAPS_JS)
+    assert len(found) == len(texts)
+    assert [(host, hit) for host, hit in found if hit] == []
 
 
 def test_help_opens_with_the_keyboard_as_text(app, texts):

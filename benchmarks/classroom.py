@@ -108,26 +108,43 @@ def _import_panel_models() -> None:
         importlib.import_module(f"panel.models.{mod.name}")
 
 
+#: how long a light client waits for its results after the document arrives [s]
+LIGHT_RESULTS_TIMEOUT_S = 120.0
+
+
 def light_session(run: Run) -> dict:
     """One websocket client: opens a session, holds it while the browsers make their changes.
 
     It asks for the session's document as a browser does (Bokeh's PULL-DOC request) and
-    checks that the reply holds the solved design's numbers, without building the Bokeh
-    models from it: that is the browser's work, and on the clients' one CPU 27 Python
-    clients building 500 models each would make the clients, not the server, what is
-    timed. It makes no changes itself: Panel's server does not act on widget changes sent
-    from a ``bokeh.client`` document (tried: the patch arrives, no redraw follows), so the
-    slider latencies come from the browsers."""
+    checks that it holds the solved design's numbers, without building the Bokeh models
+    from it: that is the browser's work, and on the clients' one CPU 27 Python clients
+    building 500 models each would make the clients, not the server, what is timed. If the
+    results are not in it (the design is not memoized: the page starts its solve off the
+    event loop once it is shown, ``pn.state.onload``), it then says what a browser says
+    once it has rendered the page (Bokeh's ``document_ready`` event) and waits for the
+    change the server pushes with the results. It makes no changes itself: Panel's server
+    does not act on widget changes sent from a ``bokeh.client`` document (tried: the patch
+    arrives, no redraw follows), so the slider latencies come from the browsers."""
     from bokeh.client.session import ClientSession
     from bokeh.client.util import websocket_url_for_server_url
+    from bokeh.document import Document
+    from bokeh.document.events import MessageSentEvent
+    from bokeh.events import DocumentReady
 
     out: dict = {"kind": "light", "ready_s": float("nan"), "latencies": [], "errors": []}
     session = None
+    shown = threading.Event()
+
+    def pushed(message) -> None:  # the server's changes (no local document to apply them to)
+        if "Deflection D" in json.dumps(message.content, default=str):
+            shown.set()
+
     run.start.wait()
     try:
         session = ClientSession(
             websocket_url=websocket_url_for_server_url(run.url), max_message_size=160 * 2**20
         )
+        session._handle_patch = pushed
         session.connect()
         session.check_connection_errors()
         conn = session._connection  # the request/reply of ClientConnection.pull_doc
@@ -135,7 +152,12 @@ def light_session(run: Run) -> dict:
         if reply is None or reply.header["msgtype"] != "PULL-DOC-REPLY":
             raise RuntimeError(f"no document: {reply and reply.header['msgtype']}")
         if "Deflection D" not in json.dumps(reply.content):
-            out["errors"].append("light client: the document has no results")
+            ready = MessageSentEvent(Document(), "bokeh_event", DocumentReady())
+            conn._send_message_wait_for_reply(conn._protocol.create("PATCH-DOC", [ready]))
+            deadline = time.monotonic() + LIGHT_RESULTS_TIMEOUT_S
+            conn._loop_until(lambda: shown.is_set() or time.monotonic() > deadline)
+            if not shown.is_set():
+                raise RuntimeError(f"no results {LIGHT_RESULTS_TIMEOUT_S:g} s after the page")
         out["ready_s"] = time.monotonic() - run.t0
     except Exception as e:
         out["errors"].append(f"light client open: {type(e).__name__}: {e}")

@@ -234,9 +234,14 @@ def _sweep_cmd(out: Path, n: int, chunk: int) -> list[str]:
 # fast the machine is.  Not signal.pause(): a SIGINT arriving between the write and the pause
 # (the sweep descheduled there on a loaded machine) was handled first and the pause then
 # waited for ever; the read ends when stdin closes, and a SIGINT delivered at any moment
-# before raises KeyboardInterrupt there.
+# before raises KeyboardInterrupt there.  SIGINT is set to Python's handler first, as in a
+# terminal: a shell without job control starts a background command (``cmd &``) with SIGINT
+# ignored, its children inherit that, and Python keeps an ignored SIGINT ignored, so a test
+# suite started that way saw the sweep finish with 0 (two of two runs beside two CPU-bound
+# processes, which were started so; reproduced in 9 s with ``env --ignore-signal=INT``).
 _PAUSING_SWEEP = """
-import os, sys, time
+import os, signal, sys, time
+signal.signal(signal.SIGINT, signal.default_int_handler)
 from tire2d_core.cli import main
 from tire2d_core.studies import sweep_store
 

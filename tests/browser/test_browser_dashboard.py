@@ -322,7 +322,9 @@ def test_one_message_per_update(app):
     No wait on the clock: the page counts the messages itself (:data:`RECORD_FRAMES`), and a
     second change is the marker that the first is done. Its redraw is queued on the server
     behind whatever the first change still has to send (one event loop, messages in order),
-    so every message between the first change and the marker's redraw is the first's."""
+    so every message between the first change and the marker's redraw is the first's, except
+    the "computing…" notice: a solve still running after ``COMPUTING_DELAY_S`` (on a busy
+    machine, either change's) says so at once, in messages that touch the status alert only."""
     app.page.add_init_script(RECORD_FRAMES)
     app.open()
     n0 = int(app.page.locator(".results-card [data-q=update]").text_content())
@@ -334,7 +336,15 @@ def test_one_message_per_update(app):
     _wait_update(app, n0 + 2)
     app.type_value("GA", "1.4")  # the marker
     _wait_update(app, n0 + 3)
-    patches = _patches_since(app, start)
+    status_id = app.page.evaluate(
+        """() => [...Bokeh.documents[0].all_models].find(
+                m => m.css_classes && m.css_classes.includes("status")).id"""
+    )
+    patches = [
+        events
+        for events in _patches_since(app, start)
+        if any(e.get("model", {}).get("id") != status_id for e in events)
+    ]
     assert [_card_update(events) for events in patches] == [[str(n0 + 2)], [str(n0 + 3)]]
     # the slider followed the typed value in that same message, and so did the address
     slider_id = app.page.evaluate(

@@ -222,8 +222,18 @@ def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
 #: Uniform points on [0, π] the validity figures' maxima are taken over (0.25° apart; the
 #: patch's 41 points and the region boundaries are added).
 _VALIDITY_POINTS = 721
+_VALIDITY_GRID = np.linspace(0.0, np.pi, _VALIDITY_POINTS)
+_VALIDITY_STEP = np.pi / (_VALIDITY_POINTS - 1)
 #: Figures whose warning the solver's own detailed warnings (:func:`_warnings`) already give.
 _DETAILED = ("min_contact_pressure", "load")
+
+
+def _grid_between(a: float, b: float) -> np.ndarray:
+    """The points of :data:`_VALIDITY_GRID` strictly between a and b."""
+    i0 = max(int(a / _VALIDITY_STEP) - 1, 0)
+    i1 = min(int(b / _VALIDITY_STEP) + 2, _VALIDITY_POINTS)
+    g = _VALIDITY_GRID[i0:i1]
+    return g[(g > a) & (g < b)]
 
 
 def _validity(
@@ -232,21 +242,23 @@ def _validity(
     """The :class:`Validity` figures of one solution, from its exact fields on a fixed grid
     (independent of the caller's ``n_theta``)."""
     p = model.params
-    t = np.unique(
-        np.concatenate(
-            [
-                np.linspace(0.0, np.pi, _VALIDITY_POINTS),
-                np.linspace(0.0, sc.theta_L, 41),
-                sup.boundaries,
-            ]
-        )
-    )
     # only the states the figures need, not the full Fields (a load curve takes one per
-    # angle: the full fields were half of a preset's curve)
-    patch = t <= sc.theta_L
-    y = np.empty((6, t.size))
-    y[:, patch], pr = family.states(t[patch], sup.c)
-    y[:, ~patch] = sup.evaluate(t[~patch], model.props)
+    # angle: the full fields were half of a preset's curve), and region by region: the
+    # maxima need no sorted, merged grid (its sorting and the regions' lookup were a fifth
+    # of a preset's figures)
+    t_patch = np.concatenate(
+        [_VALIDITY_GRID[: int(sc.theta_L / _VALIDITY_STEP) + 2], np.linspace(0.0, sc.theta_L, 41)]
+    )
+    t_patch = t_patch[t_patch <= sc.theta_L]
+    y_patch, pr = family.states(t_patch, sup.c)
+    parts = [y_patch]
+    last = len(sup.kinds) - 1
+    for k, kind in enumerate(sup.kinds):
+        a, b = sup.boundaries[k], sup.boundaries[k + 1]
+        t = np.concatenate([[a] if k else [], _grid_between(a, b), [b] if k == last else []])
+        lo, hi = sup.ends[k], sup.ends[k + 1]
+        parts.append(model.props[kind].states(t - lo, hi - lo, sup.x[k]))
+    y = np.concatenate(parts, axis=1)
     scale = model.coef.state_scale() * sc.sigma
     N = y[3] * scale[3] + model.R_i * (p.P * p.b - p.F_p)
     pressure = pr * model.coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct)

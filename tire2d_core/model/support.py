@@ -56,6 +56,10 @@ class SupportSolution:
 
     def _regions(self, theta: np.ndarray) -> list[tuple[int, np.ndarray | slice]]:
         """(region, indices into θ) of each region holding some θ ∈ [θ_L, π]."""
+        if theta.size > 1 and np.all(theta[1:] >= theta[:-1]):  # a scan's grid: slices
+            cuts = [0, *np.searchsorted(theta, self.boundaries[1:-1]).tolist(), theta.size]
+            spans = zip(cuts[:-1], cuts[1:], strict=True)
+            return [(k, slice(i, j)) for k, (i, j) in enumerate(spans) if j > i]
         idx = np.searchsorted(self.boundaries, theta, side="right") - 1
         idx = np.clip(idx, 0, len(self.kinds) - 1)
         if idx.size and idx[0] == idx[-1] and np.all(idx == idx[0]):

@@ -209,7 +209,7 @@ class _Exponential:
         on = np.zeros(n, dtype=bool)
         h = base = 0.0
         if n > 8 and positive.size:
-            h = float(np.median(positive))
+            h = _median(positive)
             base = ts[int(np.argmax(np.abs(gaps - h) <= 1e-9 * h))]  # where a run of h starts
             k = np.rint((ts - base) / h).astype(np.intp)
             on = (k >= 0) & (np.abs(ts - base - k * h) <= 1e-9 * h)
@@ -230,6 +230,16 @@ class _Exponential:
             exps = exps[2:]
         out[:, order[off]] = (exps @ y0).T
         return out
+
+
+def _median(x: np.ndarray) -> float:
+    """np.median of a 1-D array (the same value: the middle one, or the mean of the middle
+    two) by one partition, without np.median's generic machinery (a sixth of a march)."""
+    k = x.size // 2
+    if x.size % 2:
+        return float(np.partition(x, k)[k])
+    part = np.partition(x, (k - 1, k))
+    return float((part[k - 1] + part[k]) / 2)
 
 
 class _ModeGroup:

@@ -168,20 +168,26 @@ def test_to_dict_is_strict_json_with_nulls():
     assert out["assumption_warnings"] == list(sol.assumption_warnings)
 
 
-def test_load_curve_points_carry_the_solves_figures():
-    p = preset("non-pneumatic")
-    curve = load_curve(p, [2.0, 10.0, 25.0])
-    assert len(curve.validity) == 3
+@pytest.mark.parametrize("m", [None, 6])
+@pytest.mark.parametrize("name", ["non-pneumatic", "thesis-2bar", "thesis-0bar"])
+def test_load_curve_points_carry_the_solves_figures(name, m):
+    """A curve's figures are evaluated for all its angles at once (each region kind's
+    points in one evaluation, the patches' by Chebyshev degree); a solve's alone."""
+    p = preset(name)
+    angles = [25.0, 2.0, 10.0, 0.5, 14.0]
+    curve = load_curve(p, angles, m=m)
+    assert len(curve.validity) == len(angles)
     for theta, v, w in zip(
         curve.theta_L_deg, curve.validity, curve.assumption_warnings, strict=True
     ):
-        sol = solve(p, float(theta))
+        sol = solve(p, float(theta), m=m)
         # the curve's batched patch solve and warm-started switches agree to round-off
         for key, value in sol.validity.to_dict().items():
             assert getattr(v, key) == pytest.approx(value, rel=1e-9, abs=1e-12), key
         assert [x.split(" (")[0] for x in w] == [x.split(" (")[0] for x in sol.assumption_warnings]
-    assert not curve.assumption_warnings[1]  # FE within 2.5 % at 10° (docs/fe.md)
-    assert any("deflection is" in w for w in curve.assumption_warnings[2])  # D/R at 25°
+    if name == "non-pneumatic" and m is None:
+        assert not curve.assumption_warnings[2]  # FE within 2.5 % at 10° (docs/fe.md)
+        assert any("deflection is" in w for w in curve.assumption_warnings[0])  # D/R at 25°
 
 
 def _box_params(draw) -> TireParams:

@@ -65,14 +65,17 @@ def _cc_unit(n: int) -> np.ndarray:
     return w
 
 
-def interp_matrix(n: int, a: float, b: float, t: np.ndarray) -> np.ndarray:
-    """Matrix mapping values on :func:`points` to values at ``t`` (barycentric formula)."""
-    xk = points(n, a, b)
+def interp_matrix(n: int, a: float, b: float | np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Matrix mapping values on :func:`points` to values at ``t`` (barycentric formula).
+    ``b`` may be an array, one interval end per point of ``t`` (the rows of many intervals'
+    matrices at once)."""
+    b = np.asarray(b, dtype=float)
+    xk = points(n, a, b[:, None] if b.ndim else b)
     wk = (-1.0) ** np.arange(n + 1)
     wk[0] *= 0.5
     wk[-1] *= 0.5
     t = np.asarray(t, dtype=float)
-    diff = t[:, None] - xk[None, :]
+    diff = t[:, None] - xk
     exact = diff == 0.0
     diff[exact] = 1.0
     m = wk[None, :] / diff

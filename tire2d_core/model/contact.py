@@ -86,12 +86,22 @@ class ContactFamily:
 
     def states(self, theta: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Dimensionless states (6, n) and pressure p̂ (n,) at θ ∈ [0, θ_L]."""
+        theta = np.asarray(theta, dtype=float)
+        interp = cheb.interp_matrix(self._n, 0.0, self.theta_L, theta)
+        z, D = self.reduced(interp, c)
+        return contact_states(self._coef, theta, z, D, 1.0)
+
+    def reduced(self, interp: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, float]:
+        """The reduced states z = (h, φ, M, X) (4, n) at the points of a Chebyshev
+        interpolation matrix on [0, θ_L] of this family's degree, and D̂, of the solution
+        with coordinates c (with :func:`contact_states`, the states there)."""
         x = self.combine(c)
-        n = self._n
-        z = x[:-1].reshape(4, n + 1)
-        interp = cheb.interp_matrix(n, 0.0, self.theta_L, np.asarray(theta, dtype=float))
-        zt = z @ interp.T
-        return contact_states(self._coef, np.asarray(theta, dtype=float), zt, x[-1], 1.0)
+        return x[:-1].reshape(4, self._n + 1) @ interp.T, float(x[-1])
+
+    @property
+    def degree(self) -> int:
+        """Degree of the Chebyshev interpolant on the patch."""
+        return self._n
 
     def residual_tail(self) -> float:
         """Relative size of the last Chebyshev coefficients of the states and of the

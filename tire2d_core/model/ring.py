@@ -299,6 +299,18 @@ class _Modes:
     def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
         return (self._exp(tau, length) @ (self.qv[0] * (self.inv @ x))).real
 
+    def states_many(
+        self, tau: np.ndarray, length: np.ndarray, x: np.ndarray, counts: list[int], rows: list[int]
+    ) -> np.ndarray:
+        """Rows of :meth:`states` for many regions: region j has ``counts[j]`` of the
+        points τ, its length ``length[j]`` and coordinates ``x[j]``; one exponential and
+        one product for all."""
+        args = np.where(
+            self.from_end, np.repeat(length, counts)[:, None] - tau[:, None], tau[:, None]
+        )
+        coef = np.repeat(x @ self.inv.T, counts, axis=0)
+        return (self.qv[rows] @ (np.exp(args * self.lam) * coef).T).real
+
     def end_states(self, length: float) -> tuple[np.ndarray, np.ndarray]:
         far = ((self.qv * np.exp(self.lam * length)) @ self.inv).real  # Q_g exp(B_g length)
         return (
@@ -398,6 +410,22 @@ class Propagator:
         for g, sl in zip(self.groups, self._slices, strict=True):
             out += g.basis @ g.exp.apply(length - tau if g.from_end else tau, x[sl])
         return out
+
+    def states_of_regions(
+        self, regions: list[tuple[np.ndarray, float, np.ndarray]], rows: list[int]
+    ) -> np.ndarray:
+        """Rows of :meth:`states` for many regions of this kind, each (τ, length, x), the
+        points one after the other: one evaluation for all when the groups are modal (a
+        load curve's validity figures evaluate two regions at each of 40 angles)."""
+        if not regions:
+            return np.empty((len(rows), 0))
+        if self._modes is None:
+            return np.concatenate([self.states(t, n, x)[rows] for t, n, x in regions], axis=1)
+        counts = [t.size for t, _, _ in regions]
+        tau = np.concatenate([t for t, _, _ in regions])
+        length = np.array([n for _, n, _ in regions])
+        x = np.array([x for _, _, x in regions])
+        return self._modes.states_many(tau, length, x, counts, rows)
 
     def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
         """First component (w) of :meth:`states`."""

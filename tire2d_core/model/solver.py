@@ -16,7 +16,8 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import ConvergenceError, InputError
-from .contact import ContactFamily, exact_contact_families, exact_contact_family
+from . import chebyshev as cheb
+from .contact import ContactFamily, contact_states, exact_contact_families, exact_contact_family
 from .inverse import BRACKET_DEG, check_prescribed, find_theta_L
 from .params import THETA_L_MAX_DEG, TireParams, validate_theta_L_deg
 from .regions import check_regions, refine_roots, sidewall_regions
@@ -236,47 +237,146 @@ def _grid_between(a: float, b: float) -> np.ndarray:
     return g[(g > a) & (g < b)]
 
 
+def _extremes(
+    values: np.ndarray, owner: np.ndarray, counts: np.ndarray, n: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The largest and smallest of each row of ``values`` (k, m) for each of n solutions,
+    two (k, n) arrays (−inf and inf where one has none): the columns are segments of
+    ``counts`` points, segment j of solution ``owner[j]`` (non-decreasing)."""
+    if n == 1 and values.shape[1]:  # one solution (a solve)
+        return values.max(axis=1, keepdims=True), values.min(axis=1, keepdims=True)
+    hi = np.full((values.shape[0], n), -np.inf)
+    lo = np.full((values.shape[0], n), np.inf)
+    per = np.bincount(owner, weights=counts, minlength=n).astype(np.intp)  # points of each
+    has = per > 0
+    if has.any():
+        starts = (np.cumsum(per) - per)[has]
+        hi[:, has] = np.maximum.reduceat(values, starts, axis=1)
+        lo[:, has] = np.minimum.reduceat(values, starts, axis=1)
+    return hi, lo
+
+
+def _patch_grid(theta_L: float) -> np.ndarray:
+    """The validity grid's points on the patch [0, θ_L] and the patch's 41 points."""
+    t = np.concatenate(
+        [_VALIDITY_GRID[: int(theta_L / _VALIDITY_STEP) + 2], np.linspace(0.0, theta_L, 41)]
+    )
+    return t[t <= theta_L]
+
+
 def _validity(
     model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, theta_s: float
 ) -> Validity:
-    """The :class:`Validity` figures of one solution, from its exact fields on a fixed grid
-    (independent of the caller's ``n_theta``)."""
+    """The :class:`Validity` figures of one solution (:func:`_validity_many`)."""
+    return _validity_many(model, [(family, sup, sc, theta_s)])[0]
+
+
+def _validity_many(
+    model: LoadedRing, items: Sequence[tuple[ContactFamily, SupportSolution, _Scalars, float]]
+) -> list[Validity]:
+    """The :class:`Validity` figures of solutions of one model, each (family, support
+    solution, scalars, θ_S), from their exact fields on a fixed grid (independent of the
+    caller's ``n_theta``).
+
+    Only the states the figures need (φ, N, V and the pressure), and all solutions at once:
+    the patches' points in one evaluation of the contact states (their interpolation
+    matrices in one per Chebyshev degree) and each region kind's points in one of its modes
+    (a load curve takes one set of figures per angle, and one by one they were a third of
+    a preset's curve)."""
     p = model.params
-    # only the states the figures need, not the full Fields (a load curve takes one per
-    # angle: the full fields were half of a preset's curve), and region by region: the
-    # maxima need no sorted, merged grid (its sorting and the regions' lookup were a fifth
-    # of a preset's figures)
-    t_patch = np.concatenate(
-        [_VALIDITY_GRID[: int(sc.theta_L / _VALIDITY_STEP) + 2], np.linspace(0.0, sc.theta_L, 41)]
-    )
-    t_patch = t_patch[t_patch <= sc.theta_L]
-    y_patch, pr = family.states(t_patch, sup.c)
-    parts = [y_patch]
-    last = len(sup.kinds) - 1
-    for k, kind in enumerate(sup.kinds):
-        a, b = sup.boundaries[k], sup.boundaries[k + 1]
-        t = np.concatenate([[a] if k else [], _grid_between(a, b), [b] if k == last else []])
-        lo, hi = sup.ends[k], sup.ends[k + 1]
-        parts.append(model.props[kind].states(t - lo, hi - lo, sup.x[k]))
-    y = np.concatenate(parts, axis=1)
-    scale = model.coef.state_scale() * sc.sigma
-    N = y[3] * scale[3] + model.R_i * (p.P * p.b - p.F_p)
-    pressure = pr * model.coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct)
-    load = sc.load
-    p_min = float(np.min(pressure))
-    p_mean = _mean_pressure(model, sc)
-    return Validity(
-        inflation_strain=inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) / p.R,  # (2.4.3)
-        belt_strain=float(np.max(np.abs(N))) / p.EA,
-        rotation=float(np.max(np.abs(y[2] * scale[2]))),
-        shear_angle=float(np.max(np.abs(y[4] * scale[4]))) / p.GA,
-        deflection_ratio=float(sc.deflection) / p.R,
-        min_contact_pressure=p_min,
-        contact_pressure_ratio=p_min / p_mean if p_mean > 0.0 else math.nan,
-        load=float(load),
-        membrane_share=float((load - sc.load_structural) / load) if load > 0.0 else math.nan,
-        theta_s_found=bool(math.isfinite(theta_s)),
-    )
+    coef = model.coef
+    # the patches: the exact families' points grouped by degree
+    t_patch = [_patch_grid(sc.theta_L) for _, _, sc, _ in items]
+    n_patch = np.array([t.size for t in t_patch])
+    start = np.concatenate([[0], np.cumsum(n_patch)])
+    t_all = np.concatenate(t_patch)
+    y_patch = np.empty((6, t_all.size))
+    pr = np.empty(t_all.size)
+    by_degree: dict[int, list[int]] = {}
+    for i, (family, sup, _, _) in enumerate(items):
+        if isinstance(family, ContactFamily):
+            by_degree.setdefault(family.degree, []).append(i)
+        else:  # the thesis's finite series
+            at = slice(start[i], start[i + 1])
+            y_patch[:, at], pr[at] = family.states(t_all[at], sup.c)
+    for n, members in by_degree.items():
+        sel = np.concatenate([np.arange(start[i], start[i + 1]) for i in members])
+        ends = np.repeat([items[i][0].theta_L for i in members], n_patch[members])
+        interp = cheb.interp_matrix(n, 0.0, ends, t_all[sel])
+        z = np.empty((4, sel.size))
+        D = np.empty(sel.size)
+        at = 0
+        for i in members:
+            rows = slice(at, at + n_patch[i])
+            z[:, rows], D[rows] = items[i][0].reduced(interp[rows], items[i][1].c)
+            at += n_patch[i]
+        y_patch[:, sel], pr[sel] = contact_states(coef, t_all[sel], z, D, 1.0)
+    # the support regions: each kind's points at once, in solution order
+    regions: dict[str, list[tuple[np.ndarray, float, np.ndarray]]] = {}
+    owner: dict[str, list[int]] = {}
+    for i, (_, sup, _, _) in enumerate(items):
+        last = len(sup.kinds) - 1
+        for k, kind in enumerate(sup.kinds):
+            a, b = sup.boundaries[k], sup.boundaries[k + 1]
+            t = np.concatenate([[a] if k else [], _grid_between(a, b), [b] if k == last else []])
+            lo, hi = sup.ends[k], sup.ends[k + 1]
+            regions.setdefault(kind, []).append((t - lo, hi - lo, sup.x[k]))
+            owner.setdefault(kind, []).append(i)
+    sigma = np.array([sc.sigma for _, _, sc, _ in items])
+    scale = coef.state_scale()
+    inflated = model.R_i * (p.P * p.b - p.F_p)  # the inflation's hoop force in N [N]
+    # (φ, N, V) of each part, and its segments' solutions and lengths
+    parts = [(y_patch[[2, 3, 4]], np.arange(len(items)), n_patch)]
+    parts += [
+        (
+            model.props[kind].states_of_regions(regs, [2, 3, 4]),
+            np.array(owner[kind]),
+            np.array([t.size for t, _, _ in regs]),
+        )
+        for kind, regs in regions.items()
+    ]
+    hi = np.full((3, len(items)), -np.inf)
+    lo = np.full((3, len(items)), np.inf)
+    for values, whose, counts in parts:
+        h, l_ = _extremes(values, whose, counts, len(items))
+        hi, lo = np.maximum(hi, h), np.minimum(lo, l_)
+    # scaled after the extremes (rounding is monotonic: the same as scaling every point);
+    # N is affine in its dimensionless value, so |N| is largest at its largest or smallest
+    c = np.abs(scale[2:5, None] * sigma)
+    N_hi, N_lo = hi[1] * c[1] + inflated, lo[1] * c[1] + inflated
+    figures = np.array(
+        [
+            np.maximum(np.abs(hi[0]), np.abs(lo[0])) * c[0],
+            np.maximum(np.abs(N_hi), np.abs(N_lo)),
+            np.maximum(np.abs(hi[2]), np.abs(lo[2])) * c[2],
+        ]
+    )  # max |φ|, |N|, |V| of each solution
+    p_struct = np.repeat([sc.p_struct for _, _, sc, _ in items], n_patch)
+    pressure = pr * coef.pressure_scale(p.b) * np.repeat(sigma, n_patch) + (p.P - p_struct)
+    p_mins = np.minimum.reduceat(pressure, start[:-1])
+    strain = inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) / p.R  # (2.4.3)
+    out = []
+    for i, (_, _, sc, theta_s) in enumerate(items):
+        load = sc.load
+        p_min = float(p_mins[i])
+        p_mean = _mean_pressure(model, sc)
+        out.append(
+            Validity(
+                inflation_strain=strain,
+                belt_strain=float(figures[1, i]) / p.EA,
+                rotation=float(figures[0, i]),
+                shear_angle=float(figures[2, i]) / p.GA,
+                deflection_ratio=float(sc.deflection) / p.R,
+                min_contact_pressure=p_min,
+                contact_pressure_ratio=p_min / p_mean if p_mean > 0.0 else math.nan,
+                load=float(load),
+                membrane_share=(
+                    float((load - sc.load_structural) / load) if load > 0.0 else math.nan
+                ),
+                theta_s_found=bool(math.isfinite(theta_s)),
+            )
+        )
+    return out
 
 
 # ---------------------------------------------------------------- public API
@@ -566,7 +666,9 @@ def _curve_cached(
 ) -> LoadCurve:
     model = loaded_ring(params)
     out = np.empty((7, len(theta)))
-    validity: list[Validity | None] = [None] * len(theta)
+    solved: list[tuple[ContactFamily, SupportSolution, _Scalars, float] | None] = [None] * len(
+        theta
+    )
     guess: list[float] | None = None
     history: list[tuple[float, list[float]]] = []  # (θ_L, switches) of the last angles
     order = list(np.argsort(theta))
@@ -593,7 +695,7 @@ def _curve_cached(
             if switches and sup.kinds[0] == "compression"
             else (theta[i] if sup.kinds[0] == "tension" else math.nan)
         )
-        validity[i] = _validity(model, family, sup, sc, ts)
+        solved[i] = (family, sup, sc, ts)
         out[:, i] = (
             sc.deflection,
             sc.load,
@@ -607,6 +709,7 @@ def _curve_cached(
             raise ConvergenceError(
                 f"the solve produced non-finite results at θ_L = {math.degrees(theta[i]):.4g}°"
             )
+    validity = _validity_many(model, [x for x in solved if x is not None])
     arrays = [np.asarray(theta), *out]
     for a in arrays:
         a.flags.writeable = False
@@ -621,7 +724,7 @@ def _curve_cached(
         theta_s=arrays[6],
         contact_length=arrays[7],
         corrected=corrected,
-        validity=tuple(v for v in validity if v is not None),
+        validity=tuple(validity),
     )
 
 

@@ -358,18 +358,51 @@ def test_box_design_load_curve_unchanged(design):
 FIELD_NAMES = ("u_r", "u_theta", "phi", "N", "V", "M")
 
 
+def _jumps(sol) -> np.ndarray:
+    """Each field's jump at θ_L: the contact series at θ_L minus the support region's
+    solution one ulp beyond."""
+    at = fields_at(sol, [sol.theta_L, np.nextafter(sol.theta_L, np.pi)])
+    return np.array([np.diff(getattr(at, name))[0] for name in FIELD_NAMES])
+
+
+def _jump_spread(p: TireParams, theta: float, base: np.ndarray) -> np.ndarray:
+    """How far each field's jump at θ_L moves when every input is multiplied by 1 ± 1 or
+    2 ulp (as ``_round_off_spread``): the round-off of the finite series summed at θ_L.
+    A jump the formulation makes moves with the inputs, not by this."""
+    names = ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p", "P", "R", "b")
+    rng = np.random.default_rng(6)
+    spread = np.zeros(len(FIELD_NAMES))
+    for _ in range(4):
+        steps = rng.choice([-2, -1, 1, 2], size=len(names)) * np.finfo(float).eps
+        q = dataclasses.replace(
+            p, **{n: getattr(p, n) * (1.0 + e) for n, e in zip(names, steps, strict=True)}
+        )
+        spread = np.maximum(spread, np.abs(_jumps(solve(q, theta, m=6)) - base))
+    return spread
+
+
 @pytest.mark.parametrize("design", [d for d in DESIGNS if "m6" in d], ids=_ids)
 def test_series_fields_continuous_at_theta_L(design):
     """Every m = 6 answer is continuous at θ_L: the contact series summed at θ_L and the
     support region's solution just beyond agree to RTOL of each field's largest value (the
-    old solver's answers on SERIES_REFUSED jumped by 6e-9 to 1.9 there)."""
-    sol, err = _attempt(lambda: solve(TireParams(**design["params"]), design["theta_L_deg"], m=6))
+    old solver's answers on SERIES_REFUSED jumped by 6e-9 to 1.9 there), or to
+    ROUND_OFF_MARGIN times the jump's own round-off where that is larger: on zero-13 at
+    18.47° (the Taylor system conditioned 1.5e6) the series' V at θ_L moves by 3.6e-9 of
+    itself under 1–3 ulp changes of its three coordinates, so a jump of 1e-9 of max |V|
+    is below what float64 resolves there (3.3e-9 and 1.2e-8 of it with the support
+    regions' exponentials by scaling and squaring and by Chebyshev interpolation)."""
+    p = TireParams(**design["params"])
+    sol, err = _attempt(lambda: solve(p, design["theta_L_deg"], m=6))
     if err is not None:
         assert isinstance(err, ConvergenceError), f"{design['label']}: {err!r}"
         return
-    at = fields_at(sol, [sol.theta_L, np.nextafter(sol.theta_L, np.pi)])
+    jumps = _jumps(sol)
     every = fields_at(sol, np.linspace(0.0, np.pi, 721))
-    for name in FIELD_NAMES:
-        f = getattr(at, name)
-        scale = np.abs(getattr(every, name)).max()
-        assert abs(f[0] - f[1]) <= RTOL * scale, f"{design['label']}: {name} jumps at θ_L"
+    scale = np.array([np.abs(getattr(every, name)).max() for name in FIELD_NAMES])
+    allowed = RTOL * scale
+    if np.any(np.abs(jumps) > allowed):
+        allowed = np.maximum(
+            allowed, ROUND_OFF_MARGIN * _jump_spread(p, design["theta_L_deg"], jumps)
+        )
+    for name, jump, limit in zip(FIELD_NAMES, jumps, allowed, strict=True):
+        assert abs(jump) <= limit, f"{design['label']}: {name} jumps at θ_L by {jump:.3g}"

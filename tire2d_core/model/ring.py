@@ -24,6 +24,7 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import ConvergenceError, InputError
+from . import chebyshev as cheb
 from .params import TireParams
 
 __all__ = [
@@ -140,13 +141,79 @@ def system_matrix(c: RingCoefficients, k_r: float) -> np.ndarray:
     )
 
 
+#: Taylor degree of :func:`_expm_many` on ‖B τ / 2^s‖₁ ≤ 1/2: truncation < (1/2)^19/19! ≈ 2e-23.
+_TAYLOR_DEGREE = 18
+
+
+def _expm_many(B: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """exp(B τ_j) for many τ_j ≥ 0, (len(τ), k, k): scaling and squaring with a Taylor
+    series, every τ in one stack of products (scipy.linalg.expm takes one Padé
+    approximant per matrix: 12 µs each, two thirds of building a table below)."""
+    norm = float(np.abs(B).sum(axis=0).max() * np.max(tau, initial=0.0))
+    s = math.ceil(math.log2(norm / 0.5)) if norm > 0.5 else 0
+    X = B[None, :, :] * (tau / 2.0**s)[:, None, None]
+    eye = np.eye(B.shape[0])
+    E = eye + X / _TAYLOR_DEGREE
+    for j in range(_TAYLOR_DEGREE - 1, 0, -1):  # Horner: I + X/j (I + X/(j+1) (…))
+        E = eye + (X @ E) / j
+    for _ in range(s):
+        E = E @ E
+    return E
+
+
+class _ChebyshevExponential:
+    """exp(B τ) on 0 ≤ τ ≤ π (every region's τ) as its Chebyshev interpolant in τ.
+
+    exp(B τ) is entire in τ, so its Chebyshev coefficients on [0, π] fall faster than
+    geometrically, like (‖B‖ π/4)^k / k!: the groups without well-conditioned eigenvectors
+    (K_θ = 0 and K_r = 0 rings, ‖B‖ ≤ 5 over the allowed box) reach round-off by degree
+    16–24.  The interpolant is accepted when its last two coefficients are below
+    :data:`TOL` of max |exp(B τ)|; evaluating it is one barycentric matrix and one product
+    for any number of τ, where scaling and squaring is one expm per distinct τ.  (16–24
+    measured: degree 20 is the first tried.)"""
+
+    DEGREES = (20, 32, 48, 64)
+    TOL = 1e-14
+    #: Largest τ interpolated [rad]: a region is at most π − θ_L long.
+    SPAN = math.pi
+
+    def __init__(self, n: int, values: np.ndarray) -> None:
+        self.n = n
+        self.values = values  # exp(B τ_j) at the n + 1 points τ_j, (n + 1, k, k)
+
+    @classmethod
+    def build(cls, B: np.ndarray) -> _ChebyshevExponential | None:
+        """The interpolant of exp(B τ), or None if no degree tried resolves it."""
+        k = B.shape[0]
+        for n in cls.DEGREES:
+            tau = cheb.points(n, 0.0, cls.SPAN)
+            values = _expm_many(B, tau)
+            tail = np.abs(cheb.coefficients(values.reshape(n + 1, k * k))[-2:]).max()
+            if tail <= cls.TOL * np.abs(values).max():
+                return cls(n, values)
+        return None
+
+    def covers(self, tau: np.ndarray) -> bool:
+        return bool(tau.size and tau.min() >= -1e-9 and tau.max() <= self.SPAN * (1 + 1e-9))
+
+    def apply(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
+        """exp(B τ_j) y0, shape (k, len(τ)), for 0 ≤ τ ≤ π."""
+        return (cheb.interp_matrix(self.n, 0.0, self.SPAN, tau) @ (self.values @ y0)).T
+
+    def matrix(self, tau: float) -> np.ndarray:
+        """exp(B τ) for one 0 ≤ τ ≤ π."""
+        row = cheb.interp_matrix(self.n, 0.0, self.SPAN, np.array([tau]))[0]
+        return np.tensordot(row, self.values, axes=1)
+
+
 class _Exponential:
     """exp(B τ) of a small matrix B at τ ≥ 0, where it does not grow much: a mode group's
     generator taken in the direction in which its modes decay (or barely grow).
 
-    Uses the eigen-decomposition when it is well conditioned (fast, vectorized over τ) and
-    the matrix exponential (scaling and squaring) otherwise, e.g. the defective group of
-    K_θ = 0.
+    Uses the eigen-decomposition when it is well conditioned (fast, vectorized over τ),
+    otherwise the Chebyshev interpolant of exp(B τ) on [0, π] (:class:`_ChebyshevExponential`,
+    e.g. the defective group of K_θ = 0), and the matrix exponential (scaling and squaring)
+    where neither applies.
     """
 
     #: Eigenvector condition number above which exp(B τ) is computed by expm.
@@ -170,10 +237,17 @@ class _Exponential:
             except np.linalg.LinAlgError:
                 cond = np.inf
         self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
+        self._table = None if self.modal else _ChebyshevExponential.build(B)
         if self.modal:
             self.lam = lam
             self.vec = vec
             self.vec_inv = inv
+
+    def matrix(self, tau: float) -> np.ndarray:
+        """exp(B τ) for one τ ≥ 0 (a group without eigenvectors)."""
+        if self._table is not None and self._table.covers(np.array([tau])):
+            return self._table.matrix(tau)
+        return scipy.linalg.expm(self.B * tau)
 
     def apply(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
         """exp(B τ_j) y0 for an array of τ; returns shape (n, len(τ))."""
@@ -183,6 +257,8 @@ class _Exponential:
             return (self.vec @ (np.exp(np.outer(self.lam, tau)) * coef[:, None])).real
         if tau.size == 0:
             return np.zeros((self.n, 0))
+        if self._table is not None and self._table.covers(tau):
+            return self._table.apply(tau, y0)
         return self._march(tau, y0)
 
     def apply_row(self, tau: np.ndarray, y0: np.ndarray, row: np.ndarray) -> np.ndarray:
@@ -260,7 +336,7 @@ class _ModeGroup:
         """Q exp(B length): the group's modes at the region's other end."""
         if self._qv is not None:
             return ((self._qv * np.exp(self.exp.lam * length)) @ self.exp.vec_inv).real
-        return self.basis @ scipy.linalg.expm(self.exp.B * length)
+        return self.basis @ self.exp.matrix(length)
 
 
 class _Modes:

@@ -352,7 +352,13 @@ class _Modes:
         lam = np.concatenate([g.exp.lam for g in groups])
         from_end = np.concatenate([np.full(g.exp.lam.size, g.from_end) for g in groups])
         qv = np.column_stack([g._qv for g in groups])  # Q_g V_g, column by column
-        inv = scipy.linalg.block_diag(*(g.exp.vec_inv for g in groups))  # V_g⁻¹
+        # V_g⁻¹ on the diagonal (scipy.linalg.block_diag costs a tenth of a propagator)
+        inv = np.zeros((lam.size, lam.size), dtype=complex)
+        at = 0
+        for g in groups:
+            k = g.exp.vec_inv.shape[0]
+            inv[at : at + k, at : at + k] = g.exp.vec_inv
+            at += k
         paired = np.count_nonzero(lam.imag > 0.0) == np.count_nonzero(lam.imag < 0.0)
         keep = lam.imag >= 0.0 if paired else np.ones(lam.size, dtype=bool)
         weight = np.where(paired & (lam.imag > 0.0), 2.0, 1.0)[keep]

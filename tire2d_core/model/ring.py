@@ -161,6 +161,40 @@ def _expm_many(B: np.ndarray, tau: np.ndarray) -> np.ndarray:
     return E
 
 
+def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """numpy.linalg.eig of a small real matrix (the same LAPACK dgeev and the same complex
+    eigenvectors, without numpy's per-call checks: half its cost on 6×6)."""
+    wr, wi, _, vr, info = scipy.linalg.lapack.dgeev(A, compute_vl=0)
+    if info != 0:
+        raise np.linalg.LinAlgError("eigenvalues did not converge")
+    lam = wr + 1j * wi
+    vec = vr.astype(complex)
+    for j in np.flatnonzero(wi > 0.0):  # a conjugate pair: columns j, j + 1 hold Re, Im
+        vec[:, j] = vr[:, j] + 1j * vr[:, j + 1]
+        vec[:, j + 1] = vr[:, j] - 1j * vr[:, j + 1]
+    return lam, vec
+
+
+def _inv(M: np.ndarray) -> np.ndarray:
+    """numpy.linalg.inv of a small matrix (LAPACK gesv on the identity, as numpy does)."""
+    solve = scipy.linalg.lapack.zgesv if np.iscomplexobj(M) else scipy.linalg.lapack.dgesv
+    _, _, x, info = solve(M, np.eye(M.shape[0], dtype=M.dtype))
+    if info != 0:
+        raise np.linalg.LinAlgError("singular matrix")
+    return x
+
+
+def _norm1(M: np.ndarray) -> float:
+    """numpy.linalg.norm(M, 1): the largest column sum of |M|."""
+    return float(np.abs(M).sum(axis=0).max())
+
+
+def _cond(M: np.ndarray) -> float:
+    """numpy.linalg.cond(M): the ratio of the largest to the smallest singular value."""
+    s = scipy.linalg.lapack.dgesdd(M, compute_uv=0)[1]
+    return float(s[0] / s[-1])
+
+
 class _ChebyshevExponential:
     """exp(B τ) on 0 ≤ τ ≤ π (every region's τ) as its Chebyshev interpolant in τ.
 
@@ -230,10 +264,10 @@ class _Exponential:
             lam, vec, inv = eig
             cond = 0.0
         else:
-            lam, vec = np.linalg.eig(B)
+            lam, vec = _eig(B)
             try:
-                inv = np.linalg.inv(vec)
-                cond = np.linalg.norm(vec, 1) * np.linalg.norm(inv, 1)
+                inv = _inv(vec)
+                cond = _norm1(vec) * _norm1(inv)
             except np.linalg.LinAlgError:
                 cond = np.inf
         self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
@@ -429,7 +463,7 @@ class Propagator:
         # (LAPACK's gebal directly: scipy.linalg.matrix_balance is the same call with ten
         # times its cost in argument checks, a tenth of a preset's solve over its regions)
         Ab, _, _, scale, _ = scipy.linalg.lapack.dgebal(A, scale=1, permute=0)
-        lam, vec = np.linalg.eig(Ab)
+        lam, vec = _eig(Ab)
         self.growth = float(np.max(np.abs(lam.real)))
         best = None
         for growth, t in _split_thresholds(Ab, lam):
@@ -438,7 +472,7 @@ class Propagator:
             split = _eigen_subspaces(Ab, lam, vec, t) or _invariant_subspaces(Ab, lam, t)
             if split is None:
                 continue
-            cond = float(np.linalg.cond(np.column_stack([q for q, *_ in split])))
+            cond = _cond(np.column_stack([q for q, *_ in split]))
             if cond > self.MAX_BASIS_COND:
                 continue
             cost = math.log(cond) + growth
@@ -539,7 +573,7 @@ def _split_thresholds(A: np.ndarray, lam: np.ndarray) -> list[tuple[float, float
     for x in r[1:]:
         if x - levels[-1] > spread:
             levels.append(float(x))
-    norm = float(np.linalg.norm(A, 1))
+    norm = _norm1(A)
     ranked = []
     for k in range(len(levels) + 1):
         growth = math.pi * levels[k - 1] if k else 0.0
@@ -612,10 +646,10 @@ def _eigen_subspaces(
         q = _orthonormal(real)
         vg = q.T @ v
         try:
-            inv = np.linalg.inv(vg)
+            inv = _inv(vg)
         except np.linalg.LinAlgError:
             return None
-        if np.linalg.norm(vg, 1) * np.linalg.norm(inv, 1) >= _Exponential.MAX_EIG_COND:
+        if _norm1(vg) * _norm1(inv) >= _Exponential.MAX_EIG_COND:
             return None
         out.append((q, q.T @ A @ q, from_end, (lam[idx], vg, inv)))
     return out

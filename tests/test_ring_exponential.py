@@ -3,7 +3,9 @@ K_r = 0 rings: the non-pneumatic preset and the regression set's zero-* designs)
 
 tire2d_core/model/ring.py evaluates them by a Chebyshev interpolant in τ on [0, π]
 (``_ChebyshevExponential``); here against scipy's scaling and squaring at random τ, and
-outside [0, π] the fallback (the lattice march) against the same.
+outside [0, π] the fallback (the lattice march) against the same.  Then the batched
+evaluations a load curve's validity figures use (on the validity lattice, and a few points
+per region in one stack) against the direct evaluation, region by region.
 """
 
 from __future__ import annotations
@@ -60,3 +62,58 @@ def test_outside_zero_to_pi_the_march_is_used():
     y0 = np.ones(exp.n)
     ref = scipy.linalg.expm(exp.B[None] * tau[:, None, None]) @ y0
     np.testing.assert_allclose(exp.apply(tau, y0), ref.T, rtol=1e-12, atol=1e-13)
+
+
+GRID = np.linspace(0.0, np.pi, 721)
+STEP = np.pi / 720
+
+
+def _regions(rng, count: int):
+    """Random regions on the validity lattice: (j0, n, a, b, x), a region's ends within a
+    step of its first and last lattice point (one slightly inside, as a polished switch)."""
+    out = []
+    for _ in range(count):
+        j0 = int(rng.integers(1, 500))
+        n = int(rng.integers(0, 720 - j0))
+        a = GRID[j0] - rng.uniform(-1e-9, STEP)
+        b = GRID[j0 + max(n - 1, 0)] + rng.uniform(1e-9, STEP)
+        out.append((j0, n, a, b, rng.standard_normal(6)))
+    return out
+
+
+@pytest.mark.parametrize("label", ["non-pneumatic", "zero-11", "zero-15", "thesis-2bar"])
+def test_lattice_states_are_the_direct_states(label):
+    """Propagator.lattice_states (a table of exp(λ k step) or exp(B k step) and a short step
+    per region, used for a load curve's validity figures) against the direct evaluation
+    at the same points, for modal and defective groups, scaled at either end."""
+    p = PARAMS.get(label) or preset(label)
+    rng = np.random.default_rng(5)
+    for prop in loaded_ring(p).props.values():
+        regions = _regions(rng, 12)
+        got = prop.lattice_states(GRID, STEP, regions, [0, 2, 3, 4])
+        ref = np.concatenate(
+            [
+                prop.states(GRID[j0 : j0 + n] - a, b - a, x)[[0, 2, 3, 4]]
+                for j0, n, a, b, x in regions
+            ],
+            axis=1,
+        )
+        assert got.shape == ref.shape
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("label", ["non-pneumatic", "zero-11"])
+def test_few_points_per_region_in_one_stack(label):
+    """states_of_regions with a point or two per region (a curve's region ends) takes the
+    defective groups' exponentials in one stack; the same as region by region."""
+    rng = np.random.default_rng(8)
+    for prop in loaded_ring(PARAMS[label]).props.values():
+        regions = []
+        for _ in range(10):
+            length = rng.uniform(0.1, np.pi - 0.1)
+            regions.append(
+                (rng.uniform(0.0, length, int(rng.integers(1, 3))), length, rng.standard_normal(6))
+            )
+        got = prop.states_of_regions(regions, [2, 3, 4])
+        ref = np.concatenate([prop.states(t, n, x)[[2, 3, 4]] for t, n, x in regions], axis=1)
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())

@@ -146,10 +146,10 @@ _TAYLOR_DEGREE = 18
 
 
 def _expm_many(B: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """exp(B τ_j) for many τ_j ≥ 0, (len(τ), k, k): scaling and squaring with a Taylor
+    """exp(B τ_j) for many τ_j, (len(τ), k, k): scaling and squaring with a Taylor
     series, every τ in one stack of products (scipy.linalg.expm takes one Padé
     approximant per matrix: 12 µs each, two thirds of building a table below)."""
-    norm = float(np.abs(B).sum(axis=0).max() * np.max(tau, initial=0.0))
+    norm = float(np.abs(B).sum(axis=0).max() * np.max(np.abs(tau), initial=0.0))
     s = math.ceil(math.log2(norm / 0.5)) if norm > 0.5 else 0
     X = B[None, :, :] * (tau / 2.0**s)[:, None, None]
     eye = np.eye(B.shape[0])
@@ -272,6 +272,7 @@ class _Exponential:
                 cond = np.inf
         self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
         self._table = None if self.modal else _ChebyshevExponential.build(B)
+        self._lattice: tuple[float, np.ndarray] | None = None  # (step, exp(B k step))
         if self.modal:
             self.lam = lam
             self.vec = vec
@@ -282,6 +283,24 @@ class _Exponential:
         if self._table is not None and self._table.covers(np.array([tau])):
             return self._table.matrix(tau)
         return scipy.linalg.expm(self.B * tau)
+
+    def lattice(self, step: float, size: int) -> np.ndarray:
+        """exp(B k step) for k = 0 … size − 1, (size, n, n) (cached for the largest size
+        asked; ``size`` · step ≤ π)."""
+        cached = self._lattice
+        if cached is None or cached[0] != step or cached[1].shape[0] < size:
+            tau = np.arange(max(size, 1)) * step
+            if self.modal:
+                values = (
+                    (self.vec[None] * np.exp(np.outer(tau, self.lam))[:, None, :]) @ self.vec_inv
+                ).real
+            elif self._table is not None and self._table.covers(tau):
+                interp = cheb.interp_matrix(self._table.n, 0.0, self._table.SPAN, tau)
+                values = np.tensordot(interp, self._table.values, axes=1)
+            else:
+                values = _expm_many(self.B, tau)
+            self._lattice = cached = (step, values)
+        return cached[1]
 
     def apply(self, tau: np.ndarray, y0: np.ndarray) -> np.ndarray:
         """exp(B τ_j) y0 for an array of τ; returns shape (n, len(τ))."""
@@ -402,6 +421,8 @@ class _Modes:
         self.inv = inv[keep]
         self.basis = np.column_stack([g.basis for g in groups])
         self.basis_from_end = from_end
+        # (step, exp(λ k step) for k ≥ 0, its columns of the modes scaled at start and at end)
+        self._lattice: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def _exp(self, tau: np.ndarray, length: float) -> np.ndarray:
         """exp(λ_j τ_j) (n, modes kept), τ_j = length − τ for the modes scaled at the end."""
@@ -426,6 +447,48 @@ class _Modes:
         )
         coef = np.repeat(x @ self.inv.T, counts, axis=0)
         return (self.qv[rows] @ (np.exp(args * self.lam) * coef).T).real
+
+    def lattice_states(
+        self,
+        grid: np.ndarray,
+        step: float,
+        regions: list[tuple[int, int, float, float, np.ndarray]],
+        rows: list[int],
+    ) -> np.ndarray:
+        """Rows of :meth:`states` at the points of a uniform lattice (``grid[j]`` = j·step),
+        region r = (j0, n, a, b, x) holding ``grid[j0 : j0 + n]``, in one product.
+
+        On a lattice exp(λ(θ_j − a)) = exp(λ (j − j0) step) · exp(λ(θ_j0 − a)), and for the
+        modes scaled at the end exp(λ(b − θ_j)) = exp(λ (j_last − j) step) · exp(λ(b − θ_jlast)):
+        one table of exp(λ k step) (k ≥ 0, bounded like the modes) and one factor per region
+        instead of an exponential per point and mode (a load curve's validity figures take
+        some 28000 points).  The same values to round-off (the arguments are split in two)."""
+        n = np.array([r[1] for r in regions])
+        j0 = np.array([r[0] for r in regions])
+        a = np.array([r[2] for r in regions])
+        b = np.array([r[3] for r in regions])
+        x = np.array([r[4] for r in regions])
+        size = int(n.max(initial=0))
+        if self._lattice is None or self._lattice[0] != step or self._lattice[1].shape[0] < size:
+            table = np.exp(np.outer(np.arange(max(size, 1)) * step, self.lam))
+            fe = self.from_end
+            self._lattice = (step, table, table[:, ~fe].copy(), table[:, fe].copy())
+        _, _, start_table, end_table = self._lattice
+        last = np.maximum(j0 + n - 1, j0)
+        offset = np.where(self.from_end, (b - grid[last])[:, None], (grid[j0] - a)[:, None])
+        factor = (x @ self.inv.T) * np.exp(offset * self.lam)  # (regions, modes)
+        fe = self.from_end
+        qv = self.qv[rows]
+        start_coef = (qv[:, ~fe][None] * factor[:, None, ~fe]).transpose(0, 2, 1)  # (r, m, rows)
+        end_coef = (qv[:, fe][None] * factor[:, None, fe]).transpose(0, 2, 1)
+        out = np.empty((int(n.sum()), len(rows)))
+        col = 0
+        for r, m in enumerate(n.tolist()):
+            # the modes scaled at the start: the table's first m rows; at the end: reversed
+            z = start_table[:m] @ start_coef[r] + end_table[m - 1 :: -1][:m] @ end_coef[r]
+            out[col : col + m] = z.real
+            col += m
+        return out.T
 
     def end_states(self, length: float) -> tuple[np.ndarray, np.ndarray]:
         far = ((self.qv * np.exp(self.lam * length)) @ self.inv).real  # Q_g exp(B_g length)
@@ -535,13 +598,69 @@ class Propagator:
         load curve's validity figures evaluate two regions at each of 40 angles)."""
         if not regions:
             return np.empty((len(rows), 0))
-        if self._modes is None:
-            return np.concatenate([self.states(t, n, x)[rows] for t, n, x in regions], axis=1)
         counts = [t.size for t, _, _ in regions]
+        if self._modes is None and sum(counts) > 8 * len(regions):
+            return np.concatenate([self.states(t, n, x)[rows] for t, n, x in regions], axis=1)
+        if self._modes is None:
+            # a few points per region (a curve's region ends): every group's exponentials
+            # at all of them in one stack (_expm_many), not one evaluation per region
+            out = np.zeros((len(rows), sum(counts)))
+            for g, sl in zip(self.groups, self._slices, strict=True):
+                tau = np.concatenate([n - t if g.from_end else t for t, n, _ in regions])
+                x = np.repeat(np.array([x[sl] for _, _, x in regions]), counts, axis=0)
+                z = np.einsum("pkl,pl->pk", _expm_many(g.exp.B, tau), x)
+                out += g.basis[rows] @ z.T
+            return out
         tau = np.concatenate([t for t, _, _ in regions])
         length = np.array([n for _, n, _ in regions])
         x = np.array([x for _, _, x in regions])
         return self._modes.states_many(tau, length, x, counts, rows)
+
+    def lattice_states(
+        self,
+        grid: np.ndarray,
+        step: float,
+        regions: list[tuple[int, int, float, float, np.ndarray]],
+        rows: list[int],
+    ) -> np.ndarray:
+        """Rows of :meth:`states` for many regions of this kind at points of a uniform
+        lattice: region r = (j0, n, a, b, x) holds ``grid[j0 : j0 + n]`` (``grid[j]`` =
+        j·step), one after the other (:meth:`_Modes.lattice_states` when the groups are
+        modal and the regions many; otherwise as :meth:`states_of_regions`)."""
+        if not regions:
+            return np.empty((len(rows), 0))
+        counts = [n for _, n, *_ in regions]
+        if sum(counts) <= 2 * max(counts):
+            # a table costs an exponential per row of the largest region: worth it when
+            # there are more points than that (a curve's regions, not a solve's one)
+            return self.states_of_regions(
+                [(grid[j0 : j0 + n] - a, b - a, x) for j0, n, a, b, x in regions], rows
+            )
+        if self._modes is not None:
+            return self._modes.lattice_states(grid, step, regions, rows)
+        # groups without eigenvectors: exp(B_g (θ_j − a)) = exp(B_g (j − j0) step)
+        # exp(B_g (θ_j0 − a)) (and from the end as in _Modes.lattice_states), a table of
+        # matrices and, per region, the short step exp(B_g offset) (offset < step) by
+        # Taylor series
+        size = max(counts)
+        out = np.zeros((sum(counts), len(rows)))
+        for g, sl in zip(self.groups, self._slices, strict=True):
+            # Q_g[rows] exp(B_g k step), (size, rows, k)
+            proj = np.einsum("rk,nkl->nrl", g.basis[rows], g.exp.lattice(step, size))
+            offsets = np.array(
+                [
+                    b - grid[j0 + max(n - 1, 0)] if g.from_end else grid[j0] - a
+                    for j0, n, a, b, _ in regions
+                ]
+            )
+            short = _expm_many(g.exp.B, offsets)  # |offset| < step (or ~1e-9 below 0)
+            flat = proj.reshape(-1, proj.shape[2])  # rows (k, row) one after the other
+            col = 0
+            for (_, n, _, _, x), step_in in zip(regions, short, strict=True):
+                z = (flat[: n * len(rows)] @ (step_in @ x[sl])).reshape(n, len(rows))
+                out[col : col + n] += z[::-1] if g.from_end else z  # Q_g exp(B_g τ_j) x_g
+                col += n
+        return out.T
 
     def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
         """First component (w) of :meth:`states`."""

@@ -229,14 +229,6 @@ _VALIDITY_STEP = np.pi / (_VALIDITY_POINTS - 1)
 _DETAILED = ("min_contact_pressure", "load")
 
 
-def _grid_between(a: float, b: float) -> np.ndarray:
-    """The points of :data:`_VALIDITY_GRID` strictly between a and b."""
-    i0 = max(int(a / _VALIDITY_STEP) - 1, 0)
-    i1 = min(int(b / _VALIDITY_STEP) + 2, _VALIDITY_POINTS)
-    g = _VALIDITY_GRID[i0:i1]
-    return g[(g > a) & (g < b)]
-
-
 def _extremes(
     values: np.ndarray, owner: np.ndarray, counts: np.ndarray, n: int
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -311,17 +303,30 @@ def _validity_many(
             z[:, rows], D[rows] = items[i][0].reduced(interp[rows], items[i][1].c)
             at += n_patch[i]
         y_patch[:, sel], pr[sel] = contact_states(coef, t_all[sel], z, D, 1.0)
-    # the support regions: each kind's points at once, in solution order
-    regions: dict[str, list[tuple[np.ndarray, float, np.ndarray]]] = {}
+    # the support regions: each kind's grid points at once (on the lattice), and its
+    # regions' ends (a switch, π) at once, in solution order
+    spans = [
+        (i, k, kind, sup)
+        for i, (_, sup, _, _) in enumerate(items)
+        for k, kind in enumerate(sup.kinds)
+    ]
+    a_all = np.array([sup.boundaries[k] for _, k, _, sup in spans])
+    b_all = np.array([sup.boundaries[k + 1] for _, k, _, sup in spans])
+    # the grid points strictly between each region's boundaries: grid[first : first + count]
+    first = np.searchsorted(_VALIDITY_GRID, a_all, side="right")
+    count = np.maximum(np.searchsorted(_VALIDITY_GRID, b_all, side="left") - first, 0)
+    on_grid: dict[str, list[tuple[int, int, float, float, np.ndarray]]] = {}
+    ends: dict[str, list[tuple[np.ndarray, float, np.ndarray]]] = {}
     owner: dict[str, list[int]] = {}
-    for i, (_, sup, _, _) in enumerate(items):
-        last = len(sup.kinds) - 1
-        for k, kind in enumerate(sup.kinds):
-            a, b = sup.boundaries[k], sup.boundaries[k + 1]
-            t = np.concatenate([[a] if k else [], _grid_between(a, b), [b] if k == last else []])
-            lo, hi = sup.ends[k], sup.ends[k + 1]
-            regions.setdefault(kind, []).append((t - lo, hi - lo, sup.x[k]))
-            owner.setdefault(kind, []).append(i)
+    owner_ends: dict[str, list[int]] = {}
+    for (i, k, kind, sup), j0, n, a, b in zip(spans, first, count, a_all, b_all, strict=True):
+        lo, hi = sup.ends[k], sup.ends[k + 1]
+        on_grid.setdefault(kind, []).append((int(j0), int(n), lo, hi, sup.x[k]))
+        owner.setdefault(kind, []).append(i)
+        t = ([a] if k else []) + ([b] if k == len(sup.kinds) - 1 else [])
+        if t:
+            ends.setdefault(kind, []).append((np.array(t) - lo, hi - lo, sup.x[k]))
+            owner_ends.setdefault(kind, []).append(i)
     sigma = np.array([sc.sigma for _, _, sc, _ in items])
     scale = coef.state_scale()
     inflated = model.R_i * (p.P * p.b - p.F_p)  # the inflation's hoop force in N [N]
@@ -329,11 +334,19 @@ def _validity_many(
     parts = [(y_patch[[2, 3, 4]], np.arange(len(items)), n_patch)]
     parts += [
         (
-            model.props[kind].states_of_regions(regs, [2, 3, 4]),
+            model.props[kind].lattice_states(_VALIDITY_GRID, _VALIDITY_STEP, regs, [2, 3, 4]),
             np.array(owner[kind]),
+            np.array([r[1] for r in regs]),
+        )
+        for kind, regs in on_grid.items()
+    ]
+    parts += [
+        (
+            model.props[kind].states_of_regions(regs, [2, 3, 4]),
+            np.array(owner_ends[kind]),
             np.array([t.size for t, _, _ in regs]),
         )
-        for kind, regs in regions.items()
+        for kind, regs in ends.items()
     ]
     hi = np.full((3, len(items)), -np.inf)
     lo = np.full((3, len(items)), np.inf)

@@ -51,8 +51,8 @@ def _scan_roots(
     if hi - lo <= 1e-9:
         return []
     n = max(2, int(math.ceil((hi - lo) / step)) + 1)
-    t = np.linspace(lo, hi, n)
-    w = sup.evaluate_w(t, model.props)
+    t, w = sup.scan_w(lo, hi, n, model.props)
+    w = w.copy()
     # the ends are region boundaries where w = 0 up to round-off: ignore their sign
     tol = 1e-12 * max(float(np.max(np.abs(w))), 1e-300)
     w[np.abs(w) <= tol] = 0.0
@@ -208,13 +208,19 @@ def sidewall_regions(
         return (*_bilinear_fixed_point(model, family, sup), False)
 
 
-def _violation(sup: SupportSolution, model: LoadedRing) -> float:
-    """Largest |w| where its sign contradicts the region's law, relative to max |w|
-    (scanned every 0.5°): 0 for a self-consistent solution."""
+def _check_scan(sup: SupportSolution, model: LoadedRing) -> tuple[np.ndarray, np.ndarray]:
+    """w = u_r − u_r0 every 0.5° from θ_L to π (the regions' checks), with the angles."""
     lo = sup.boundaries[0]
-    n = max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1)
-    t = np.linspace(lo, np.pi, n)
-    w = sup.evaluate_w(t, model.props)
+    return sup.scan_w(lo, np.pi, max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1), model.props)
+
+
+def _violation(
+    sup: SupportSolution, model: LoadedRing, scan: tuple[np.ndarray, np.ndarray] | None = None
+) -> float:
+    """Largest |w| where its sign contradicts the region's law, relative to max |w|
+    (scanned every 0.5°, or on ``scan`` from :func:`_check_scan`): 0 for a self-consistent
+    solution."""
+    t, w = _check_scan(sup, model) if scan is None else scan
     scale = float(np.abs(w).max())
     if scale == 0.0:
         return 0.0
@@ -385,8 +391,9 @@ def _three_region_bracketed(
 def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float], law: str) -> None:
     """Refuse a solution whose switches are not roots of u_r − u_r0, or (bilinear law)
     whose regions disagree with its sign."""
-    if not _are_roots(model, sup, switches) or (
-        law == "bilinear" and _violation(sup, model) > 1e-7
+    scan = _check_scan(sup, model)  # one evaluation for both checks
+    if not _are_roots(model, sup, switches, scan) or (
+        law == "bilinear" and _violation(sup, model, scan) > 1e-7
     ):
         raise ConvergenceError(
             f"sidewall regions are not consistent at θ_L = "
@@ -396,11 +403,16 @@ def check_regions(model: LoadedRing, sup: SupportSolution, switches: list[float]
         )
 
 
-def _are_roots(model: LoadedRing, sup: SupportSolution, switches: list[float]) -> bool:
-    """Whether w = u_r − u_r0 vanishes at every switch to 1e-8 of its largest value."""
-    lo = sup.boundaries[0]
-    scan = np.linspace(lo, np.pi, max(2, int(math.ceil((np.pi - lo) / _SCAN_STEP)) + 1))
-    scale = max(np.abs(sup.Y[:, 0]).max(), np.abs(sup.evaluate_w(scan, model.props)).max())
+def _are_roots(
+    model: LoadedRing,
+    sup: SupportSolution,
+    switches: list[float],
+    scan: tuple[np.ndarray, np.ndarray] | None = None,
+) -> bool:
+    """Whether w = u_r − u_r0 vanishes at every switch to 1e-8 of its largest value (over
+    the boundaries and the 0.5° scan, or ``scan`` from :func:`_check_scan`)."""
+    _, w = _check_scan(sup, model) if scan is None else scan
+    scale = max(np.abs(sup.Y[:, 0]).max(), np.abs(w).max())
     w_switch = sup.evaluate_w(np.asarray(switches, dtype=float), model.props)
     return bool(np.all(np.abs(w_switch) <= 1e-8 * scale))
 

@@ -532,7 +532,7 @@ def _internal(
     sup, switches, verified = sidewall_regions(model, family, law, None)
     switches = refine_roots(model, sup, switches)
     # report the polished switches as the region boundaries (they moved by O(1e-9) rad)
-    sup = dataclasses.replace(sup, boundaries=np.array([theta_L, *switches, np.pi]))
+    sup = sup.with_boundaries(np.array([theta_L, *switches, np.pi]))
     check_regions(model, sup, switches, law if not verified else "three-region")
     sc = _scalars(model, family, sup, corrected)
     return model, family, sup, switches, sc

@@ -12,6 +12,7 @@ switch θ_S… (2.5.5), and symmetry at π (u = φ = V = 0): 3 + 6 n unknowns fo
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,6 +66,31 @@ class SupportSolution:
         if idx.size and idx[0] == idx[-1] and np.all(idx == idx[0]):
             return [(int(idx[0]), slice(None))]
         return [(int(k), np.flatnonzero(idx == k)) for k in np.unique(idx)]
+
+    def scan_w(
+        self, lo: float, hi: float, n: int, props: dict[str, Propagator]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """θ = linspace(lo, hi, n) and w there, remembered: the sign scans of the switch
+        iteration and the regions' checks scan the same solution on the same grid."""
+        key = (lo, hi, n)
+        memo = self.__dict__.setdefault("_scans", {})  # not a field: frozen, compared by id
+        if key not in memo:
+            t = np.linspace(lo, hi, n)
+            w = self.evaluate_w(t, props)
+            t.flags.writeable = w.flags.writeable = False
+            memo[key] = (t, w)
+        return memo[key]
+
+    def with_boundaries(self, boundaries: np.ndarray) -> SupportSolution:
+        """The same solution with its region boundaries moved (polished switches), keeping
+        the remembered scans whose grids have no point in [old, new) of any boundary (each
+        point is then cut into the same region, :meth:`_regions`, so its w is the same)."""
+        new = dataclasses.replace(self, boundaries=boundaries)
+        lo, hi = np.minimum(self.boundaries, boundaries), np.maximum(self.boundaries, boundaries)
+        for key, (t, w) in self.__dict__.get("_scans", {}).items():
+            if np.array_equal(np.searchsorted(t, lo), np.searchsorted(t, hi)):
+                new.__dict__.setdefault("_scans", {})[key] = (t, w)
+        return new
 
     def evaluate_w(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
         """Dimensionless w at θ ∈ [θ_L, π] (for sign scans)."""

@@ -98,6 +98,32 @@ class ContactFamily:
         x = self.combine(c)
         return x[:-1].reshape(4, self._n + 1) @ interp.T, float(x[-1])
 
+    @staticmethod
+    def reduced_many(
+        families: Sequence[ContactFamily],
+        cs: Sequence[np.ndarray],
+        interp: np.ndarray,
+        counts: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`reduced` of many families of one degree at once: family j with
+        coordinates ``cs[j]`` at ``counts[j]`` consecutive rows of ``interp``; z (4, rows)
+        and D̂ at each row."""
+        n = families[0]._n
+        x = np.array([f._x_p for f in families]) + np.einsum(
+            "jlk,jk->jl", np.array([f._null for f in families]), np.array(cs)
+        )
+        owner = np.repeat(np.arange(len(families)), counts)
+        if n > 32:  # the gathered nodes would be large: family by family
+            z = np.empty((4, owner.size))
+            at = 0
+            for j, m in enumerate(np.asarray(counts).tolist()):
+                z[:, at : at + m] = x[j, :-1].reshape(4, n + 1) @ interp[at : at + m].T
+                at += m
+        else:
+            nodes = x[:, :-1].reshape(len(families), 4, n + 1)[owner]  # (rows, 4, n + 1)
+            z = np.einsum("pj,pcj->cp", interp, nodes)
+        return z, x[owner, -1]
+
     @property
     def degree(self) -> int:
         """Degree of the Chebyshev interpolant on the patch."""

@@ -248,14 +248,6 @@ def _extremes(
     return hi, lo
 
 
-def _patch_grid(theta_L: float) -> np.ndarray:
-    """The validity grid's points on the patch [0, θ_L] and the patch's 41 points."""
-    t = np.concatenate(
-        [_VALIDITY_GRID[: int(theta_L / _VALIDITY_STEP) + 2], np.linspace(0.0, theta_L, 41)]
-    )
-    return t[t <= theta_L]
-
-
 def _validity(
     model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, theta_s: float
 ) -> Validity:
@@ -277,11 +269,15 @@ def _validity_many(
     a preset's curve)."""
     p = model.params
     coef = model.coef
-    # the patches: the exact families' points grouped by degree
-    t_patch = [_patch_grid(sc.theta_L) for _, _, sc, _ in items]
-    n_patch = np.array([t.size for t in t_patch])
+    # the patches: the validity grid's points on [0, θ_L] and the patch's 41 points
+    theta_L = np.array([sc.theta_L for _, _, sc, _ in items])
+    on_grid_patch = np.searchsorted(_VALIDITY_GRID, theta_L, side="right")
+    lin = np.linspace(0.0, theta_L, 41, axis=1)
+    n_patch = on_grid_patch + 41
     start = np.concatenate([[0], np.cumsum(n_patch)])
-    t_all = np.concatenate(t_patch)
+    t_all = np.concatenate(
+        [t for i, c in enumerate(on_grid_patch.tolist()) for t in (_VALIDITY_GRID[:c], lin[i])]
+    )
     y_patch = np.empty((6, t_all.size))
     pr = np.empty(t_all.size)
     by_degree: dict[int, list[int]] = {}
@@ -295,13 +291,12 @@ def _validity_many(
         sel = np.concatenate([np.arange(start[i], start[i + 1]) for i in members])
         ends = np.repeat([items[i][0].theta_L for i in members], n_patch[members])
         interp = cheb.interp_matrix(n, 0.0, ends, t_all[sel])
-        z = np.empty((4, sel.size))
-        D = np.empty(sel.size)
-        at = 0
-        for i in members:
-            rows = slice(at, at + n_patch[i])
-            z[:, rows], D[rows] = items[i][0].reduced(interp[rows], items[i][1].c)
-            at += n_patch[i]
+        z, D = ContactFamily.reduced_many(
+            [items[i][0] for i in members],
+            [items[i][1].c for i in members],
+            interp,
+            n_patch[members],
+        )
         y_patch[:, sel], pr[sel] = contact_states(coef, t_all[sel], z, D, 1.0)
     # the support regions: each kind's grid points at once (on the lattice), and its
     # regions' ends (a switch, π) at once, in solution order

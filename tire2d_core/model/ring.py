@@ -141,8 +141,9 @@ def system_matrix(c: RingCoefficients, k_r: float) -> np.ndarray:
     )
 
 
-#: Taylor degree of :func:`_expm_many` on ‖B τ / 2^s‖₁ ≤ 1/2: truncation < (1/2)^19/19! ≈ 2e-23.
-_TAYLOR_DEGREE = 18
+#: Taylor degree of :func:`_expm_many` on ‖B τ / 2^s‖₁ ≤ 1/2: truncation below
+#: (1/2)^16/16! · e^(1/2) ≈ 1.2e-18 of ‖exp‖.
+_TAYLOR_DEGREE = 15
 
 
 def _expm_many(B: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -155,7 +156,9 @@ def _expm_many(B: np.ndarray, tau: np.ndarray) -> np.ndarray:
     eye = np.eye(B.shape[0])
     E = eye + X / _TAYLOR_DEGREE
     for j in range(_TAYLOR_DEGREE - 1, 0, -1):  # Horner: I + X/j (I + X/(j+1) (…))
-        E = eye + (X @ E) / j
+        E = np.matmul(X, E)
+        E *= 1.0 / j
+        E += eye
     for _ in range(s):
         E = E @ E
     return E

@@ -424,8 +424,8 @@ class _Modes:
         self.inv = inv[keep]
         self.basis = np.column_stack([g.basis for g in groups])
         self.basis_from_end = from_end
-        # (step, exp(λ k step) for k ≥ 0, its columns of the modes scaled at start and at end)
-        self._lattice: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None
+        # (step, exp(λ k step) for k ≥ 0 of the modes scaled at the start, of those at the end)
+        self._lattice: tuple[float, np.ndarray, np.ndarray] | None = None
 
     def _exp(self, tau: np.ndarray, length: float) -> np.ndarray:
         """exp(λ_j τ_j) (n, modes kept), τ_j = length − τ for the modes scaled at the end."""
@@ -459,28 +459,28 @@ class _Modes:
         rows: list[int],
     ) -> np.ndarray:
         """Rows of :meth:`states` at the points of a uniform lattice (``grid[j]`` = j·step),
-        region r = (j0, n, a, b, x) holding ``grid[j0 : j0 + n]``, in one product.
+        region r = (j0, n, a, b, x) holding ``grid[j0 : j0 + n]``.
 
         On a lattice exp(λ(θ_j − a)) = exp(λ (j − j0) step) · exp(λ(θ_j0 − a)), and for the
         modes scaled at the end exp(λ(b − θ_j)) = exp(λ (j_last − j) step) · exp(λ(b − θ_jlast)):
         one table of exp(λ k step) (k ≥ 0, bounded like the modes) and one factor per region
         instead of an exponential per point and mode (a load curve's validity figures take
-        some 28000 points).  The same values to round-off (the arguments are split in two)."""
+        some 28000 points), then two small products per region on slices of the table (no
+        gather).  The same values to round-off (the arguments are split in two)."""
         n = np.array([r[1] for r in regions])
         j0 = np.array([r[0] for r in regions])
         a = np.array([r[2] for r in regions])
         b = np.array([r[3] for r in regions])
         x = np.array([r[4] for r in regions])
         size = int(n.max(initial=0))
+        fe = self.from_end
         if self._lattice is None or self._lattice[0] != step or self._lattice[1].shape[0] < size:
             table = np.exp(np.outer(np.arange(max(size, 1)) * step, self.lam))
-            fe = self.from_end
-            self._lattice = (step, table, table[:, ~fe].copy(), table[:, fe].copy())
-        _, _, start_table, end_table = self._lattice
+            self._lattice = (step, table[:, ~fe].copy(), table[:, fe].copy())
+        _, start_table, end_table = self._lattice
         last = np.maximum(j0 + n - 1, j0)
-        offset = np.where(self.from_end, (b - grid[last])[:, None], (grid[j0] - a)[:, None])
+        offset = np.where(fe, (b - grid[last])[:, None], (grid[j0] - a)[:, None])
         factor = (x @ self.inv.T) * np.exp(offset * self.lam)  # (regions, modes)
-        fe = self.from_end
         qv = self.qv[rows]
         start_coef = (qv[:, ~fe][None] * factor[:, None, ~fe]).transpose(0, 2, 1)  # (r, m, rows)
         end_coef = (qv[:, fe][None] * factor[:, None, fe]).transpose(0, 2, 1)

@@ -315,6 +315,8 @@ def main() -> int:
         cmd += ["--prebuild", str(args.prebuild)]
     env = {"PYTHONPATH": str(tree), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     env.update({k: os.environ[k] for k in ("PYTHONMALLOC",) if k in os.environ})
+    # empty: the server's own default pool (start_server's is the tests' 2 sets)
+    env["TIRE2D_PREBUILD"] = os.environ.get("TIRE2D_PREBUILD", "")
     proc = start_server(cmd, port, env=env, log_path=log)
     os.sched_setaffinity(0, {args.client_cpu})  # the clients (and Chromium) on the other CPU
     try:

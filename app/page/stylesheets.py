@@ -25,6 +25,12 @@ def use_local_dist(doc) -> None:
     CDN, unreachable offline). Setting the same value first makes every model local."""
     rel = pn.state.rel_path
     doc._template_variables.setdefault("dist_url", f"{rel}/{LOCAL_DIST}" if rel else LOCAL_DIST)
+    # The session's Location, made now rather than after the page's models (where Panel
+    # makes it): making it sets the document's stylesheet address again and empties Panel's
+    # cache of stylesheet models, so that the first update of every pane afterwards would
+    # send new stylesheet models and re-index the whole document (about 40 ms a pane for a
+    # session, issue 24). Made before any model, it leaves nothing to replace.
+    pn.state.location  # noqa: B018
 
 
 def local_stylesheets() -> None:
@@ -37,11 +43,12 @@ def local_stylesheets() -> None:
     dist = doc._template_variables.get("dist_url", LOCAL_DIST)
     if dist.startswith(("http:", "https:")):
         dist = LOCAL_DIST
+    # the document's own index of its models: walking the roots (Model.select) costs about
+    # as much as serializing them, once per session (issue 24)
     bad = {
         s
-        for root in doc.roots
-        for s in root.select({"type": ImportedStyleSheet})
-        if str(s.url).startswith(CDN_DIST)
+        for s in doc.models
+        if isinstance(s, ImportedStyleSheet) and str(s.url).startswith(CDN_DIST)
     }
     if not bad:
         return

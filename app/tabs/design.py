@@ -198,7 +198,12 @@ class DesignTab(pn.viewable.Viewer):
         )
         self.card = pn.pane.HTML("", width=460, css_classes=["results-card"], margin=(5, 10))
 
+        #: the pinned designs' rows, made with the page: its first redraw (no pins) finds
+        #: them shown, so that it adds no models to a page already sent (issue 24)
         self.pins_column = pn.Column(margin=0, css_classes=["pins"])
+        self._pins_shown: tuple | None = None
+        self._pin_labels: list = []
+        self._show_pin_rows([])
         self.teaching_text = pn.pane.Markdown(
             teaching_markdown(st.units), width=1040, css_classes=["teaching"]
         )
@@ -511,11 +516,15 @@ class DesignTab(pn.viewable.Viewer):
             f": {literal(diff_text(p, current, self.state.units))}"
             for k, p in enumerate(self.pins)
         ]
-        if tuple(self.pins) == getattr(self, "_pins_shown", None):
+        if tuple(self.pins) == self._pins_shown:
             for pane, text in zip(self._pin_labels, labels, strict=True):
                 if pane.object != text:
                     pane.object = text
             return
+        self._show_pin_rows(labels)
+
+    def _show_pin_rows(self, labels: list[str]) -> None:
+        """New rows for the pins (``labels``: their texts), or the "None yet" line."""
         self._pins_shown = tuple(self.pins)
         rows, self._pin_labels = [], []
         for k, text in enumerate(labels):

@@ -125,3 +125,25 @@ def test_a_program_calling_the_cli_in_process_is_never_restarted(monkeypatch):
     monkeypatch.setattr(os, "execv", no_exec)
     memory.use_returning_allocator()  # this process is pytest, not `tire2d serve`
     assert "PYTHONMALLOC" not in os.environ
+
+
+def test_what_is_frozen_for_a_class_is_collected_at_the_next_release():
+    import gc
+    import weakref
+
+    class Node:
+        pass
+
+    node = Node()
+    node.cycle = node  # garbage only the cycle collector can free
+    gone = weakref.ref(node)
+    try:
+        memory.freeze_sessions()  # a session opening: what exists is not scanned again
+        del node
+        gc.collect()
+        assert gone() is not None  # frozen: the class's collections leave it
+        memory.release()
+        assert gone() is None  # the release after the class unfreezes, then collects
+        assert gc.get_freeze_count() > 0  # and freezes what survived
+    finally:
+        gc.unfreeze()

@@ -29,7 +29,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["release", "release_soon", "use_returning_allocator", "QUIET_S"]
+__all__ = ["freeze_sessions", "release", "release_soon", "use_returning_allocator", "QUIET_S"]
 
 #: seconds without another closed session before the memory is released
 QUIET_S = 2.0
@@ -48,9 +48,24 @@ _pending: list = []  # the scheduled release's handle, at most one
 
 
 def release() -> bool:
-    """Collect garbage, then return glibc's free heap pages; True if any were returned."""
+    """Collect garbage, then return glibc's free heap pages; True if any were returned.
+
+    What survives is then frozen (:func:`gc.freeze`): the imports, the caches and the
+    prebuilt pages are not scanned again by the collections a class's sessions cause
+    (before: 4 full collections of 1.2 million objects, 120 ms of each of 30 sessions,
+    issue 24). The next release unfreezes first, so a closed session's cycles are still
+    collected, at the latest then."""
+    gc.unfreeze()
     gc.collect()
+    gc.freeze()
     return bool(_TRIM(0)) if _TRIM is not None else False
+
+
+def freeze_sessions() -> None:
+    """Freeze what exists now (:func:`gc.freeze`), at each session's start: the sessions
+    already open are not scanned again by the collections the next ones cause, until
+    :func:`release` (which unfreezes first) after they close."""
+    gc.freeze()
 
 
 def release_soon(session_context) -> None:

@@ -184,8 +184,9 @@ def _session(pool: Pool | None = None):
     import panel as pn
 
     from ..dashboard import Dashboard
-    from .memory import release_soon
+    from .memory import freeze_sessions, release_soon
 
+    freeze_sessions()
     t0 = time.perf_counter()
     parts = pool.take() if pool is not None else None
     dash = Dashboard(parts=parts)

@@ -147,7 +147,7 @@ class Dashboard(pn.viewable.Viewer):
         self.tabs.param.watch(self._on_tab, "active")
         self.tabs.param.watch(lambda event: self.player.stop(), "active")
         self._on_tab()
-        toggle = collapsible(sidebar, closed=self.mode == PRESENT)
+        toggle = collapsible(self.sidebar.column, closed=self.mode == PRESENT)
         header.width -= toggle.width + 20  # the button sits before it
         if self.mode == PRESENT:
             header.object = "<div style='font-size:18px;font-weight:700'>tire2d</div>"

@@ -142,7 +142,7 @@ LINKS = [
 def _controls(sb) -> dict:
     """What the sidebar's controls show."""
     controls = {
-        name: (c.slider.value, c.slider.start, c.slider.end, c.input.value, c.input.label)
+        name: (c.slider.value, c.slider.start, c.slider.end, c.input.value, c.input.title)
         for name, c in {**sb.controls, **sb.prescribed_controls}.items()
     }
     visible = {k: c.panel.visible for k, c in sb.prescribed_controls.items()}
@@ -172,7 +172,7 @@ def _shown(dash) -> dict:
     return {
         "state": dict(dash.state.param.values()) | {"name": None},
         **_controls(sb),
-        "reach": (sb.reach_note.visible, sb.reach_note.object),
+        "reach": (sb.reach_note.visible, sb.reach_note.text),
         "card": card,
         "status": (dash.design.status.object, dash.design.status.alert_type),
         "axes": axes,

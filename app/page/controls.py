@@ -19,11 +19,13 @@ from collections.abc import Callable
 
 import panel as pn
 import param
+from bokeh.models import Row, Slider, Spinner
 
 from tire2d_core.model.params import ParamSpec
 
 from ..units import Unit, fill, round_sig
 from ..units import unit as unit_of
+from .bound import Echoes
 
 __all__ = ["ParamControl", "UnitInput", "round_sig", "fmt_display"]
 
@@ -50,6 +52,14 @@ class ParamControl:
     A user change (slider release or a committed number) sets the parameter; the sibling
     widget follows with the next redraw (:meth:`flush`, the same message). A change of the
     parameter from elsewhere shows in both widgets.
+
+    The widgets are bare Bokeh models (:attr:`slider` a ``Slider``, :attr:`input` a
+    ``Spinner``, :attr:`panel` the ``Row`` of both), not Panel widgets: a page's controls
+    are then made once, with the rest of a prebuilt set (:mod:`app.serve.pool`), and cost
+    nothing more when the page is sent; as Panel widgets they were most of a session's
+    Panel→Bokeh conversion (issue 24). A value this class sets is remembered until Bokeh
+    reports it back (at once, or when a held document lets go), so that only the user's
+    own changes set the state.
     """
 
     def __init__(
@@ -70,9 +80,10 @@ class ParamControl:
         self.name = name or spec.name
         self._from_state, self._to_state = from_state, to_state
         si_value = from_state(getattr(state, self.name))
-        self._silent = False
         self._writing = False
         self._pending: tuple | None = None
+        #: values this class set on a widget that Bokeh has not reported back yet
+        self._echoes = {"slider": Echoes(), "input": Echoes()}
         self.minimum = spec.minimum if minimum is None else minimum
         self.maximum = spec.maximum if maximum is None else maximum
         self.unit = unit or Unit(spec.display_unit, spec.display_scale)
@@ -81,28 +92,33 @@ class ParamControl:
         self.log = spec.log
         scale_note = " · log scale" if self.log else ""
         # the slider's own title is the label: no separate text pane and column per control
-        self.slider = pn.widgets.FloatSlider(
-            label=spec.label + scale_note,
+        self.slider = Slider(
+            title=spec.label + scale_note,
             show_value=False,
+            start=0.0,
+            end=1.0,
+            step=0.01,
+            value=0.0,
             width=width - 105,
-            margin=(2, 8),
+            margin=(2, 8, 2, 8),
             css_classes=[f"slider-{spec.name}"],
             stylesheets=[_TITLE_CSS],
         )
-        self.input = pn.widgets.FloatInput(
+        self.input = Spinner(
+            mode="float",
+            step=0.1,
             width=95,
             margin=(0, 5, 4, 0),
             css_classes=[f"input-{spec.name}"],
             format="0[.][000000]",
         )
-        self.set_unit(self.unit, si_value)
-        self.slider.param.watch(self._slider_moved, "value")
-        self.slider.param.watch(self._slider_released, "value_throttled")
-        self.input.param.watch(self._input_committed, "value")
+        self.slider.on_change("value", self._slider_moved)
+        self.slider.on_change("value_throttled", self._slider_released)
+        self.input.on_change("value", self._input_committed)
+        self.set_unit(self.unit, si_value)  # reported back at once: nothing left expected
         state.param.watch(self._state_changed, self.name)
-        self.panel = pn.Row(
-            self.slider,
-            self.input,
+        self.panel = Row(
+            children=[self.slider, self.input],
             margin=0,
             width=width,
             css_classes=[f"control-{spec.name}"],
@@ -117,30 +133,24 @@ class ParamControl:
             si_value = self._from_state(getattr(self.state, self.name))
         lo, hi = unit.to_display(self.minimum), unit.to_display(self.maximum)
         self.lo_display, self.hi_display = lo, hi
-        self._silent = True
-        try:
-            # range and value in one update: a value outside the new range for a moment
-            # could be clamped by the browser and sent back as a user change
-            if self.log:
-                floor = lo if lo > 0 else unit.to_display(spec.log_floor)
-                self._log_lo, self._log_hi = math.log10(floor), math.log10(hi)
-                ends = dict(start=self._log_lo, end=self._log_hi, step=0.01)
-            else:
-                span = hi - lo
-                step = 10 ** math.floor(math.log10(span / 200)) if span > 0 else 1.0
-                ends = dict(start=lo, end=hi, step=step)
-            self.slider.param.update(**ends, value=self._to_slider(unit.to_display(si_value)))
-            tip = f"{spec.label} ({spec.symbol}): {spec.description}"
-            tip += f" Allowed: {lo:.4g} to {hi:.4g} {unit.label}." if unit.label else ""
-            if self.log:
-                tip += (
-                    " The slider is logarithmic; type an exact value (0 too, where allowed) here."
-                )
-            #: the box's help text (shown by :class:`app.page.help.PageHelp`)
-            self.help_text = tip
-            self.input.label = f"{spec.symbol} [{unit.label}]" if unit.label else spec.symbol
-        finally:
-            self._silent = False
+        # range and value in one update: a value outside the new range for a moment
+        # could be clamped by the browser and sent back as a user change
+        if self.log:
+            floor = lo if lo > 0 else unit.to_display(spec.log_floor)
+            self._log_lo, self._log_hi = math.log10(floor), math.log10(hi)
+            ends = dict(start=self._log_lo, end=self._log_hi, step=0.01)
+        else:
+            span = hi - lo
+            step = 10 ** math.floor(math.log10(span / 200)) if span > 0 else 1.0
+            ends = dict(start=lo, end=hi, step=step)
+        self._show("slider", self._to_slider(unit.to_display(si_value)), **ends)
+        tip = f"{spec.label} ({spec.symbol}): {spec.description}"
+        tip += f" Allowed: {lo:.4g} to {hi:.4g} {unit.label}." if unit.label else ""
+        if self.log:
+            tip += " The slider is logarithmic; type an exact value (0 too, where allowed) here."
+        #: the box's help text (shown by :class:`app.page.help.PageHelp`)
+        self.help_text = tip
+        self.input.title = f"{spec.symbol} [{unit.label}]" if unit.label else spec.symbol
         self.set_si(si_value)
 
     # --- conversions -------------------------------------------------------------------------
@@ -154,34 +164,39 @@ class ParamControl:
     def _from_slider(self, pos: float) -> float:
         return round_sig(10**pos if self.log else pos, 3 if self.log else 6)
 
+    # --- widgets -----------------------------------------------------------------------------
+    def _show(self, key: str, value: float | None, **props: float) -> None:
+        """Set a widget's value (and ``props``) without it counting as a user change."""
+        widget = self.slider if key == "slider" else self.input
+        self._echoes[key].expect(widget.value, value)
+        widget.update(**props, value=value)
+
     # --- events ------------------------------------------------------------------------------
-    def _slider_moved(self, event) -> None:
+    def _slider_moved(self, attr, old, new) -> None:
         """The hand moved a held slider (the browser reports every move)."""
-        if self._silent or event.new is None:
+        if self._echoes["slider"].seen(new) or new is None:
             return
-        display = self._from_slider(event.new)
-        self._pending = (self.input, display)
+        display = self._from_slider(new)
+        self._pending = ("input", display)
         self.dragging = True
         try:
             self._write(round_sig(self.unit.from_display(display), 12), force=False)
         finally:
             self.dragging = False
 
-    def _slider_released(self, event) -> None:
-        if self._silent or event.new is None:
+    def _slider_released(self, attr, old, new) -> None:
+        if new is None:
             return
-        display = self._from_slider(event.new)
-        self._pending = (self.input, display)  # shown with the next redraw, same message
+        display = self._from_slider(new)
+        self._pending = ("input", display)  # shown with the next redraw, same message
         self._write(round_sig(self.unit.from_display(display), 12))
 
-    def _input_committed(self, event) -> None:
-        if self._silent:
+    def _input_committed(self, attr, old, new) -> None:
+        if self._echoes["input"].seen(new) or new is None:
             return
-        display = event.new
-        if display is None:
-            return
+        display = new
         if math.isfinite(display):
-            self._pending = (self.slider, self._to_slider(display))
+            self._pending = ("slider", self._to_slider(display))
         self._write(round_sig(self.unit.from_display(display), 12))
 
     def _write(self, si_value: float, force: bool = True) -> None:
@@ -206,25 +221,15 @@ class ParamControl:
         """Move the sibling widget to the last user change (call inside ``pn.io.hold()``, so
         it goes out in the same message as the redraw)."""
         pending, self._pending = self._pending, None
-        if pending is None:
-            return
-        widget, value = pending
-        self._silent = True
-        try:
-            widget.value = value
-        finally:
-            self._silent = False
+        if pending is not None:
+            self._show(*pending)
 
     def set_si(self, si_value: float) -> None:
         """Show a value (from a preset, reset or the URL) without reporting a change."""
         display = self.unit.to_display(si_value)
         self._pending = None
-        self._silent = True
-        try:
-            self.input.value = self.unit.shown(si_value) if display else display
-            self.slider.value = self._to_slider(display)
-        finally:
-            self._silent = False
+        self._show("input", self.unit.shown(si_value) if display else display)
+        self._show("slider", self._to_slider(display))
 
     @property
     def si_value(self) -> float:

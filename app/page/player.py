@@ -27,7 +27,9 @@ from typing import Any
 import numpy as np
 import panel as pn
 import param
-from bokeh.models import ColumnDataSource, CustomJS
+from bokeh.models import Column, ColumnDataSource, CustomJS, Row
+
+from . import bound
 
 __all__ = ["ThetaPlayer", "FRAMES_DEG", "SPEEDS_FPS", "LOOPS", "IDLE_MS"]
 
@@ -70,29 +72,31 @@ class ThetaPlayer(pn.viewable.Viewer):
         #: the browser's count of frames applied (see pace_by)
         self.ack = ColumnDataSource(data={"frame": [0]}, name="player_ack")
         self.ack.on_change("data", self._on_ack)
-        self.button = pn.widgets.Toggle.from_param(
-            self.param.playing,
+        # bare Bokeh widgets, made with the sidebar (app.page.bound: issue 24)
+        self.button = bound.toggle(
+            self,
+            "playing",
             label="▶ Play θ_L",
-            color="primary",
+            button_type="primary",
             width=width // 2 - 5,
             css_classes=["play-button"],
         )
-        self.speed_select = pn.widgets.Select.from_param(
-            self.param.fps, width=width // 2 - 5, css_classes=["play-speed"]
+        self.speed_select = bound.select(
+            self, "fps", width=width // 2 - 5, css_classes=["play-speed"]
         )
-        self.loop_select = pn.widgets.Select.from_param(
-            self.param.loop, width=width - 10, css_classes=["play-loop"]
-        )
+        self.loop_select = bound.select(self, "loop", width=width - 10, css_classes=["play-loop"])
         self.param.watch(self._on_playing, "playing")
         state.param.watch(self._on_state, [p for p in state.param if p not in ("name",)])
-        self._layout = pn.Column(
-            pn.Row(self.button, self.speed_select, margin=0),
-            self.loop_select,
+        #: the player's Bokeh column (in the sidebar's)
+        self.column = Column(
+            children=[Row(children=[self.button, self.speed_select], margin=0), self.loop_select],
             margin=0,
             css_classes=["theta-player"],
         )
 
     def __panel__(self) -> pn.viewable.Viewable:
+        if getattr(self, "_layout", None) is None:
+            self._layout = pn.pane.Bokeh(self.column)
         return self._layout
 
     # ------------------------------------------------------------------------------ control

@@ -131,8 +131,9 @@ sidebar.css_classes = [...cls, shown ? 'sidebar-closed' : 'sidebar-open'];
 TOGGLE_HELP = {"sidebar-toggle": ("Controls", "Show or hide the design controls.")}
 
 
-def collapsible(sidebar: pn.viewable.Viewable, closed: bool = False) -> pn.widgets.Button:
-    """A "☰ Controls" button that hides and shows ``sidebar`` in the browser.
+def collapsible(sidebar: Any, closed: bool = False) -> pn.widgets.Button:
+    """A "☰ Controls" button that hides and shows ``sidebar`` (a Panel component or a Bokeh
+    model) in the browser.
 
     ``closed``: start hidden at any width (projector mode); otherwise it starts hidden only
     below :data:`NARROW_PX`."""

@@ -3,6 +3,10 @@ ten inputs' sliders and the model options, all made from :class:`~app.state.Desi
 parameters (a widget sets the state; the Design tab redraws from the state).
 
 It holds the "Pin this design" button too (next to Reset); the Design tab says what it does.
+
+Every control is a bare Bokeh widget (:mod:`app.page.bound`, :class:`ParamControl`), and the
+sidebar is one Bokeh column in one Panel pane: made with a prebuilt set, it costs a page
+almost nothing when it is sent (issue 24).
 """
 
 from __future__ import annotations
@@ -11,12 +15,14 @@ import math
 from typing import Any
 
 import panel as pn
+from bokeh.models import Button, Column, Div, Row
 
 from tire2d_core.model.params import DEFLECTION_SPEC, LOAD_SPEC, THETA_L_SPEC, parameter_specs
 
 from ..plots.design import MAX_PINS
 from ..state import THETA_L_MIN_DEG, DesignState
 from ..units import number_text, spec_unit, unit
+from . import bound
 from .controls import ParamControl, round_sig
 from .player import ThetaPlayer
 
@@ -37,22 +43,17 @@ class Sidebar(pn.viewable.Viewer):
         self._specs = parameter_specs()
         self._units = st.units  # those the controls show
         w = SIDEBAR_WIDTH - 20
-        self.preset_select = pn.widgets.Select.from_param(
-            st.param.preset, width=w, css_classes=["preset-select"], description=None
-        )
-        self.reset_button = pn.widgets.Button(
+        self.preset_select = bound.select(st, "preset", width=w, css_classes=["preset-select"])
+        self.reset_button = Button(
             label="Reset to preset",
-            color="default",
+            button_type="default",
             width=w // 2 - 5,
+            margin=bound.WIDGET_MARGIN,
             css_classes=["reset-button"],
         )
         self.reset_button.on_click(lambda event: st.reset())
-        self.units_select = pn.widgets.RadioButtonGroup.from_param(
-            st.param.units,
-            width=w,
-            css_classes=["units-select"],
-            color="default",
-            description=None,
+        self.units_select = bound.radio_buttons(
+            st, "units", width=w, css_classes=["units-select"], button_type="default"
         )
         self.controls = {
             spec.name: ParamControl(spec, st, unit=spec_unit(spec, st.units), width=w)
@@ -69,44 +70,35 @@ class Sidebar(pn.viewable.Viewer):
             width=w,
         )
         self.prescribed_controls = {"theta_L": self.theta_control}
-        self._prescribed_box = pn.Column(self.theta_control.panel, margin=0)
-        self.prescribe_select = pn.widgets.RadioButtonGroup.from_param(
-            st.param.prescribe,
-            width=w,
-            css_classes=["prescribe-select"],
-            color="default",
-            description=None,
+        self._prescribed_box = Column(children=[self.theta_control.panel], margin=0)
+        self.prescribe_select = bound.radio_buttons(
+            st, "prescribe", width=w, css_classes=["prescribe-select"], button_type="default"
         )
-        self.reach_note = pn.pane.HTML(
-            "", width=w, margin=(0, 5), css_classes=["reach-note"], visible=False
+        self.reach_note = Div(
+            text="", width=w, margin=(0, 5), css_classes=["reach-note"], visible=False
         )
         self.show_prescribed()
         self.player = ThetaPlayer(st, width=w)
-        self.mag_select = pn.widgets.Select.from_param(
-            st.param.mag, width=w, css_classes=["mag-select"], description=None
-        )
-        self.m_select = pn.widgets.Select.from_param(
-            st.param.m, width=w, css_classes=["m-select"], description=None
-        )
-        self.corrected_box = pn.widgets.Checkbox.from_param(
-            st.param.corrected, css_classes=["corrected-box"]
-        )
-        self.law_select = pn.widgets.Select.from_param(
-            st.param.sidewall_law, width=w, css_classes=["law-select"], description=None
-        )
-        self.pin_button = pn.widgets.Button(
+        self.mag_select = bound.select(st, "mag", width=w, css_classes=["mag-select"])
+        self.m_select = bound.select(st, "m", width=w, css_classes=["m-select"])
+        self.corrected_box = bound.checkbox(st, "corrected", css_classes=["corrected-box"])
+        self.law_select = bound.select(st, "sidewall_law", width=w, css_classes=["law-select"])
+        self.pin_button = Button(
             label="Pin this design",
-            color="primary",
+            button_type="primary",
             width=w // 2 - 5,
+            margin=bound.WIDGET_MARGIN,
             css_classes=["pin-button"],
+            stylesheets=[bound.PRIMARY_CSS],
         )
 
     def __panel__(self):
         if getattr(self, "_layout", None) is not None:
             return self._layout
         w = SIDEBAR_WIDTH - 20
-        head = lambda text: pn.pane.HTML(  # noqa: E731
-            f"<div style='font-weight:600;font-size:13px;margin-top:6px;color:#333'>{text}</div>",
+        head = lambda text: Div(  # noqa: E731
+            text=f"<div style='font-weight:600;font-size:13px;margin-top:6px;color:#333'>{text}"
+            "</div>",
             margin=(2, 5),
             width=w,
         )
@@ -114,30 +106,34 @@ class Sidebar(pn.viewable.Viewer):
             self.controls[n].panel for n in ("EA", "EI", "GA", "K_theta", "K_rT", "K_rC", "F_p")
         ]
         rest = [self.controls[n].panel for n in ("P", "R", "b")]
-        self._layout = pn.Column(
-            self.preset_select,
-            pn.Row(self.reset_button, self.pin_button, margin=0),
-            head("Units"),
-            self.units_select,
-            head("Prescribed input (θ_L, or the deflection or load you know)"),
-            self.prescribe_select,
-            self._prescribed_box,
-            self.reach_note,
-            self.player,
-            head("Belt and sidewall stiffnesses"),
-            *stiff,
-            head("Pressure and size"),
-            *rest,
-            head("Model and display"),
-            self.m_select,
-            self.corrected_box,
-            self.law_select,
-            self.mag_select,
+        #: the sidebar's Bokeh column (its CSS classes and stylesheets are the sidebar's)
+        self.column = Column(
+            children=[
+                self.preset_select,
+                Row(children=[self.reset_button, self.pin_button], margin=0),
+                head("Units"),
+                self.units_select,
+                head("Prescribed input (θ_L, or the deflection or load you know)"),
+                self.prescribe_select,
+                self._prescribed_box,
+                self.reach_note,
+                self.player.column,
+                head("Belt and sidewall stiffnesses"),
+                *stiff,
+                head("Pressure and size"),
+                *rest,
+                head("Model and display"),
+                self.m_select,
+                self.corrected_box,
+                self.law_select,
+                self.mag_select,
+            ],
             width=SIDEBAR_WIDTH,
             styles={"background": "#f6f7f9", "border-radius": "6px"},
             margin=(5, 5),
             css_classes=["sidebar"],
         )
+        self._layout = pn.pane.Bokeh(self.column)
         return self._layout
 
     def slider_names(self) -> dict[str, str]:
@@ -187,7 +183,7 @@ class Sidebar(pn.viewable.Viewer):
                 width=SIDEBAR_WIDTH - 20,
             )
             self.prescribed_controls[key] = ctl
-            self._prescribed_box.append(ctl.panel)
+            self._prescribed_box.children = [*self._prescribed_box.children, ctl.panel]
         for key, ctl in self.prescribed_controls.items():
             ctl.panel.visible = key == self.state.prescribe
         self.reach_note.visible = self.state.prescribe != "theta_L"
@@ -227,7 +223,7 @@ class Sidebar(pn.viewable.Viewer):
         spec = LOAD_SPEC if quantity == "load" else DEFLECTION_SPEC
         u = unit(spec.unit, self.state.units)
         lo, hi = reach
-        self.reach_note.object = (
+        self.reach_note.text = (
             f"<div style='font-size:12px;color:#444'>θ_L = <span data-q='reach_theta'>"
             f"{sol.theta_L_deg:.4f}</span>° gives {spec.symbol} = "
             f"{number_text(u.to_display(getattr(sol, quantity)))} {u.label}. Reachable for this "

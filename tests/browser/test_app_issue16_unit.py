@@ -10,6 +10,7 @@ import re
 
 import numpy as np
 import pytest
+from bokeh.events import ButtonClick
 from bokeh.models import SaveTool
 
 from app.dashboard import Dashboard
@@ -94,7 +95,7 @@ def test_player_once_goes_there_and_back_then_stops(dash):
         lambda d: setattr(d.state, "corrected", False),
         lambda d: setattr(d.state, "preset", "thesis-0bar"),
         lambda d: d.state.reset(),
-        lambda d: setattr(d.sidebar.pin_button, "clicks", d.sidebar.pin_button.clicks + 1),
+        lambda d: d.sidebar.pin_button._trigger_event(ButtonClick(d.sidebar.pin_button)),
         lambda d: setattr(d.tabs, "active", 1),
     ],
     ids=["slider", "theta", "checkbox", "preset", "reset", "pin", "tab"],
@@ -243,8 +244,8 @@ def test_projector_mode_four_plots_on_1280_by_720():
         if getattr(r.glyph, "line_color", None) == REGION_STYLE["contact"][0]
     )
     # the sidebar starts hidden in projector mode (the "☰ Controls" button shows it)
-    sidebar = layout.select(lambda o: "sidebar" in (getattr(o, "css_classes", None) or []))[0]
-    assert "sidebar-closed" in sidebar.css_classes
+    sidebar = d.sidebar.column  # the sidebar's Bokeh column (app.page.sidebar)
+    assert "sidebar" in sidebar.css_classes and "sidebar-closed" in sidebar.css_classes
 
 
 def test_bad_mode_reported_as_text():

@@ -146,9 +146,9 @@ def test_rho_I_out_of_range_is_said_in_the_box_unit(dash):
 def test_us_units_convert_the_boxes_and_the_speeds(dash):
     tab = dash.tab("Modes")
     dash.state.units = "us"
-    assert tab.rho_A_control.input.label == "ρA [lb/in]"
+    assert tab.rho_A_control.input.title == "ρA [lb/in]"
     assert tab.rho_A_control.input.value == pytest.approx(3.43 * INCH / LB, rel=1e-4)
-    assert tab.rho_I_control.input.label == "ρI [lb·in]"
+    assert tab.rho_I_control.input.title == "ρI [lb·in]"
     assert tab.rho_I_control.input.value == pytest.approx(5.6e-5 / (LB * INCH), rel=1e-4)
     xs = tab.figs.forward_source.data["xs"][0]
     assert xs[-1] == pytest.approx(250 / 3.6 * 3600 / 1609.344, rel=1e-12)  # mph

@@ -26,11 +26,11 @@ def dash():
 def test_controls_come_from_metadata(dash):
     for spec in parameter_specs():
         ctl = dash.sidebar.controls[spec.name]
-        assert ctl.input.label.startswith(spec.symbol)
-        assert spec.display_unit in ctl.input.label
+        assert ctl.input.title.startswith(spec.symbol)
+        assert spec.display_unit in ctl.input.title
         assert ctl.log == spec.log
-        assert ctl.slider.label.startswith(spec.label)  # the slider's title is the label
-        assert ctl.slider.label.endswith(" · log scale") == spec.log
+        assert ctl.slider.title.startswith(spec.label)  # the slider's title is the label
+        assert ctl.slider.title.endswith(" · log scale") == spec.log
         assert ctl.si_value == pytest.approx(getattr(preset("thesis-2bar"), spec.name))
 
 

@@ -52,11 +52,11 @@ def test_us_units_in_widgets_plots_card_teaching_and_csv():
     c = d.sidebar.controls
     # the boxes show 5 significant digits in US units (2 bar = 29.0075 psi, 10 MN =
     # 2 248 089 lbf, 326.3 mm = 12.8465 in); the state keeps the SI values
-    assert c["P"].input.label == "P [psi]" and c["P"].input.value == 29.008
+    assert c["P"].input.title == "P [psi]" and c["P"].input.value == 29.008
     assert abs(29.008 - 2e5 / PSI) < 5e-4
-    assert c["EA"].input.label == "EA [lbf]" and c["EA"].input.value == 2248100.0
+    assert c["EA"].input.title == "EA [lbf]" and c["EA"].input.value == 2248100.0
     assert abs(2248100.0 - 1e7 / LBF) < 50
-    assert c["EI"].input.label == "EI [lbf·in²]" and c["K_theta"].input.label == "K_θ [psi]"
+    assert c["EI"].input.title == "EI [lbf·in²]" and c["K_theta"].input.title == "K_θ [psi]"
     assert c["R"].input.value == 12.846 and abs(12.846 - 0.3263 / INCH) < 5e-4
     assert (d.state.P, d.state.EA, d.state.R) == (2e5, 1e7, 0.3263)
     assert c["R"].slider.start == pytest.approx(0.1 / INCH)  # the range converts too
@@ -112,8 +112,8 @@ def test_prescribed_load_round_trip_and_switch_keeps_the_design():
     assert d.state.load == 5000.0 and sol.load == pytest.approx(5000.0, rel=1e-9)
     assert design.theta_L_deg == pytest.approx(solve(preset("thesis-2bar"), load=5e3).theta_L_deg)
     assert (
-        "Reachable for this design" in d.sidebar.reach_note.object
-        and "13.58" in d.sidebar.reach_note.object
+        "Reachable for this design" in d.sidebar.reach_note.text
+        and "13.58" in d.sidebar.reach_note.text
     )
     q = d.query()
     assert q["prescribe"] == "load" and float(q["load"]) == 5000.0

@@ -32,7 +32,7 @@ from bokeh.plotting import figure
 from tire2d_core.model.results import REGION_CODES
 
 from ..units import unit
-from .tools import TOOLS
+from .tools import TOOLS, share_stateless
 
 __all__ = [
     "REGION_STYLE",
@@ -106,6 +106,7 @@ class Plots:
         self._build_fields()
         self._build_curves()
         self._autohide()
+        share_stateless(self.figures().values())
         self.set_units(units)
 
     # ------------------------------------------------------------------------------ units

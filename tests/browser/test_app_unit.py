@@ -181,3 +181,22 @@ def test_cdn_stylesheets_are_pointed_to_the_server():
     after = root.select({"type": ImportedStyleSheet})
     assert not any(str(s.url).startswith(CDN_DIST) for s in after)
     assert sheets[0].url == LOCAL_DIST + "css/loading.css"
+
+
+def test_the_figures_share_their_stateless_helpers():
+    """One filter, one selection policy and one label policy for all the Design tab's
+    figures (app.plots.tools.share_stateless), and every view, source and axis has one."""
+    from bokeh.models import AllIndices, AllLabels, Axis, CDSView, ColumnDataSource
+
+    from app.plots.design import Plots
+
+    models = {m for fig in Plots().figures().values() for m in fig.references()}
+    for owner, attr, kind in (
+        (CDSView, "filter", AllIndices),
+        (ColumnDataSource, "selection_policy", None),
+        (Axis, "major_label_policy", AllLabels),
+    ):
+        used = {getattr(m, attr).id for m in models if isinstance(m, owner)}
+        assert len(used) == 1, (owner.__name__, len(used))
+        if kind is not None:
+            assert isinstance(getattr(next(m for m in models if isinstance(m, owner)), attr), kind)

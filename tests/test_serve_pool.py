@@ -215,3 +215,26 @@ def test_a_set_is_not_shared_by_the_pages_made_from_two_sets():
     assert one.state.EI == 9.5 and two.state.EI != 9.5
     assert one.sidebar.controls["EI"].input.value == 9.5
     assert two.sidebar.controls["EI"].input.value != 9.5
+
+
+def test_a_late_tick_pauses_the_refill_as_a_session_opening_does():
+    """The event loop busy (a class's pages still being sent): a tick that comes more than
+    LATE_S late builds nothing, and the pool waits PAUSE_S from then."""
+    from app.serve.pool import LATE_S, PAUSE_S, TICK_S
+
+    pool, clock, built = make_pool(3, pause_s=PAUSE_S)
+    pool._tick()
+    assert len(built) == 1
+    clock.t += TICK_S
+    pool._tick()  # on time: builds
+    assert len(built) == 2
+    clock.t += TICK_S + LATE_S + 0.01  # late: the loop was held by other work
+    pool._tick()
+    assert len(built) == 2 and pool.paused()
+    for _ in range(int(PAUSE_S / TICK_S) - 1):  # on time again, but within the pause
+        clock.t += TICK_S
+        pool._tick()
+    assert len(built) == 2
+    clock.t += 2 * TICK_S - 0.01  # (still within TICK_S + LATE_S of the last tick)
+    pool._tick()
+    assert len(built) == 3

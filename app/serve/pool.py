@@ -4,12 +4,16 @@ Most of a session's server time goes into parts that do not depend on its URL: t
 figures with their sources and tools and the sidebar's widgets (:class:`app.dashboard.Parts`).
 A :class:`Pool` keeps up to ``size`` such sets ready. It is refilled while the server is idle,
 one set per tick of :data:`TICK_S` (each build is one short piece of work on the event loop),
-and never within :data:`PAUSE_S` after a session was opened: a class arriving together gets
-the server's whole CPU for its pages. A new session takes a ready set (:meth:`Pool.take`) and
-fills in its own design from its URL; when none is ready it builds one itself, as without the
-pool. A set is made outside any document and handed out once, so nothing of one session can
-reach another. Each time the pool is full again its builds' garbage is collected and the free
-pages returned (:func:`app.serve.memory.release`), as after a class's sessions close.
+and never within :data:`PAUSE_S` after a session was opened or after the event loop was busy (a
+tick more than :data:`LATE_S` late): a class arriving together gets the server's whole CPU for
+its pages, also while they are still being sent after the last one opened (before, with a pause
+after the last opening only, a class's last session was built 8.5 s and 15.5 s into runs that
+showed every page only at 20.9 s and 24.3 s: the pool rebuilt beside the sending). A new
+session takes a ready set (:meth:`Pool.take`) and fills in its own design from its URL; when
+none is ready it builds one itself, as without the pool. A set is made outside any document and
+handed out once, so nothing of one session can reach another. Each time the pool is full again
+its builds' garbage is collected and the free pages returned
+(:func:`app.serve.memory.release`), as after a class's sessions close.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ __all__ = [
     "DEFAULT_PREBUILD",
     "PAUSE_S",
     "TICK_S",
+    "LATE_S",
 ]
 
 log = logging.getLogger("tire2d.app")
@@ -43,6 +48,8 @@ DEFAULT_PREBUILD = 30
 PAUSE_S = 3.0
 #: seconds between two builds while the pool is not full
 TICK_S = 0.25
+#: a tick this much later than :data:`TICK_S` means the server was busy meanwhile
+LATE_S = 0.25
 
 
 def prebuild_size(value: int | None = None) -> int:
@@ -93,6 +100,7 @@ class Pool:
         self._pause_s = pause_s
         self._ready: list[Any] = []
         self._opened_at = -float("inf")
+        self._ticked_at: float | None = None  # when the last tick ended
         self._rss_first = 0  # RSS with one set ready [KiB]
         self._filled = False  # filled once (the memory it takes is logged then)
         #: sets handed out and sessions that found none ready
@@ -152,7 +160,14 @@ class Pool:
         return callback
 
     def _tick(self) -> None:
-        try:
-            self.refill()
-        except Exception:  # a failed build leaves the pool as it was: sessions build their own
-            log.exception("prebuild pool: building a set failed")
+        """One tick of :meth:`start`: no build if the loop was busy since the last tick
+        ended (the pause starts again), else :meth:`refill`."""
+        now = self._clock()
+        if self._ticked_at is not None and now - self._ticked_at > TICK_S + LATE_S:
+            self._opened_at = now  # busy serving pages: wait as after a session opened
+        else:
+            try:
+                self.refill()
+            except Exception:  # a failed build leaves the pool as it was: sessions build
+                log.exception("prebuild pool: building a set failed")
+        self._ticked_at = self._clock()

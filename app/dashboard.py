@@ -154,7 +154,7 @@ class Dashboard(pn.viewable.Viewer):
             header.width = 100
         self._layout = pn.Row(
             sidebar,
-            pn.Column(pn.Row(toggle, header, margin=0), self.tabs, margin=0),
+            pn.Column(pn.Row(pn.pane.Bokeh(toggle), header, margin=0), self.tabs, margin=0),
             self.help.model,
             margin=0,
             css_classes=["page"],

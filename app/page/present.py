@@ -12,13 +12,11 @@
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Sequence
 from typing import Any
 
 import panel as pn
-from bokeh.models import GlyphRenderer, Legend
-from panel.links import Callback
+from bokeh.models import Button, CustomJS, GlyphRenderer, Legend
 
 __all__ = [
     "PRESENT",
@@ -131,44 +129,29 @@ sidebar.css_classes = [...cls, shown ? 'sidebar-closed' : 'sidebar-open'];
 TOGGLE_HELP = {"sidebar-toggle": ("Controls", "Show or hide the design controls.")}
 
 
-def collapsible(sidebar: Any, closed: bool = False) -> pn.widgets.Button:
-    """A "☰ Controls" button that hides and shows ``sidebar`` (a Panel component or a Bokeh
-    model) in the browser.
+def collapsible(sidebar: Any, closed: bool = False) -> Button:
+    """A "☰ Controls" button that hides and shows ``sidebar`` (a Bokeh model) in the
+    browser: a bare Bokeh button whose click runs a ``CustomJS``.
+
+    Not a Panel button with ``js_on_click``: that registers Panel's link hook
+    (``panel.links.Callback``), which then walks every Panel object and every Bokeh model
+    of each page as it is sent (about a fifth of a page's Panel→Bokeh conversion, issue 24),
+    and keeps the page's objects alive through ``Callback.registry`` after it closes.
 
     ``closed``: start hidden at any width (projector mode); otherwise it starts hidden only
     below :data:`NARROW_PX`."""
     sidebar.stylesheets = [*sidebar.stylesheets, _SIDEBAR_CSS]
     if closed:
         sidebar.css_classes = [*sidebar.css_classes, "sidebar-closed"]
-    button = pn.widgets.Button(
+    button = Button(
         label="☰ Controls",
-        color="default",
+        button_type="default",
         width=110,
-        margin=(8, 10),
+        margin=(8, 10, 8, 10),
         css_classes=["sidebar-toggle"],
     )
-    button.js_on_click(args={"sidebar": sidebar}, code=_TOGGLE_JS)
-    _forget_when_closed(button)
+    button.js_on_event("button_click", CustomJS(args={"sidebar": sidebar}, code=_TOGGLE_JS))
     return button
-
-
-def _forget_when_closed(source: pn.viewable.Viewable) -> None:
-    """Drop ``source``'s browser callbacks when its session closes.
-
-    Panel keeps them in ``Callback.registry``, a WeakKeyDictionary keyed by the widget; the
-    entry's value (the callback and its args: the sidebar, and through it the whole
-    dashboard) refers back to the widget, so the key never dies and without this every
-    closed session stayed in the server's memory."""
-    if pn.state.curdoc is None or pn.state.curdoc.session_context is None:
-        return
-    ref = weakref.ref(source)
-
-    def forget(session_context) -> None:
-        obj = ref()
-        if obj is not None:
-            Callback.registry.pop(obj, None)
-
-    pn.state.on_session_destroyed(forget)
 
 
 def _side_margins(obj: Any) -> int:

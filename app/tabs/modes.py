@@ -26,6 +26,7 @@ from typing import Any
 
 import panel as pn
 import param
+from bokeh.models import CustomJS, Row, Slider, Toggle
 from panel.io.state import set_curdoc
 
 from tire2d_core.dynamics.loaded import LoadedModes, loaded_modes
@@ -202,30 +203,43 @@ class ModesTab(pn.viewable.Viewer):
             label="Mode drawn", options={}, width=330, css_classes=["modes-mode"]
         )
         self.mode_select.param.watch(self._on_mode_chosen, "value")
-        self.mag_slider = pn.widgets.FloatSlider(
-            label="Amplitude shown [% of the radius]",
+        # bare Bokeh widgets with CustomJS (not Panel's jscallback, whose link hook then walks
+        # every page the process sends; see app.page.present.collapsible)
+        self.mag_slider = Slider(
+            title="Amplitude shown [% of the radius]",
             start=0.0,
             end=MAX_AMPLITUDE_PCT,
             step=0.5,
             value=8.0,
             width=250,
+            margin=(5, 10, 5, 10),
             css_classes=["modes-mag"],
         )
-        self.play = pn.widgets.Toggle(
-            label="▶ Animate", value=False, width=110, css_classes=["modes-play"], margin=(22, 10)
+        self.play = Toggle(
+            label="▶ Animate",
+            active=False,
+            width=110,
+            margin=(22, 10, 22, 10),
+            css_classes=["modes-play"],
         )
-        self.play.jscallback(
-            value=ANIMATE_JS,
-            args={
-                "src": self.figs.shape_source,
-                "sec": self.figs.section_source,
-                "mag": self.mag_slider,
-                "period": DISPLAY_PERIOD_S,
-            },
+        self.play.js_on_change(
+            "active",
+            CustomJS(
+                code=ANIMATE_JS,
+                args={
+                    "src": self.figs.shape_source,
+                    "sec": self.figs.section_source,
+                    "mag": self.mag_slider,
+                    "period": DISPLAY_PERIOD_S,
+                },
+            ),
         )
-        self.mag_slider.jscallback(
-            value=AMPLITUDE_JS,
-            args={"src": self.figs.shape_source, "sec": self.figs.section_source},
+        self.mag_slider.js_on_change(
+            "value",
+            CustomJS(
+                code=AMPLITUDE_JS,
+                args={"src": self.figs.shape_source, "sec": self.figs.section_source},
+            ),
         )
         self.status = message_box("modes-status")
         self.table = pn.pane.HTML("", width=1060, margin=(5, 10), css_classes=["modes-table"])
@@ -275,7 +289,7 @@ class ModesTab(pn.viewable.Viewer):
                 pn.pane.Bokeh(self.figs.freq, margin=(5, 10)),
                 pn.Column(
                     pn.pane.Bokeh(self.figs.shape, margin=(5, 10)),
-                    pn.Row(self.play, self.mag_slider, margin=0),
+                    pn.pane.Bokeh(Row(children=[self.play, self.mag_slider], margin=0)),
                     self.mode_select,
                     margin=0,
                 ),
@@ -333,7 +347,7 @@ class ModesTab(pn.viewable.Viewer):
             self.request()
             self._start_animation()
         else:
-            self.play.value = False  # no frames drawn for a hidden figure
+            self.play.active = False  # no frames drawn for a hidden figure
 
     def _start_animation(self) -> None:
         """Play once the tab's figures are in the browser: on the next tick in a session
@@ -342,7 +356,7 @@ class ModesTab(pn.viewable.Viewer):
         doc = pn.state.curdoc
         if doc is None or doc.session_context is None:
             return
-        doc.add_next_tick_callback(partial(setattr, self.play, "value", True))
+        doc.add_next_tick_callback(partial(setattr, self.play, "active", True))
 
     def set_units(self, units: str) -> None:
         """Show everything in ``units``; nothing is recomputed."""

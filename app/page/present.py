@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import panel as pn
-from bokeh.models import Button, CustomJS, GlyphRenderer, Legend
+from bokeh.models import BasicTicker, Button, CustomJS, GlyphRenderer, Legend
 
 __all__ = [
     "PRESENT",
@@ -90,7 +90,7 @@ def projector_style(plots: Any) -> None:
             f.xaxis.major_tick_line_width = 1
         f.yaxis.axis_label_text_font_size = f"{TICK_PX - 3}px"
         f.yaxis.major_label_text_font_size = f"{TICK_PX - 3}px"
-        f.yaxis.ticker.desired_num_ticks = 3
+        f.yaxis.ticker = BasicTicker(desired_num_ticks=3)  # its own: the one shared stays
     plots.fig_N.title.text_font_size = f"{TITLE_PX - 3}px"
     plots.fig_N.legend.visible = False  # the bands' colours are the belt plot's legend
     plots.set_units(plots.units)

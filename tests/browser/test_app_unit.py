@@ -200,3 +200,31 @@ def test_the_figures_share_their_stateless_helpers():
         assert len(used) == 1, (owner.__name__, len(used))
         if kind is not None:
             assert isinstance(getattr(next(m for m in models if isinstance(m, owner)), attr), kind)
+
+
+def test_the_figures_share_scales_tickers_and_formatters_and_projector_mode_its_own():
+    """One linear scale for every figure's x and y, one basic ticker and one tick formatter
+    for the axes that have the defaults (app.plots.tools.share_stateless); projector mode
+    gives the three belt-force plots' y axes a ticker of their own (3 ticks) instead of
+    changing the one every other axis shares."""
+    from bokeh.models import Axis, BasicTicker, BasicTickFormatter, LinearScale, Plot
+
+    from app.page.present import projector_style
+    from app.plots.design import Plots
+
+    plots = Plots()
+    figs = list(plots.figures().values())
+    models = {m for fig in figs for m in fig.references()}
+    kinds = {LinearScale: 0, BasicTicker: 0, BasicTickFormatter: 0}
+    for kind in kinds:
+        kinds[kind] = sum(type(m) is kind for m in models)
+    assert kinds == {LinearScale: 1, BasicTicker: 1, BasicTickFormatter: 1}, kinds
+    assert all(type(f.x_scale) is LinearScale for f in models if isinstance(f, Plot))
+    axes = [m for m in models if isinstance(m, Axis)]
+    assert sum(type(a.ticker) is BasicTicker for a in axes) >= 8
+    projector_style(plots)
+    force_axes = {id(a) for f in (plots.fig_N, plots.fig_V, plots.fig_M) for a in f.yaxis}
+    for fig in {m for f in figs for m in f.references() if isinstance(m, Plot)}:
+        for axis in (*fig.xaxis, *fig.yaxis):
+            if type(axis.ticker) is BasicTicker:
+                assert (axis.ticker.desired_num_ticks == 3) == (id(axis) in force_axes)

@@ -1,8 +1,9 @@
 """Give a closed session's memory back to the operating system.
 
-A closed session's objects are freed (``app.page.present``'s ``_forget_when_closed`` breaks the
-one cycle that kept them), but the process's resident memory stays near its peak unless the
-allocator returns the freed pages:
+A closed session's objects are freed (no Panel browser callback keeps them: the page's
+JavaScript callbacks are Bokeh ``CustomJS``, not entries of Panel's ``Callback.registry``),
+but the process's resident memory stays near its peak unless the allocator returns the freed
+pages:
 
 * Python's own small-object allocator (pymalloc) returns a 1 MiB arena only when every
   object in it is gone; a few long-lived objects made during a session keep arenas alive.

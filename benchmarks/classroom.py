@@ -1,7 +1,7 @@
 """A classroom: N sessions opened at the same moment on one server, then slider changes.
 
     python benchmarks/classroom.py [--sessions 30] [--browsers 3] [--changes 4] [--tree DIR]
-                                   [--prebuild N]
+                                   [--prebuild N] [--classes N]
 
 Starts ``tire2d serve`` (from ``--tree``, default this tree) pinned to one CPU with taskset
 (``--server-cpu``, default 0) and runs every client pinned to another (``--client-cpu``,
@@ -17,7 +17,8 @@ pages. All start at the same moment. Prints:
   ``tire2d serve``), how many sessions took a prebuilt set (the pool fills while the server
   is idle after the warm-up; its refilling after the class is in the whole run's CPU);
 * the time until every session shows results (a light client: the document holds the
-  solved design; a browser: the plots hold data);
+  solved design; a browser: the plots hold data), and for each kind of client the first,
+  median and last;
 * after all have opened, ``--changes`` slider changes (key presses on a slider handle) per
   browser, all browsers at once with 0.3–1 s to look at each result, while every session
   stays open: latency from the key press to the new numbers in that page (p50, p90, max;
@@ -26,7 +27,9 @@ pages. All start at the same moment. Prints:
 * the server's resident memory at its start, before the sessions (after one warm-up session
   opened and closed, so the process's imports and per-process caches are in it; without it
   "before" is taken at the start: ``--no-warmup``), at the peak, and after they closed
-  (``--idle`` s later: Bokeh discards a closed session after 15–30 s).
+  (``--idle`` s later: Bokeh discards a closed session after 15–30 s); with ``--classes N``,
+  N classes one after another against the same server and the memory after each (whether
+  it levels off or keeps growing).
 
 Targets (issue 11, at the README's solver speed): all showing results <= 10 s, changes
 p90 <= 300 ms, no errors, memory after within 10 % of before. Scale the figures by
@@ -297,6 +300,14 @@ def main() -> int:
         help="the server's --prebuild (pages built ahead; default: the server's own)",
     )
     ap.add_argument(
+        "--classes",
+        type=int,
+        default=1,
+        metavar="N",
+        help="N classes one after another on the same server (memory after each; the other "
+        "figures are the first class's)",
+    )
+    ap.add_argument(
         "--no-warmup",
         action="store_true",
         help="take 'before' at the server's start, not after one session opened and closed",
@@ -320,15 +331,19 @@ def main() -> int:
     proc = start_server(cmd, port, env=env, log_path=log)
     os.sched_setaffinity(0, {args.client_cpu})  # the clients (and Chromium) on the other CPU
     try:
-        r = classroom(
-            f"http://127.0.0.1:{port}/",
-            proc.pid,
-            args.sessions,
-            args.browsers,
-            args.changes,
-            args.idle,
-            not args.no_warmup,
-        )
+        classes = [
+            classroom(
+                f"http://127.0.0.1:{port}/",
+                proc.pid,
+                args.sessions,
+                args.browsers,
+                args.changes,
+                args.idle,
+                not args.no_warmup and k == 0,
+            )
+            for k in range(args.classes)
+        ]
+        r = classes[0]
     finally:
         stop_server(proc)
     res = r["results"]
@@ -379,6 +394,15 @@ def main() -> int:
         f"{len(done)} of {len(ready)} opened)"
     )
     for kind in ("light", "browser"):
+        shown = sorted(
+            x["ready_s"] for x in res if x["kind"] == kind and x["ready_s"] == x["ready_s"]
+        )
+        if shown:
+            print(
+                f"    {kind} sessions: first {shown[0]:.1f} s, median "
+                f"{statistics.median(shown):.1f} s, last {shown[-1]:.1f} s"
+            )
+    for kind in ("light", "browser"):
         lat = [t * 1e3 for x in res if x["kind"] == kind for t in x["latencies"]]
         if lat:
             print(
@@ -394,6 +418,16 @@ def main() -> int:
         f"{r['rss_peak'] * mib:.1f} MiB, {args.idle:g} s after closing "
         f"{r['rss_after'] * mib:.1f} MiB ({(r['rss_after'] / r['rss_before'] - 1) * 100:+.0f} %)"
     )
+    if len(classes) > 1:
+        after = [c["rss_after"] for c in classes]
+        print(
+            "  memory after each class: "
+            + ", ".join(f"{a * mib:.1f}" for a in after)
+            + " MiB ("
+            + ", ".join(f"{(a / r['rss_before'] - 1) * 100:+.1f} %" for a in after)
+            + " of before the first); errors in the later classes: "
+            + str(sum(len(e) for c in classes[1:] for x in c["results"] for e in [x["errors"]]))
+        )
     print(f"  errors: {len(errors)}")
     for e in errors[:15]:
         print(f"    {e[:300]}")

@@ -27,7 +27,8 @@ pages. All start at the same moment. Prints:
 * the server's resident memory at its start, before the sessions (after one warm-up session
   opened and closed, so the process's imports and per-process caches are in it; without it
   "before" is taken at the start: ``--no-warmup``), at the peak, and after they closed
-  (``--idle`` s later: Bokeh discards a closed session after 15–30 s); with ``--classes N``,
+  (``--idle`` s later: Bokeh discards a closed session after 15–30 s; with a pool, once the
+  server says it is full again, at most 180 s more); with ``--classes N``,
   N classes one after another against the same server and the memory after each (whether
   it levels off or keeps growing).
 
@@ -227,8 +228,20 @@ def browser_sessions(run: Run, n: int, results: list) -> None:
     asyncio.run(main())
 
 
+def _pool_fills(log: Path) -> int:
+    """How often the server has said its prebuild pool is full (first filling or again)."""
+    return log.read_text().count("prebuild pool full") if log.exists() else 0
+
+
 def classroom(
-    url: str, pid: int, sessions: int, browsers: int, changes: int, idle: float, warmup: bool
+    url: str,
+    pid: int,
+    sessions: int,
+    browsers: int,
+    changes: int,
+    idle: float,
+    warmup: bool,
+    log: Path,
 ):
     _import_panel_models()
     from tornado.httpclient import HTTPRequest
@@ -263,6 +276,7 @@ def classroom(
     for t in (*light, pages):
         t.start()
     time.sleep(3.0 if browsers else 0.5)  # Chromium started, every client waiting
+    fills = _pool_fills(log)  # before the class took any set
     run.t0 = time.monotonic()
     wall0 = time.time()
     run.start.set()
@@ -270,13 +284,20 @@ def classroom(
         t.join()
     opened_cpu = cpu_s(pid) - cpu0  # includes the changes; the open part is reported apart
     sampling.set()
+    closed = time.monotonic()
     time.sleep(idle)
+    # with a pool: the memory once it is full again (its refill after a slow class can take
+    # longer than --idle, and it returns the class's garbage only at its end)
+    while fills and _pool_fills(log) == fills and time.monotonic() - closed < idle + 180:
+        time.sleep(1.0)
+    settled_s = time.monotonic() - closed
     return {
         "results": results,
         "rss_start": rss_start,
         "rss_before": rss0,
         "rss_peak": peak[0],
         "rss_after": rss_kib(pid),
+        "after_s": settled_s,
         "server_cpu_s": opened_cpu,
         "open_cpu_s": run.opened_cpu_s - cpu0,
         "wall0": wall0,
@@ -340,6 +361,7 @@ def main() -> int:
                 args.changes,
                 args.idle,
                 not args.no_warmup and k == 0,
+                log,
             )
             for k in range(args.classes)
         ]
@@ -415,7 +437,7 @@ def main() -> int:
         f"{r['rss_before'] * mib:.1f} MiB"
         + ("" if args.no_warmup else " (after one warm-up session, opened and closed)")
         + f", peak "
-        f"{r['rss_peak'] * mib:.1f} MiB, {args.idle:g} s after closing "
+        f"{r['rss_peak'] * mib:.1f} MiB, {r['after_s']:.0f} s after closing "
         f"{r['rss_after'] * mib:.1f} MiB ({(r['rss_after'] / r['rss_before'] - 1) * 100:+.0f} %)"
     )
     if len(classes) > 1:

@@ -238,3 +238,19 @@ def test_a_late_tick_pauses_the_refill_as_a_session_opening_does():
     clock.t += 2 * TICK_S - 0.01  # (still within TICK_S + LATE_S of the last tick)
     pool._tick()
     assert len(built) == 3
+
+
+def test_full_again_after_a_class_is_logged_once(caplog):
+    """Once full, the pool says so again each time a class's sets are rebuilt (with the
+    memory after the release: benchmarks/classroom.py waits for it before it samples)."""
+    caplog.set_level("INFO", logger="tire2d.app")
+    pool, clock, _ = make_pool(3)
+    fill(pool, clock)
+    assert caplog.text.count("prebuild pool full:") == 1
+    assert "full again" not in caplog.text
+    pool.take(), pool.take()
+    clock.t += 3.1
+    fill(pool, clock)
+    assert caplog.text.count("prebuild pool full again: 3 sets ready") == 1
+    fill(pool, clock)  # full: nothing built, nothing said
+    assert caplog.text.count("full again") == 1

@@ -133,7 +133,12 @@ class Pool:
         self._ready.append(parts)
         if self._filled:
             if len(self._ready) == self.size:  # full again after a class: its garbage goes too
-                _release()
+                log.info(
+                    "prebuild pool full again: %d sets ready; RSS %.1f MiB (process %d)",
+                    self.size,
+                    _released_rss_kib() / 1024,
+                    os.getpid(),
+                )
             return True
         if len(self._ready) == 1:  # the first set also loads what a process loads once
             self._rss_first = _released_rss_kib()

@@ -5,9 +5,10 @@
 
 These machines' speed varies about 5x from hour to hour, and a 10 % change in a session's
 CPU time does not show in timings (``bench_session.py`` gave new/old 1.14 and 0.82 for the
-same two trees in two runs a quarter of an hour apart). The number of instructions the CPU executes does
-not depend on the machine's load: this script counts them with valgrind's callgrind
-(``apt-get install valgrind``; about 40x slower than running natively, a few minutes a tree).
+same two trees in two runs a quarter of an hour apart). The number of instructions the CPU
+executes does not depend on the machine's load: this script counts them with valgrind's
+callgrind (``apt-get install valgrind``; about 40x slower than running natively, a few
+minutes a tree).
 
 A session here is what a page opening costs the server after its parts are prebuilt (the
 pool of ``tire2d serve --prebuild``): ``Dashboard(query={}, parts=...)`` and its layout, the

@@ -79,6 +79,24 @@ def cpu_s(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def cpu_busy_s(cpu: int) -> float:
+    """Time one CPU has spent on anything but idling and waiting for I/O [s] (/proc/stat)."""
+    for line in Path("/proc/stat").read_text().splitlines():
+        if line.startswith(f"cpu{cpu} "):
+            ticks = [int(x) for x in line.split()[1:]]
+            return (sum(ticks) - ticks[3] - ticks[4]) / os.sysconf("SC_CLK_TCK")
+    return float("nan")
+
+
+def busy_between(busy: list[tuple[float, float, float]], t0: float, t1: float) -> tuple:
+    """The server's and the clients' CPU busy fractions between t0 and t1 [s] (samples)."""
+    inside = [b for b in busy if t0 <= b[0] <= t1]
+    if len(inside) < 2 or inside[-1][0] <= inside[0][0]:
+        return float("nan"), float("nan")
+    (ta, sa, ca), (tb, sb, cb) = inside[0], inside[-1]
+    return (sb - sa) / (tb - ta), (cb - ca) / (tb - ta)
+
+
 def _pct(xs: list[float], q: float) -> float:
     xs = sorted(xs)
     return xs[min(len(xs) - 1, round(q * (len(xs) - 1)))] if xs else float("nan")
@@ -172,11 +190,44 @@ def light_session(run: Run) -> dict:
     return out
 
 
+def _page_steps(page, run: Run) -> dict:
+    """When a page's requests were answered, relative to the start [s]: its HTML ('html',
+    the server builds the session before it answers), its last other HTTP response
+    ('statics'), its websocket opened ('ws'), the first and the largest frame the server sent
+    on it ('first frame', 'doc': the document; its size in 'doc MB'), its load event
+    ('loaded'). Filled in as they happen."""
+    steps: dict = {}
+
+    def now() -> float:
+        return time.monotonic() - run.t0
+
+    def response(r) -> None:
+        if r.request.resource_type == "document":
+            steps.setdefault("html", now())
+        else:
+            steps["statics"] = now()
+
+    def frame(payload) -> None:
+        t, size = now(), len(payload)
+        steps.setdefault("first frame", t)
+        if size > steps.get("doc MB", 0) * 1e6:
+            steps["doc"], steps["doc MB"] = t, size / 1e6
+
+    def websocket(ws) -> None:
+        steps.setdefault("ws", now())
+        ws.on("framereceived", frame)
+
+    page.on("response", response)
+    page.on("websocket", websocket)
+    return steps
+
+
 async def _browser_session(browser, run: Run, seed: int) -> dict:
     rng = random.Random(seed)
     out: dict = {"kind": "browser", "ready_s": float("nan"), "latencies": [], "errors": []}
     ctx = await browser.new_context(viewport={"width": 1420, "height": 1000})
     page = await ctx.new_page()
+    steps = out["steps"] = _page_steps(page, run)
     page.on("pageerror", lambda e: out["errors"].append(f"pageerror: {e}"))
     page.on("requestfailed", lambda r: out["errors"].append(f"request failed: {r.url}"))
     page.on(
@@ -185,6 +236,7 @@ async def _browser_session(browser, run: Run, seed: int) -> dict:
     )
     try:
         await page.goto(run.url, timeout=300_000)
+        steps["loaded"] = time.monotonic() - run.t0
         await page.wait_for_function(READY_JS, timeout=300_000)
         out["ready_s"] = time.monotonic() - run.t0
     except Exception as e:
@@ -252,9 +304,14 @@ def classroom(
     peak = [rss_kib(pid)]
     sampling = threading.Event()
 
+    busy: list[tuple[float, float, float]] = []  # (s since the start, server, clients' CPU)
+    client_cpu = next(iter(os.sched_getaffinity(0)))
+
     def sample() -> None:
         while not sampling.is_set():
             peak[0] = max(peak[0], rss_kib(pid))
+            if run.start.is_set():
+                busy.append((time.monotonic() - run.t0, cpu_s(pid), cpu_busy_s(client_cpu)))
             time.sleep(0.1)
 
     rss_start = rss_kib(pid)
@@ -296,6 +353,7 @@ def classroom(
         "rss_start": rss_start,
         "rss_before": rss0,
         "rss_peak": peak[0],
+        "busy": busy,
         "rss_after": rss_kib(pid),
         "after_s": settled_s,
         "server_cpu_s": opened_cpu,
@@ -424,6 +482,23 @@ def main() -> int:
                 f"    {kind} sessions: first {shown[0]:.1f} s, median "
                 f"{statistics.median(shown):.1f} s, last {shown[-1]:.1f} s"
             )
+    light_last = max((x["ready_s"] for x in res if x["kind"] == "light"), default=0.0)
+    pages_last = max((x["ready_s"] for x in res if x["kind"] == "browser"), default=0.0)
+    if pages_last > light_last:
+        server, clients = busy_between(r["busy"], light_last, pages_last)
+        print(
+            f"    from the last light session shown to the last page shown "
+            f"({light_last:.1f}-{pages_last:.1f} s): server CPU busy {server:.0%}, "
+            f"clients' CPU busy {clients:.0%}"
+        )
+    for k, x in enumerate(x for x in res if x["kind"] == "browser"):
+        steps = sorted((t, name) for name, t in x.get("steps", {}).items() if name != "doc MB")
+        print(
+            f"    browser {k + 1}: "
+            + ", ".join(f"{name} {t:.1f} s" for t, name in steps)
+            + f", shown {x['ready_s']:.1f} s"
+            + f" (document {x.get('steps', {}).get('doc MB', 0):.2f} MB)"
+        )
     for kind in ("light", "browser"):
         lat = [t * 1e3 for x in res if x["kind"] == kind for t in x["latencies"]]
         if lat:

@@ -13,5 +13,5 @@ except ImportError:  # `panel serve app/main.py` from a checkout that is not ins
 
 import panel as pn
 
-pn.extension(notifications=False)
+pn.extension(notifications=False, browser_info=False)  # as app.serve.server: nothing reads it
 Dashboard().servable(title="tire2d — 2-D tire model")

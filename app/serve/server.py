@@ -236,8 +236,10 @@ def serve(
     except ValueError as e:
         print(f"tire2d serve: error: {e}", file=sys.stderr, flush=True)
         return 2
-    # the upload widgets' script is loaded with the page: their tabs are built later
-    pn.extension("filedropper", notifications=False)
+    # the upload widgets' script is loaded with the page: their tabs are built later. No
+    # browser info: nothing reads it, and each page's browser sent its 7 fields back as 7
+    # messages for the server to apply (issue 24)
+    pn.extension("filedropper", notifications=False, browser_info=False)
     skip_document_validation()
     _install_limits(limit)
     print(

@@ -50,6 +50,18 @@ def test_page_loads_without_console_errors(app):
     assert app.errors == []
 
 
+def test_the_page_does_not_ask_the_browser_about_itself(app):
+    """No Panel BrowserInfo in the document: nothing reads it, and the browser answered its
+    seven fields (dark mode, pixel ratio, language, ...) in seven messages that the server
+    applied, for every page of a class (issue 24)."""
+    app.open()
+    asked = app.page.evaluate(
+        """() => [...Bokeh.documents[0].all_models].filter(
+                m => 'timezone_offset' in m && 'device_pixel_ratio' in m).length"""
+    )
+    assert asked == 0
+
+
 def test_slider_move_changes_plots_and_numbers(app):
     app.open()
     load0 = app.card("load")

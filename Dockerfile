@@ -63,7 +63,15 @@ ENV PATH=/opt/tire2d/bin:/opt/venv/bin:$PATH \
     TIRE2D_NUM_PROCS=1 \
     TIRE2D_PREBUILD=30
 
-RUN useradd --create-home --uid 10001 --shell /usr/sbin/nologin tire2d
+# jemalloc, preloaded: it returns a class's freed memory where glibc's heap keeps the pages
+# (about 17 % less resident memory after a class: app/serve/memory.py, docs/deploy.md)
+RUN apt-get update -qq \
+    && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+       libjemalloc2 >/dev/null \
+    && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/cache/apt/archives/*.deb \
+    && useradd --create-home --uid 10001 --shell /usr/sbin/nologin tire2d
+ENV LD_PRELOAD=libjemalloc.so.2 \
+    MALLOC_CONF=background_thread:true,dirty_decay_ms:1000,muzzy_decay_ms:0
 COPY --from=deps /opt/venv /opt/venv
 COPY --from=app /opt/tire2d /opt/tire2d
 

@@ -98,16 +98,22 @@ def test_release_collects_and_trims():
     assert isinstance(memory.release(), bool)
 
 
-def _served_allocator(env: dict[str, str]) -> str:
-    """PYTHONMALLOC of a running ``tire2d serve`` process, read from /proc."""
+def _served(env: dict[str, str]) -> tuple[dict[str, str], bool]:
+    """The environment of a running ``tire2d serve`` process and whether jemalloc is mapped
+    into it, read from /proc."""
     port = free_port()
     proc = start_server(server_command(port), port, env=env)
     try:
         environ = Path(f"/proc/{proc.pid}/environ").read_bytes().split(b"\0")
-        values = [e.split(b"=", 1)[1].decode() for e in environ if e.startswith(b"PYTHONMALLOC=")]
-        return values[0] if values else ""
+        pairs = dict(e.decode().split("=", 1) for e in environ if b"=" in e)
+        return pairs, "libjemalloc" in Path(f"/proc/{proc.pid}/maps").read_text()
     finally:
         stop_server(proc)
+
+
+def _served_allocator(env: dict[str, str]) -> str:
+    """PYTHONMALLOC of a running ``tire2d serve`` process, read from /proc."""
+    return _served(env)[0].get("PYTHONMALLOC", "")
 
 
 @pytest.mark.skipif(sys.platform != "linux", reason="the restart is for glibc's malloc_trim")
@@ -115,6 +121,27 @@ def _served_allocator(env: dict[str, str]) -> str:
 def test_serve_restarts_itself_with_the_allocator_that_returns_pages():
     assert _served_allocator({}) == "malloc"  # same process id: start_server's pid is it
     assert _served_allocator({"PYTHONMALLOC": "pymalloc"}) == "pymalloc"  # asked for: kept
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="the restart is for glibc's malloc_trim")
+@pytest.mark.skipif("PYTHONMALLOC" in os.environ, reason="the test needs it unset to start with")
+@pytest.mark.skipif("LD_PRELOAD" in os.environ, reason="the test needs it unset to start with")
+def test_serve_preloads_jemalloc_where_the_machine_has_it():
+    """scripts/test installs Debian's libjemalloc2 (TIRE2D_REQUIRE_JEMALLOC=1: missing fails)."""
+    if memory._jemalloc() is None:
+        if os.environ.get("TIRE2D_REQUIRE_JEMALLOC") == "1":
+            pytest.fail("no libjemalloc on this machine (TIRE2D_REQUIRE_JEMALLOC=1)")
+        pytest.skip("no libjemalloc on this machine (Debian: libjemalloc2)")
+    env, mapped = _served({})
+    assert mapped and env["LD_PRELOAD"] == memory._jemalloc()
+    assert env["MALLOC_CONF"] == memory.JEMALLOC_CONF
+    assert memory.JEMALLOC_CONF.startswith("background_thread:true")
+    env, mapped = _served({"MALLOC_CONF": "narenas:1"})  # the user's settings are kept
+    assert mapped and env["MALLOC_CONF"] == "narenas:1"
+    env, mapped = _served({"LD_PRELOAD": ""})  # set, even empty: the user's choice
+    assert not mapped and env["LD_PRELOAD"] == "" and env["PYTHONMALLOC"] == "malloc"
+    env, mapped = _served({"PYTHONMALLOC": "pymalloc"})  # no restart at all
+    assert not mapped and "LD_PRELOAD" not in env
 
 
 def test_a_program_calling_the_cli_in_process_is_never_restarted(monkeypatch):

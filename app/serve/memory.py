@@ -18,6 +18,16 @@ set ``PYTHONMALLOC=pymalloc`` to keep Python's own), and after the last of a bur
 sessions (:data:`QUIET_S` without another) :func:`release` collects garbage and calls
 ``malloc_trim``. Where there is no glibc only the collection runs. Measured by
 ``benchmarks/classroom.py`` (memory before, at peak and after the sessions close).
+
+Even so, a class's freed memory is not all returned, and the objects are not the reason:
+traced by ``tracemalloc`` (a server with a pool of 30, one class of 30 sessions), Python's
+live allocations were 132.69 MiB before the class and 132.98 MiB after it, while resident
+memory stayed 17-18 % above: glibc's heap keeps every page that still holds one live block
+among freed ones. Where the machine has jemalloc (Debian's ``libjemalloc2``; the image
+installs it) the restart also preloads it, with :data:`JEMALLOC_CONF`:
+it keeps blocks of one size together and returns freed pages from a background thread.
+Measured, four classes alternately: 196 MiB before and 218 MiB after (+11 %) against glibc's
+222 and 261 MiB (+17 to +18 %); ``LD_PRELOAD`` set (even empty) keeps the choice.
 """
 
 from __future__ import annotations
@@ -30,10 +40,20 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["freeze_sessions", "release", "release_soon", "use_returning_allocator", "QUIET_S"]
+__all__ = [
+    "allocator",
+    "freeze_sessions",
+    "release",
+    "release_soon",
+    "use_returning_allocator",
+    "JEMALLOC_CONF",
+    "QUIET_S",
+]
 
 #: seconds without another closed session before the memory is released
 QUIET_S = 2.0
+#: jemalloc's settings: a background thread returns freed pages within about a second
+JEMALLOC_CONF = "background_thread:true,dirty_decay_ms:1000,muzzy_decay_ms:0"
 
 
 def _malloc_trim() -> Callable[[int], int] | None:
@@ -92,10 +112,26 @@ def _is_the_serve_command() -> bool:
     return (prog.name == "tire2d" or prog.parent.name == "tire2d_core") and "serve" in sys.argv
 
 
+def _jemalloc() -> str | None:
+    """jemalloc's shared library as the dynamic linker knows it (``libjemalloc.so.2``), or
+    None where the machine has none (ldconfig's cache, not loaded here)."""
+    return ctypes.util.find_library("jemalloc")
+
+
+def allocator() -> str:
+    """What this process allocates with: "jemalloc" (loaded), "malloc" (glibc's, for
+    ``PYTHONMALLOC=malloc``) or "pymalloc" (Python's own)."""
+    maps = Path("/proc/self/maps")
+    if maps.exists() and "libjemalloc" in maps.read_text():
+        return "jemalloc"
+    return "malloc" if os.environ.get("PYTHONMALLOC") == "malloc" else "pymalloc"
+
+
 def use_returning_allocator() -> None:
     """On Linux, unless ``PYTHONMALLOC`` is set: restart this command (same process id,
     same arguments) with ``PYTHONMALLOC=malloc``, whose free pages :func:`release` can give
-    back. Only when the process is the ``tire2d serve`` command itself (a script calling
+    back, and with jemalloc preloaded where the machine has it and ``LD_PRELOAD`` is not
+    set. Only when the process is the ``tire2d serve`` command itself (a script calling
     the CLI in-process is never restarted). Call it before the server starts; it does not
     return when it restarts."""
     if sys.platform != "linux" or _TRIM is None or "PYTHONMALLOC" in os.environ:
@@ -103,6 +139,10 @@ def use_returning_allocator() -> None:
     if not _is_the_serve_command():
         return
     os.environ["PYTHONMALLOC"] = "malloc"
+    library = _jemalloc() if "LD_PRELOAD" not in os.environ else None
+    if library:
+        os.environ["LD_PRELOAD"] = library
+        os.environ.setdefault("MALLOC_CONF", JEMALLOC_CONF)
     sys.stdout.flush()
     sys.stderr.flush()
     os.execv(sys.executable, [sys.executable, *sys.orig_argv[1:]])

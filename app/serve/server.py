@@ -226,6 +226,8 @@ def serve(
     ``prebuild``: pages' parts kept ready in each process (see :mod:`app.serve.pool`)."""
     import panel as pn
 
+    from .memory import allocator
+
     limit = session_limit(max_sessions)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(message)s")
     logging.getLogger("tornado.access").setLevel(logging.WARNING)
@@ -247,7 +249,7 @@ def serve(
         f"(liveness: /liveness; websocket origins: {', '.join(origins)}; "
         f"at most {limit} sessions"
         + (f" per process; {n_procs or 'one per core'} processes" if n_procs != 1 else "")
-        + f"; {n_ready or 'no'} pages prebuilt"
+        + f"; {n_ready or 'no'} pages prebuilt; allocator: {allocator()}"
         + ")",
         flush=True,
     )

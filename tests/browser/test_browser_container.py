@@ -32,6 +32,7 @@ import pytest
 from packaging.requirements import Requirement
 
 from app.page.controls import round_sig
+from app.serve.memory import JEMALLOC_CONF
 from app.units import number_text
 from tests.support.browser import (
     READY_JS,
@@ -370,6 +371,9 @@ def test_liveness_user_healthcheck_read_only(served):
     uids = re.search(r"^Uid:\s+(.*)$", status, re.M).group(1).split()
     assert set(uids) == {"10001"}, status  # the server (PID 1) runs as the image's user
     assert "tire2d" in served.exec("cat", "/proc/1/cmdline").stdout
+    # the image's allocator (Dockerfile: libjemalloc2, preloaded with memory.JEMALLOC_CONF)
+    assert "libjemalloc" in served.exec("cat", "/proc/1/maps").stdout
+    assert f"MALLOC_CONF={JEMALLOC_CONF}" in served.exec("cat", "/proc/1/environ").stdout
     r = subprocess.run([*PODMAN, "healthcheck", "run", served.name], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     # the root file system is read-only; /tmp (tmpfs) is the only place it could write

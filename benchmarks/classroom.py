@@ -30,7 +30,9 @@ pages. All start at the same moment. Prints:
   (``--idle`` s later: Bokeh discards a closed session after 15–30 s; with a pool, once the
   server says it is full again, at most 180 s more); with ``--classes N``,
   N classes one after another against the same server and the memory after each (whether
-  it levels off or keeps growing).
+  it levels off or keeps growing); and the server's own account at each release after
+  closed sessions (its log): resident memory split into anonymous pages and mapped files'
+  pages, and with jemalloc its live blocks and the pages that hold them.
 
 Targets (issue 11, at the README's solver speed): all showing results <= 10 s, changes
 p90 <= 300 ms, no errors, memory after within 10 % of before. Scale the figures by
@@ -525,6 +527,15 @@ def main() -> int:
             + " of before the first); errors in the later classes: "
             + str(sum(len(e) for c in classes[1:] for x in c["results"] for e in [x["errors"]]))
         )
+    released = re.findall(
+        r"^(\S+ \S+) tire2d.app memory released after closed sessions: (.*) \(process",
+        log.read_text(),
+        re.M,
+    )
+    if released:  # the server's own account: anonymous and files' pages, jemalloc's figures
+        print("  the server's memory at each release (the warm-up's first, then the classes'):")
+        for stamp, line in released:
+            print(f"    {stamp.split()[1]}  {line}")
     print(f"  errors: {len(errors)}")
     for e in errors[:15]:
         print(f"    {e[:300]}")

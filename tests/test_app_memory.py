@@ -98,6 +98,50 @@ def test_release_collects_and_trims():
     assert isinstance(memory.release(), bool)
 
 
+def _require_jemalloc() -> str:
+    """jemalloc's library, or skip (fail with TIRE2D_REQUIRE_JEMALLOC=1, as scripts/test)."""
+    library = memory._jemalloc()
+    if library is None:
+        if os.environ.get("TIRE2D_REQUIRE_JEMALLOC") == "1":
+            pytest.fail("no libjemalloc on this machine (TIRE2D_REQUIRE_JEMALLOC=1)")
+        pytest.skip("no libjemalloc on this machine (Debian: libjemalloc2)")
+    return library
+
+
+PURGE = """
+import json
+import app.serve.memory as memory
+blocks = [bytearray(2000) for _ in range(50_000)]  # about 100 MiB
+live = memory.jemalloc_stats()["allocated"]
+del blocks
+rss = memory._status_kib("VmRSS")[0]
+purged = memory.release()
+print(json.dumps([live, memory.jemalloc_stats(), rss, memory._status_kib("VmRSS")[0],
+                  purged, memory.memory_line()]))
+"""
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="jemalloc is preloaded on Linux only")
+def test_release_returns_jemallocs_free_pages_at_once_and_says_what_it_holds():
+    """Without a background thread and with jemalloc's default 10 s decay, freed pages stay
+    resident until the release purges every arena; the figures are jemalloc's own."""
+    import json
+    import subprocess
+
+    env = {**os.environ, "LD_PRELOAD": _require_jemalloc(), "PYTHONMALLOC": "malloc"}
+    env.pop("MALLOC_CONF", None)
+    out = subprocess.run(
+        [sys.executable, "-c", PURGE], env=env, capture_output=True, text=True, check=True
+    )
+    live, stats, rss_freed, rss_released, purged, line = json.loads(out.stdout)
+    assert live > 95 * 2**20 and stats["allocated"] < 20 * 2**20  # the blocks, then gone
+    assert stats["allocated"] <= stats["active"] <= stats["resident"]
+    assert purged is True and rss_freed - rss_released > 80 * 1024  # [KiB]: given back
+    assert line.startswith("RSS ") and "anonymous" in line and "jemalloc: live blocks" in line
+    assert memory.jemalloc_stats() is None or "LD_PRELOAD" in os.environ  # this process: none
+    assert ("jemalloc" in memory.memory_line()) == (memory.jemalloc_stats() is not None)
+
+
 def _served(env: dict[str, str]) -> tuple[dict[str, str], bool]:
     """The environment of a running ``tire2d serve`` process and whether jemalloc is mapped
     into it, read from /proc."""
@@ -128,10 +172,7 @@ def test_serve_restarts_itself_with_the_allocator_that_returns_pages():
 @pytest.mark.skipif("LD_PRELOAD" in os.environ, reason="the test needs it unset to start with")
 def test_serve_preloads_jemalloc_where_the_machine_has_it():
     """scripts/test installs Debian's libjemalloc2 (TIRE2D_REQUIRE_JEMALLOC=1: missing fails)."""
-    if memory._jemalloc() is None:
-        if os.environ.get("TIRE2D_REQUIRE_JEMALLOC") == "1":
-            pytest.fail("no libjemalloc on this machine (TIRE2D_REQUIRE_JEMALLOC=1)")
-        pytest.skip("no libjemalloc on this machine (Debian: libjemalloc2)")
+    _require_jemalloc()
     env, mapped = _served({})
     assert mapped and env["LD_PRELOAD"] == memory._jemalloc()
     assert env["MALLOC_CONF"] == memory.JEMALLOC_CONF

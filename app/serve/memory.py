@@ -27,7 +27,14 @@ among freed ones. Where the machine has jemalloc (Debian's ``libjemalloc2``; the
 installs it) the restart also preloads it, with :data:`JEMALLOC_CONF`:
 it keeps blocks of one size together and returns freed pages from a background thread.
 Measured, four classes alternately: 196 MiB before and 218 MiB after (+11 %) against glibc's
-222 and 261 MiB (+17 to +18 %); ``LD_PRELOAD`` set (even empty) keeps the choice.
+222 and 261 MiB (+17 to +18 %); ``LD_PRELOAD`` set (even empty) keeps the choice. With
+jemalloc :func:`release` purges every arena at once (its background thread would within a
+second), and :func:`release_soon` logs :func:`memory_line`: resident memory split into
+anonymous and mapped files' pages, with jemalloc's live blocks and the pages holding them.
+After a class of 30 with slider changes (``benchmarks/classroom.py --classes 2``) those say
+why the process stays about 13 % above: live blocks 149.0 → 151.2 MiB, the pages holding
+them 152.3 → 169.8 MiB (free room in pages that still hold a live block), files' pages
+36.3 → 41.9 MiB (code touched once); after a second class the same within 1 MiB.
 """
 
 from __future__ import annotations
@@ -35,6 +42,7 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import gc
+import logging
 import os
 import sys
 from collections.abc import Callable
@@ -43,6 +51,8 @@ from pathlib import Path
 __all__ = [
     "allocator",
     "freeze_sessions",
+    "jemalloc_stats",
+    "memory_line",
     "release",
     "release_soon",
     "use_returning_allocator",
@@ -65,11 +75,76 @@ def _malloc_trim() -> Callable[[int], int] | None:
 
 
 _TRIM = _malloc_trim()
+
+
+def _mallctl() -> Callable[..., int] | None:
+    """jemalloc's ``mallctl`` where it is loaded (preloaded, its symbols are the process's),
+    else None."""
+    try:
+        return ctypes.CDLL(None).mallctl
+    except (OSError, AttributeError):
+        return None
+
+
+_MALLCTL = _mallctl()
+_ARENAS_ALL = 4096  # jemalloc's MALLCTL_ARENAS_ALL: "arena.4096.purge" purges every arena
+#: jemalloc's figures :func:`jemalloc_stats` reads (``stats.*``, bytes)
+JEMALLOC_STATS = ("allocated", "active", "metadata", "resident")
+
+
+def jemalloc_stats() -> dict[str, int] | None:
+    """jemalloc's own figures [bytes], None where it is not loaded: ``allocated`` (the live
+    blocks), ``active`` (the pages that hold them: the difference is the free room in pages
+    still holding a live block), ``metadata`` and ``resident`` (with the free pages not yet
+    returned)."""
+    if _MALLCTL is None:
+        return None
+    epoch = ctypes.c_uint64(1)  # refreshes the figures
+    _MALLCTL(b"epoch", None, None, ctypes.byref(epoch), ctypes.c_size_t(8))
+    out = {}
+    for name in JEMALLOC_STATS:
+        value, size = ctypes.c_size_t(0), ctypes.c_size_t(ctypes.sizeof(ctypes.c_size_t))
+        rc = _MALLCTL(f"stats.{name}".encode(), ctypes.byref(value), ctypes.byref(size), None, 0)
+        if rc:
+            return None
+        out[name] = value.value
+    return out
+
+
+def _status_kib(*keys: str) -> list[int]:
+    """Fields of /proc/self/status [KiB] (0 where it has none)."""
+    found = dict.fromkeys(keys, 0)
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key in found:
+                found[key] = int(value.split()[0])
+    except OSError:
+        pass
+    return [found[k] for k in keys]
+
+
+def memory_line() -> str:
+    """The process's resident memory, split into anonymous pages and mapped files' pages
+    (code touched once stays), with jemalloc's live blocks and the pages holding them where
+    it is loaded: what :func:`release_soon` logs after a class."""
+    rss, anon, files = (k / 1024 for k in _status_kib("VmRSS", "RssAnon", "RssFile"))
+    line = f"RSS {rss:.1f} MiB (anonymous {anon:.1f}, files {files:.1f})"
+    stats = jemalloc_stats()
+    if stats is not None:
+        line += (
+            f"; jemalloc: live blocks {stats['allocated'] / 2**20:.1f} MiB, in pages of "
+            f"{stats['active'] / 2**20:.1f} MiB, metadata {stats['metadata'] / 2**20:.1f} MiB"
+        )
+    return line
+
+
 _pending: list = []  # the scheduled release's handle, at most one
 
 
 def release() -> bool:
-    """Collect garbage, then return glibc's free heap pages; True if any were returned.
+    """Collect garbage, then return the allocator's free pages (glibc's ``malloc_trim``, or
+    jemalloc's purge of every arena); True if any were returned (jemalloc: if it purged).
 
     What survives is then frozen (:func:`gc.freeze`): the imports, the caches and the
     prebuilt pages are not scanned again by the collections a class's sessions cause
@@ -79,6 +154,8 @@ def release() -> bool:
     gc.unfreeze()
     gc.collect()
     gc.freeze()
+    if _MALLCTL is not None:  # jemalloc: every arena's free pages now, not within a second
+        return _MALLCTL(b"arena.%d.purge" % _ARENAS_ALL, None, None, None, 0) == 0
     return bool(_TRIM(0)) if _TRIM is not None else False
 
 
@@ -101,6 +178,9 @@ def release_soon(session_context) -> None:
     def run() -> None:
         _pending.clear()
         release()
+        logging.getLogger("tire2d.app").info(
+            "memory released after closed sessions: %s (process %d)", memory_line(), os.getpid()
+        )
 
     _pending.append(loop.call_later(QUIET_S, run))
 

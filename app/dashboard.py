@@ -102,7 +102,7 @@ class Dashboard(pn.viewable.Viewer):
         self.downloads = Downloads(
             self.state,
             lambda: self.design.last_result,
-            lambda: self.design.pins,
+            lambda: self.design.pinned_curves(),
             lambda: self.studies["Modes"].shown_data() if "Modes" in self.studies else None,
         )
         self.fe_check = FECheck(self.state, self.plots)

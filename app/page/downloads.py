@@ -16,7 +16,7 @@ import panel as pn
 
 from tire2d_core.model.results import REGION_CODES
 
-from ..design import Design, cached_curve, diff_text
+from ..design import Design, diff_text
 from ..plots.modes import ModesShown
 from ..state import DesignState
 from ..units import csv_suffix, unit
@@ -41,14 +41,14 @@ class Downloads(pn.viewable.Viewer):
     """The four download buttons under the results card.
 
     ``shown()`` is the (design, solution, load curve) on screen, or None before the first;
-    ``pins()`` the pinned designs (the report draws their curves); ``modes()`` what the Modes
-    tab shows, or None (never opened: the report has no modes)."""
+    ``pins()`` the pinned designs with their load curves (the report draws them);
+    ``modes()`` what the Modes tab shows, or None (never opened: the report has no modes)."""
 
     def __init__(
         self,
         state: DesignState,
         shown: Callable[[], tuple[Design, Any, Any] | None],
-        pins: Callable[[], list[Design]],
+        pins: Callable[[], list[tuple[Design, Any]]],
         modes: Callable[[], ModesShown | None] = lambda: None,
         **params: Any,
     ) -> None:
@@ -224,11 +224,8 @@ class Downloads(pn.viewable.Viewer):
             return io.StringIO("")
         design, sol, curve = self.shown()
         pins = [
-            (
-                cached_curve(p.params, p.m, p.corrected, p.sidewall_law),
-                f"pin {k + 1}: {diff_text(p, design, self.state.units)}",
-            )
-            for k, p in enumerate(self.pins())
+            (pin_curve, f"pin {k + 1}: {diff_text(p, design, self.state.units)}")
+            for k, (p, pin_curve) in enumerate(self.pins())
         ]
         self.download_report.filename = report_filename()
         return io.StringIO(

@@ -85,6 +85,7 @@ class Computed:
     pin_curves: list[tuple[Any, str]]
     reach: tuple[float, float] | None
     seconds: float
+    pins: tuple[Design, ...] = ()
 
 
 def compute(
@@ -109,7 +110,7 @@ def compute(
     reach = None
     if request.prescribe != "theta_L":
         reach = reachable_range(request.params, request.prescribe, *request.curve_key[1:])
-    return Computed(design, sol, curve, pin_curves, reach, time.perf_counter() - t0)
+    return Computed(design, sol, curve, pin_curves, reach, time.perf_counter() - t0, pins)
 
 
 def assumptions_html(warnings: tuple[str, ...]) -> str:
@@ -177,6 +178,9 @@ class DesignTab(pn.viewable.Viewer):
         st = state
         self.pins: list[Design] = []
         self.last_result: tuple[Design, Any, Any] | None = None
+        #: the load curve drawn for each pin (the report reads these, not the memo: a class's
+        #: later designs may have pushed them out of it, and the report runs on the loop)
+        self._pin_curves: dict[Design, Any] = {}
         self._dirty = False
         self._scheduled = False
         self._full = False  # a pending redraw must be a full one (not only a held slider's)
@@ -296,6 +300,16 @@ class DesignTab(pn.viewable.Viewer):
             return
         self.pins.append(design)
         self._request_refresh()
+
+    def pinned_curves(self) -> list[tuple[Design, Any]]:
+        """Each pin with its load curve: the one drawn, else (pinned since the last redraw
+        with curves) the memoized one, computed if it is not memoized."""
+        drawn = self._pin_curves
+
+        def curve(p: Design) -> Any:
+            return cached_curve(p.params, p.m, p.corrected, p.sidewall_law)
+
+        return [(p, drawn[p] if p in drawn else curve(p)) for p in self.pins]
 
     def remove_pin(self, index: int) -> None:
         """Remove pin ``index`` (0-based; its ✕ button)."""
@@ -457,6 +471,8 @@ class DesignTab(pn.viewable.Viewer):
         self.update_count += 1
         if curve is not None:
             self.last_result = (design, sol, curve)
+            drawn = zip(result.pins, result.pin_curves, strict=True)
+            self._pin_curves = {p: c for p, (c, _) in drawn}
             self._curve_key = (design.params, design.m, design.corrected, design.sidewall_law)
             self._curve_at = time.monotonic()
         if not live:

@@ -224,6 +224,37 @@ def test_report_download_of_the_dashboard(dash):
     )
 
 
+def test_the_report_draws_the_pins_curves_as_drawn_without_computing_them(monkeypatch):
+    """The report runs on the event loop: it takes each pin's curve as the Design tab drew
+    it, not from the memo, which a class's later designs may have emptied (then it would
+    compute every pin's curve there)."""
+    import app.tabs.design as design_tab
+
+    d = Dashboard(query={})
+    d.design.pin()
+    d.state.GA = 1600.0
+    d.design.pin()
+    d.state.P = 1e5  # the redraw draws both pins' curves
+    drawn = [
+        c
+        for c, _ in design_tab.compute(
+            d.state.design_request(), tuple(d.design.pins), True, d.state.units
+        ).pin_curves
+    ]
+    cached_curve.cache_clear()
+
+    def no_compute(*args):
+        raise AssertionError("the report computed a pin's curve")
+
+    monkeypatch.setattr(cached_curve, "__wrapped__", no_compute)  # the memo computes: fails
+    text = html.unescape(d.downloads.report().read())
+    assert "pin 1: " in text and "pin 2: " in text
+    pinned = d.design.pinned_curves()
+    assert [p for p, _ in pinned] == d.design.pins
+    for (_, c), again in zip(pinned, drawn, strict=True):
+        np.testing.assert_array_equal(c.load, again.load)
+
+
 # ---------------------------------------------------------------------------------- present
 def test_projector_mode_four_plots_on_1280_by_720():
     d = Dashboard(query={"mode": "present"})

@@ -114,9 +114,9 @@ import app.serve.memory as memory
 blocks = [bytearray(2000) for _ in range(50_000)]  # about 100 MiB
 live = memory.jemalloc_stats()["allocated"]
 del blocks
-rss = memory._status_kib("VmRSS")[0]
+rss = memory.status_kib("VmRSS")[0]
 purged = memory.release()
-print(json.dumps([live, memory.jemalloc_stats(), rss, memory._status_kib("VmRSS")[0],
+print(json.dumps([live, memory.jemalloc_stats(), rss, memory.status_kib("VmRSS")[0],
                   purged, memory.memory_line()]))
 """
 

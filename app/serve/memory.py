@@ -53,6 +53,7 @@ __all__ = [
     "freeze_sessions",
     "jemalloc_stats",
     "memory_line",
+    "status_kib",
     "release",
     "release_soon",
     "use_returning_allocator",
@@ -111,7 +112,7 @@ def jemalloc_stats() -> dict[str, int] | None:
     return out
 
 
-def _status_kib(*keys: str) -> list[int]:
+def status_kib(*keys: str) -> list[int]:
     """Fields of /proc/self/status [KiB] (0 where it has none)."""
     found = dict.fromkeys(keys, 0)
     try:
@@ -128,7 +129,7 @@ def memory_line() -> str:
     """The process's resident memory, split into anonymous pages and mapped files' pages
     (code touched once stays), with jemalloc's live blocks and the pages holding them where
     it is loaded: what :func:`release_soon` logs after a class."""
-    rss, anon, files = (k / 1024 for k in _status_kib("VmRSS", "RssAnon", "RssFile"))
+    rss, anon, files = (k / 1024 for k in status_kib("VmRSS", "RssAnon", "RssFile"))
     line = f"RSS {rss:.1f} MiB (anonymous {anon:.1f}, files {files:.1f})"
     stats = jemalloc_stats()
     if stats is not None:

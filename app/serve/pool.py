@@ -61,23 +61,12 @@ def prebuild_size(value: int | None = None) -> int:
     return value
 
 
-def _release() -> None:
-    from .memory import release
-
-    release()
-
-
 def _released_rss_kib() -> int:
     """Resident memory [KiB] once the garbage is collected and free pages returned."""
-    _release()
-    try:
-        with open("/proc/self/status") as f:
-            for line in f:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1])
-    except OSError:
-        pass
-    return 0
+    from .memory import release, status_kib
+
+    release()
+    return status_kib("VmRSS")[0]
 
 
 class Pool:

@@ -26,6 +26,7 @@ from tire2d_core import (
     preset,
     solve,
 )
+from tire2d_core.model.ring import loaded_ring
 
 
 def _check_solution(sol):
@@ -163,3 +164,18 @@ def test_warnings_flag_results_outside_the_model_assumptions():
     # FE with these springs supports (docs/solver.md, validity): that, and only that, is said
     (only,) = solve(preset("thesis-2bar"), 10.0).warnings
     assert only.startswith("the membrane term (P − P*)·A of the P* correction carries 93.8 %")
+
+
+def test_a_free_ring_on_the_compression_side_with_nan_eigenvectors_is_solved():
+    """K_θ = K_r^C = 0 makes the compression region's A defective (±i and 0, each double).
+    For this design LAPACK's eigenvectors came with an inverse of inf and NaN that LAPACK
+    did not report as singular, the NaN passed the eigenvector condition test, and every
+    solve failed ("the loaded ring's linear system gave non-finite values"; found by the
+    property test above).  The condition test now refuses NaN, so the region takes the
+    Schur form and its exponential's Chebyshev table, as the non-pneumatic preset's does."""
+    p = TireParams(
+        EA=1e5, EI=10.0, GA=10.0, K_theta=0.0, K_rT=1e5, K_rC=0.0, F_p=0.0, P=0.0, R=0.5, b=1.0
+    )
+    assert loaded_ring(p).props["compression"]._modes is None  # not taken as modal
+    for theta_L in (0.5, 1.0, 10.0):
+        _check_solution(solve(p, theta_L, n_theta=73))

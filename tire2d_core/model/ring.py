@@ -771,7 +771,9 @@ def _eigen_subspaces(
             inv = _inv(vg)
         except np.linalg.LinAlgError:
             return None
-        if _norm1(vg) * _norm1(inv) >= _Exponential.MAX_EIG_COND:
+        # "not <" also refuses NaN: a nearly singular V_g (a defective A, e.g. K_θ = K_r = 0)
+        # can give an inverse of inf and NaN without LAPACK reporting it singular
+        if not _norm1(vg) * _norm1(inv) < _Exponential.MAX_EIG_COND:
             return None
         out.append((q, q.T @ A @ q, from_end, (lam[idx], vg, inv)))
     return out

@@ -236,3 +236,15 @@ def test_whole_box_results_are_finite_and_inside_or_warned(design):
     check_figures(sol)
     check_warned(sol)
     json.dumps(sol.to_dict(), allow_nan=False)
+
+
+@pytest.mark.parametrize("name", ["thesis-2bar", "non-pneumatic"])
+@pytest.mark.parametrize("n_theta", [3, 73, 1001])
+def test_a_solves_figures_do_not_depend_on_its_fields_grid(name, n_theta):
+    """A solve evaluates its fields' points and the figures' fixed points in one go; the
+    figures are the maxima over the fixed points only (a finer fields grid, 1001 points,
+    would otherwise raise them by the grid error, ~1e-5 of themselves)."""
+    p = preset(name)
+    ref = solve(p, 10.0).validity.to_dict()
+    for key, value in solve(p, 10.0, n_theta=n_theta).validity.to_dict().items():
+        assert value == pytest.approx(ref[key], rel=1e-12, abs=1e-300), key

@@ -128,15 +128,11 @@ def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> np.ndarray:
     return np.concatenate([-t[:0:-1], t])
 
 
-def _fields(
-    model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, theta: np.ndarray
-) -> Fields:
-    p = model.params
-    coef = model.coef
-    R_i = model.R_i
-    theta = np.asarray(theta, dtype=float)
-    # the fields are even or odd in θ: compute them once for each |θ|
-    t, back = np.unique(np.abs(theta), return_inverse=True)
+def _states(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, t: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Dimensionless states (6, n) and contact pressure (n) at increasing t ∈ [0, π], and
+    which of them are on the patch (t ≤ θ_L)."""
     in_contact = t <= sc.theta_L
     y = np.empty((6, t.size))
     pr = np.zeros(t.size)
@@ -144,6 +140,33 @@ def _fields(
     y[:, in_contact] = yc
     pr[in_contact] = pc
     y[:, ~in_contact] = sup.evaluate(t[~in_contact], model.props)
+    return y, pr, in_contact
+
+
+def _fields(
+    model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, theta: np.ndarray
+) -> Fields:
+    theta = np.asarray(theta, dtype=float)
+    # the fields are even or odd in θ: compute them once for each |θ|
+    t, back = np.unique(np.abs(theta), return_inverse=True)
+    return _fields_from(model, sup, sc, theta, t, back, *_states(model, family, sup, sc, t))
+
+
+def _fields_from(
+    model: LoadedRing,
+    sup: SupportSolution,
+    sc: _Scalars,
+    theta: np.ndarray,
+    t: np.ndarray,
+    back: np.ndarray,
+    y: np.ndarray,
+    pr: np.ndarray,
+    in_contact: np.ndarray,
+) -> Fields:
+    """The :class:`Fields` at θ from the states y and pressure pr at t = |θ| (``t[back]``)."""
+    p = model.params
+    coef = model.coef
+    R_i = model.R_i
     # derivatives from the equations themselves (for the curvature (3.5.3))
     k_r = np.where(in_contact, coef.k_rC, 0.0)
     region = np.full(t.size, REGION_CODES["contact"])
@@ -248,13 +271,6 @@ def _extremes(
     return hi, lo
 
 
-def _validity(
-    model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, theta_s: float
-) -> Validity:
-    """The :class:`Validity` figures of one solution (:func:`_validity_many`)."""
-    return _validity_many(model, [(family, sup, sc, theta_s)])[0]
-
-
 def _validity_many(
     model: LoadedRing, items: Sequence[tuple[ContactFamily, SupportSolution, _Scalars, float]]
 ) -> list[Validity]:
@@ -323,8 +339,6 @@ def _validity_many(
             ends.setdefault(kind, []).append((np.array(t) - lo, hi - lo, sup.x[k]))
             owner_ends.setdefault(kind, []).append(i)
     sigma = np.array([sc.sigma for _, _, sc, _ in items])
-    scale = coef.state_scale()
-    inflated = model.R_i * (p.P * p.b - p.F_p)  # the inflation's hoop force in N [N]
     # (φ, N, V) of each part, and its segments' solutions and lengths
     parts = [(y_patch[[2, 3, 4]], np.arange(len(items)), n_patch)]
     parts += [
@@ -348,43 +362,80 @@ def _validity_many(
     for values, whose, counts in parts:
         h, l_ = _extremes(values, whose, counts, len(items))
         hi, lo = np.maximum(hi, h), np.minimum(lo, l_)
+    p_struct = np.repeat([sc.p_struct for _, _, sc, _ in items], n_patch)
+    pressure = pr * coef.pressure_scale(p.b) * np.repeat(sigma, n_patch) + (p.P - p_struct)
+    p_mins = np.minimum.reduceat(pressure, start[:-1])
+    figures = _figures(model, sigma, hi, lo)
+    return [
+        _validity_from(model, sc, theta_s, figures[:, i], float(p_mins[i]))
+        for i, (_, _, sc, theta_s) in enumerate(items)
+    ]
+
+
+def _validity_points(theta_L: float, boundaries: np.ndarray) -> np.ndarray:
+    """The points of one solution's validity figures (those :func:`_validity_many` takes):
+    the validity grid, the patch's 41 points and the switches."""
+    return np.concatenate([_VALIDITY_GRID, np.linspace(0.0, theta_L, 41), boundaries[1:-1]])
+
+
+def _validity_at(
+    model: LoadedRing,
+    sc: _Scalars,
+    theta_s: float,
+    y: np.ndarray,
+    pr: np.ndarray,
+    in_contact: np.ndarray,
+) -> Validity:
+    """The :class:`Validity` figures of one solution from its states y (6, n) and contact
+    pressure pr at :func:`_validity_points` (a solve evaluates them with its fields' points,
+    in one evaluation: the same figures as :func:`_validity_many`'s to round-off)."""
+    sigma = np.array([sc.sigma])
+    figures = _figures(
+        model, sigma, y[2:5].max(axis=1, keepdims=True), y[2:5].min(axis=1, keepdims=True)
+    )
+    p = model.params
+    pressure = pr[in_contact] * model.coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct)
+    return _validity_from(model, sc, theta_s, figures[:, 0], float(pressure.min()))
+
+
+def _figures(model: LoadedRing, sigma: np.ndarray, hi: np.ndarray, lo: np.ndarray) -> np.ndarray:
+    """max |φ| [rad], max |N| [N] and max |V| [N] of each solution (3, n) from the largest
+    and smallest dimensionless φ, N, V (3, n) and each solution's σ (n)."""
+    p = model.params
+    scale = model.coef.state_scale()
+    inflated = model.R_i * (p.P * p.b - p.F_p)  # the inflation's hoop force in N [N]
     # scaled after the extremes (rounding is monotonic: the same as scaling every point);
     # N is affine in its dimensionless value, so |N| is largest at its largest or smallest
     c = np.abs(scale[2:5, None] * sigma)
     N_hi, N_lo = hi[1] * c[1] + inflated, lo[1] * c[1] + inflated
-    figures = np.array(
+    return np.array(
         [
             np.maximum(np.abs(hi[0]), np.abs(lo[0])) * c[0],
             np.maximum(np.abs(N_hi), np.abs(N_lo)),
             np.maximum(np.abs(hi[2]), np.abs(lo[2])) * c[2],
         ]
-    )  # max |φ|, |N|, |V| of each solution
-    p_struct = np.repeat([sc.p_struct for _, _, sc, _ in items], n_patch)
-    pressure = pr * coef.pressure_scale(p.b) * np.repeat(sigma, n_patch) + (p.P - p_struct)
-    p_mins = np.minimum.reduceat(pressure, start[:-1])
-    strain = inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) / p.R  # (2.4.3)
-    out = []
-    for i, (_, _, sc, theta_s) in enumerate(items):
-        load = sc.load
-        p_min = float(p_mins[i])
-        p_mean = _mean_pressure(model, sc)
-        out.append(
-            Validity(
-                inflation_strain=strain,
-                belt_strain=float(figures[1, i]) / p.EA,
-                rotation=float(figures[0, i]),
-                shear_angle=float(figures[2, i]) / p.GA,
-                deflection_ratio=float(sc.deflection) / p.R,
-                min_contact_pressure=p_min,
-                contact_pressure_ratio=p_min / p_mean if p_mean > 0.0 else math.nan,
-                load=float(load),
-                membrane_share=(
-                    float((load - sc.load_structural) / load) if load > 0.0 else math.nan
-                ),
-                theta_s_found=bool(math.isfinite(theta_s)),
-            )
-        )
-    return out
+    )
+
+
+def _validity_from(
+    model: LoadedRing, sc: _Scalars, theta_s: float, figures: np.ndarray, p_min: float
+) -> Validity:
+    """:class:`Validity` of one solution from its :func:`_figures` and least pressure [Pa]."""
+    p = model.params
+    load = sc.load
+    p_mean = _mean_pressure(model, sc)
+    return Validity(
+        inflation_strain=inflation_displacement(p.R, p.P, p.b, p.F_p, p.EA) / p.R,  # (2.4.3)
+        belt_strain=float(figures[1]) / p.EA,
+        rotation=float(figures[0]),
+        shear_angle=float(figures[2]) / p.GA,
+        deflection_ratio=float(sc.deflection) / p.R,
+        min_contact_pressure=p_min,
+        contact_pressure_ratio=p_min / p_mean if p_mean > 0.0 else math.nan,
+        load=float(load),
+        membrane_share=float((load - sc.load_structural) / load) if load > 0.0 else math.nan,
+        theta_s_found=bool(math.isfinite(theta_s)),
+    )
 
 
 # ---------------------------------------------------------------- public API
@@ -557,7 +608,15 @@ def _solve_cached(
     params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str, n_theta: int
 ) -> Solution:
     model, family, sup, switches, sc = _internal(params, theta_L, m, corrected, law)
-    fields = _fields(model, family, sup, sc, _grid(theta_L, sup.boundaries, n_theta))
+    # the fields' points and the validity figures' in one evaluation of the states
+    grid = _grid(theta_L, sup.boundaries, n_theta)
+    at_grid = np.abs(grid)
+    t, where = np.unique(
+        np.concatenate([at_grid, _validity_points(theta_L, sup.boundaries)]), return_inverse=True
+    )
+    back, at = where[: at_grid.size], where[at_grid.size :]
+    y, pr, in_contact = _states(model, family, sup, sc, t)
+    fields = _fields_from(model, sup, sc, grid, t, back, y, pr, in_contact)
     p_min, peak = _pressure_range(fields, theta_L)
     regions = [Region("contact", 0.0, theta_L)]
     regions += [
@@ -595,7 +654,7 @@ def _solve_cached(
         fields=fields,
     )
     _check_finite(sol)
-    validity = _validity(model, family, sup, sc, float(theta_s))
+    validity = _validity_at(model, sc, float(theta_s), y[:, at], pr[at], in_contact[at])
     extra = tuple(w for key, w in validity_checks(validity) if key not in _DETAILED)
     return dataclasses.replace(sol, warnings=_warnings(sol, p_min) + extra, validity=validity)
 

@@ -19,8 +19,26 @@ __all__ = [
 
 def points(n: int, a: float, b: float) -> np.ndarray:
     """n+1 Chebyshev points of the second kind on [a, b], increasing from a to b."""
-    x = -np.cos(np.pi * np.arange(n + 1) / n)
-    return a + (b - a) * (x + 1.0) / 2.0
+    return a + (b - a) * _unit_points(n)
+
+
+@lru_cache(maxsize=64)
+def _unit_points(n: int) -> np.ndarray:
+    """(x + 1)/2 of the points x = −cos(π k/n) on [−1, 1] (cached: a solve asks for the
+    same few degrees a dozen times)."""
+    x = (-np.cos(np.pi * np.arange(n + 1) / n) + 1.0) / 2.0
+    x.flags.writeable = False
+    return x
+
+
+@lru_cache(maxsize=64)
+def _bary_weights(n: int) -> np.ndarray:
+    """Barycentric weights of :func:`points`: (−1)^k, halved at both ends."""
+    wk = (-1.0) ** np.arange(n + 1)
+    wk[0] *= 0.5
+    wk[-1] *= 0.5
+    wk.flags.writeable = False
+    return wk
 
 
 def diff_matrix(n: int, a: float, b: float) -> np.ndarray:
@@ -71,17 +89,17 @@ def interp_matrix(n: int, a: float, b: float | np.ndarray, t: np.ndarray) -> np.
     matrices at once)."""
     b = np.asarray(b, dtype=float)
     xk = points(n, a, b[:, None] if b.ndim else b)
-    wk = (-1.0) ** np.arange(n + 1)
-    wk[0] *= 0.5
-    wk[-1] *= 0.5
     t = np.asarray(t, dtype=float)
     diff = t[:, None] - xk
     exact = diff == 0.0
-    diff[exact] = 1.0
-    m = wk[None, :] / diff
-    m /= m.sum(axis=1, keepdims=True)
     rows = exact.any(axis=1)
-    m[rows] = exact[rows].astype(float)
+    has_exact = rows.any()
+    if has_exact:
+        diff[exact] = 1.0
+    m = _bary_weights(n) / diff
+    m /= m.sum(axis=1, keepdims=True)
+    if has_exact:
+        m[rows] = exact[rows].astype(float)
     return m
 
 

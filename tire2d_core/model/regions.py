@@ -20,6 +20,7 @@ from scipy.optimize import brentq
 
 from ..errors import ConvergenceError
 from .contact import ContactFamily
+from .linalg import solve
 from .ring import LoadedRing, RingCoefficients
 from .support import SupportSolution, solve_support
 
@@ -54,9 +55,10 @@ def _scan_roots(
     t, w = sup.scan_w(lo, hi, n, model.props)
     w = w.copy()
     # the ends are region boundaries where w = 0 up to round-off: ignore their sign
-    tol = 1e-12 * max(float(np.max(np.abs(w))), 1e-300)
-    w[np.abs(w) <= tol] = 0.0
-    nz = np.flatnonzero(w)
+    aw = np.abs(w)
+    tol = 1e-12 * max(float(aw.max()), 1e-300)
+    w[aw <= tol] = 0.0
+    nz = w.nonzero()[0]
     i, j = nz[:-1], nz[1:]
     change = w[i] * w[j] < 0.0
     i, j = i[change], j[change]
@@ -100,7 +102,7 @@ def _coupled_step(
         jump = coef.k_r(sup.kinds[j - 1]) - coef.k_r(sup.kinds[j])
         rhs[6 * j + 4, j - 1] = jump * w[j - 1]
     try:
-        dx = np.linalg.solve(G, rhs)
+        dx = solve(G, rhs)
     except np.linalg.LinAlgError:
         return fallback
     J = np.diag(wp)
@@ -108,10 +110,17 @@ def _coupled_step(
         cols = slice(3 + 6 * i, 9 + 6 * i)
         J[i - 1] += G[6 * i, cols] @ dx[cols]  # w at the start of region i: row 0 of Y_a
     try:
-        step = np.linalg.solve(J, -w)
+        step = solve(J, -w)
     except np.linalg.LinAlgError:
         return fallback
-    return step if np.all(np.isfinite(step)) else fallback
+    return step if np.isfinite(step).all() else fallback
+
+
+def _gaps(theta_L: float, s: list[float]) -> list[float]:
+    """Lengths of the regions between θ_L, the switches s and π [rad] (Python floats: the
+    switch iteration's few switches cost more as numpy calls than as arithmetic)."""
+    bounds = [theta_L, *s, math.pi]
+    return [b - a for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
 
 
 def _newton_switches(
@@ -134,16 +143,15 @@ def _newton_switches(
     kind = first_kind
     prev = None
     for it in range(max_iter):
-        gaps = np.diff(np.concatenate([[theta_L], s, [np.pi]]))
-        if s and gaps.min() < 1e-7:  # a vanishing region (< 6e-6 deg): drop it
-            i = int(np.argmin(gaps))
-            s, kind = _drop_region(s, kind, i)
+        gaps = _gaps(theta_L, s)
+        if s and min(gaps) < 1e-7:  # a vanishing region (< 6e-6 deg): drop it
+            s, kind = _drop_region(s, kind, gaps.index(min(gaps)))
             continue
         sup = solve_support(family, model.props, s, kind)
         if not s:
             return sup, s, kind
         sig = np.concatenate([sup.Y[0], sup.Y[-1]])
-        if prev is not None and np.max(np.abs(sig - prev)) <= 1e-14 * np.max(np.abs(sig)):
+        if prev is not None and np.abs(sig - prev).max() <= 1e-14 * np.abs(sig).max():
             # the solution no longer moves: fine if what is left is a negligible dip
             if _violation(sup, model) < _VIOLATION_TOL:
                 return sup, s, kind
@@ -159,16 +167,15 @@ def _newton_switches(
         alpha = 1.0
         while alpha > 1e-6:
             cand = old + alpha * step
-            bounds = np.concatenate([[theta_L], cand, [np.pi]])
-            if np.all(np.diff(bounds) > 0.0):
+            if all(g > 0.0 for g in _gaps(theta_L, cand.tolist())):
                 break
             alpha *= 0.5
         else:
-            gaps = np.diff(np.concatenate([[theta_L], old, [np.pi]]))
-            s, kind = _drop_region(s, kind, int(np.argmin(gaps)))
+            gaps = _gaps(theta_L, s)
+            s, kind = _drop_region(s, kind, gaps.index(min(gaps)))
             prev = None
             continue
-        if alpha == 1.0 and np.max(np.abs(step)) < _SWITCH_TOL:
+        if alpha == 1.0 and np.abs(step).max() < _SWITCH_TOL:
             return sup, cand.tolist(), kind
         s = cand.tolist()
     raise ConvergenceError(

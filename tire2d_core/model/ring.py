@@ -172,19 +172,29 @@ def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         raise np.linalg.LinAlgError("eigenvalues did not converge")
     lam = wr + 1j * wi
     vec = vr.astype(complex)
-    for j in np.flatnonzero(wi > 0.0):  # a conjugate pair: columns j, j + 1 hold Re, Im
-        vec[:, j] = vr[:, j] + 1j * vr[:, j + 1]
-        vec[:, j + 1] = vr[:, j] - 1j * vr[:, j + 1]
+    j = (wi > 0.0).nonzero()[0]  # conjugate pairs: columns j, j + 1 hold Re, Im
+    if j.size:
+        re, im = vr[:, j], vr[:, j + 1]
+        vec[:, j] = re + 1j * im
+        vec[:, j + 1] = re - 1j * im
     return lam, vec
 
 
 def _inv(M: np.ndarray) -> np.ndarray:
     """numpy.linalg.inv of a small matrix (LAPACK gesv on the identity, as numpy does)."""
-    solve = scipy.linalg.lapack.zgesv if np.iscomplexobj(M) else scipy.linalg.lapack.dgesv
-    _, _, x, info = solve(M, np.eye(M.shape[0], dtype=M.dtype))
+    solve = scipy.linalg.lapack.zgesv if M.dtype.kind == "c" else scipy.linalg.lapack.dgesv
+    _, _, x, info = solve(M, _eye(M.shape[0], M.dtype.kind))
     if info != 0:
         raise np.linalg.LinAlgError("singular matrix")
     return x
+
+
+@lru_cache(maxsize=16)
+def _eye(n: int, kind: str) -> np.ndarray:
+    """The n×n identity, real or complex (``kind`` "f" or "c"), read-only (gesv copies it)."""
+    eye = np.eye(n, dtype=complex if kind == "c" else float)
+    eye.flags.writeable = False
+    return eye
 
 
 def _norm1(M: np.ndarray) -> float:
@@ -406,8 +416,8 @@ class _Modes:
 
     def __init__(self, groups: tuple[_ModeGroup, ...]) -> None:
         lam = np.concatenate([g.exp.lam for g in groups])
-        from_end = np.concatenate([np.full(g.exp.lam.size, g.from_end) for g in groups])
-        qv = np.column_stack([g._qv for g in groups])  # Q_g V_g, column by column
+        from_end = np.repeat([g.from_end for g in groups], [g.exp.lam.size for g in groups])
+        qv = np.concatenate([g._qv for g in groups], axis=1)  # Q_g V_g, column by column
         # V_g⁻¹ on the diagonal (scipy.linalg.block_diag costs a tenth of a propagator)
         inv = np.zeros((lam.size, lam.size), dtype=complex)
         at = 0
@@ -422,7 +432,7 @@ class _Modes:
         self.from_end = from_end[keep]
         self.qv = qv[:, keep] * weight
         self.inv = inv[keep]
-        self.basis = np.column_stack([g.basis for g in groups])
+        self.basis = np.concatenate([g.basis for g in groups], axis=1)
         self.basis_from_end = from_end
         # (step, exp(λ k step) for k ≥ 0 of the modes scaled at the start, of those at the end)
         self._lattice: tuple[float, np.ndarray, np.ndarray] | None = None
@@ -538,7 +548,7 @@ class Propagator:
             split = _eigen_subspaces(Ab, lam, vec, t) or _invariant_subspaces(Ab, lam, t)
             if split is None:
                 continue
-            cond = _cond(np.column_stack([q for q, *_ in split]))
+            cond = _cond(np.concatenate([q for q, *_ in split], axis=1))
             if cond > self.MAX_BASIS_COND:
                 continue
             cost = math.log(cond) + growth
@@ -565,10 +575,13 @@ class Propagator:
             for q, Tg, end, e in split
         )
         self.basis_cond = cond
-        central = np.abs(lam.real)[np.abs(lam.real) <= t]
-        self.central_growth = float(central.max()) if central.size else 0.0
-        cuts = np.cumsum([0] + [g.basis.shape[1] for g in self.groups])
-        self._slices = [slice(int(i), int(j)) for i, j in zip(cuts[:-1], cuts[1:], strict=True)]
+        central = [r for r in np.abs(lam.real).tolist() if r <= t]
+        self.central_growth = max(central) if central else 0.0
+        self._slices = []
+        at = 0
+        for g in self.groups:
+            self._slices.append(slice(at, at + g.basis.shape[1]))
+            at += g.basis.shape[1]
         self._modes = _Modes(self.groups) if all(g.exp.modal for g in self.groups) else None
 
     def end_states(self, length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -752,17 +765,14 @@ def _eigen_subspaces(
     group's own eigen-decomposition (λ, Qᵀ v and its inverse) for its exponential.  None if
     a group's eigenvectors are not well conditioned (then the Schur forms are used)."""
     out = []
-    for select, from_end in (
-        (lam.real > t, True),
-        (np.abs(lam.real) <= t, False),
-        (lam.real < -t, False),
-    ):
-        idx = np.flatnonzero(select)
+    re = lam.real
+    for select, from_end in ((re > t, True), (np.abs(re) <= t, False), (re < -t, False)):
+        idx = select.nonzero()[0]
         if not idx.size:
             continue
         v = vec[:, idx]
         im = lam.imag[idx]
-        real = np.column_stack([v[:, im >= 0.0].real, v[:, im > 0.0].imag])
+        real = np.concatenate((v[:, im >= 0.0].real, v[:, im > 0.0].imag), axis=1)
         if real.shape[1] != idx.size:
             return None  # an unpaired complex eigenvalue: leave it to the Schur form
         q = _orthonormal(real)

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import ConvergenceError
 from .contact import ContactFamily
+from .linalg import solve
 from .ring import Propagator
 
 __all__ = ["SupportSolution", "solve_support"]
@@ -57,13 +58,13 @@ class SupportSolution:
 
     def _regions(self, theta: np.ndarray) -> list[tuple[int, np.ndarray | slice]]:
         """(region, indices into θ) of each region holding some θ ∈ [θ_L, π]."""
-        if theta.size > 1 and np.all(theta[1:] >= theta[:-1]):  # a scan's grid: slices
+        if theta.size > 1 and (theta[1:] >= theta[:-1]).all():  # a scan's grid: slices
             cuts = [0, *np.searchsorted(theta, self.boundaries[1:-1]).tolist(), theta.size]
             spans = zip(cuts[:-1], cuts[1:], strict=True)
             return [(k, slice(i, j)) for k, (i, j) in enumerate(spans) if j > i]
         idx = np.searchsorted(self.boundaries, theta, side="right") - 1
         idx = np.clip(idx, 0, len(self.kinds) - 1)
-        if idx.size and idx[0] == idx[-1] and np.all(idx == idx[0]):
+        if idx.size and idx[0] == idx[-1] and (idx == idx[0]).all():
             return [(int(idx[0]), slice(None))]
         return [(int(k), np.flatnonzero(idx == k)) for k in np.unique(idx)]
 
@@ -155,13 +156,13 @@ def solve_support(
     last = ends[-1][1]
     G[size - 3 :, size - 6 :] = last[[1, 2, 4]]  # u = φ = V = 0 at θ = π
     try:
-        sol = np.linalg.solve(G, h)
+        sol = solve(G, h)
     except np.linalg.LinAlgError:
         raise ConvergenceError(
             "the loaded ring has no unique solution (singular system): the sidewall "
             "gives no support; make K_rT, K_rC or K_theta positive"
         ) from None
-    if not np.all(np.isfinite(sol)):
+    if not np.isfinite(sol).all():
         raise ConvergenceError("the loaded ring's linear system gave non-finite values")
     x = sol[3:].reshape(n, 6)
     Y = np.array([ya @ xk for (ya, _), xk in zip(ends, x, strict=True)] + [last @ x[-1]])

@@ -1,0 +1,25 @@
+"""Small dense solves by LAPACK directly.
+
+``numpy.linalg.solve`` on the 15×15 to 100×100 systems of a solve spends more in its
+per-call checks, type promotion and error-state context than in the factorisation (8.6
+against 3.6 µs on 15×15, measured); the same LAPACK routine (gesv, LU with partial
+pivoting) is called here without them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+__all__ = ["solve"]
+
+
+def solve(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with A x = b for a real square A and b of shape (n,) or (n, k), as
+    ``numpy.linalg.solve`` (``numpy.linalg.LinAlgError`` if A is exactly singular)."""
+    _, _, x, info = scipy.linalg.lapack.dgesv(A, b)
+    if info > 0:
+        raise np.linalg.LinAlgError("Singular matrix")
+    if info < 0:
+        raise ValueError(f"LAPACK dgesv: argument {-info} is invalid")
+    return x

@@ -10,6 +10,7 @@ with θ_L.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -179,3 +180,25 @@ def test_a_free_ring_on_the_compression_side_with_nan_eigenvectors_is_solved():
     assert loaded_ring(p).props["compression"]._modes is None  # not taken as modal
     for theta_L in (0.5, 1.0, 10.0):
         _check_solution(solve(p, theta_L, n_theta=73))
+
+
+def test_a_free_ring_with_an_inverse_near_the_float_limit_warns_nothing():
+    """The same kind of design, whose eigenvectors' inverse has finite entries near 1e308:
+    their column sums overflowed ("RuntimeWarning: overflow encountered in reduce", found
+    by the property test above); an entry that large now refuses the eigenvectors before
+    any sum."""
+    p = TireParams(
+        EA=1e5,
+        EI=10**2.75,
+        GA=10**1.5,
+        K_theta=0.0,
+        K_rT=1e5,
+        K_rC=0.0,
+        F_p=0.125,
+        P=1.0,
+        R=0.5,
+        b=0.5,
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        _check_solution(solve(p, 1.0, n_theta=73))

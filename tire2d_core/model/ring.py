@@ -202,6 +202,17 @@ def _norm1(M: np.ndarray) -> float:
     return float(np.abs(M).sum(axis=0).max())
 
 
+def _eig_cond(vec: np.ndarray, inv: np.ndarray) -> float:
+    """‖V‖₁ ‖V⁻¹‖₁ of unit eigenvectors V, or inf where an entry of V⁻¹ alone reaches
+    :attr:`_Exponential.MAX_EIG_COND` or is NaN.  A nearly singular V (a defective A, e.g.
+    K_θ = K_r = 0) can give an inverse of inf, NaN or entries near 1e308, which LAPACK does
+    not report as singular and whose column sums overflow; unit columns make ‖V‖₁ ≥ 1, so
+    such a V is refused either way."""
+    if not float(np.abs(inv).max()) < _Exponential.MAX_EIG_COND:
+        return math.inf
+    return _norm1(vec) * _norm1(inv)
+
+
 def _cond(M: np.ndarray) -> float:
     """numpy.linalg.cond(M): the ratio of the largest to the smallest singular value."""
     s = scipy.linalg.lapack.dgesdd(M, compute_uv=0)[1]
@@ -280,7 +291,7 @@ class _Exponential:
             lam, vec = _eig(B)
             try:
                 inv = _inv(vec)
-                cond = _norm1(vec) * _norm1(inv)
+                cond = _eig_cond(vec, inv)
             except np.linalg.LinAlgError:
                 cond = np.inf
         self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
@@ -781,9 +792,7 @@ def _eigen_subspaces(
             inv = _inv(vg)
         except np.linalg.LinAlgError:
             return None
-        # "not <" also refuses NaN: a nearly singular V_g (a defective A, e.g. K_θ = K_r = 0)
-        # can give an inverse of inf and NaN without LAPACK reporting it singular
-        if not _norm1(vg) * _norm1(inv) < _Exponential.MAX_EIG_COND:
+        if not _eig_cond(vg, inv) < _Exponential.MAX_EIG_COND:
             return None
         out.append((q, q.T @ A @ q, from_end, (lam[idx], vg, inv)))
     return out

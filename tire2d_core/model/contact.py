@@ -33,6 +33,7 @@ from scipy.linalg import lapack
 
 from ..errors import ConvergenceError
 from . import chebyshev as cheb
+from .linalg import orthonormal, solve
 from .ring import RingCoefficients
 
 __all__ = ["ContactFamily", "exact_contact_family", "exact_contact_families", "contact_states"]
@@ -113,15 +114,14 @@ class ContactFamily:
             "jlk,jk->jl", np.array([f._null for f in families]), np.array(cs)
         )
         owner = np.repeat(np.arange(len(families)), counts)
-        if n > 32:  # the gathered nodes would be large: family by family
-            z = np.empty((4, owner.size))
-            at = 0
-            for j, m in enumerate(np.asarray(counts).tolist()):
-                z[:, at : at + m] = x[j, :-1].reshape(4, n + 1) @ interp[at : at + m].T
-                at += m
-        else:
-            nodes = x[:, :-1].reshape(len(families), 4, n + 1)[owner]  # (rows, 4, n + 1)
-            z = np.einsum("pj,pcj->cp", interp, nodes)
+        # family by family: one small product each is half the time of gathering every
+        # row's nodes for one einsum (a curve's 40 patches, 120 points each, degree 14:
+        # 147 against 274 µs)
+        z = np.empty((4, owner.size))
+        at = 0
+        for j, m in enumerate(np.asarray(counts).tolist()):
+            z[:, at : at + m] = x[j, :-1].reshape(4, n + 1) @ interp[at : at + m].T
+            at += m
         return z, x[owner, -1]
 
     @property
@@ -251,7 +251,7 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
     else:
         # initial-value form: M(0), X(0) and D free (cheaper; the patch is not stiff)
         try:
-            sol = np.linalg.solve(rows[:, rest], np.column_stack([rhs, -rows[:, free]]))
+            sol = solve(rows[:, rest], np.column_stack([rhs, -rows[:, free]]))
         except np.linalg.LinAlgError:
             raise ConvergenceError("contact region: collocation equations are singular") from None
         x_p = np.zeros(4 * m + 1)
@@ -259,7 +259,7 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
         basis = np.zeros((4 * m + 1, 3))
         basis[rest] = sol[:, 1:]
         basis[free, [0, 1, 2]] = 1.0
-        null, _ = np.linalg.qr(basis)
+        null = orthonormal(basis)
     cols = np.column_stack([x_p, null])
     zall = cols[:-1].reshape(4, m, 4)  # (component, node, column)
     rho = np.array([1.0, 0.0, 0.0, 0.0])
@@ -324,7 +324,7 @@ def _null_space_lu(rows: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, np.nd
     v[k:, 1:] = np.eye(size - k)
     x = np.empty_like(v)
     x[perm] = v
-    null, _ = np.linalg.qr(x[:, 1:])
+    null = orthonormal(x[:, 1:])
     x_p = x[:, 0] - null @ (null.T @ x[:, 0])
     return x_p, null
 

@@ -25,6 +25,7 @@ import scipy.linalg
 
 from ..errors import ConvergenceError, InputError
 from . import chebyshev as cheb
+from .linalg import orthonormal
 from .params import TireParams
 
 __all__ = [
@@ -261,7 +262,8 @@ class _ChebyshevExponential:
     def matrix(self, tau: float) -> np.ndarray:
         """exp(B τ) for one 0 ≤ τ ≤ π."""
         row = cheb.interp_matrix(self.n, 0.0, self.SPAN, np.array([tau]))[0]
-        return np.tensordot(row, self.values, axes=1)
+        k = self.values.shape[1]
+        return (row @ self.values.reshape(self.n + 1, k * k)).reshape(k, k)  # Σ_j row_j E_j
 
 
 class _Exponential:
@@ -497,7 +499,16 @@ class _Modes:
         fe = self.from_end
         if self._lattice is None or self._lattice[0] != step or self._lattice[1].shape[0] < size:
             table = np.exp(np.outer(np.arange(max(size, 1)) * step, self.lam))
-            self._lattice = (step, table[:, ~fe].copy(), table[:, fe].copy())
+            # in real form, Re(T c) = [Re T, Im T] [Re c; −Im c] (real products: half the
+            # multiplications of complex ones, and no complex result to take the real part
+            # of); the end modes' table upside down, so that the rows m − 1 … 0 a region
+            # takes are its last m rows, contiguous
+            start, end = table[:, ~fe], table[::-1, fe]
+            self._lattice = (
+                step,
+                np.concatenate([start.real, start.imag], axis=1),
+                np.concatenate([end.real, end.imag], axis=1),
+            )
         _, start_table, end_table = self._lattice
         last = np.maximum(j0 + n - 1, j0)
         offset = np.where(fe, (b - grid[last])[:, None], (grid[j0] - a)[:, None])
@@ -505,12 +516,17 @@ class _Modes:
         qv = self.qv[rows]
         start_coef = (qv[:, ~fe][None] * factor[:, None, ~fe]).transpose(0, 2, 1)  # (r, m, rows)
         end_coef = (qv[:, fe][None] * factor[:, None, fe]).transpose(0, 2, 1)
+        start_coef = np.concatenate([start_coef.real, -start_coef.imag], axis=1)
+        end_coef = np.concatenate([end_coef.real, -end_coef.imag], axis=1)
         out = np.empty((int(n.sum()), len(rows)))
         col = 0
+        top = end_table.shape[0]
         for r, m in enumerate(n.tolist()):
-            # the modes scaled at the start: the table's first m rows; at the end: reversed
-            z = start_table[:m] @ start_coef[r] + end_table[m - 1 :: -1][:m] @ end_coef[r]
-            out[col : col + m] = z.real
+            # the modes scaled at the start: the table's first m rows; at the end: the rows
+            # m − 1 … 0 of exp(λ k step), the last m of the upside-down table
+            out[col : col + m] = (
+                start_table[:m] @ start_coef[r] + end_table[top - m :] @ end_coef[r]
+            )
             col += m
         return out.T
 
@@ -759,14 +775,6 @@ def _invariant_subspaces(
     return out
 
 
-def _orthonormal(X: np.ndarray) -> np.ndarray:
-    """Orthonormal basis of the columns of X (n×k, full rank) by Householder QR: LAPACK's
-    geqrf/orgqr directly (numpy.linalg.qr costs 15 times more on a 6×3 matrix)."""
-    a, tau, _, _ = scipy.linalg.lapack.dgeqrf(X)
-    q, _, _ = scipy.linalg.lapack.dorgqr(a, tau)
-    return q
-
-
 def _eigen_subspaces(
     A: np.ndarray, lam: np.ndarray, vec: np.ndarray, t: float
 ) -> list[tuple[np.ndarray, np.ndarray, bool, tuple[np.ndarray, ...]]] | None:
@@ -786,7 +794,7 @@ def _eigen_subspaces(
         real = np.concatenate((v[:, im >= 0.0].real, v[:, im > 0.0].imag), axis=1)
         if real.shape[1] != idx.size:
             return None  # an unpaired complex eigenvalue: leave it to the Schur form
-        q = _orthonormal(real)
+        q = orthonormal(real)
         vg = q.T @ v
         try:
             inv = _inv(vg)

@@ -772,7 +772,15 @@ def _curve_cached(
             ts,
             sc.contact_length,
         )
-        if not np.all(np.isfinite(out[[0, 1, 2, 3, 4, 6], i])):
+        values = (
+            sc.deflection,
+            sc.load,
+            sc.load_structural,
+            sc.counter,
+            sc.p_star,
+            sc.contact_length,
+        )
+        if not all(math.isfinite(v) for v in values):
             raise ConvergenceError(
                 f"the solve produced non-finite results at θ_L = {math.degrees(theta[i]):.4g}°"
             )

@@ -13,6 +13,7 @@ switch θ_S… (2.5.5), and symmetry at π (u = φ = V = 0): 3 + 6 n unknowns fo
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,11 +132,12 @@ def solve_support(
     first_kind : str
         Kind of the region starting at θ_L; kinds alternate at each switch.
     """
-    theta_L = family.theta_L
-    bounds = np.concatenate([[theta_L], np.asarray(switches, dtype=float), [np.pi]])
-    lengths = np.diff(bounds)
-    if not np.all(lengths > 0.0):
+    # the few boundaries as Python floats (numpy calls on them cost more than the arithmetic)
+    edges = [family.theta_L, *(float(x) for x in switches), math.pi]
+    lengths = [b - a for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    if not all(length > 0.0 for length in lengths):
         raise ConvergenceError("sidewall regions: switch angles are not increasing")
+    bounds = np.array(edges)
     other = {"compression": "tension", "tension": "compression"}
     kinds = [first_kind]
     for _ in range(len(lengths) - 1):

@@ -9,8 +9,11 @@ apart. The number of instructions does not depend on the machine's load. For eac
 preset this runs a fresh interpreter under valgrind's cachegrind (``apt-get install
 valgrind``; about 40x slower than natively) twice, with a warm-up solve (or curve) and with
 the warm-up and N more, every solver cache cleared before each; the difference over N is one
-cold solve's (or 40-angle curve's) instructions: imports and the warm-up cancel out. Two
-runs go at once (one per CPU): the counts do not depend on it.
+cold solve's (or 40-angle curve's) instructions: imports and the warm-up cancel out. The
+objects alive after the warm-up are frozen out of the collector (``gc.freeze``): otherwise
+a full collection, which scans all of them, falls inside one run's N calls and not the
+other's, and moved one solve's count by 1.5 M of 11 M between N = 10 and 20. Two runs go
+at once (one per CPU): the counts do not depend on it.
 """
 
 from __future__ import annotations
@@ -27,12 +30,16 @@ from pathlib import Path
 PRESETS = ("thesis-2bar", "thesis-0bar", "non-pneumatic")
 
 WORKLOAD = r"""
-import sys
+import gc, sys
 from tire2d_core import load_curve, preset, solve
 from tire2d_core.model.solver import clear_caches
 q = preset(sys.argv[1])
 run = (lambda: solve(q, 10.0)) if sys.argv[2] == "solve" else (lambda: load_curve(q))
-for _ in range(1 + int(sys.argv[3])):
+clear_caches()
+run()
+gc.collect()
+gc.freeze()  # a full collection would scan every import's objects: millions of instructions
+for _ in range(int(sys.argv[3])):
     clear_caches()
     run()
 """
@@ -84,7 +91,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("old", type=Path)
     parser.add_argument("new", type=Path, nargs="?", default=Path("."))
-    parser.add_argument("--solves", type=int, default=10, help="cold solves counted per run")
+    parser.add_argument("--solves", type=int, default=20, help="cold solves counted per run")
     parser.add_argument("--curves", type=int, default=2, help="cold curves counted per run")
     args = parser.parse_args()
     if shutil.which("valgrind") is None:

@@ -171,13 +171,15 @@ def _eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     wr, wi, _, vr, info = scipy.linalg.lapack.dgeev(A, compute_vl=0)
     if info != 0:
         raise np.linalg.LinAlgError("eigenvalues did not converge")
-    lam = wr + 1j * wi
+    lam = np.empty(wr.size, dtype=complex)
+    lam.real, lam.imag = wr, wi
     vec = vr.astype(complex)
-    j = (wi > 0.0).nonzero()[0]  # conjugate pairs: columns j, j + 1 hold Re, Im
-    if j.size:
-        re, im = vr[:, j], vr[:, j + 1]
-        vec[:, j] = re + 1j * im
-        vec[:, j + 1] = re - 1j * im
+    # conjugate pairs: columns j, j + 1 hold Re, Im (a loop over the two or three pairs:
+    # fancy-indexed columns cost 2.5 times as much)
+    for j in (wi > 0.0).nonzero()[0].tolist():
+        pair = vr[:, j] + 1j * vr[:, j + 1]
+        vec[:, j] = pair
+        vec[:, j + 1] = pair.conj()
     return lam, vec
 
 
@@ -209,9 +211,10 @@ def _eig_cond(vec: np.ndarray, inv: np.ndarray) -> float:
     K_θ = K_r = 0) can give an inverse of inf, NaN or entries near 1e308, which LAPACK does
     not report as singular and whose column sums overflow; unit columns make ‖V‖₁ ≥ 1, so
     such a V is refused either way."""
-    if not float(np.abs(inv).max()) < _Exponential.MAX_EIG_COND:
+    size = np.abs(inv)
+    if not float(size.max()) < _Exponential.MAX_EIG_COND:
         return math.inf
-    return _norm1(vec) * _norm1(inv)
+    return _norm1(vec) * float(size.sum(axis=0).max())
 
 
 def _cond(M: np.ndarray) -> float:
@@ -784,15 +787,22 @@ def _eigen_subspaces(
     group's own eigen-decomposition (λ, Qᵀ v and its inverse) for its exponential.  None if
     a group's eigenvectors are not well conditioned (then the Schur forms are used)."""
     out = []
-    re = lam.real
-    for select, from_end in ((re > t, True), (np.abs(re) <= t, False), (re < -t, False)):
-        idx = select.nonzero()[0]
-        if not idx.size:
+    # the selections on Python lists (six eigenvalues: numpy calls cost more than this)
+    re, im = lam.real.tolist(), lam.imag.tolist()
+    for select, from_end in (
+        ([r > t for r in re], True),
+        ([abs(r) <= t for r in re], False),
+        ([r < -t for r in re], False),
+    ):
+        idx = [i for i, s in enumerate(select) if s]
+        if not idx:
             continue
         v = vec[:, idx]
-        im = lam.imag[idx]
-        real = np.concatenate((v[:, im >= 0.0].real, v[:, im > 0.0].imag), axis=1)
-        if real.shape[1] != idx.size:
+        upper = [i for i in idx if im[i] >= 0.0]
+        real = np.concatenate(
+            (vec[:, upper].real, vec[:, [i for i in upper if im[i] > 0.0]].imag), axis=1
+        )
+        if real.shape[1] != len(idx):
             return None  # an unpaired complex eigenvalue: leave it to the Schur form
         q = orthonormal(real)
         vg = q.T @ v

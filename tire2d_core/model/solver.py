@@ -121,11 +121,31 @@ def _mean_pressure(model: LoadedRing, sc: _Scalars) -> float:
     return float(sc.load_structural / (2.0 * model.R_i * p.b * sc.theta_L) + (p.P - sc.p_struct))
 
 
-def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> np.ndarray:
-    half = np.linspace(0.0, np.pi, max(3, (n_theta + 1) // 2))
-    patch = np.linspace(0.0, theta_L, 41)
-    t = np.unique(np.concatenate([half, patch, boundaries]))
-    return np.concatenate([-t[:0:-1], t])
+def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> tuple[np.ndarray, np.ndarray]:
+    """The fields' angles θ on [−π, π] and the increasing |θ| on [0, π] they mirror."""
+    t = _sorted_union(
+        [
+            np.linspace(0.0, np.pi, max(3, (n_theta + 1) // 2)),
+            np.linspace(0.0, theta_L, 41),
+            boundaries,
+        ]
+    )
+    return np.concatenate([-t[:0:-1], t]), t
+
+
+def _sorted_union(parts: list[np.ndarray]) -> np.ndarray:
+    """The distinct values of ``parts``, increasing (numpy.unique's, by one sort)."""
+    t = np.concatenate(parts)
+    t.sort()
+    keep = np.empty(t.size, dtype=bool)
+    keep[:1] = True
+    np.not_equal(t[1:], t[:-1], out=keep[1:])
+    return t[keep]
+
+
+def _mirrored(n: int) -> np.ndarray:
+    """Where each of the 2n − 1 angles −t[n−1] … −t[1], t[0] … t[n−1] has its |θ| in t."""
+    return np.concatenate([np.arange(n - 1, 0, -1), np.arange(n)])
 
 
 def _states(
@@ -608,15 +628,17 @@ def _solve_cached(
     params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str, n_theta: int
 ) -> Solution:
     model, family, sup, switches, sc = _internal(params, theta_L, m, corrected, law)
-    # the fields' points and the validity figures' in one evaluation of the states
-    grid = _grid(theta_L, sup.boundaries, n_theta)
-    at_grid = np.abs(grid)
-    t, where = np.unique(
-        np.concatenate([at_grid, _validity_points(theta_L, sup.boundaries)]), return_inverse=True
-    )
-    back, at = where[: at_grid.size], where[at_grid.size :]
+    # the fields' points and the validity figures' in one evaluation of the states (the
+    # fields' equations at the fields' points only; the gathers by take: a fancy index on
+    # the second axis is Fortran-ordered, and the figures' maxima over it 15 times slower)
+    grid, half = _grid(theta_L, sup.boundaries, n_theta)
+    points = _validity_points(theta_L, sup.boundaries)
+    t = _sorted_union([half, points])
     y, pr, in_contact = _states(model, family, sup, sc, t)
-    fields = _fields_from(model, sup, sc, grid, t, back, y, pr, in_contact)
+    g = t.searchsorted(half)
+    fields = _fields_from(
+        model, sup, sc, grid, half, _mirrored(half.size), y.take(g, axis=1), pr[g], in_contact[g]
+    )
     p_min, peak = _pressure_range(fields, theta_L)
     regions = [Region("contact", 0.0, theta_L)]
     regions += [
@@ -654,7 +676,8 @@ def _solve_cached(
         fields=fields,
     )
     _check_finite(sol)
-    validity = _validity_at(model, sc, float(theta_s), y[:, at], pr[at], in_contact[at])
+    at = t.searchsorted(points)
+    validity = _validity_at(model, sc, float(theta_s), y.take(at, axis=1), pr[at], in_contact[at])
     extra = tuple(w for key, w in validity_checks(validity) if key not in _DETAILED)
     return dataclasses.replace(sol, warnings=_warnings(sol, p_min) + extra, validity=validity)
 

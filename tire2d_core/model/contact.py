@@ -263,8 +263,10 @@ def _family(coef: RingCoefficients, theta_L: float, n: int, stiff: bool) -> Cont
     cols = np.column_stack([x_p, null])
     zall = cols[:-1].reshape(4, m, 4)  # (component, node, column)
     rho = np.array([1.0, 0.0, 0.0, 0.0])
-    edge, _ = contact_states(coef, np.full(4, theta_L), zall[:, -1, :], cols[-1], rho)
-    _, p = contact_states(coef, theta[:, None], zall, cols[-1][None, :], rho[None, :])
+    # the last node is θ_L itself (points' last is a + (b − a)·1.0): the edge states are
+    # the nodes' last row
+    states, p = contact_states(coef, theta[:, None], zall, cols[-1][None, :], rho[None, :])
+    edge = states[:, -1, :]
     loads = cheb.cc_weights(n, 0.0, theta_L) @ p
     return _make_family(coef, theta_L, n, x_p, null, edge, loads, p)
 
@@ -381,8 +383,8 @@ def exact_contact_families(coef: RingCoefficients, thetas: Sequence[float]) -> l
     cols = np.concatenate([x_p[:, :, None], null], axis=2)  # (A, 4m+1, 4)
     z = cols[:, :-1].reshape(A, 4, m, 4).transpose(1, 0, 2, 3)  # (4, A, m, 4)
     rho = np.array([1.0, 0.0, 0.0, 0.0])
-    edge, _ = contact_states(coef, th[:, None], z[:, :, -1, :], cols[:, -1], rho)
-    _, p = contact_states(coef, theta[:, :, None], z, cols[:, None, -1], rho)
+    states, p = contact_states(coef, theta[:, :, None], z, cols[:, None, -1], rho)
+    edge = states[:, :, -1, :]  # the last node is θ_L itself, as in _family
     w_cc = cheb.cc_weights(n, 0.0, 1.0)
     loads = np.einsum("j,ajc->ac", w_cc, p) * th[:, None]
     # resolution check per angle, as in ContactFamily.residual_tail

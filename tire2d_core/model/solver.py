@@ -208,14 +208,14 @@ def _fields_from(
     rad = R_i + u_r
     x = rad * s + u_th * c
     yy = -rad * c + u_th * s
-    # curvature of (x(θ), y(θ)), eq. (3.5.3), for θ ≥ 0 (even in θ)
+    # curvature of (x(θ), y(θ)), eq. (3.5.3), for θ ≥ 0 (even in θ): with x + i y =
+    # q e^{iθ}, q = u_θ − i r, it is Im(conj(z′) z″)/|z′|³ for z′ = q′ + i q and
+    # z″ = q″ + 2i q′ − q (the rotation e^{iθ} cancels)
     r1, r2 = dw * scale[0], ddw * scale[0]
     v1, v2 = du * scale[1], ddu * scale[1]
-    X1 = r1 * s + rad * c + v1 * c - u * scale[1] * s
-    Y1 = -r1 * c + rad * s + v1 * s + u * scale[1] * c
-    X2 = r2 * s + 2 * r1 * c - rad * s + v2 * c - 2 * v1 * s - u * scale[1] * c
-    Y2 = -r2 * c + 2 * r1 * s + rad * c + v2 * s + 2 * v1 * c - u * scale[1] * s
-    kappa = (X1 * Y2 - Y1 * X2) / (X1 * X1 + Y1 * Y1) ** 1.5
+    a_re, a_im = v1 + rad, u_th - r1
+    b_re, b_im = v2 + 2.0 * r1 - u_th, 2.0 * v1 - r2 + rad
+    kappa = (a_re * b_im - a_im * b_re) / (a_re * a_re + a_im * a_im) ** 1.5
     pressure = np.where(
         in_contact, pr * coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct), 0.0
     )

@@ -117,3 +117,39 @@ def test_few_points_per_region_in_one_stack(label):
         got = prop.states_of_regions(regions, [2, 3, 4])
         ref = np.concatenate([prop.states(t, n, x)[[2, 3, 4]] for t, n, x in regions], axis=1)
         np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+def _modal_propagators():
+    out = []
+    for label in ["thesis-2bar", "thesis-0bar", *sorted(PARAMS)]:
+        p = PARAMS.get(label) or preset(label)
+        out += [(f"{label}/{k}", prop) for k, prop in loaded_ring(p).props.items()]
+    return [(name, prop) for name, prop in out if prop._modes is not None]
+
+
+def test_sign_scans_on_a_table_are_the_direct_w():
+    """Propagator.w_on_grid (a table of exp(λ k step) kept per step, the end modes' rows
+    upside down) against the direct w at the same uniform points: regions long and short,
+    grids finer and coarser, a table grown after a smaller one and reused, scaled at either
+    end; the fast-decaying modes of the stiff designs stay finite."""
+    props = _modal_propagators()
+    assert len(props) >= 4
+    rng = np.random.default_rng(11)
+    for name, prop in props:
+        for n, step in [(48, np.pi / 360), (400, np.pi / 360), (120, np.pi / 360), (60, 0.035)]:
+            length = (n - 1) * step + rng.uniform(0.0, step)
+            tau0 = rng.uniform(-1e-9, step)
+            tau = tau0 + np.arange(n) * step
+            x = rng.standard_normal(6)
+            ref = prop.w(tau, length, x)
+            got = prop.w_on_grid(tau, step, length, x)
+            assert np.isfinite(got).all(), name
+            np.testing.assert_allclose(
+                got, ref, rtol=0, atol=1e-12 * np.abs(ref).max(), err_msg=name
+            )
+    # a short grid takes the direct path: the same numbers
+    name, prop = props[0]
+    tau = np.arange(5) * 0.01
+    np.testing.assert_array_equal(
+        prop.w_on_grid(tau, 0.01, 0.05, np.ones(6)), prop.w(tau, 0.05, np.ones(6))
+    )

@@ -421,6 +421,17 @@ class _ModeGroup:
         return self.basis @ self.exp.matrix(length)
 
 
+def _exp_steps(lam: np.ndarray, step: float, n: int) -> np.ndarray:
+    """exp(λ k step) for k = 0 … n − 1, (n, len(λ)), as exp(λ p b step) · exp(λ q step)
+    with k = p b + q and b = ⌈√n⌉: 2√n exponentials per mode instead of n (a complex
+    exponential is some 200 instructions, a product a few), each factor bounded where
+    the table is; the same values to a few units of round-off."""
+    b = math.isqrt(max(n - 1, 0)) + 1
+    lo = np.exp(np.outer(np.arange(b) * step, lam))
+    hi = np.exp(np.outer(np.arange(-(-n // b)) * (b * step), lam))
+    return (hi[:, None, :] * lo[None, :, :]).reshape(-1, lam.size)[:n]
+
+
 class _Modes:
     """All groups of a :class:`Propagator` at once when each has an eigen-decomposition:
     the same sums Σ_g Q_g V_g exp(Λ_g τ_g) V_g⁻¹ x_g, with every mode's own argument
@@ -452,6 +463,8 @@ class _Modes:
         self.basis_from_end = from_end
         # (step, exp(λ k step) for k ≥ 0 of the modes scaled at the start, of those at the end)
         self._lattice: tuple[float, np.ndarray, np.ndarray] | None = None
+        self._steps: dict[float, np.ndarray] = {}  # step: exp(λ k step), k ≥ 0 (scans)
+        self._ends = np.column_stack([~self.from_end, self.from_end]).astype(float)
 
     def _exp(self, tau: np.ndarray, length: float) -> np.ndarray:
         """exp(λ_j τ_j) (n, modes kept), τ_j = length − τ for the modes scaled at the end."""
@@ -464,6 +477,29 @@ class _Modes:
 
     def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
         return (self._exp(tau, length) @ (self.qv[0] * (self.inv @ x))).real
+
+    def w_progression(
+        self, tau0: float, step: float, n: int, length: float, x: np.ndarray
+    ) -> np.ndarray:
+        """:meth:`w` at τ_j = τ0 + j·step (j < n) from a table of exp(λ k step): the modes
+        scaled at the start take exp(λ τ0) exp(λ j step), those at the end
+        exp(λ(length − τ_last)) exp(λ (n − 1 − j) step), the table upside down (every
+        factor bounded, as in :meth:`lattice_states`).  The table is kept per step: a
+        solve's sign scans all use one or two grids, at every switch iteration."""
+        table = self._step_table(step, n)
+        first = np.where(self.from_end, length - (tau0 + (n - 1) * step), tau0)
+        g = np.exp(first * self.lam) * (self.qv[0] * (self.inv @ x))
+        r = table[:n] @ (g[:, None] * self._ends)  # (n, 2): modes from the start, the end
+        return (r[:, 0] + r[::-1, 1]).real
+
+    def _step_table(self, step: float, n: int) -> np.ndarray:
+        """exp(λ k step) for k = 0 … at least n − 1 (:func:`_exp_steps`, kept per step)."""
+        table = self._steps.get(step)
+        if table is None or table.shape[0] < n:
+            if len(self._steps) >= 4:
+                self._steps.clear()
+            table = self._steps[step] = _exp_steps(self.lam, step, n)
+        return table
 
     def states_many(
         self, tau: np.ndarray, length: np.ndarray, x: np.ndarray, counts: list[int], rows: list[int]
@@ -501,7 +537,7 @@ class _Modes:
         size = int(n.max(initial=0))
         fe = self.from_end
         if self._lattice is None or self._lattice[0] != step or self._lattice[1].shape[0] < size:
-            table = np.exp(np.outer(np.arange(max(size, 1)) * step, self.lam))
+            table = _exp_steps(self.lam, step, max(size, 1))
             # in real form, Re(T c) = [Re T, Im T] [Re c; −Im c] (real products: half the
             # multiplications of complex ones, and no complex result to take the real part
             # of); the end modes' table upside down, so that the rows m − 1 … 0 a region
@@ -707,6 +743,16 @@ class Propagator:
                 out[col : col + n] += z[::-1] if g.from_end else z  # Q_g exp(B_g τ_j) x_g
                 col += n
         return out.T
+
+    #: Fewest points of a uniform grid evaluated from a table of exp(λ k step): below it
+    #: the table's few more array operations cost more than the exponentials they save.
+    MIN_PROGRESSION = 48
+
+    def w_on_grid(self, tau: np.ndarray, step: float, length: float, x: np.ndarray) -> np.ndarray:
+        """:meth:`w` at uniform τ (τ_j = τ_0 + j·step, a sign scan's grid)."""
+        if self._modes is not None and tau.size >= self.MIN_PROGRESSION:
+            return self._modes.w_progression(float(tau[0]), step, tau.size, length, x)
+        return self.w(tau, length, x)
 
     def w(self, tau: np.ndarray, length: float, x: np.ndarray) -> np.ndarray:
         """First component (w) of :meth:`states`."""

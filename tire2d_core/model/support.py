@@ -78,7 +78,7 @@ class SupportSolution:
         memo = self.__dict__.setdefault("_scans", {})  # not a field: frozen, compared by id
         if key not in memo:
             t = np.linspace(lo, hi, n)
-            w = self.evaluate_w(t, props)
+            w = self._scan(t, props)
             t.flags.writeable = w.flags.writeable = False
             memo[key] = (t, w)
         return memo[key]
@@ -93,6 +93,17 @@ class SupportSolution:
             if np.array_equal(np.searchsorted(t, lo), np.searchsorted(t, hi)):
                 new.__dict__.setdefault("_scans", {})[key] = (t, w)
         return new
+
+    def _scan(self, t: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
+        """:meth:`evaluate_w` on a uniform grid t (a linspace), each region's points as a
+        progression (:meth:`Propagator.w_on_grid`: a table of exponentials shared by the
+        scans instead of one exponential per point and mode)."""
+        step = float(t[1] - t[0]) if t.size > 1 else 0.0
+        out = np.empty(t.size)
+        for k, sel in self._regions(t):
+            a, b = self.ends[k], self.ends[k + 1]
+            out[sel] = props[self.kinds[k]].w_on_grid(t[sel] - a, step, b - a, self.x[k])
+        return out
 
     def evaluate_w(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
         """Dimensionless w at θ ∈ [θ_L, π] (for sign scans)."""

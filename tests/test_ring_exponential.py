@@ -153,3 +153,28 @@ def test_sign_scans_on_a_table_are_the_direct_w():
     np.testing.assert_array_equal(
         prop.w_on_grid(tau, 0.01, 0.05, np.ones(6)), prop.w(tau, 0.05, np.ones(6))
     )
+
+
+def test_states_on_the_validity_lattice_are_the_direct_states():
+    """Propagator.states_on_lattice (a solve's validity grid: a run of consecutive lattice
+    points by a table, the switches at either end directly) against the direct states, and
+    the fallbacks (a point off the lattice inside the run, a short run) the same numbers."""
+    rng = np.random.default_rng(13)
+    for name, prop in _modal_propagators():
+        for j0, n in [(20, 600), (300, 250), (1, 719)]:
+            a = GRID[j0] - rng.uniform(1e-9, STEP)  # a switch just before the first point
+            b = GRID[j0 + n - 1] + rng.uniform(1e-9, STEP)
+            theta = np.concatenate([[a], GRID[j0 : j0 + n], [b]])
+            x = rng.standard_normal(6)
+            ref = prop.states(theta - a, b - a, x)
+            got = prop.states_on_lattice(theta, a, b, x, STEP)
+            np.testing.assert_allclose(
+                got, ref, rtol=0, atol=1e-12 * np.abs(ref).max(), err_msg=name
+            )
+        inside = np.sort(np.concatenate([GRID[20:300], [GRID[100] + 0.3 * STEP]]))
+        short = GRID[20:120]
+        for theta in (inside, short):
+            a, b = float(theta[0]), float(theta[-1])
+            np.testing.assert_array_equal(
+                prop.states_on_lattice(theta, a, b, x, STEP), prop.states(theta - a, b - a, x)
+            )

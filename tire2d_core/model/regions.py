@@ -231,7 +231,7 @@ def _violation(
     scale = float(np.abs(w).max())
     if scale == 0.0:
         return 0.0
-    region = np.clip(np.searchsorted(sup.boundaries, t, side="right") - 1, 0, len(sup.kinds) - 1)
+    region = sup.region_index(t)
     tension = np.array([k == "tension" for k in sup.kinds])[region]
     bad = np.where(tension, -w, w)
     return float(max(bad.max(), 0.0)) / scale

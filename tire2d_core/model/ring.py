@@ -465,6 +465,10 @@ class _Modes:
         self._lattice: tuple[float, np.ndarray, np.ndarray] | None = None
         self._steps: dict[float, np.ndarray] = {}  # step: exp(λ k step), k ≥ 0 (scans)
         self._ends = np.column_stack([~self.from_end, self.from_end]).astype(float)
+        # Q V column by column as rows, for the modes scaled at the start and at the end
+        self._qv_ends = np.concatenate(
+            [self.qv.T * self._ends[:, :1], self.qv.T * self._ends[:, 1:]], axis=1
+        )
 
     def _exp(self, tau: np.ndarray, length: float) -> np.ndarray:
         """exp(λ_j τ_j) (n, modes kept), τ_j = length − τ for the modes scaled at the end."""
@@ -491,6 +495,16 @@ class _Modes:
         g = np.exp(first * self.lam) * (self.qv[0] * (self.inv @ x))
         r = table[:n] @ (g[:, None] * self._ends)  # (n, 2): modes from the start, the end
         return (r[:, 0] + r[::-1, 1]).real
+
+    def states_progression(
+        self, tau0: float, step: float, n: int, length: float, x: np.ndarray
+    ) -> np.ndarray:
+        """:meth:`states` (6, n) at τ_j = τ0 + j·step, as :meth:`w_progression`."""
+        table = self._step_table(step, n)
+        first = np.where(self.from_end, length - (tau0 + (n - 1) * step), tau0)
+        g = np.exp(first * self.lam) * (self.inv @ x)
+        r = table[:n] @ (g[:, None] * self._qv_ends)  # (n, 12): from the start, the end
+        return (r[:, :6] + r[::-1, 6:]).real.T
 
     def _step_table(self, step: float, n: int) -> np.ndarray:
         """exp(λ k step) for k = 0 … at least n − 1 (:func:`_exp_steps`, kept per step)."""
@@ -747,6 +761,30 @@ class Propagator:
     #: Fewest points of a uniform grid evaluated from a table of exp(λ k step): below it
     #: the table's few more array operations cost more than the exponentials they save.
     MIN_PROGRESSION = 48
+    #: Fewest lattice points of a region evaluated by :meth:`states_on_lattice`'s table:
+    #: finding them and evaluating the others apart costs some 15 array operations.
+    MIN_LATTICE = 200
+
+    def states_on_lattice(
+        self, theta: np.ndarray, a: float, b: float, x: np.ndarray, step: float
+    ) -> np.ndarray:
+        """:meth:`states` at increasing θ of the region [a, b] that are, but for a few at
+        either end (the switches), the consecutive lattice points k·step (a solve's
+        validity grid): those by :meth:`_Modes.states_progression`, the rest directly."""
+        if self._modes is None or theta.size < self.MIN_LATTICE:
+            return self.states(theta - a, b - a, x)
+        k = np.rint(theta * (1.0 / step))
+        on = np.flatnonzero(k * step == theta)
+        i0, i1 = (int(on[0]), int(on[-1]) + 1) if on.size else (0, 0)
+        n = i1 - i0
+        if n < self.MIN_LATTICE or on.size != n or int(k[i1 - 1] - k[i0]) != n - 1:
+            return self.states(theta - a, b - a, x)
+        out = np.empty((6, theta.size))
+        out[:, i0:i1] = self._modes.states_progression(float(k[i0]) * step - a, step, n, b - a, x)
+        if n < theta.size:  # the points before and after the run, in one evaluation
+            y = self.states(np.concatenate([theta[:i0], theta[i1:]]) - a, b - a, x)
+            out[:, :i0], out[:, i1:] = y[:, :i0], y[:, i0:]
+        return out
 
     def w_on_grid(self, tau: np.ndarray, step: float, length: float, x: np.ndarray) -> np.ndarray:
         """:meth:`w` at uniform τ (τ_j = τ_0 + j·step, a sign scan's grid)."""

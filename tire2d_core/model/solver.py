@@ -149,17 +149,22 @@ def _mirrored(n: int) -> np.ndarray:
 
 
 def _states(
-    model: LoadedRing, family: ContactFamily, sup: SupportSolution, sc: _Scalars, t: np.ndarray
+    model: LoadedRing,
+    family: ContactFamily,
+    sup: SupportSolution,
+    sc: _Scalars,
+    t: np.ndarray,
+    step: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Dimensionless states (6, n) and contact pressure (n) at increasing t ∈ [0, π], and
-    which of them are on the patch (t ≤ θ_L)."""
+    which of them are on the patch (t ≤ θ_L); ``step``: most t on the lattice k·step."""
     in_contact = t <= sc.theta_L
     y = np.empty((6, t.size))
     pr = np.zeros(t.size)
     yc, pc = family.states(t[in_contact], sup.c)
     y[:, in_contact] = yc
     pr[in_contact] = pc
-    y[:, ~in_contact] = sup.evaluate(t[~in_contact], model.props)
+    y[:, ~in_contact] = sup.evaluate(t[~in_contact], model.props, step)
     return y, pr, in_contact
 
 
@@ -634,7 +639,7 @@ def _solve_cached(
     grid, half = _grid(theta_L, sup.boundaries, n_theta)
     points = _validity_points(theta_L, sup.boundaries)
     t = _sorted_union([half, points])
-    y, pr, in_contact = _states(model, family, sup, sc, t)
+    y, pr, in_contact = _states(model, family, sup, sc, t, _VALIDITY_STEP)
     g = t.searchsorted(half)
     fields = _fields_from(
         model, sup, sc, grid, half, _mirrored(half.size), y.take(g, axis=1), pr[g], in_contact[g]

@@ -63,11 +63,16 @@ class SupportSolution:
             cuts = [0, *np.searchsorted(theta, self.boundaries[1:-1]).tolist(), theta.size]
             spans = zip(cuts[:-1], cuts[1:], strict=True)
             return [(k, slice(i, j)) for k, (i, j) in enumerate(spans) if j > i]
-        idx = np.searchsorted(self.boundaries, theta, side="right") - 1
-        idx = np.clip(idx, 0, len(self.kinds) - 1)
+        idx = self.region_index(theta)
         if idx.size and idx[0] == idx[-1] and (idx == idx[0]).all():
             return [(int(idx[0]), slice(None))]
         return [(int(k), np.flatnonzero(idx == k)) for k in np.unique(idx)]
+
+    def region_index(self, theta: np.ndarray) -> np.ndarray:
+        """The region holding each θ: k for boundaries[k] ≤ θ < boundaries[k + 1], the
+        first below θ_L and the last at π (one search among the switches: the same as
+        searching all boundaries and clipping, without np.clip's wrappers)."""
+        return np.searchsorted(self.boundaries[1:-1], theta, side="right")
 
     def scan_w(
         self, lo: float, hi: float, n: int, props: dict[str, Propagator]
@@ -114,13 +119,20 @@ class SupportSolution:
             out[sel] = props[self.kinds[k]].w(theta[sel] - a, b - a, self.x[k])
         return out
 
-    def evaluate(self, theta: np.ndarray, props: dict[str, Propagator]) -> np.ndarray:
-        """Dimensionless states (6, n) at θ ∈ [θ_L, π] (exact)."""
+    def evaluate(
+        self, theta: np.ndarray, props: dict[str, Propagator], step: float | None = None
+    ) -> np.ndarray:
+        """Dimensionless states (6, n) at θ ∈ [θ_L, π] (exact); ``step``: θ increasing and
+        mostly on the lattice k·step (:meth:`Propagator.states_on_lattice`)."""
         theta = np.asarray(theta, dtype=float)
         out = np.empty((6, theta.size))
         for k, sel in self._regions(theta):
             a, b = self.ends[k], self.ends[k + 1]
-            out[:, sel] = props[self.kinds[k]].states(theta[sel] - a, b - a, self.x[k])
+            prop = props[self.kinds[k]]
+            if step is None:
+                out[:, sel] = prop.states(theta[sel] - a, b - a, self.x[k])
+            else:
+                out[:, sel] = prop.states_on_lattice(theta[sel], a, b, self.x[k], step)
         return out
 
 

@@ -198,7 +198,10 @@ def _box_params(draw) -> TireParams:
         u = draw(st.floats(0.0, 1.0))
         if s.log:
             lo = s.minimum if s.minimum > 0 else s.log_floor
-            values[s.name] = math.exp(math.log(lo) + u * math.log(s.maximum / lo))
+            # the bound itself at u = 1 (exp(log(x)) may exceed x by an ulp, which
+            # TireParams rightly refuses), as studies/sampling.py's ranges do
+            v = math.exp(math.log(lo) + u * math.log(s.maximum / lo))
+            values[s.name] = s.maximum if u >= 1.0 else min(v, s.maximum)
         else:
             values[s.name] = s.minimum + u * (s.maximum - s.minimum)
     values["F_p"] = draw(st.floats(0.0, 1.0)) * values["P"] * values["b"]

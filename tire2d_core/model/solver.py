@@ -7,7 +7,6 @@ prescribed load or deflection) and :func:`load_curve` (a sweep).  Both are cache
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -193,12 +192,12 @@ def _fields_from(
     coef = model.coef
     R_i = model.R_i
     # derivatives from the equations themselves (for the curvature (3.5.3))
-    k_r = np.where(in_contact, coef.k_rC, 0.0)
-    region = np.full(t.size, REGION_CODES["contact"])
-    for k, kind in enumerate(sup.kinds):
-        sel = (~in_contact) & (t >= sup.boundaries[k]) & (t <= sup.boundaries[k + 1])
-        k_r = np.where(sel, coef.k_r(kind), k_r)
-        region = np.where(sel, REGION_CODES[kind], region)
+    # the region of each point: the contact patch (t ≤ θ_L), else the support region
+    # holding it (a switch belongs to the region after it)
+    where = sup.region_index(t)
+    k_r = np.where(in_contact, coef.k_rC, np.array([coef.k_r(k) for k in sup.kinds])[where])
+    codes = np.array([REGION_CODES[k] for k in sup.kinds])
+    region = np.where(in_contact, REGION_CODES["contact"], codes[where])
     w, u, phi, N, V, M = y
     s, c = np.sin(t), np.cos(t)
     dw = u - phi + coef.s * V
@@ -225,24 +224,18 @@ def _fields_from(
         in_contact, pr * coef.pressure_scale(p.b) * sc.sigma + (p.P - sc.p_struct), 0.0
     )
     N_tot = N * scale[3] + R_i * (p.P * p.b - p.F_p)
-    sign = np.where(theta < 0.0, -1.0, 1.0)  # u_θ, φ, V and x are odd in θ
-    arrays = dict(
-        theta=theta,
-        u_r=u_r[back],
-        u_theta=u_th[back] * sign,
-        phi=(phi * scale[2])[back] * sign,
-        N=N_tot[back],
-        V=(V * scale[4])[back] * sign,
-        M=(M * scale[5])[back],
-        pressure=pressure[back],
-        x=x[back] * sign,
-        y=yy[back],
-        curvature=kappa[back],
-        region=region[back],
+    # every field at θ from its value at |θ| in one gather; u_θ, φ, V and x are odd in θ
+    names = ("u_r", "u_theta", "phi", "N", "V", "M", "pressure", "x", "y", "curvature")
+    at_t = np.stack(
+        [u_r, u_th, phi * scale[2], N_tot, V * scale[4], M * scale[5], pressure, x, yy, kappa]
     )
-    for a in arrays.values():
-        a.flags.writeable = False
-    return Fields(**arrays)
+    at_theta = at_t.take(back, axis=1)
+    at_theta[[1, 2, 4, 7]] *= np.where(theta < 0.0, -1.0, 1.0)
+    at_theta.flags.writeable = False
+    arrays = dict(zip(names, at_theta, strict=True))
+    arrays["region"] = region[back]
+    arrays["region"].flags.writeable = theta.flags.writeable = False
+    return Fields(theta=theta, **arrays)
 
 
 def _pressure_range(fields: Fields, theta_L: float) -> tuple[float, float]:
@@ -252,17 +245,17 @@ def _pressure_range(fields: Fields, theta_L: float) -> tuple[float, float]:
     return float(np.min(p)), float(np.max(p))
 
 
-def _warnings(sol: Solution, p_min: float) -> tuple[str, ...]:
+def _warnings(sc: _Scalars, p_min: float) -> tuple[str, ...]:
     out = []
     if p_min < 0.0:
         out.append(
             f"the contact pressure is negative on part of the patch (down to "
             f"{p_min * 1e-5:.3g} bar): the belt would lift off there, so the prescribed "
-            f"θ_L = {sol.theta_L_deg:.3g}° is too large for these stiffnesses"
+            f"θ_L = {math.degrees(sc.theta_L):.3g}° is too large for these stiffnesses"
         )
-    if sol.load <= 0.0:
+    if sc.load <= 0.0:
         out.append(
-            f"the corrected load is not positive (F = {sol.load:.4g} N): the P* correction "
+            f"the corrected load is not positive (F = {sc.load:.4g} N): the P* correction "
             "of thesis section 2.6 is outside its range here; compare the linear solution"
         )
     return tuple(out)
@@ -633,6 +626,7 @@ def _solve_cached(
     params: TireParams, theta_L: float, m: int | None, corrected: bool, law: str, n_theta: int
 ) -> Solution:
     model, family, sup, switches, sc = _internal(params, theta_L, m, corrected, law)
+    _check_finite(sc)
     # the fields' points and the validity figures' in one evaluation of the states (the
     # fields' equations at the fields' points only; the gathers by take: a fancy index on
     # the second axis is Fortran-ordered, and the figures' maxima over it 15 times slower)
@@ -656,7 +650,10 @@ def _solve_cached(
         else (theta_L if sup.kinds[0] == "tension" else float("nan"))
     )
     mean = _mean_pressure(model, sc)
-    sol = Solution(
+    at = t.searchsorted(points)
+    validity = _validity_at(model, sc, float(theta_s), y.take(at, axis=1), pr[at], in_contact[at])
+    extra = tuple(w for key, w in validity_checks(validity) if key not in _DETAILED)
+    return Solution(
         params=params,
         theta_L=theta_L,
         corrected=corrected,
@@ -679,26 +676,16 @@ def _solve_cached(
         R_i=model.R_i,
         regions=tuple(regions),
         fields=fields,
+        warnings=_warnings(sc, p_min) + extra,
+        validity=validity,
     )
-    _check_finite(sol)
-    at = t.searchsorted(points)
-    validity = _validity_at(model, sc, float(theta_s), y.take(at, axis=1), pr[at], in_contact[at])
-    extra = tuple(w for key, w in validity_checks(validity) if key not in _DETAILED)
-    return dataclasses.replace(sol, warnings=_warnings(sol, p_min) + extra, validity=validity)
 
 
-def _check_finite(sol: Solution) -> None:
-    values = [
-        sol.deflection,
-        sol.load,
-        sol.load_structural,
-        sol.p_star,
-        sol.counter_deflection,
-        sol.contact_length,
-    ]
+def _check_finite(sc: _Scalars) -> None:
+    values = [sc.deflection, sc.load, sc.load_structural, sc.p_star, sc.counter, sc.contact_length]
     if not all(math.isfinite(v) for v in values):
         raise ConvergenceError(
-            f"the solve produced non-finite results at θ_L = {sol.theta_L_deg:.4g}°"
+            f"the solve produced non-finite results at θ_L = {math.degrees(sc.theta_L):.4g}°"
         )
 
 

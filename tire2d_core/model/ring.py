@@ -214,7 +214,13 @@ def _eig_cond(vec: np.ndarray, inv: np.ndarray) -> float:
     size = np.abs(inv)
     if not float(size.max()) < _Exponential.MAX_EIG_COND:
         return math.inf
-    return _norm1(vec) * float(size.sum(axis=0).max())
+    return _column_sum_max(np.abs(vec)) * _column_sum_max(size)
+
+
+def _column_sum_max(M: np.ndarray) -> float:
+    """The largest column sum of a small finite matrix, in Python (numpy's two reductions
+    cost more than the arithmetic on a group's 3×3 eigenvectors)."""
+    return float(max(sum(col) for col in zip(*M.tolist(), strict=True)))
 
 
 def _cond(M: np.ndarray) -> float:
@@ -443,7 +449,13 @@ class _Modes:
 
     def __init__(self, groups: tuple[_ModeGroup, ...]) -> None:
         lam = np.concatenate([g.exp.lam for g in groups])
-        from_end = np.repeat([g.from_end for g in groups], [g.exp.lam.size for g in groups])
+        # which modes are scaled at the end, which are kept and their weights: Python lists
+        # (six modes: numpy calls cost more than the arithmetic)
+        from_end = [g.from_end for g in groups for _ in range(g.exp.lam.size)]
+        im = lam.imag.tolist()
+        paired = sum(x > 0.0 for x in im) == sum(x < 0.0 for x in im)
+        keep = [i for i, x in enumerate(im) if x >= 0.0 or not paired]
+        weight = [2.0 if paired and im[i] > 0.0 else 1.0 for i in keep]
         qv = np.concatenate([g._qv for g in groups], axis=1)  # Q_g V_g, column by column
         # V_g⁻¹ on the diagonal (scipy.linalg.block_diag costs a tenth of a propagator)
         inv = np.zeros((lam.size, lam.size), dtype=complex)
@@ -452,23 +464,18 @@ class _Modes:
             k = g.exp.vec_inv.shape[0]
             inv[at : at + k, at : at + k] = g.exp.vec_inv
             at += k
-        paired = np.count_nonzero(lam.imag > 0.0) == np.count_nonzero(lam.imag < 0.0)
-        keep = lam.imag >= 0.0 if paired else np.ones(lam.size, dtype=bool)
-        weight = np.where(paired & (lam.imag > 0.0), 2.0, 1.0)[keep]
         self.lam = lam[keep]
-        self.from_end = from_end[keep]
-        self.qv = qv[:, keep] * weight
+        self.from_end = np.array([from_end[i] for i in keep])
+        self.qv = qv[:, keep] * np.array(weight)
         self.inv = inv[keep]
         self.basis = np.concatenate([g.basis for g in groups], axis=1)
-        self.basis_from_end = from_end
+        self.basis_from_end = np.array(from_end)
         # (step, exp(λ k step) for k ≥ 0 of the modes scaled at the start, of those at the end)
         self._lattice: tuple[float, np.ndarray, np.ndarray] | None = None
         self._steps: dict[float, np.ndarray] = {}  # step: exp(λ k step), k ≥ 0 (scans)
-        self._ends = np.column_stack([~self.from_end, self.from_end]).astype(float)
-        # Q V column by column as rows, for the modes scaled at the start and at the end
-        self._qv_ends = np.concatenate(
-            [self.qv.T * self._ends[:, :1], self.qv.T * self._ends[:, 1:]], axis=1
-        )
+        # (mode scaled at the start?, at the end?) as 0/1 columns
+        self._ends = np.array([[not from_end[i], from_end[i]] for i in keep], dtype=float)
+        self._qv_ends: np.ndarray | None = None  # Q V as rows, start and end modes apart
 
     def _exp(self, tau: np.ndarray, length: float) -> np.ndarray:
         """exp(λ_j τ_j) (n, modes kept), τ_j = length − τ for the modes scaled at the end."""
@@ -503,6 +510,9 @@ class _Modes:
         table = self._step_table(step, n)
         first = np.where(self.from_end, length - (tau0 + (n - 1) * step), tau0)
         g = np.exp(first * self.lam) * (self.inv @ x)
+        if self._qv_ends is None:
+            qv = self.qv.T
+            self._qv_ends = np.concatenate([qv * self._ends[:, :1], qv * self._ends[:, 1:]], 1)
         r = table[:n] @ (g[:, None] * self._qv_ends)  # (n, 12): from the start, the end
         return (r[:, :6] + r[::-1, 6:]).real.T
 
@@ -816,12 +826,12 @@ def _split_thresholds(A: np.ndarray, lam: np.ndarray) -> list[tuple[float, float
     exp(π t_c) over the longest region; splitting modes whose real parts are close costs
     about ‖A‖ / gap in the conditioning of the basis.  Rank by the sum of both exponents.
     """
-    r = np.sort(np.abs(lam.real))
-    spread = 1e-6 * max(1.0, float(r[-1]))
-    levels = [float(r[0])]
+    r = sorted(abs(x) for x in lam.real.tolist())  # six: Python's sort is cheaper here
+    spread = 1e-6 * max(1.0, r[-1])
+    levels = [r[0]]
     for x in r[1:]:
         if x - levels[-1] > spread:
-            levels.append(float(x))
+            levels.append(x)
     norm = _norm1(A)
     ranked = []
     for k in range(len(levels) + 1):

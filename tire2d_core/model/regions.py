@@ -150,24 +150,26 @@ def _newton_switches(
         sup = solve_support(family, model.props, s, kind)
         if not s:
             return sup, s, kind
-        sig = np.concatenate([sup.Y[0], sup.Y[-1]])
-        if prev is not None and np.abs(sig - prev).max() <= 1e-14 * np.abs(sig).max():
+        # the iteration's few numbers as Python floats (numpy calls on them cost more)
+        sig = [*sup.Y[0].tolist(), *sup.Y[-1].tolist()]
+        if prev is not None and max(abs(a - b) for a, b in zip(sig, prev, strict=True)) <= (
+            1e-14 * max(abs(a) for a in sig)
+        ):
             # the solution no longer moves: fine if what is left is a negligible dip
             if _violation(sup, model) < _VIOLATION_TOL:
                 return sup, s, kind
             break
         prev = sig
-        slope = np.array([_w_and_slope(sup, model.coef, k) for k in range(1, len(s) + 1)])
-        w, wp = slope[:, 0], slope[:, 1]
-        step = np.where(wp != 0.0, -w / np.where(wp != 0.0, wp, 1.0), 0.0)
+        slope = [_w_and_slope(sup, model.coef, k) for k in range(1, len(s) + 1)]
+        step = [-w / wp if wp != 0.0 else 0.0 for w, wp in slope]
         if len(s) > 1 and it >= 4:
             # coupled switches far from the fixed point: full Newton
-            step = _coupled_step(sup, model.coef, w, wp, step)
-        old = np.asarray(s)
+            w, wp = np.array(slope).T
+            step = _coupled_step(sup, model.coef, w, wp, np.array(step)).tolist()
         alpha = 1.0
         while alpha > 1e-6:
-            cand = old + alpha * step
-            if all(g > 0.0 for g in _gaps(theta_L, cand.tolist())):
+            cand = [x + alpha * d for x, d in zip(s, step, strict=True)]
+            if all(g > 0.0 for g in _gaps(theta_L, cand)):
                 break
             alpha *= 0.5
         else:
@@ -175,9 +177,9 @@ def _newton_switches(
             s, kind = _drop_region(s, kind, gaps.index(min(gaps)))
             prev = None
             continue
-        if alpha == 1.0 and np.abs(step).max() < _SWITCH_TOL:
-            return sup, cand.tolist(), kind
-        s = cand.tolist()
+        if alpha == 1.0 and max(abs(d) for d in step) < _SWITCH_TOL:
+            return sup, cand, kind
+        s = cand
     raise ConvergenceError(
         f"sidewall regions did not converge at θ_L = {math.degrees(theta_L):.4g}° "
         f"(switch angles {[round(math.degrees(x), 4) for x in s]} deg): the bilinear "
@@ -248,7 +250,9 @@ def _consistent(
     roots = _scan_roots(sup, model, sup.boundaries[0], np.pi)
     w0 = float(sup.Y[0, 0])
     kind_ok = (w0 <= 0.0) == (kind == "compression") or abs(w0) < 1e-13
-    same = len(roots) == len(s) and np.allclose(roots, s, rtol=0.0, atol=2 * _SCAN_STEP)
+    same = len(roots) == len(s) and all(
+        abs(r - x) <= 2 * _SCAN_STEP for r, x in zip(roots, s, strict=True)
+    )  # np.allclose(roots, s, rtol=0, atol=2 steps) without its machinery (30 us)
     return kind_ok and same, roots, kind_ok
 
 

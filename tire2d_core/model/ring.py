@@ -305,7 +305,7 @@ class _Exponential:
                 cond = _eig_cond(vec, inv)
             except np.linalg.LinAlgError:
                 cond = np.inf
-        self.modal = bool(np.isfinite(cond) and cond < self.MAX_EIG_COND)
+        self.modal = bool(math.isfinite(cond) and cond < self.MAX_EIG_COND)
         self._table = None if self.modal else _ChebyshevExponential.build(B)
         self._lattice: tuple[float, np.ndarray] | None = None  # (step, exp(B k step))
         if self.modal:
@@ -630,7 +630,7 @@ class Propagator:
         # times its cost in argument checks, a tenth of a preset's solve over its regions)
         Ab, _, _, scale, _ = scipy.linalg.lapack.dgebal(A, scale=1, permute=0)
         lam, vec = _eig(Ab)
-        self.growth = float(np.max(np.abs(lam.real)))
+        self.growth = max(abs(r) for r in lam.real.tolist())
         best = None
         for growth, t in _split_thresholds(Ab, lam):
             # well-conditioned eigenvectors span the groups directly (and give each group's

@@ -17,6 +17,7 @@ import numpy as np
 from ..errors import ConvergenceError, InputError
 from . import chebyshev as cheb
 from .contact import ContactFamily, contact_states, exact_contact_families, exact_contact_family
+from .grids import linspace
 from .inverse import BRACKET_DEG, check_prescribed, find_theta_L
 from .params import THETA_L_MAX_DEG, TireParams, validate_theta_L_deg
 from .regions import check_regions, refine_roots, sidewall_regions
@@ -124,12 +125,20 @@ def _grid(theta_L: float, boundaries: np.ndarray, n_theta: int) -> tuple[np.ndar
     """The fields' angles θ on [−π, π] and the increasing |θ| on [0, π] they mirror."""
     t = _sorted_union(
         [
-            np.linspace(0.0, np.pi, max(3, (n_theta + 1) // 2)),
-            np.linspace(0.0, theta_L, 41),
+            _half_grid(max(3, (n_theta + 1) // 2)),
+            linspace(0.0, theta_L, 41),
             boundaries,
         ]
     )
     return np.concatenate([-t[:0:-1], t]), t
+
+
+@lru_cache(maxsize=8)
+def _half_grid(n: int) -> np.ndarray:
+    """n uniform angles on [0, π] (read-only: cached)."""
+    t = linspace(0.0, np.pi, n)
+    t.flags.writeable = False
+    return t
 
 
 def _sorted_union(parts: list[np.ndarray]) -> np.ndarray:
@@ -393,7 +402,7 @@ def _validity_many(
 def _validity_points(theta_L: float, boundaries: np.ndarray) -> np.ndarray:
     """The points of one solution's validity figures (those :func:`_validity_many` takes):
     the validity grid, the patch's 41 points and the switches."""
-    return np.concatenate([_VALIDITY_GRID, np.linspace(0.0, theta_L, 41), boundaries[1:-1]])
+    return np.concatenate([_VALIDITY_GRID, linspace(0.0, theta_L, 41), boundaries[1:-1]])
 
 
 def _validity_at(

@@ -20,6 +20,7 @@ import numpy as np
 
 from ..errors import ConvergenceError
 from .contact import ContactFamily
+from .grids import linspace
 from .linalg import solve
 from .ring import Propagator
 
@@ -82,7 +83,7 @@ class SupportSolution:
         key = (lo, hi, n)
         memo = self.__dict__.setdefault("_scans", {})  # not a field: frozen, compared by id
         if key not in memo:
-            t = np.linspace(lo, hi, n)
+            t = linspace(lo, hi, n)
             w = self._scan(t, props)
             t.flags.writeable = w.flags.writeable = False
             memo[key] = (t, w)

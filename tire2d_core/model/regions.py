@@ -53,16 +53,18 @@ def _scan_roots(
         return []
     n = max(2, int(math.ceil((hi - lo) / step)) + 1)
     t, w = sup.scan_w(lo, hi, n, model.props)
-    w = w.copy()
-    # the ends are region boundaries where w = 0 up to round-off: ignore their sign
+    # the ends are region boundaries where w = 0 up to round-off: ignore their sign (and
+    # every point where |w| is that small)
     aw = np.abs(w)
-    tol = 1e-12 * max(float(aw.max()), 1e-300)
-    w[aw <= tol] = 0.0
-    nz = w.nonzero()[0]
-    i, j = nz[:-1], nz[1:]
-    change = w[i] * w[j] < 0.0
-    i, j = i[change], j[change]
-    return (t[i] - w[i] * (t[j] - t[i]) / (w[j] - w[i])).tolist()
+    keep = aw > 1e-12 * max(float(aw.max()), 1e-300)
+    t, w = t[keep], w[keep]
+    change = np.flatnonzero(w[:-1] * w[1:] < 0.0).tolist()
+    if not change:
+        return []
+    # the few sign changes' interpolation in Python floats (the same arithmetic)
+    ti, tj = t[change].tolist(), t[[k + 1 for k in change]].tolist()
+    wi, wj = w[change].tolist(), w[[k + 1 for k in change]].tolist()
+    return [a - u * (b - a) / (v - u) for a, b, u, v in zip(ti, tj, wi, wj, strict=True)]
 
 
 def _flip(kind: str) -> str:
@@ -434,17 +436,18 @@ def refine_roots(model: LoadedRing, sup: SupportSolution, s: list[float]) -> lis
     Each root keeps to its own bracket; all are iterated together."""
     if not s:
         return []
-    x = np.asarray(s, dtype=float)
-    lo = np.concatenate([[sup.boundaries[0]], x[:-1]])
-    hi = np.concatenate([x[1:], [np.pi]])
-    t = x.copy()
-    active = np.ones(x.size, dtype=bool)
+    # a few roots: Python floats (the same arithmetic as arrays, without their calls)
+    x = [float(v) for v in s]
+    lo = [float(sup.boundaries[0]), *x[:-1]]
+    hi = [*x[1:], math.pi]
+    t = list(x)
+    active = [True] * len(x)
     for _ in range(6):
-        idx = np.flatnonzero(active)
-        if not idx.size:
+        idx = [i for i, a in enumerate(active) if a]
+        if not idx:
             break
-        y = sup.evaluate(t[idx], model.props)
-        w, wp = y[0], y[1] - y[2] + model.coef.s * y[4]
+        y = sup.evaluate(np.array([t[i] for i in idx]), model.props)
+        w, wp = y[0].tolist(), (y[1] - y[2] + model.coef.s * y[4]).tolist()
         for j, i in enumerate(idx):
             if wp[j] == 0.0:
                 active[i] = False
@@ -455,4 +458,4 @@ def refine_roots(model: LoadedRing, sup: SupportSolution, s: list[float]) -> lis
                 continue
             active[i] = not abs(nxt - t[i]) < 1e-15
             t[i] = nxt
-    return [float(v) for v in t]
+    return t

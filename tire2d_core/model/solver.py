@@ -166,13 +166,13 @@ def _states(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Dimensionless states (6, n) and contact pressure (n) at increasing t ∈ [0, π], and
     which of them are on the patch (t ≤ θ_L); ``step``: most t on the lattice k·step."""
-    in_contact = t <= sc.theta_L
+    k = int(t.searchsorted(sc.theta_L, side="right"))  # t increasing: the patch is t[:k]
     y = np.empty((6, t.size))
     pr = np.zeros(t.size)
-    yc, pc = family.states(t[in_contact], sup.c)
-    y[:, in_contact] = yc
-    pr[in_contact] = pc
-    y[:, ~in_contact] = sup.evaluate(t[~in_contact], model.props, step)
+    y[:, :k], pr[:k] = family.states(t[:k], sup.c)
+    y[:, k:] = sup.evaluate(t[k:], model.props, step)
+    in_contact = np.zeros(t.size, dtype=bool)
+    in_contact[:k] = True
     return y, pr, in_contact
 
 

@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_solver_ranges import tire_params
 
-from tire2d_core import preset, solve
+from tire2d_core import TireParams, preset, solve
 from tire2d_core.cli import main
 from tire2d_core.errors import ConvergenceError, InputError
 from tire2d_core.model.inverse import find_theta_L
@@ -47,7 +47,12 @@ def test_round_trip_returns_the_angle(name, options, theta_deg, quantity):
 
 
 @pytest.mark.slow
-@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=10,
+    deadline=None,
+    derandomize=True,  # CI runs the same examples; the cases it found are tests above
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(params=tire_params(), theta_deg=st.floats(0.5, 30.0), corrected=st.booleans())
 def test_property_round_trip_over_the_parameter_ranges(params, theta_deg, corrected):
     """Any design: back from its load and deflection at θ_L to that θ_L, or a clear refusal
@@ -70,6 +75,34 @@ def test_property_round_trip_over_the_parameter_ranges(params, theta_deg, correc
             continue
         assert getattr(sol, quantity) == pytest.approx(target, rel=1e-9, abs=0)
         assert sol.theta_L_deg == pytest.approx(theta_deg, rel=1e-8, abs=0)
+
+
+#: The box's soft corner (every stiffness at its minimum, K_rT at 1e5 Pa, no inflation):
+#: its corrected load rises from 0.17 N at 0.5° to 3.4 N and falls below zero by 30°.
+SOFT_CORNER = TireParams(
+    EA=1e5, EI=1.0, GA=10.0, K_theta=0.0, K_rT=1e5, K_rC=0.0, F_p=0.0, P=0.0, R=1.0, b=1.0
+)
+
+
+def test_a_load_from_just_above_half_a_degree_comes_back_there():
+    """The property test's case: the uncorrected load at θ_L = 0.5° + 1 ulp is below the
+    load at 0.5° by round-off, and was refused as out of reach (the range named in the
+    message printed the same two numbers)."""
+    theta = 0.5000000000000001
+    target = solve(SOFT_CORNER, theta, corrected=False, n_theta=73).load
+    sol = solve(SOFT_CORNER, load=target, corrected=False, n_theta=73)
+    assert sol.theta_L_deg == pytest.approx(theta, rel=1e-8, abs=0)
+    assert sol.load == pytest.approx(target, rel=1e-9, abs=0)
+
+
+def test_a_load_reached_at_half_a_degree_and_again_is_refused_as_not_monotone():
+    """The property test's case: the corrected load at 0.5° is reached again near 18.8°;
+    the target equal to the sweep's first value only to round-off was not counted there,
+    and the other angle was returned as if unique."""
+    target = solve(SOFT_CORNER, 0.5, n_theta=73).load
+    with pytest.raises(InputError, match="more than one θ_L") as e:
+        solve(SOFT_CORNER, load=target, n_theta=73)
+    assert "0.5°" in str(e.value) and "not monotone" in str(e.value)
 
 
 def test_thesis_load_gives_thesis_angle():

@@ -125,7 +125,12 @@ def tire_params(draw):
     return TireParams(**values)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=60,
+    deadline=None,
+    derandomize=True,  # the same examples in every CI run; what they found is tested by name
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(params=tire_params(), theta_L=st.floats(0.5, 30.0))
 def test_property_finite_and_equations_satisfied(params, theta_L):
     try:
@@ -136,7 +141,12 @@ def test_property_finite_and_equations_satisfied(params, theta_L):
     _check_solution(sol)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=25,
+    deadline=None,
+    derandomize=True,  # the same examples in every CI run; what they found is tested by name
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(params=tire_params())
 def test_property_load_and_deflection_increase_with_theta_L(params):
     angles = [1.0, 4.0, 8.0, 12.0, 16.0, 20.0]

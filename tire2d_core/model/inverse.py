@@ -134,14 +134,16 @@ def find_theta_L(
             memo[theta_L] = evaluate(theta_L) - target
         return memo[theta_L]
 
-    crossings = _crossings(g - target)
+    # a value within the root find's tolerance of the target counts as reaching it
+    tol = RELATIVE_TOLERANCE * abs(target)
+    crossings = _crossings(g - target, tol)
     if not crossings:
         # the grid comes from a warm-started sweep that agrees with single solves to
         # round-off: the ends as solve gives them, so that the range named is exactly what
         # solve reaches, ends included
         g[0] = residual(math.radians(th[0])) + target
         g[-1] = residual(math.radians(th[-1])) + target
-        crossings = _crossings(g - target)
+        crossings = _crossings(g - target, tol)
     lo_deg, hi_deg = THETA_L_RANGE_DEG
     if not crossings:
         note = _shape_note(quantity, th, g)
@@ -174,13 +176,13 @@ def find_theta_L(
     a, b = math.radians(th[i]), math.radians(th[min(i + 1, len(g) - 1)])
     fa, fb = residual(a), residual(b)
     # a target within round-off of a grid value may need a wider bracket (see above)
-    if fa != 0.0 and fb != 0.0 and (fa < 0.0) == (fb < 0.0):
+    if abs(fa) > tol and abs(fb) > tol and (fa < 0.0) == (fb < 0.0):
         a = math.radians(th[max(i - 1, 0)])
         b = math.radians(th[min(i + 2, len(g) - 1)])
         fa, fb = residual(a), residual(b)
-    if fa == 0.0:
+    if abs(fa) <= tol:
         root = a
-    elif fb == 0.0:
+    elif abs(fb) <= tol:
         root = b
     elif (fa < 0.0) == (fb < 0.0):
         raise ConvergenceError(
@@ -202,13 +204,18 @@ def find_theta_L(
     return float(root)
 
 
-def _crossings(r: np.ndarray) -> list[int]:
-    """Grid cells [i, i + 1] over which the residual r changes sign (cell 0 also when r is 0
-    at the first point)."""
+def _crossings(r: np.ndarray, tol: float) -> list[int]:
+    """Grid cells [i, i + 1] over which the residual r changes sign, and the first and the
+    last cell when |r| ≤ tol at the grid's first or last point: the target is the value at
+    0.5° or 30° itself, to round-off (a target taken from a solve there may fall just
+    outside the sweep's value, and a curve that comes back to it is then not monotone)."""
     below = r < 0.0
     out = [i for i in range(len(r) - 1) if below[i] != below[i + 1]]
-    if r[0] == 0.0 and out[:1] != [0]:
-        out.insert(0, 0)  # the target is the value at 0.5° itself
+    if abs(r[0]) <= tol and out[:1] != [0]:
+        out.insert(0, 0)
+    last = len(r) - 2
+    if last >= 0 and abs(r[-1]) <= tol and out[-1:] != [last]:
+        out.append(last)
     return out
 
 

@@ -34,6 +34,8 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from solver_instructions import compile_tree
+
 WORKLOAD = r"""
 import sys
 import panel as pn
@@ -95,7 +97,9 @@ def instructions(tree: Path, sessions: int, sets: int) -> int:
 
 
 def per_session(tree: Path, sessions: int) -> float:
-    """Instructions of one session in ``tree``: two runs at once (one per CPU)."""
+    """Instructions of one session in ``tree``: two runs at once (one per CPU), the tree
+    byte-compiled first (:func:`solver_instructions.compile_tree`)."""
+    compile_tree(tree)
     with ThreadPoolExecutor(2) as pool:
         base, more = pool.map(lambda k: instructions(tree, k, sessions), (0, sessions))
     return (more - base) / sessions

@@ -13,7 +13,8 @@ cold solve's (or 40-angle curve's) instructions: imports and the warm-up cancel 
 objects alive after the warm-up are frozen out of the collector (``gc.freeze``): otherwise
 a full collection, which scans all of them, falls inside one run's N calls and not the
 other's, and moved one solve's count by 1.5 M of 11 M between N = 10 and 20. Two runs go
-at once (one per CPU): the counts do not depend on it.
+at once (one per CPU): the counts do not depend on it, once the trees are byte-compiled
+(:func:`compile_tree`).
 """
 
 from __future__ import annotations
@@ -80,8 +81,18 @@ def instructions(tree: Path, name: str, kind: str, n: int) -> int:
     return int(m.group(1).replace(",", ""))
 
 
+def compile_tree(tree: Path) -> None:
+    """Byte-compile the tree's packages before two runs start at once: otherwise a source
+    newer than its .pyc is compiled by whichever run imports it first, the other reads
+    the fresh .pyc, and the difference of the two counts is off by the compilation (a
+    3.3 M error in a 10.2 M solve, measured right after touching solver.py and ring.py)."""
+    dirs = [str(tree / d) for d in ("tire2d_core", "app") if (tree / d).is_dir()]
+    subprocess.run([sys.executable, "-m", "compileall", "-q", *dirs], check=True)
+
+
 def per_call(tree: Path, name: str, kind: str, n: int) -> float:
     """Instructions of one cold solve or curve of preset ``name`` in ``tree``."""
+    compile_tree(tree)
     with ThreadPoolExecutor(2) as pool:
         base, more = pool.map(lambda k: instructions(tree, name, kind, k), (0, n))
     return (more - base) / n
